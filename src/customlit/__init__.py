@@ -1,0 +1,1 @@
+"""customlit: a shader-graph compiler for custom lighting models in Unity URP."""

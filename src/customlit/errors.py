@@ -1,0 +1,65 @@
+"""Errors that carry a source position, so every failure names ``file:line:col``.
+
+All user-facing failures (bad YAML, bad graph, bad shading code, bad scene) are
+raised as :class:`CustomLitError`; the CLI prints them one per line and exits 2.
+Anything else escaping is a bug in customlit, not in the user's input.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SourcePos:
+    """A 1-based position in a source file (a YAML graph, a scene or a shading-subset module)."""
+
+    file: str
+    line: int
+    col: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+    def offset(self, line_delta: int, col: int) -> SourcePos:
+        """Position of a point inside a string that starts at this position."""
+        if line_delta == 0:
+            return SourcePos(self.file, self.line, self.col + col - 1)
+        return SourcePos(self.file, self.line + line_delta, col)
+
+
+class CustomLitError(Exception):
+    """A problem with the user's input, reported as ``file:line:col: error: message``."""
+
+    def __init__(self, message: str, pos: SourcePos | None = None, hint: str | None = None):
+        super().__init__(message)
+        self.message = message
+        self.pos = pos
+        self.hint = hint
+
+    def format(self) -> str:
+        where = f"{self.pos}: " if self.pos else ""
+        text = f"{where}error: {self.message}"
+        if self.hint:
+            text += f" ({self.hint})"
+        return text
+
+    def __str__(self) -> str:
+        return self.format()
+
+
+def closest(name: str, candidates: list[str] | tuple[str, ...] | set[str]) -> str | None:
+    """The candidate a typo most likely meant, for 'did you mean' hints."""
+    import difflib
+
+    found = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.6)
+    if not found:
+        lowered = {c.lower(): c for c in candidates}
+        found = difflib.get_close_matches(name.lower(), sorted(lowered), n=1, cutoff=0.6)
+        return lowered[found[0]] if found else None
+    return found[0]
+
+
+def did_you_mean(name: str, candidates) -> str | None:
+    match = closest(name, candidates)
+    return f"did you mean '{match}'?" if match else None
