@@ -1,0 +1,146 @@
+"""The GLSL 330 dialect. GLSL has no implicit conversions, column-major matrices, different
+names for a dozen intrinsics and no NaN guarantees in min/max/clamp; each difference is one
+entry below.
+
+Matrices: a HLSL ``floatRxC`` (R rows) becomes GLSL ``matCxR`` holding the same mathematical
+matrix, so ``mul(M, v)`` is ``M * v`` and ``mul(v, M)`` is ``v * M``. HLSL constructors list
+rows, GLSL columns, hence the ``transpose`` around matrix constructors, and ``m[i]`` (row i in
+HLSL) reads a column of the transpose.
+"""
+
+from __future__ import annotations
+
+from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, Dialect, Printer
+from customlit.errors import CustomLitError
+from customlit.lang import ast as A
+from customlit.lang.types import TEXDECL_TYPES, Ty
+
+_SCALAR = {"float": "float", "half": "float", "int": "int", "uint": "uint", "bool": "bool"}
+_VEC_PREFIX = {"float": "vec", "half": "vec", "int": "ivec", "uint": "uvec", "bool": "bvec"}
+_RESOURCES = {"Texture2D": "sampler2D", "Texture2DShadow": "sampler2DShadow", "TextureCube": "samplerCube"}
+
+# Names GLSL reserves that are valid HLSL identifiers (GLSL 4.60 keywords and reserved words).
+_RESERVED = frozenset("""
+attribute const uniform varying buffer shared coherent volatile restrict readonly writeonly atomic_uint
+layout centroid flat smooth noperspective patch sample invariant precise break continue do for while
+switch case default if else subroutine in out inout int void bool true false discard return mat2 mat3
+mat4 lowp mediump highp precision sampler1D sampler2D sampler3D samplerCube input output filter common
+partition active asm class union enum typedef template this resource goto inline noinline public static
+extern external interface long short double half fixed unsigned superp sizeof cast namespace using
+vec2 vec3 vec4 dvec2 dvec3 dvec4 ivec2 ivec3 ivec4 uvec2 uvec3 uvec4 bvec2 bvec3 bvec4 texture
+""".split())
+
+_SAT = """
+float cl_saturate(float x) { return x >= 0.0 ? min(x, 1.0) : 0.0; }
+vec2 cl_saturate(vec2 x) { return mix(vec2(0.0), min(x, vec2(1.0)), greaterThanEqual(x, vec2(0.0))); }
+vec3 cl_saturate(vec3 x) { return mix(vec3(0.0), min(x, vec3(1.0)), greaterThanEqual(x, vec3(0.0))); }
+vec4 cl_saturate(vec4 x) { return mix(vec4(0.0), min(x, vec4(1.0)), greaterThanEqual(x, vec4(0.0))); }
+"""
+_MAX0 = """
+float cl_max0(float x) { return x > 0.0 ? x : 0.0; }
+vec2 cl_max0(vec2 x) { return mix(vec2(0.0), x, greaterThan(x, vec2(0.0))); }
+vec3 cl_max0(vec3 x) { return mix(vec3(0.0), x, greaterThan(x, vec3(0.0))); }
+vec4 cl_max0(vec4 x) { return mix(vec4(0.0), x, greaterThan(x, vec4(0.0))); }
+"""
+# HLSL fmod keeps the sign of x (truncated division); GLSL mod floors.
+_FMOD = """
+float cl_fmod(float x, float y) { return x - y * trunc(x / y); }
+vec2 cl_fmod(vec2 x, vec2 y) { return x - y * trunc(x / y); }
+vec3 cl_fmod(vec3 x, vec3 y) { return x - y * trunc(x / y); }
+vec4 cl_fmod(vec4 x, vec4 y) { return x - y * trunc(x / y); }
+"""
+
+_CMP = {"<": "lessThan", ">": "greaterThan", "<=": "lessThanEqual", ">=": "greaterThanEqual",
+        "==": "equal", "!=": "notEqual"}
+
+
+class GLSL(Dialect):
+    def __init__(self):
+        super().__init__(
+            name="glsl",
+            intrinsics={
+                "lerp": "mix", "frac": "fract", "rsqrt": "inversesqrt", "atan2": "atan", "ddx": "dFdx",
+                "ddy": "dFdy", "saturate": "cl_saturate", "max0": "cl_max0", "fmod": "cl_fmod",
+                "rcp": "(1.0 / {0})", "mad": "({0} * {1} + {2})", "mul": "({0} * {1})",
+                "SAMPLE_TEXTURE2D": "texture({0}, {2})", "SAMPLE_TEXTURE2D_LOD": "textureLod({0}, {2}, {3})",
+                "SAMPLE_TEXTURE2D_SHADOW": "texture({0}, {2})",
+                "SAMPLE_TEXTURECUBE_LOD": "textureLod({0}, {2}, {3})",
+                "SAMPLE_SHADOW_DEPTH_RAW": "texture({0}_Raw, {2}).r",
+                "!vec": "not({0})",
+            },
+            helpers={"cl_saturate": _SAT, "cl_max0": _MAX0, "cl_fmod": _FMOD},
+            intrinsic_helpers={"saturate": ("cl_saturate",), "max0": ("cl_max0",), "fmod": ("cl_fmod",)},
+            reserved=_RESERVED,
+        )
+
+    def type_name(self, ty: Ty) -> str:
+        if ty.is_struct:
+            return ty.name
+        if ty.base in _RESOURCES:
+            return _RESOURCES[ty.base]
+        if ty.base == "void":
+            return "void"
+        if ty.is_scalar:
+            return _SCALAR[ty.base]
+        if ty.is_vector:
+            return f"{_VEC_PREFIX[ty.base]}{ty.rows}"
+        if ty.base not in ("float", "half"):
+            raise CustomLitError(f"GLSL has no {ty} matrices; use float matrices")
+        # HLSL floatRxC (R rows, C columns) is GLSL matCxR (C columns, R rows).
+        return f"mat{ty.rows}" if ty.rows == ty.cols else f"mat{ty.cols}x{ty.rows}"
+
+    def float_lit(self, value: float, half: bool) -> str:
+        return super().float_lit(value, False)
+
+    def cast(self, p: Printer, e: A.Cast) -> tuple[str, int]:
+        # GLSL constructors splat scalars, truncate vectors and matrices and convert bases.
+        if self.type_name(e.operand.ty) == self.type_name(e.type_):
+            return p._expr(e.operand)  # half <-> float: one type in GLSL
+        return f"{self.type_name(e.type_)}({p.expr(e.operand)})", POSTFIX_PREC
+
+    def construct(self, p: Printer, e: A.Construct) -> tuple[str, int]:
+        args = ", ".join(p.expr(a) for a in e.args)
+        ty = e.type_
+        if ty.is_matrix and not (len(e.args) == 1 and e.args[0].ty.is_scalar):
+            # HLSL lists rows: build the transpose column by column, then transpose it.
+            inner = f"mat{ty.rows}" if ty.rows == ty.cols else f"mat{ty.rows}x{ty.cols}"
+            return f"transpose({inner}({args}))", POSTFIX_PREC
+        if ty.is_matrix:  # floatNxN(s) is s in every component in HLSL, not a diagonal
+            inner = f"mat{ty.rows}" if ty.rows == ty.cols else f"mat{ty.rows}x{ty.cols}"
+            comps = ", ".join([p.expr(e.args[0])] * (ty.rows * ty.cols))
+            return f"{self.type_name(ty)}({comps})", POSTFIX_PREC
+        return f"{self.type_name(ty)}({args})", POSTFIX_PREC
+
+    def binary(self, p: Printer, e: A.Binary) -> tuple[str, int] | None:
+        if e.op in _CMP and not e.left.ty.is_scalar:
+            return f"{_CMP[e.op]}({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
+        if e.op == "*" and e.left.ty.is_matrix:
+            return f"matrixCompMult({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
+        return None
+
+    def index(self, p: Printer, e: A.Index) -> tuple[str, int]:
+        if e.base.ty.is_matrix:
+            return f"transpose({p.expr(e.base)})[{p.expr(e.index)}]", POSTFIX_PREC
+        return super().index(p, e)
+
+    def global_const(self, p: Printer, g: A.GlobalConst) -> str:
+        return f"const {self.type_name(g.type_)} {self.ident(g.name)} = {p.expr(g.value)};"
+
+    def texture_decl(self, t: A.TextureDecl) -> list[str]:
+        if t.macro in ("SAMPLER", "SAMPLER_CMP"):
+            return []  # GLSL samplers combine texture and sampling state
+        lines = [f"uniform {self.type_name(TEXDECL_TYPES[t.macro])} {t.name};"]
+        if t.macro == "TEXTURE2D_SHADOW":
+            # GL binds compare mode per sampler: the raw-depth read needs its own binding.
+            lines.append(f"uniform sampler2D {t.name}_Raw;")
+        return lines
+
+    def local_const(self, d: A.Decl) -> bool:
+        return False  # GLSL 3.30 requires constant initialisers for const locals
+
+    def light_loop(self, p: Printer, s: A.LightLoop, indent: str) -> list[str]:
+        return [f"{indent}for (uint lightIndex = 0u; lightIndex < {p.expr(s.count)}; ++lightIndex)",
+                indent + "{", *p.stmts(s.body, indent + "    "), indent + "}"]
+
+
+_ = ATOM_PREC

@@ -1,0 +1,311 @@
+"""The typed AST shared by every stage: the parser builds it, the checker fills in ``ty``,
+the IR builds new trees of it for graphs, and both emitters print it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from customlit.errors import SourcePos
+from customlit.lang.types import Ty
+
+
+@dataclass(eq=False)
+class Node:
+    pos: SourcePos | None
+
+
+# Expressions ------------------------------------------------------------------------------
+
+
+@dataclass(eq=False)
+class Expr(Node):
+    ty: Ty | None = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class Var(Expr):
+    name: str
+    # What the name refers to, set by the checker: 'local', 'param', 'global', 'texture',
+    # or 'external' (a name supplied by the environment, e.g. a graph input).
+    kind: str = field(default="", init=False)
+
+
+@dataclass(eq=False)
+class FloatLit(Expr):
+    value: float
+    half: bool = False
+
+
+@dataclass(eq=False)
+class IntLit(Expr):
+    value: int
+    unsigned: bool = False
+
+
+@dataclass(eq=False)
+class BoolLit(Expr):
+    value: bool
+
+
+@dataclass(eq=False)
+class Unary(Expr):
+    op: str
+    operand: Expr
+
+
+@dataclass(eq=False)
+class Binary(Expr):
+    op: str
+    left: Expr
+    right: Expr
+
+
+@dataclass(eq=False)
+class Cond(Expr):
+    cond: Expr
+    then: Expr
+    other: Expr
+
+
+@dataclass(eq=False)
+class Call(Expr):
+    name: str
+    args: list[Expr]
+    # 'intrinsic' or 'function', set by the checker.
+    target: str = field(default="", init=False)
+
+
+@dataclass(eq=False)
+class Construct(Expr):
+    type_: Ty
+    args: list[Expr]
+
+
+@dataclass(eq=False)
+class Cast(Expr):
+    """A conversion. ``implicit`` casts are inserted by the checker where HLSL converts silently."""
+
+    type_: Ty
+    operand: Expr
+    implicit: bool = False
+
+
+@dataclass(eq=False)
+class Member(Expr):
+    base: Expr
+    name: str
+    swizzle: bool = field(default=False, init=False)
+
+
+@dataclass(eq=False)
+class Index(Expr):
+    base: Expr
+    index: Expr
+
+
+# Preprocessor conditions ------------------------------------------------------------------
+
+
+@dataclass(eq=False)
+class PPDefined:
+    name: str
+
+
+@dataclass(eq=False)
+class PPNot:
+    operand: PPCond
+
+
+@dataclass(eq=False)
+class PPAnd:
+    parts: list[PPCond]
+
+
+@dataclass(eq=False)
+class PPOr:
+    parts: list[PPCond]
+
+
+PPCond = PPDefined | PPNot | PPAnd | PPOr
+
+
+def pp_text(c: PPCond, top: bool = True) -> str:
+    """The condition as both preprocessors read it."""
+    if isinstance(c, PPDefined):
+        return f"defined({c.name})"
+    if isinstance(c, PPNot):
+        return "!" + pp_text(c.operand, False)
+    joiner = " && " if isinstance(c, PPAnd) else " || "
+    text = joiner.join(pp_text(p, False) for p in c.parts)
+    return text if top else f"({text})"
+
+
+def pp_eval(c: PPCond, defined: set[str] | frozenset[str]) -> bool:
+    if isinstance(c, PPDefined):
+        return c.name in defined
+    if isinstance(c, PPNot):
+        return not pp_eval(c.operand, defined)
+    if isinstance(c, PPAnd):
+        return all(pp_eval(p, defined) for p in c.parts)
+    return any(pp_eval(p, defined) for p in c.parts)
+
+
+def pp_names(c: PPCond) -> set[str]:
+    if isinstance(c, PPDefined):
+        return {c.name}
+    if isinstance(c, PPNot):
+        return pp_names(c.operand)
+    out: set[str] = set()
+    for p in c.parts:
+        out |= pp_names(p)
+    return out
+
+
+# Statements -------------------------------------------------------------------------------
+
+
+@dataclass(eq=False)
+class Stmt(Node):
+    pass
+
+
+@dataclass(eq=False)
+class Block(Stmt):
+    stmts: list[Stmt]
+
+
+@dataclass(eq=False)
+class Decl(Stmt):
+    type_: Ty
+    names: list[str]
+    inits: list[Expr | None]
+    const: bool = False
+
+
+@dataclass(eq=False)
+class ExprStmt(Stmt):
+    expr: Expr
+
+
+@dataclass(eq=False)
+class Assign(Stmt):
+    target: Expr
+    op: str  # '=', '+=', '-=', '*=', '/=', '++', '--'
+    value: Expr | None
+
+
+@dataclass(eq=False)
+class If(Stmt):
+    cond: Expr
+    then: Stmt
+    other: Stmt | None
+
+
+@dataclass(eq=False)
+class For(Stmt):
+    init: Stmt | None
+    cond: Expr | None
+    step: Stmt | None
+    body: Stmt
+
+
+@dataclass(eq=False)
+class Return(Stmt):
+    value: Expr | None
+
+
+@dataclass(eq=False)
+class Break(Stmt):
+    pass
+
+
+@dataclass(eq=False)
+class Continue(Stmt):
+    pass
+
+
+@dataclass(eq=False)
+class PPIf(Stmt):
+    """``#if c0 ... #elif c1 ... #else ... #endif``; the else branch has cond None."""
+
+    branches: list[tuple[PPCond | None, list]]
+
+
+@dataclass(eq=False)
+class LightLoop(Stmt):
+    """URP's ``LIGHT_LOOP_BEGIN(count) ... LIGHT_LOOP_END``: a platform statement, because under
+    Forward+ it is a macro that walks the light clusters and needs a local named ``inputData``.
+    The body sees the loop index as ``lightIndex`` (uint), exactly as URP's macro names it."""
+
+    count: Expr
+    body: list[Stmt]
+
+
+@dataclass(eq=False)
+class Raw(Stmt):
+    """Verbatim target text, produced only by targets (never by the parser)."""
+
+    text: str
+
+
+# Top level --------------------------------------------------------------------------------
+
+
+@dataclass(eq=False)
+class Field:
+    type_: Ty
+    name: str
+    pos: SourcePos | None = None
+
+
+@dataclass(eq=False)
+class StructDef(Node):
+    name: str
+    fields: list[Field]
+    extern: bool = False  # declared by the platform (URP) in HLSL; defined by the runtime in GLSL
+
+
+@dataclass(eq=False)
+class Param:
+    qual: str  # 'in', 'out', 'inout'
+    type_: Ty
+    name: str
+    pos: SourcePos | None = None
+
+
+@dataclass(eq=False)
+class FuncDef(Node):
+    ret: Ty
+    name: str
+    params: list[Param]
+    body: Block | None  # None for a prototype
+    extern: bool = False
+
+    @property
+    def signature(self) -> str:
+        args = ", ".join(f"{'' if p.qual == 'in' else p.qual + ' '}{p.type_} {p.name}" for p in self.params)
+        return f"{self.ret} {self.name}({args})"
+
+
+@dataclass(eq=False)
+class GlobalConst(Node):
+    type_: Ty
+    name: str
+    value: Expr
+
+
+@dataclass(eq=False)
+class TextureDecl(Node):
+    macro: str  # TEXTURE2D, SAMPLER, ...
+    name: str
+
+
+@dataclass(eq=False)
+class PPTop(Node):
+    branches: list[tuple[PPCond | None, list]]
+
+
+@dataclass(eq=False)
+class Module:
+    name: str
+    items: list[Node]

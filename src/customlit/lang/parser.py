@@ -1,0 +1,377 @@
+"""Parsing the shading subset with lark (LALR) into the typed AST.
+
+One grammar serves graph expressions, CustomFunction bodies and library modules. The parser
+object is built once per process and library modules are cached by content, because the
+lighting library is re-read for every graph in a build.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from importlib import resources
+
+from lark import Lark, Token, Transformer, Tree, v_args
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from customlit.errors import CustomLitError, SourcePos
+from customlit.lang import ast as A
+from customlit.lang.types import TEXDECL_TYPES, Ty, parse_type_name
+
+Origin = Callable[[int, int], SourcePos]
+
+
+def file_origin(file: str) -> Origin:
+    return lambda line, col: SourcePos(file, line, col)
+
+
+def string_origin(start: SourcePos, block: bool = False) -> Origin:
+    """Map a (line, col) inside a YAML string value back to the YAML file."""
+
+    def origin(line: int, col: int) -> SourcePos:
+        if line == 1:
+            return SourcePos(start.file, start.line, start.col + col - 1)
+        if block:
+            return SourcePos(start.file, start.line + line - 1, start.col + col - 1)
+        return SourcePos(start.file, start.line + line - 1, col)
+
+    return origin
+
+
+@functools.lru_cache(maxsize=1)
+def _lark() -> Lark:
+    grammar = resources.files("customlit.lang").joinpath("grammar.lark").read_text(encoding="utf-8")
+    return Lark(grammar, start=["module", "expr_only", "body_only"], parser="lalr", propagate_positions=True,
+                maybe_placeholders=True)
+
+
+_TOKEN_WORDS = {
+    "SEMICOLON": "';'", "RPAR": "')'", "LPAR": "'('", "RBRACE": "'}'", "LBRACE": "'{'", "COMMA": "','",
+    "RSQB": "']'", "NAME": "a name", "FLOAT": "a number", "INT": "a number", "TYPE_NAME": "a type",
+    "EQUAL": "'='", "DOT": "'.'", "COLON": "':'", "$END": "end of text", "ADD_OP": "'+' or '-'",
+    "MUL_OP": "an operator", "UNARY_OP": "'!'", "BOOL": "true/false", "ASSIGN_OP": "'='", "QMARK": "'?'",
+}
+
+
+def _describe_expected(expected: set[str]) -> str:
+    words = sorted({_TOKEN_WORDS.get(e, e.lower().replace("_", " ")) for e in expected if not e.startswith("__")})
+    if len(words) > 6:
+        words = words[:6] + ["..."]
+    return ", ".join(words)
+
+
+def _error(exc: UnexpectedInput, origin: Origin, what: str) -> CustomLitError:
+    line, col = getattr(exc, "line", 1) or 1, getattr(exc, "column", 1) or 1
+    if isinstance(exc, UnexpectedToken):
+        tok = exc.token
+        found = "end of text" if tok.type == "$END" else f"'{tok}'"
+        if tok.type == "$END":
+            line, col = exc.line if exc.line != -1 else 1, exc.column if exc.column != -1 else 1
+        msg = f"syntax error in {what}: unexpected {found}"
+        expected = _describe_expected(set(exc.expected))
+        return CustomLitError(msg, origin(line, col), f"expected {expected}" if expected else None)
+    if isinstance(exc, UnexpectedCharacters):
+        return CustomLitError(f"syntax error in {what}: unexpected character '{exc.char}'", origin(line, col))
+    if isinstance(exc, UnexpectedEOF):
+        return CustomLitError(f"syntax error in {what}: the text ends too early", origin(line, col))
+    return CustomLitError(f"syntax error in {what}", origin(line, col))  # pragma: no cover
+
+
+def _type(tok: Token | str, origin: Origin, line: int, col: int) -> Ty:
+    ty = parse_type_name(str(tok))
+    if ty is None:  # a struct name; resolved by the checker
+        return Ty("struct", name=str(tok))
+    return ty
+
+
+class _ToAst(Transformer):
+    """lark tree -> AST, attaching a file position to every node."""
+
+    def __init__(self, origin: Origin):
+        super().__init__(visit_tokens=False)
+        self.origin = origin
+
+    def _pos(self, meta) -> SourcePos | None:
+        if getattr(meta, "empty", True):
+            return None
+        return self.origin(meta.line, meta.column)
+
+    def _tpos(self, tok: Token) -> SourcePos:
+        return self.origin(tok.line, tok.column)
+
+    # Top level ---------------------------------------------------------------------------
+    def module(self, items):
+        return list(items)
+
+    def expr_only(self, items):
+        return items[0]
+
+    def body_only(self, items):
+        return list(items)
+
+    @v_args(meta=True)
+    def struct_def(self, meta, items):
+        name, *fields = items
+        return A.StructDef(self._pos(meta), str(name), list(fields))
+
+    @v_args(meta=True)
+    def field(self, meta, items):
+        ty, name = items
+        return A.Field(ty, str(name), self._tpos(name))
+
+    @v_args(meta=True)
+    def func_def(self, meta, items):
+        ret, name, params, body = items
+        return A.FuncDef(self._tpos(name), ret, str(name), params or [], body)
+
+    @v_args(meta=True)
+    def func_proto(self, meta, items):
+        ext, ret, name, params = items
+        return A.FuncDef(self._tpos(name), ret, str(name), params or [], None, extern=ext is not None)
+
+    def params(self, items):
+        return list(items)
+
+    def param(self, items):
+        qual, ty, name = items
+        return A.Param(str(qual) if qual else "in", ty, str(name), self._tpos(name))
+
+    @v_args(meta=True)
+    def global_const(self, meta, items):
+        ty, name, value = items
+        return A.GlobalConst(self._tpos(name), ty, str(name), value)
+
+    @v_args(meta=True)
+    def texture_decl(self, meta, items):
+        macro, name = items
+        return A.TextureDecl(self._tpos(name), str(macro), str(name))
+
+    def _branches(self, cond, body, rest):
+        branches = [(cond, list(body))]
+        for kind, c, b in rest:
+            branches.append((c if kind == "elif" else None, b))
+        return branches
+
+    @v_args(meta=True)
+    def pp_top(self, meta, items):
+        return A.PPTop(self._pos(meta), self._split_pp(items, ("pp_top_elif", "pp_top_else")))
+
+    @v_args(meta=True)
+    def pp_stmt(self, meta, items):
+        return A.PPIf(self._pos(meta), self._split_pp(items, ("pp_elif", "pp_else")))
+
+    def _split_pp(self, items, _names):
+        cond, *rest = items
+        branches: list = [(cond, [])]
+        for it in rest:
+            if isinstance(it, tuple) and it and it[0] in ("elif", "else"):
+                branches.append((it[1], it[2]))
+            else:
+                branches[-1][1].append(it)
+        return branches
+
+    def pp_top_elif(self, items):
+        return ("elif", items[0], list(items[1:]))
+
+    pp_elif = pp_top_elif
+
+    def pp_top_else(self, items):
+        return ("else", None, list(items))
+
+    pp_else = pp_top_else
+
+    def pp_or(self, items):
+        return items[0] if len(items) == 1 else A.PPOr(list(items))
+
+    def pp_andx(self, items):
+        return items[0] if len(items) == 1 else A.PPAnd(list(items))
+
+    def pp_not(self, items):
+        return A.PPNot(items[0])
+
+    def pp_defined(self, items):
+        return A.PPDefined(str(items[0]))
+
+    # Types -------------------------------------------------------------------------------
+    def builtin_type(self, items):
+        return _type(items[0], self.origin, items[0].line, items[0].column)
+
+    def named_type(self, items):
+        return Ty("struct", name=str(items[0]))
+
+    # Statements --------------------------------------------------------------------------
+    @v_args(meta=True)
+    def block(self, meta, items):
+        return A.Block(self._pos(meta), list(items))
+
+    @v_args(meta=True)
+    def decl(self, meta, items):
+        const_tok, ty, *decls = items
+        const = const_tok is not None
+        return A.Decl(self._pos(meta), ty, [d[0] for d in decls], [d[1] for d in decls], const)
+
+    def declarator(self, items):
+        return (str(items[0]), items[1])
+
+    @v_args(meta=True)
+    def expr_stmt(self, meta, items):
+        return A.ExprStmt(self._pos(meta), items[0])
+
+    @v_args(meta=True)
+    def assign(self, meta, items):
+        target, op, value = items
+        return A.Assign(self._pos(meta), target, str(op), value)
+
+    @v_args(meta=True)
+    def postinc(self, meta, items):
+        return A.Assign(self._pos(meta), items[0], str(items[1]), None)
+
+    @v_args(meta=True)
+    def preinc(self, meta, items):
+        return A.Assign(self._pos(meta), items[1], str(items[0]), None)
+
+    @v_args(meta=True)
+    def if_stmt(self, meta, items):
+        return A.If(self._pos(meta), items[0], items[1], items[2])
+
+    @v_args(meta=True)
+    def for_stmt(self, meta, items):
+        return A.For(self._pos(meta), items[0], items[1], items[2], items[3])
+
+    @v_args(meta=True)
+    def return_stmt(self, meta, items):
+        return A.Return(self._pos(meta), items[0])
+
+    @v_args(meta=True)
+    def break_stmt(self, meta, items):
+        return A.Break(self._pos(meta))
+
+    @v_args(meta=True)
+    def continue_stmt(self, meta, items):
+        return A.Continue(self._pos(meta))
+
+    @v_args(meta=True)
+    def light_loop(self, meta, items):
+        return A.LightLoop(self._pos(meta), items[0], list(items[1:]))
+
+    @v_args(meta=True)
+    def empty_stmt(self, meta, items):
+        return A.Block(self._pos(meta), [])
+
+    # Expressions -------------------------------------------------------------------------
+    @v_args(meta=True)
+    def cond(self, meta, items):
+        return A.Cond(self._pos(meta), *items)
+
+    @v_args(meta=True)
+    def binop(self, meta, items):
+        left, op, right = items
+        return A.Binary(self._tpos(op), str(op), left, right)
+
+    @v_args(meta=True)
+    def binop_or(self, meta, items):
+        return A.Binary(self._pos(meta), "||", items[0], items[1])
+
+    @v_args(meta=True)
+    def binop_and(self, meta, items):
+        return A.Binary(self._pos(meta), "&&", items[0], items[1])
+
+    @v_args(meta=True)
+    def unop(self, meta, items):
+        op, operand = items
+        return A.Unary(self._tpos(op), str(op), operand)
+
+    @v_args(meta=True)
+    def cast(self, meta, items):
+        tok, operand = items
+        return A.Cast(self._pos(meta), _type(tok, self.origin, tok.line, tok.column), operand)
+
+    @v_args(meta=True)
+    def member(self, meta, items):
+        base, name = items
+        return A.Member(self._tpos(name), base, str(name))
+
+    @v_args(meta=True)
+    def index(self, meta, items):
+        return A.Index(self._pos(meta), items[0], items[1])
+
+    @v_args(meta=True)
+    def call(self, meta, items):
+        name, args = items
+        return A.Call(self._tpos(name), str(name), args or [])
+
+    @v_args(meta=True)
+    def construct(self, meta, items):
+        tok, args = items
+        return A.Construct(self._tpos(tok), _type(tok, self.origin, tok.line, tok.column), args or [])
+
+    def args(self, items):
+        return list(items)
+
+    @v_args(meta=True)
+    def var(self, meta, items):
+        return A.Var(self._tpos(items[0]), str(items[0]))
+
+    @v_args(meta=True)
+    def float_lit(self, meta, items):
+        text = str(items[0])
+        half = text[-1] in "hH"
+        return A.FloatLit(self._tpos(items[0]), float(text.rstrip("fFhH")), half)
+
+    @v_args(meta=True)
+    def int_lit(self, meta, items):
+        text = str(items[0])
+        unsigned = text[-1] in "uU"
+        return A.IntLit(self._tpos(items[0]), int(text.rstrip("uU"), 0), unsigned)
+
+    @v_args(meta=True)
+    def bool_lit(self, meta, items):
+        return A.BoolLit(self._tpos(items[0]), str(items[0]) == "true")
+
+
+def _parse(text: str, start: str, origin: Origin, what: str):
+    try:
+        tree = _lark().parse(text, start=start)
+    except UnexpectedInput as exc:
+        raise _error(exc, origin, what) from None
+    result = _ToAst(origin).transform(tree)
+    if isinstance(result, Tree):  # pragma: no cover - every rule is transformed
+        raise AssertionError(result)
+    return result
+
+
+def parse_expression(text: str, origin: Origin) -> A.Expr:
+    if not text.strip():
+        raise CustomLitError("empty expression", origin(1, 1), "write a value such as 0.5 or _BaseColor.rgb")
+    return _parse(text, "expr_only", origin, "expression")
+
+
+def parse_body(text: str, origin: Origin) -> list[A.Stmt]:
+    return _parse(text, "body_only", origin, "function body")
+
+
+def parse_module(text: str, file: str) -> A.Module:
+    return A.Module(file, _parse(text, "module", file_origin(file), "module"))
+
+
+@functools.lru_cache(maxsize=64)
+def _library_text(package: str, name: str) -> str:
+    return resources.files(package).joinpath(name).read_text(encoding="utf-8")
+
+
+def library_source(package: str, name: str) -> tuple[str, str]:
+    """(display path, text) of a module shipped in the package, e.g. ('customlit.lighting', 'lit.hlsl')."""
+    return f"{package.replace('.', '/')}/{name}", _library_text(package, name)
+
+
+@functools.lru_cache(maxsize=64)
+def _parse_cached(text: str, file: str) -> A.Module:
+    return parse_module(text, file)
+
+
+def load_library_module(package: str, name: str) -> A.Module:
+    """Parse a shipped library module once per process. The checker annotates a fresh copy."""
+    import copy
+
+    path, text = library_source(package, name)
+    return copy.deepcopy(_parse_cached(text, path))
