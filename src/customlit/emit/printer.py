@@ -143,6 +143,8 @@ class Printer:
         if isinstance(e, A.Member):
             return f"{self.expr(e.base, POSTFIX_PREC)}.{e.name if e.swizzle else d.ident(e.name)}", POSTFIX_PREC
         if isinstance(e, A.Index):
+            if e.base.ty.array:
+                return f"{self.expr(e.base, POSTFIX_PREC)}[{self.expr(e.index)}]", POSTFIX_PREC
             return d.index(self, e)
         if isinstance(e, A.Call):
             return self.call(e)
@@ -254,7 +256,7 @@ class Printer:
             text = self.item(item, skip)
             if not text:
                 continue
-            if out and not (isinstance(item, (A.GlobalConst, A.TextureDecl)) and out[-1] and
+            if out and not (isinstance(item, (A.GlobalConst, A.TextureDecl, A.UniformDecl)) and out[-1] and
                             not out[-1].endswith("}")):
                 out.append("")
             out.extend(text)
@@ -276,6 +278,9 @@ class Printer:
             return [d.global_const(self, item)]
         if isinstance(item, A.TextureDecl):
             return d.texture_decl(item)
+        if isinstance(item, A.UniformDecl):
+            arr = f"[{item.type_.array}]" if item.type_.array else ""
+            return [f"uniform {d.type_name(item.type_.element)} {d.ident(item.name)}{arr};"]
         if isinstance(item, A.PPTop):
             return self.pp_block(item.branches, "", lambda body: self.items(body, skip))
         if isinstance(item, A.Raw):

@@ -301,6 +301,12 @@ class TextureDecl(Node):
 
 
 @dataclass(eq=False)
+class UniformDecl(Node):
+    type_: Ty  # with .array set for arrays
+    name: str
+
+
+@dataclass(eq=False)
 class PPTop(Node):
     branches: list[tuple[PPCond | None, list]]
 

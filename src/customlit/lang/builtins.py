@@ -44,6 +44,8 @@ INTRINSICS: dict[str, list[tuple[str, tuple[str, ...]]]] = {
     "isnan": [("B", ("G",))],
     "isinf": [("B", ("G",))],
     "any": [("bool", ("A",))],
+    # Discard the fragment when x < 0 (HLSL's clip).
+    "clip": [("void", ("S",))],
     # max(x, 0) that maps NaN to 0 in both languages (GLSL's max leaves NaN undefined).
     "max0": [("G", ("G",))],
     "all": [("bool", ("A",))],

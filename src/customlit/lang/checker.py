@@ -119,6 +119,9 @@ class Checker:
             elif isinstance(item, A.GlobalConst):
                 self._declare_global(item.name, Symbol(self.resolve(item.type_, item.pos), "global", const=True,
                                                        writable=False), item.pos, in_pp)
+            elif isinstance(item, A.UniformDecl):
+                self.resolve(item.type_.element, item.pos)
+                self._declare_global(item.name, Symbol(item.type_, "uniform", writable=False), item.pos, in_pp)
             elif isinstance(item, A.TextureDecl):
                 self._declare_global(item.name, Symbol(TEXDECL_TYPES[item.macro], "texture", writable=False),
                                      item.pos, in_pp)
@@ -509,7 +512,9 @@ class Checker:
         if not idx.ty.is_scalar or idx.ty.base not in ("int", "uint"):
             raise _err(f"an index must be an int or uint, not {idx.ty}", idx.pos)
         e.base, e.index = base, idx
-        if base.ty.is_vector:
+        if base.ty.array:
+            e.ty = base.ty.element
+        elif base.ty.is_vector:
             e.ty = Ty(base.ty.base)
         elif base.ty.is_matrix:
             e.ty = vec(base.ty.base, base.ty.cols)  # HLSL: m[i] is row i
@@ -659,6 +664,8 @@ class Checker:
         elif ret == "T":
             m = out[0].ty
             e.ty = Ty(m.base, m.cols, m.rows)
+        elif ret == "void":
+            e.ty = VOID
         else:
             e.ty = parse_type_name(ret)
         return e

@@ -146,6 +146,13 @@ class _ToAst(Transformer):
         macro, name = items
         return A.TextureDecl(self._tpos(name), str(macro), str(name))
 
+    @v_args(meta=True)
+    def uniform_decl(self, meta, items):
+        ty, name, count = items
+        if count is not None:
+            ty = Ty(ty.base, ty.rows, ty.cols, ty.name, int(str(count).rstrip("uU"), 0))
+        return A.UniformDecl(self._tpos(name), ty, str(name))
+
     def _branches(self, cond, body, rest):
         branches = [(cond, list(body))]
         for kind, c, b in rest:
@@ -197,7 +204,7 @@ class _ToAst(Transformer):
         return _type(items[0], self.origin, items[0].line, items[0].column)
 
     def named_type(self, items):
-        return Ty("struct", name=str(items[0]))
+        return _type(items[0], self.origin, items[0].line, items[0].column)
 
     # Statements --------------------------------------------------------------------------
     @v_args(meta=True)

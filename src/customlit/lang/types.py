@@ -25,6 +25,7 @@ class Ty:
     rows: int = 0
     cols: int = 0
     name: str = ""  # struct name when base == "struct"
+    array: int = 0  # element count of a uniform array (runtime globals only), else 0
 
     # Shape predicates ------------------------------------------------------------------
     @property
@@ -63,7 +64,13 @@ class Ty:
     def with_base(self, base: str) -> Ty:
         return Ty(base, self.rows, self.cols)
 
+    @property
+    def element(self) -> Ty:
+        return Ty(self.base, self.rows, self.cols, self.name)
+
     def __str__(self) -> str:
+        if self.array:
+            return f"{self.element}[{self.array}]"
         if self.base == "struct":
             return self.name
         if self.rows == 0 or self.base not in SCALARS:
@@ -85,6 +92,8 @@ _TYPE_RE = re.compile(r"^(float|half|int|uint|bool)(?:([1-4])(?:x([1-4]))?)?$")
 
 def parse_type_name(text: str) -> Ty | None:
     """``float3`` -> Ty('float', 3); ``float4x4`` -> Ty('float', 4, 4); ``float1`` -> scalar."""
+    if text == "void":
+        return VOID
     m = _TYPE_RE.match(text)
     if not m:
         return RESOURCE_TYPES.get(text)
@@ -117,6 +126,8 @@ def conversion(src: Ty, dst: Ty) -> str | None:
     or None when it does not (for example float3 -> float4x4, or between structs)."""
     if src == dst:
         return "same"
+    if src.array or dst.array:
+        return None
     if not (src.is_numeric and dst.is_numeric):
         return None
     if src.is_scalar:

@@ -63,7 +63,9 @@ def distance_attenuation(
     return light_atten * smooth * smooth
 
 
-def angle_attenuation(spot_direction: ArrayLike, light_direction: ArrayLike, spot_attenuation: ArrayLike) -> FloatArray:
+def angle_attenuation(
+    spot_direction: ArrayLike, light_direction: ArrayLike, spot_attenuation: ArrayLike
+) -> FloatArray:
     """URP ``AngleAttenuation`` -> ``(n,)``.
 
     ``spot_direction``: ``(3,)``/``(n, 3)`` -- URP's ``_AdditionalLightsSpotDir.xyz``, i.e. *minus* the
@@ -102,7 +104,9 @@ def light_params(
     Directional lights (and the unused parts of point lights) keep ``(0, 1, 0, 1)``.
     """
     if light_type is None:
-        light_type = "spot" if spot_angle is not None else ("point" if light_range is not None else "directional")
+        light_type = (
+            "spot" if spot_angle is not None else ("point" if light_range is not None else "directional")
+        )
     out = DEFAULT_LIGHT_ATTENUATION.copy()
     if light_type == "directional":
         return out

@@ -18,9 +18,8 @@ cosine, not the fibre's), so that the renderer's ``f * |wi.z|`` is the fibre sca
 convention as MODELS.md's ``pi * S`` for Karis).
 
 Units of the parameters: ``beta_m``, ``beta_n`` in ``[0, 1]`` (pbrt's), ``alpha`` the cuticle tilt in
-**degrees** (pbrt default 2), ``eta = 1.55``, ``sigma_a`` per unit fibre *diameter*... as in pbrt,
-per unit radius-normalised path (the ``2 cos(gamma_t) / cos(theta_t)`` chord of a unit-radius
-cylinder).
+**degrees** (pbrt default 2), ``eta = 1.55``, ``sigma_a`` per unit fibre *radius* (pbrt's chord of a
+unit-radius cylinder is ``2 cos(gamma_t) / cos(theta_t)``).
 """
 
 from __future__ import annotations
@@ -118,7 +117,9 @@ class HairParams:
     cos2k_alpha: FloatArray
 
     @staticmethod
-    def make(beta_m: float, beta_n: float, alpha: float = DEFAULT_ALPHA_DEG, eta: float = DEFAULT_ETA) -> HairParams:
+    def make(
+        beta_m: float, beta_n: float, alpha: float = DEFAULT_ALPHA_DEG, eta: float = DEFAULT_ETA
+    ) -> HairParams:
         if not (0.0 <= beta_m <= 1.0 and 0.0 <= beta_n <= 1.0):
             raise ValueError("beta_m and beta_n must be in [0, 1]")
         sin2k, cos2k = scale_tilt_terms(alpha)
@@ -153,8 +154,9 @@ def log_bessel_i0(x: ArrayLike) -> FloatArray:
     return np.where(big, asym, small)
 
 
-def mp(cos_theta_i: ArrayLike, cos_theta_o: ArrayLike, sin_theta_i: ArrayLike, sin_theta_o: ArrayLike,
-       v: float) -> FloatArray:
+def mp(
+    cos_theta_i: ArrayLike, cos_theta_o: ArrayLike, sin_theta_i: ArrayLike, sin_theta_o: ArrayLike, v: float
+) -> FloatArray:
     """Longitudinal scattering ``Mp`` (d'Eon 2011), normalised so ``int Mp cos(theta_i) dtheta_i = 1``.
 
     ``a = cos_i cos_o / v``, ``b = sin_i sin_o / v``;
@@ -229,8 +231,9 @@ def np_azimuthal(phi: ArrayLike, p: int, s: float, gamma_o: ArrayLike, gamma_t: 
     return trimmed_logistic(dphi, s, -np.pi, np.pi)
 
 
-def tilted_theta_o(p: int, sin_theta_o: FloatArray, cos_theta_o: FloatArray,
-                   params: HairParams) -> tuple[FloatArray, FloatArray]:
+def tilted_theta_o(
+    p: int, sin_theta_o: FloatArray, cos_theta_o: FloatArray, params: HairParams
+) -> tuple[FloatArray, FloatArray]:
     """pbrt's per-lobe rotation of ``theta_o`` for the cuticle tilt: R by ``-2 alpha``
     (``sin2kAlpha[1]``), TT by ``+alpha`` (``[0]``), TRT by ``+4 alpha`` (``[2]``), none for the
     residual; ``|cos|`` afterwards ("handle out-of-range cos from scale adjustment")."""

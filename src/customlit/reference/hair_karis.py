@@ -257,7 +257,12 @@ def hair_karis_s(
 
 
 def kajiya_kay_diffuse(
-    T: ArrayLike, V: ArrayLike, L: ArrayLike, base_color: ArrayLike, scatter: ArrayLike = 1.0, shadow: ArrayLike = 1.0
+    T: ArrayLike,
+    V: ArrayLike,
+    L: ArrayLike,
+    base_color: ArrayLike,
+    scatter: ArrayLike = 1.0,
+    shadow: ArrayLike = 1.0,
 ) -> FloatArray:
     """Unreal's ``KajiyaKayDiffuseAttenuation`` multiple-scattering hack, **times pi** (URP units).
 

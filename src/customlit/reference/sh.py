@@ -54,8 +54,15 @@ CLAMPED_COSINE_OVER_PI = np.array([1.0, 2.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0, 0.25, 0
 #: ``SphericalHarmonicsL2::kNormalizationConstants`` as reconstructed from the C# inverse table.
 SH_NORMALIZATION = SH_BASIS_COEF * CLAMPED_COSINE_OVER_PI
 
-PACKED_NAMES = ("unity_SHAr", "unity_SHAg", "unity_SHAb", "unity_SHBr", "unity_SHBg", "unity_SHBb",
-                "unity_SHC")
+PACKED_NAMES = (
+    "unity_SHAr",
+    "unity_SHAg",
+    "unity_SHAb",
+    "unity_SHBr",
+    "unity_SHBg",
+    "unity_SHBb",
+    "unity_SHC",
+)
 
 
 def sh_basis(dirs: ArrayLike) -> FloatArray:
