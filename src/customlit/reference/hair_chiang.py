@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from customlit.reference.vec import FloatArray, as_f64, normalize, safe_sqrt
+from customlit.reference.vec import FloatArray, as_f64, normalize, safe_sqrt, scalar_column
 
 #: Number of explicit lobes (R, TT, TRT); ``p = P_MAX`` is the residual of all higher orders.
 P_MAX = 3
@@ -145,7 +145,12 @@ def bessel_i0(x: ArrayLike) -> FloatArray:
 
 
 def log_bessel_i0(x: ArrayLike) -> FloatArray:
-    """pbrt's ``LogI0``: ``x + 0.5 (-ln(2 pi) + ln(1/x) + 1/(8x))`` for ``x > 12``, else ``ln I0(x)``."""
+    """pbrt's ``LogI0``: ``x + 0.5 (-ln(2 pi) + ln(1/x) + 1/(8x))`` for ``x > 12``, else ``ln I0(x)``.
+
+    Kept as pbrt writes it.  Note the 0.5 also halves the ``1/(8x)`` correction (the asymptotic series
+    is ``x - ln(2 pi x)/2 + 1/(8x) + ...``), so ``I0`` comes out ~0.5 % low at x = 12; together with the
+    truncated series this leaves ``int Mp cos = 1`` off by up to ~1.3 % for some (beta_m, theta_o).
+    """
     x64 = as_f64(x)
     big = x64 > LOG_I0_ASYMPTOTIC
     xs = np.where(big, x64, 1.0)
@@ -438,6 +443,4 @@ def hair_chiang_direct(
     wo = world_to_local(T, N, V)
     wi = world_to_local(T, N, L)
     s = scattering_h_averaged(wo, wi, sigma_a, beta_m, beta_n, alpha, eta, n_h)
-    att = as_f64(attenuation)
-    att = att[:, None] if att.ndim == 1 else att
-    return np.pi * s * np.atleast_2d(as_f64(light_color)) * att
+    return np.pi * s * np.atleast_2d(as_f64(light_color)) * scalar_column(attenuation)

@@ -522,16 +522,17 @@ def ear_shell(height: float = 0.065, width: float = 0.038, cup: float = 0.012, r
         sb = np.where(np.abs(sb) < 1e-12, 0.0, sb)  # sin(pi) != 0 in floats: keep the poles exact
         rho = np.abs(sb) ** e
         zeta = np.sign(cb) * np.abs(cb) ** e
-        sa, ca = np.sin(alpha), np.cos(alpha)
-        x = 0.5 * width * rho * ca * (0.85 + 0.15 * sa)
-        y = 0.5 * height * rho * sa
-        # Every term below depends on alpha only through rho * cos/sin, so the poles stay single
-        # points with one thickness (no crease where all the alpha values meet).
-        t_edge = rim_thickness + (lobe_thickness - rim_thickness) * ((1.0 - sa) * 0.5) ** 2
-        toward_base = ((1.0 - rho * ca) * 0.5) ** 2  # 1 at the -X (head) side, 1/4 at the centre
+        # Unit-disc coordinates of the outline. Every shape term below is a smooth function of
+        # (xd, yd), not of the angle alone, so the poles stay single points with one thickness and
+        # no crease or curvature star where all the alpha values meet.
+        xd, yd = rho * np.cos(alpha), rho * np.sin(alpha)
+        x = 0.5 * width * xd * (0.85 + 0.15 * yd)  # narrower toward the lobe (-Y)
+        y = 0.5 * height * yd
+        t_edge = rim_thickness + (lobe_thickness - rim_thickness) * ((1.0 - yd) * 0.5) ** 2
+        toward_base = ((1.0 - xd) * 0.5) ** 2  # 1 at the -X (head) side, 1/4 at the centre
         t_base = base_thickness * (0.5 + 0.5 * toward_base)
         thick = t_base + (t_edge - t_base) * rho**3
-        z_mid = -cup * (1.0 - rho * rho) + 0.3 * cup * (rho * rho * (1.0 + sa) * 0.5) ** 2
+        z_mid = -cup * (1.0 - rho * rho) + 0.3 * cup * (rho * rho * (1.0 + yd) * 0.5) ** 2
         return x, y, z_mid + 0.5 * thick * zeta, thick
 
     def fn(u: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -748,3 +748,17 @@ float3 ApplyShadowBias(float3 positionWS, float3 normalWS, float3 lightDirection
     positionWS = normalWS * scale + positionWS;
     return positionWS;
 }
+
+// ---- Probe volumes (URP 17) ---------------------------------------------------------------
+float3 GetAbsolutePositionWS(float3 positionRWS)
+{
+    return positionRWS;  // the preview does not use camera-relative rendering
+}
+
+// URP 17's SAMPLE_GI form under PROBE_VOLUMES_L1/L2: the preview has no probe volumes and
+// falls back to the ambient probe, which is what URP does outside any volume.
+half3 SAMPLE_GI(half3 vertexSH, float3 absolutePositionWS, half3 normalWS, half3 viewDir, float2 positionSS,
+                float4 probeOcclusion, inout half4 shadowMask)
+{
+    return SampleSH(normalWS);
+}

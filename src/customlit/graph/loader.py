@@ -1,0 +1,269 @@
+"""Loading a graph file: YAML with positions -> validated :class:`~customlit.graph.schema.Graph`.
+
+This stage checks the structure (known keys, value kinds, property and keyword settings);
+node types, ports and expressions are checked when the IR is built, where their types are
+known. Both raise :class:`CustomLitError` with the position of the offending text.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from typing import Any
+
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.graph.schema import (
+    FORMAT_VERSION,
+    KEYWORD_KINDS,
+    KEYWORD_SCOPES,
+    KEYWORD_STAGES,
+    PROPERTY_TYPES,
+    TEXTURE_DEFAULTS,
+    Edge,
+    Graph,
+    Keyword,
+    Lighting,
+    Node,
+    Property,
+    Surface,
+)
+from customlit.graph.yamlpos import YNode, load_yaml, load_yaml_text
+
+IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+TOP_KEYS = ("customlit", "shader", "name", "lighting", "properties", "keywords", "nodes", "inputs", "surface")
+
+
+def _expect_map(node: YNode, what: str) -> dict[str, YNode]:
+    if not node.is_map():
+        raise CustomLitError(f"{what} must be a mapping (key: value lines)", node.pos)
+    return node.value
+
+
+def _check_keys(node: YNode, allowed: tuple[str, ...] | list[str], what: str) -> None:
+    for key, kpos in node.key_pos.items():
+        if key not in allowed:
+            hint = did_you_mean(key, allowed) or f"allowed keys: {', '.join(allowed)}"
+            raise CustomLitError(f"unknown key '{key}' in {what}", kpos, hint)
+
+
+def _ident(name: str, pos: SourcePos, what: str) -> str:
+    if not IDENT.match(name):
+        raise CustomLitError(f"{what} '{name}' is not a valid identifier", pos,
+                             "use letters, digits and underscores, not starting with a digit")
+    return name
+
+
+def _number(node: YNode, what: str) -> float:
+    if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
+        raise CustomLitError(f"{what} must be a number, not {node.value!r}", node.pos)
+    return float(node.value)
+
+
+def _numbers(node: YNode, n: int | tuple[int, ...], what: str) -> list[float]:
+    counts = (n,) if isinstance(n, int) else n
+    if not node.is_list() or len(node.value) not in counts:
+        want = " or ".join(str(c) for c in counts)
+        raise CustomLitError(f"{what} must be a list of {want} numbers", node.pos)
+    return [_number(v, what) for v in node.value]
+
+
+def _bool(node: YNode, what: str) -> bool:
+    v = node.value
+    if isinstance(v, bool):
+        return v
+    if v in ("on", "off"):
+        return v == "on"
+    raise CustomLitError(f"{what} must be true/false (or on/off), not {v!r}", node.pos)
+
+
+def _string(node: YNode, what: str) -> str:
+    if not isinstance(node.value, str):
+        raise CustomLitError(f"{what} must be a string", node.pos)
+    return node.value
+
+
+def _choice(node: YNode, choices: tuple[str, ...], what: str) -> str:
+    v = node.value
+    if not isinstance(v, str) or v not in choices:
+        hint = did_you_mean(str(v), choices) or f"one of: {', '.join(choices)}"
+        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, not {v!r}", node.pos, hint)
+    return v
+
+
+def edge_from(node: YNode, what: str) -> Edge:
+    """An edge from a YAML value: expression text, a number, or a list of 1-4 numbers."""
+    v = node.value
+    if isinstance(v, bool):
+        return Edge("true" if v else "false", node.pos, constant=1.0 if v else 0.0)
+    if isinstance(v, (int, float)):
+        return Edge(repr(float(v)), node.pos, constant=float(v))
+    if isinstance(v, str):
+        return Edge(v, node.pos, block=node.block)
+    if node.is_list():
+        values = _numbers(node, (1, 2, 3, 4), what)
+        return Edge("", node.pos, constant=values)
+    raise CustomLitError(f"{what} must be an expression, a number or a list of numbers", node.pos)
+
+
+def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
+    _ident(name, kpos, "property name")
+    m = _expect_map(node, f"property '{name}'")
+    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes"),
+                f"property '{name}'")
+    if "type" not in m:
+        raise CustomLitError(f"property '{name}' needs a type", node.pos, f"one of: {', '.join(PROPERTY_TYPES)}")
+    ptype = _choice(m["type"], PROPERTY_TYPES, f"type of property '{name}'")
+    label = _string(m["label"], "label") if "label" in m else name.lstrip("_")
+    prop = Property(name, ptype, None, kpos, label=label)
+    default = m.get("default")
+    if ptype in ("float", "range", "int"):
+        prop.default = _number(default, f"default of '{name}'") if default else 0.0
+        if "range" in m:
+            lo, hi = _numbers(m["range"], 2, f"range of '{name}'")
+            if lo >= hi:
+                raise CustomLitError(f"range of '{name}' must have min < max", m["range"].pos)
+            prop.range = (lo, hi)
+            if not lo <= prop.default <= hi:
+                raise CustomLitError(f"default {prop.default} of '{name}' is outside its range [{lo}, {hi}]",
+                                     default.pos if default else node.pos)
+        elif ptype == "range":
+            raise CustomLitError(f"property '{name}' of type range needs range: [min, max]", node.pos)
+    elif ptype in ("color", "vector"):
+        prop.default = _numbers(default, 4, f"default of '{name}'") if default else [0.0, 0.0, 0.0, 0.0]
+        if ptype == "color" and default is not None and len(prop.default) != 4:
+            raise CustomLitError(f"default of color '{name}' must be [r, g, b, a]", default.pos)
+        prop.hdr = _bool(m["hdr"], "hdr") if "hdr" in m else False
+    elif ptype == "texture2d":
+        d = _string(default, f"default of '{name}'") if default else "white"
+        if d not in TEXTURE_DEFAULTS:
+            raise CustomLitError(f"texture default '{d}' is not one of Unity's", default.pos,
+                                 did_you_mean(d, TEXTURE_DEFAULTS) or f"one of: {', '.join(TEXTURE_DEFAULTS)}")
+        prop.default = d
+        prop.scale_offset = _bool(m["scale_offset"], "scale_offset") if "scale_offset" in m else False
+    elif ptype == "toggle":
+        prop.default = 1.0 if (default is not None and _bool(default, f"default of '{name}'")) else 0.0
+        if "keyword" in m:
+            prop.keyword = _ident(_string(m["keyword"], "keyword"), m["keyword"].pos, "keyword")
+    if "attributes" in m:
+        attrs = m["attributes"]
+        if not attrs.is_list():
+            raise CustomLitError("attributes must be a list of inspector attribute names", attrs.pos)
+        prop.attributes = tuple(_string(a, "attribute") for a in attrs.value)
+    return prop
+
+
+def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
+    _ident(name, kpos, "keyword")
+    m = _expect_map(node, f"keyword '{name}'")
+    _check_keys(node, ("kind", "scope", "stage", "default"), f"keyword '{name}'")
+    kind = _choice(m["kind"], KEYWORD_KINDS, "kind") if "kind" in m else "shader_feature"
+    scope = _choice(m["scope"], KEYWORD_SCOPES, "scope") if "scope" in m else "local"
+    stage = _choice(m["stage"], KEYWORD_STAGES, "stage") if "stage" in m else "fragment"
+    default = _bool(m["default"], "default") if "default" in m else False
+    return Keyword(name, kind, scope, stage, default, kpos)
+
+
+def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
+    _ident(node_id, kpos, "node id")
+    m = _expect_map(node, f"node '{node_id}'")
+    if "type" not in m:
+        raise CustomLitError(f"node '{node_id}' needs a type", node.pos, "e.g. type: SampleTexture2D")
+    t = m["type"]
+    n = Node(node_id, _string(t, "node type"), kpos, t.pos)
+    for key, value in m.items():
+        if key == "type":
+            continue
+        n.params[key] = value
+        n.params_pos = getattr(n, "params_pos", {})
+    n.key_pos = dict(node.key_pos)  # type: ignore[attr-defined]
+    return n
+
+
+def _surface(node: YNode) -> Surface:
+    m = _expect_map(node, "surface")
+    _check_keys(node, ("alpha_clip", "cull", "blend", "zwrite"), "surface")
+    s = Surface()
+    if "alpha_clip" in m:
+        s.alpha_clip = _bool(m["alpha_clip"], "alpha_clip")
+    if "cull" in m:
+        s.cull = _choice(m["cull"], ("back", "front", "off"), "cull")
+    if "blend" in m:
+        s.blend = _choice(m["blend"], ("opaque", "alpha", "additive", "premultiply"), "blend")
+    if "zwrite" in m:
+        s.zwrite = _bool(m["zwrite"], "zwrite")
+    return s
+
+
+def _lighting(node: YNode) -> Lighting:
+    if isinstance(node.value, str):
+        return Lighting(node.value, {}, node.pos)
+    m = _expect_map(node, "lighting")
+    _check_keys(node, ("model", "options"), "lighting")
+    if "model" not in m:
+        raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
+    options: dict[str, Any] = {}
+    option_pos: dict[str, SourcePos] = {}
+    if "options" in m:
+        om = _expect_map(m["options"], "lighting options")
+        for k, v in om.items():
+            options[k] = v.plain()
+            option_pos[k] = m["options"].key_pos[k]
+            option_pos[k + ".value"] = v.pos
+    return Lighting(_string(m["model"], "model"), options, m["model"].pos, option_pos)
+
+
+def graph_from_tree(root: YNode, path: str) -> Graph:
+    m = _expect_map(root, "a graph file")
+    _check_keys(root, TOP_KEYS, "the graph")
+    if "customlit" not in m:
+        raise CustomLitError("not a customlit graph: the first key must be 'customlit: 1'", root.pos)
+    if m["customlit"].value != FORMAT_VERSION:
+        raise CustomLitError(f"unsupported format version {m['customlit'].value!r}", m["customlit"].pos,
+                             f"this customlit reads version {FORMAT_VERSION}")
+    base = os.path.splitext(os.path.basename(path))[0]
+    shader = _string(m["shader"], "shader") if "shader" in m else f"CustomLit/{base}"
+    name = _string(m["name"], "name") if "name" in m else shader.split("/")[-1]
+    _ident(name, m["name"].pos if "name" in m else root.pos, "name")
+    if "lighting" not in m:
+        raise CustomLitError("the graph needs a lighting model", root.pos, "e.g. lighting: {model: lit}")
+    lighting = _lighting(m["lighting"])
+
+    properties = {}
+    if "properties" in m:
+        pm = _expect_map(m["properties"], "properties")
+        for k, v in pm.items():
+            properties[k] = _property(k, v, m["properties"].key_pos[k])
+    keywords = {}
+    if "keywords" in m:
+        km = _expect_map(m["keywords"], "keywords")
+        for k, v in km.items():
+            keywords[k] = _keyword(k, v, m["keywords"].key_pos[k])
+    for p in properties.values():
+        if p.keyword and p.keyword not in keywords:
+            keywords[p.keyword] = Keyword(p.keyword, "shader_feature", "local", "fragment", bool(p.default), p.pos)
+    nodes = {}
+    if "nodes" in m:
+        nm = _expect_map(m["nodes"], "nodes")
+        for k, v in nm.items():
+            kpos = m["nodes"].key_pos[k]
+            if k in properties:
+                raise CustomLitError(f"node id '{k}' is already a property name (at {properties[k].pos})", kpos,
+                                     "give the node another id")
+            nodes[k] = _node(k, v, kpos)
+    inputs: dict[str, Edge] = {}
+    input_pos: dict[str, SourcePos] = {}
+    if "inputs" in m:
+        im = _expect_map(m["inputs"], "inputs")
+        for k, v in im.items():
+            inputs[k] = edge_from(v, f"input '{k}'")
+            input_pos[k] = m["inputs"].key_pos[k]
+    surface = _surface(m["surface"]) if "surface" in m else Surface()
+    return Graph(path, shader, name, lighting, properties, keywords, nodes, inputs, input_pos, surface)
+
+
+def load_graph(path: str) -> Graph:
+    return graph_from_tree(load_yaml(path), path)
+
+
+def load_graph_text(text: str, path: str = "<graph>") -> Graph:
+    return graph_from_tree(load_yaml_text(text, path), path)

@@ -1,0 +1,109 @@
+"""The graph format (version 1) as dataclasses: what a loaded, validated graph holds.
+
+Every value keeps the :class:`~customlit.errors.SourcePos` of the YAML it came from, so the
+later stages (node typing, expression checking, cycles) can still point at the user's text.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from customlit.errors import SourcePos
+from customlit.graph.yamlpos import YNode
+
+FORMAT_VERSION = 1
+
+# Unity's texture defaults, as ShaderLab spells them.
+TEXTURE_DEFAULTS = ("white", "black", "grey", "gray", "bump", "linearGrey", "red")
+PROPERTY_TYPES = ("float", "range", "color", "vector", "texture2d", "toggle", "int")
+KEYWORD_KINDS = ("shader_feature", "multi_compile")
+KEYWORD_SCOPES = ("local", "global")
+KEYWORD_STAGES = ("all", "vertex", "fragment")
+
+
+@dataclass
+class Property:
+    name: str
+    type: str
+    default: Any
+    pos: SourcePos
+    label: str = ""
+    range: tuple[float, float] | None = None
+    keyword: str | None = None  # toggles: the keyword [Toggle(KW)] switches
+    scale_offset: bool = False  # textures: declare NAME_ST tiling/offset
+    hdr: bool = False  # colors: [HDR]
+    attributes: tuple[str, ...] = ()  # extra inspector attributes, e.g. "NoScaleOffset"
+
+    @property
+    def is_texture(self) -> bool:
+        return self.type == "texture2d"
+
+
+@dataclass
+class Keyword:
+    name: str
+    kind: str  # shader_feature | multi_compile
+    scope: str  # local | global
+    stage: str  # all | vertex | fragment
+    default: bool
+    pos: SourcePos
+
+    @property
+    def directive(self) -> str:
+        d = self.kind + ("_local" if self.scope == "local" else "")
+        return d + ("" if self.stage == "all" else "_" + self.stage)
+
+
+@dataclass
+class Edge:
+    """A value flowing into a port: an expression text (which may be a plain node reference),
+    or a constant number/list. ``pos`` is where the text starts in the YAML file."""
+
+    text: str
+    pos: SourcePos
+    block: bool = False
+    constant: Any = None  # a number or list of numbers, when the YAML gave one
+
+
+@dataclass
+class Node:
+    id: str
+    type: str
+    pos: SourcePos
+    type_pos: SourcePos
+    inputs: dict[str, Edge] = field(default_factory=dict)
+    params: dict[str, YNode] = field(default_factory=dict)
+
+
+@dataclass
+class Lighting:
+    model: str
+    options: dict[str, Any]
+    pos: SourcePos
+    option_pos: dict[str, SourcePos] = field(default_factory=dict)
+
+
+@dataclass
+class Surface:
+    """Render state of the material."""
+
+    alpha_clip: bool = False
+    cull: str = "back"  # back | front | off
+    blend: str = "opaque"  # opaque | alpha | additive | premultiply
+    zwrite: bool = True
+
+
+@dataclass
+class Graph:
+    path: str
+    shader: str
+    name: str
+    lighting: Lighting
+    properties: dict[str, Property]
+    keywords: dict[str, Keyword]
+    nodes: dict[str, Node]
+    inputs: dict[str, Edge]
+    input_pos: dict[str, SourcePos]
+    surface: Surface
+    features: dict[str, Any] = field(default_factory=dict)

@@ -1,0 +1,216 @@
+"""IR passes: constant folding, copy propagation, common-subexpression elimination and
+dead-value elimination, then lowering to the ``CL_Surface`` function a pass calls.
+
+Folding works in float32, the precision both targets compute in, so a folded constant is the
+value the GPU would have produced.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+
+from customlit.emit.hlsl import HLSL
+from customlit.emit.printer import Printer
+from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
+from customlit.lang import ast as A
+from customlit.lang.builtins import FOLDABLE
+from customlit.lang.types import Ty
+from customlit.nodes.library import BUILTINS
+
+# ---- Constant folding --------------------------------------------------------------------
+
+
+def const_value(e: A.Expr) -> np.ndarray | None:
+    """The float32 value of a constant float/int expression (scalar or vector), else None."""
+    if isinstance(e, (A.FloatLit, A.IntLit)) and e.ty is not None and e.ty.is_scalar:
+        return np.array([e.value], dtype=np.float32)
+    if isinstance(e, A.Unary) and e.op == "-":
+        v = const_value(e.operand)
+        return None if v is None else -v
+    if isinstance(e, A.Construct) and e.ty.is_vector:
+        parts = [const_value(a) for a in e.args]
+        if any(p is None for p in parts):
+            return None
+        out = np.concatenate(parts)
+        return np.repeat(out, e.ty.dim) if len(out) == 1 else out
+    if isinstance(e, A.Cast) and e.ty.is_floatlike and (e.ty.is_scalar or e.ty.is_vector):
+        v = const_value(e.operand)
+        if v is None:
+            return None
+        if len(v) == 1:
+            return np.repeat(v, e.ty.dim)
+        return v[: e.ty.dim]
+    return None
+
+
+def literal(values: np.ndarray, ty: Ty, pos) -> A.Expr | None:
+    vals = [float(x) for x in np.asarray(values, dtype=np.float32)]
+    if any(not math.isfinite(v) for v in vals):
+        return None
+    if ty.is_scalar:
+        out: A.Expr = A.FloatLit(pos, vals[0], ty.base == "half")
+        out.ty = ty
+        return out
+    args = []
+    for v in vals:
+        a = A.FloatLit(pos, v, ty.base == "half")
+        a.ty = Ty(ty.base)
+        args.append(a)
+    out = A.Construct(pos, ty, args)
+    out.ty = ty
+    return out
+
+
+_NP = {
+    "saturate": lambda x: np.clip(x, 0, 1), "abs": np.abs, "sqrt": np.sqrt, "floor": np.floor, "ceil": np.ceil,
+    "frac": lambda x: x - np.floor(x), "exp": np.exp, "exp2": np.exp2, "log": np.log, "log2": np.log2,
+    "sin": np.sin, "cos": np.cos, "rsqrt": lambda x: 1 / np.sqrt(x), "rcp": lambda x: 1 / x,
+    "min": np.minimum, "max": np.maximum, "pow": np.power, "step": lambda a, x: (x >= a).astype(np.float32),
+    "clamp": lambda x, a, b: np.minimum(np.maximum(x, a), b), "lerp": lambda a, b, t: a + (b - a) * t,
+    "smoothstep": lambda a, b, x: (lambda t: t * t * (3 - 2 * t))(np.clip((x - a) / (b - a), 0, 1)),
+}
+_BIN = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide}
+
+
+def fold(e: A.Expr) -> A.Expr:
+    """Fold constant subtrees and the identities x*1, x+0, x-0, x/1 (bottom-up)."""
+    e = map_children(e, fold)
+    if not (e.ty is not None and e.ty.is_floatlike and (e.ty.is_scalar or e.ty.is_vector)):
+        return e
+    with np.errstate(all="ignore"):
+        if isinstance(e, A.Binary) and e.op in _BIN:
+            a, b = const_value(e.left), const_value(e.right)
+            if a is not None and b is not None:
+                return literal(_BIN[e.op](a.astype(np.float32), b.astype(np.float32)), e.ty, e.pos) or e
+            if b is not None and np.all(b == (1 if e.op in "*/" else 0)) and e.left.ty == e.ty:
+                return e.left
+            if a is not None and e.op in "+*" and np.all(a == (1 if e.op == "*" else 0)) and e.right.ty == e.ty:
+                return e.right
+        if isinstance(e, A.Call) and e.target == "intrinsic" and e.name in FOLDABLE and e.name in _NP:
+            vals = [const_value(a) for a in e.args]
+            if all(v is not None for v in vals):
+                n = e.ty.dim
+                vals = [np.repeat(v, n) if len(v) == 1 else v for v in vals]
+                return literal(_NP[e.name](*vals).astype(np.float32), e.ty, e.pos) or e
+        if isinstance(e, (A.Cast, A.Construct, A.Unary)) and const_value(e) is not None:
+            folded = literal(const_value(e), e.ty, e.pos)
+            return folded or e
+        if isinstance(e, A.Member) and e.swizzle:
+            v = const_value(e.base)
+            if v is not None:
+                idx = ["xyzw".index(c) if c in "xyzw" else "rgba".index(c) for c in e.name]
+                if len(v) == 1:
+                    v = np.repeat(v, 4)
+                return literal(v[idx], e.ty, e.pos) or e
+    return e
+
+
+# ---- Value-level passes ------------------------------------------------------------------
+
+
+def _is_trivial(e: A.Expr) -> bool:
+    """Worth substituting into every user: a constant, or another value's name."""
+    return const_value(e) is not None or (isinstance(e, A.Var) and e.kind in ("value", "builtin"))
+
+
+def _replace_refs(e: A.Expr, subst: dict[str, A.Expr]) -> A.Expr:
+    if isinstance(e, A.Var) and e.kind == "value" and e.name in subst:
+        return copy.deepcopy(subst[e.name])
+    return map_children(e, lambda c: _replace_refs(c, subst))
+
+
+def _key(e: A.Expr) -> str:
+    return Printer(HLSL()).expr(e) + "|" + str(e.ty)
+
+
+def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
+    """Fold, propagate, merge and prune. ``needed_ports``: the master ports a pass reads
+    (None = all); values no needed port reaches are dropped."""
+    ir = ir.copy()
+    ports = {p: e for p, e in ir.ports.items() if needed_ports is None or p in needed_ports}
+    subst: dict[str, A.Expr] = {}
+    seen: dict[str, str] = {}
+    kept: dict[str, Value] = {}
+    for name, v in ir.values.items():
+        if v.call is not None:
+            v.call = _replace_refs(v.call, subst)
+            v.call.args = [fold(a) for a in v.call.args]
+            kept[name] = v
+            continue
+        if v.expr is None:
+            kept[name] = v
+            continue
+        expr = fold(_replace_refs(v.expr, subst))
+        v.expr = expr
+        if _is_trivial(expr):
+            subst[name] = expr
+            continue
+        key = _key(expr)
+        if key in seen:
+            ref = A.Var(v.pos, seen[key])
+            ref.kind, ref.ty = "value", v.ty
+            subst[name] = ref
+            continue
+        seen[key] = name
+        kept[name] = v
+    ports = {p: fold(_replace_refs(e, subst)) for p, e in ports.items()}
+    # Dead values: walk back from the ports.
+    live: set[str] = set()
+    todo = [r for e in ports.values() for r in value_refs(e)]
+    while todo:
+        n = todo.pop()
+        if n in live or n not in kept:
+            continue
+        live.add(n)
+        v = kept[n]
+        if v.owner is not None:
+            todo.append(v.owner)
+        if v.call is not None:
+            todo.extend(value_refs(v.call))
+            todo.extend(v.outputs)
+        if v.expr is not None:
+            todo.extend(value_refs(v.expr))
+    values = {n: v for n, v in kept.items() if n in live}
+    used_builtins = set()
+    for e in list(ports.values()) + [v.expr for v in values.values() if v.expr is not None] + \
+            [v.call for v in values.values() if v.call is not None]:
+        used_builtins |= {n.name for n in walk(e) if isinstance(n, A.Var) and n.kind == "builtin"}
+    builtins = [b for b in BUILTINS if b in used_builtins]
+    called = {v.call.name for v in values.values() if v.call is not None}
+    functions = [f for f in ir.functions if f.name in called]
+    return SurfaceIR(values, ports, ir.port_types, builtins, functions, ir.samplers)
+
+
+# ---- Lowering ----------------------------------------------------------------------------
+
+
+def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.Expr]) -> A.FuncDef:
+    """``CustomLitSurface CL_Surface(CustomLitFragment IN)``: builtins, values, then each port.
+    Ports the pass does not read get the model's default (a constant the compiler drops)."""
+    from customlit.lang.parser import parse_expression
+    from customlit.lang.types import parse_type_name
+
+    stmts: list[A.Stmt] = []
+    for b in ir.builtins:
+        ty_name, text, _doc = BUILTINS[b]
+        expr = parse_expression(text, lambda line, col: None)
+        stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [expr]))
+    for v in ir.values.values():
+        if v.call is not None:
+            stmts.append(A.ExprStmt(v.pos, v.call))
+        elif v.expr is None:
+            stmts.append(A.Decl(v.pos, v.ty, [v.name], [None]))
+        else:
+            stmts.append(A.Decl(v.pos, v.ty, [v.name], [v.expr]))
+    surf = A.Var(None, "surface")
+    stmts.append(A.Decl(None, Ty("struct", name="CustomLitSurface"), ["surface"], [None]))
+    for port in all_ports:
+        value = ir.ports.get(port, defaults[port])
+        target = A.Member(None, copy.deepcopy(surf), port)
+        stmts.append(A.Assign(None, target, "=", value))
+    stmts.append(A.Return(None, copy.deepcopy(surf)))
+    frag = A.Param("in", Ty("struct", name="CustomLitFragment"), "IN")
+    return A.FuncDef(None, Ty("struct", name="CustomLitSurface"), "CL_Surface", [frag], A.Block(None, stmts))

@@ -1,0 +1,105 @@
+// Standard lit: URP's metallic workflow, term for term as URP's BRDF.hlsl and Lighting.hlsl
+// compute it (InitializeBRDFData, DirectBRDFSpecular, LightingPhysicallyBased,
+// EnvironmentBRDF, GlobalIllumination). It is the baseline every cost ratio is taken against.
+
+// Dielectric F0 of 4% (kDielectricSpec.rgb); its alpha 0.96 = 1 - 0.04 is the diffuse share.
+static const float CL_DIELECTRIC_F0 = 0.04;
+static const float CL_DIELECTRIC_ONE_MINUS_F0 = 0.96;
+
+struct CL_BRDFData
+{
+    half3 albedo;
+    half3 diffuse;
+    half3 specular;
+    half reflectivity;
+    half perceptualRoughness;
+    half roughness;
+    half roughness2;
+    half grazingTerm;
+    half normalizationTerm;     // roughness * 4 + 2
+    half roughness2MinusOne;    // roughness^2 - 1
+};
+
+CL_BRDFData CL_InitializeBRDFData(half3 albedo, half metallic, half smoothness)
+{
+    CL_BRDFData b;
+    half oneMinusReflectivity = CL_DIELECTRIC_ONE_MINUS_F0 - metallic * CL_DIELECTRIC_ONE_MINUS_F0;
+    b.albedo = albedo;
+    b.reflectivity = 1.0 - oneMinusReflectivity;
+    b.diffuse = albedo * oneMinusReflectivity;
+    b.specular = lerp(half3(CL_DIELECTRIC_F0, CL_DIELECTRIC_F0, CL_DIELECTRIC_F0), albedo, metallic);
+    b.perceptualRoughness = 1.0 - smoothness;
+    // URP's floors: roughness >= sqrt(HALF_MIN) and roughness^2 >= HALF_MIN keep half precision finite.
+    b.roughness = max(b.perceptualRoughness * b.perceptualRoughness, HALF_MIN_SQRT);
+    b.roughness2 = max(b.roughness * b.roughness, HALF_MIN);
+    b.grazingTerm = saturate(smoothness + b.reflectivity);
+    b.normalizationTerm = b.roughness * 4.0 + 2.0;
+    b.roughness2MinusOne = b.roughness2 - 1.0;
+    return b;
+}
+
+// GGX NDF times a visibility/Fresnel approximation (Lagarde's LoH form), in URP units (pi * f).
+half CL_DirectBRDFSpecular(CL_BRDFData b, half3 normalWS, half3 lightDirectionWS, half3 viewDirectionWS)
+{
+    float3 halfDir = SafeNormalize(float3(lightDirectionWS) + float3(viewDirectionWS));
+    float NoH = saturate(dot(float3(normalWS), halfDir));
+    half LoH = saturate(dot(float3(lightDirectionWS), halfDir));
+    // 1.00001 rather than 1: d never reaches 0 when roughness2 -> 0 and NoH -> 1.
+    float d = NoH * NoH * b.roughness2MinusOne + 1.00001;
+    half LoH2 = LoH * LoH;
+    half specularTerm = b.roughness2 / ((d * d) * max(0.1, LoH2) * b.normalizationTerm);
+    return specularTerm;
+}
+
+half3 CL_LightingPhysicallyBased(CL_BRDFData b, Light light, half3 normalWS, half3 viewDirectionWS)
+{
+    half NdotL = saturate(dot(normalWS, light.direction));
+    half3 radiance = light.color * (light.distanceAttenuation * light.shadowAttenuation * NdotL);
+    half3 brdf = b.diffuse + b.specular * CL_DirectBRDFSpecular(b, normalWS, light.direction, viewDirectionWS);
+    return brdf * radiance;
+}
+
+half3 CL_EnvironmentBRDF(CL_BRDFData b, half3 indirectDiffuse, half3 indirectSpecular, half fresnelTerm)
+{
+    half3 c = indirectDiffuse * b.diffuse;
+    float surfaceReduction = 1.0 / (b.roughness2 + 1.0);
+    c += indirectSpecular * (surfaceReduction * lerp(b.specular, half3(b.grazingTerm, b.grazingTerm, b.grazingTerm),
+                                                     fresnelTerm));
+    return c;
+}
+
+half3 CL_GlobalIllumination(CL_BRDFData b, half3 bakedGI, half occlusion, float3 positionWS, half3 normalWS,
+                            half3 viewDirectionWS)
+{
+    half3 reflectVector = reflect(-viewDirectionWS, normalWS);
+    half NoV = saturate(dot(normalWS, viewDirectionWS));
+    half oneMinusNoV = 1.0 - NoV;
+    half fresnelTerm = oneMinusNoV * oneMinusNoV * oneMinusNoV * oneMinusNoV;
+    half3 indirectDiffuse = bakedGI;
+    half3 indirectSpecular = GlossyEnvironmentReflection(reflectVector, positionWS, b.perceptualRoughness, 1.0);
+    return CL_EnvironmentBRDF(b, indirectDiffuse, indirectSpecular, fresnelTerm) * occlusion;
+}
+
+// ---- Model interface ---------------------------------------------------------------------
+struct CL_ModelData
+{
+    CL_BRDFData brdf;
+};
+
+CL_ModelData CL_ModelSetup(CustomLitSurface s, InputData inputData)
+{
+    CL_ModelData m;
+    m.brdf = CL_InitializeBRDFData(s.BaseColor, s.Metallic, s.Smoothness);
+    return m;
+}
+
+half3 CL_ModelDirect(CL_ModelData m, CustomLitSurface s, Light light, InputData inputData)
+{
+    return CL_LightingPhysicallyBased(m.brdf, light, inputData.normalWS, inputData.viewDirectionWS);
+}
+
+half3 CL_ModelIndirect(CL_ModelData m, CustomLitSurface s, InputData inputData, half occlusion)
+{
+    return CL_GlobalIllumination(m.brdf, inputData.bakedGI, occlusion, inputData.positionWS, inputData.normalWS,
+                                 inputData.viewDirectionWS);
+}

@@ -1,0 +1,97 @@
+"""The lighting models a CustomLit graph can name, declared as data.
+
+A model is a set of shading-subset modules (its BRDF and the shared light loop), the master
+ports its surface has, and its options. An option selects code at compile time: each value
+defines a symbol that the specialisation pass resolves before printing, so an option never
+becomes a runtime branch or a shader variant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from customlit.lang.types import FLOAT, Ty
+
+FLOAT3 = Ty("float", 3)
+
+
+@dataclass(frozen=True)
+class PortSpec:
+    name: str
+    type: Ty
+    default: str  # an expression in the shading subset
+    doc: str
+
+
+@dataclass(frozen=True)
+class OptionSpec:
+    name: str
+    values: tuple[str, ...]
+    default: str | tuple[str, ...]
+    doc: str
+    multi: bool = False  # a subset of values (e.g. hair lobes) rather than one value
+
+    def symbols(self, model: str, value) -> set[str]:
+        """Preprocessor symbols defined for ``value`` (CL_<MODEL>_<OPTION>_<VALUE>)."""
+        chosen = value if self.multi else (value,)
+        return {f"CL_{model.upper()}_{self.name.upper()}_{v.upper()}" for v in chosen}
+
+    def all_symbols(self, model: str) -> set[str]:
+        return {f"CL_{model.upper()}_{self.name.upper()}_{v.upper()}" for v in self.values}
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    name: str
+    title: str
+    doc: str
+    ports: tuple[PortSpec, ...]
+    modules: tuple[str, ...]
+    options: tuple[OptionSpec, ...] = ()
+    lit: bool = True  # takes lights: gets URP's light, shadow and GI keywords
+    feature_keywords: tuple[str, ...] = field(default=("_MICRO_SHADOW",))
+
+    @property
+    def include_name(self) -> str:
+        return f"{self.title}Lighting.hlsl"
+
+    def port(self, name: str) -> PortSpec | None:
+        return next((p for p in self.ports if p.name == name), None)
+
+
+COMMON_PORTS = (
+    PortSpec("BaseColor", FLOAT3, "float3(0.5, 0.5, 0.5)", "albedo, linear RGB"),
+    PortSpec("Alpha", FLOAT, "1.0", "coverage; used for alpha clipping and transparency"),
+    PortSpec("AlphaClip", FLOAT, "0.5", "threshold when the graph enables alpha_clip"),
+)
+SURFACE_PORTS = (
+    PortSpec("NormalTS", FLOAT3, "float3(0.0, 0.0, 1.0)", "tangent-space normal"),
+    PortSpec("Occlusion", FLOAT, "1.0", "ambient occlusion; also drives the micro shadow"),
+    PortSpec("Emission", FLOAT3, "float3(0.0, 0.0, 0.0)", "emitted radiance, added after lighting"),
+)
+
+MODELS: dict[str, ModelSpec] = {
+    "lit": ModelSpec(
+        name="lit",
+        title="Lit",
+        doc="URP's metallic GGX workflow, exactly as URP Lit computes it.",
+        ports=COMMON_PORTS + SURFACE_PORTS + (
+            PortSpec("Metallic", FLOAT, "0.0", "0 dielectric, 1 metal"),
+            PortSpec("Smoothness", FLOAT, "0.5", "1 - perceptual roughness"),
+        ),
+        modules=("common.hlsl", "lit.hlsl", "lightloop.hlsl"),
+    ),
+    "unlit": ModelSpec(
+        name="unlit",
+        title="Unlit",
+        doc="The base colour with fog; casts shadows and writes depth like any CustomLit surface.",
+        ports=COMMON_PORTS,
+        modules=("common.hlsl", "unlit.hlsl"),
+        lit=False,
+        feature_keywords=(),
+    ),
+}
+
+
+def model_names() -> list[str]:
+    return sorted(MODELS)

@@ -1,0 +1,196 @@
+"""The node library, declared as data.
+
+Most nodes are a list of typed input ports and outputs whose values are expressions in the
+shading subset over the port names; the IR builder parses, type-checks and inlines them.
+Ports typed ``T`` are dynamic vectors as in Shader Graph: they take the smallest vector size
+among their connected inputs, and scalars splat. A handful of nodes need parameters that are
+not values (a texture name, a space, a swizzle mask); their outputs are built by a function.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+# Built-in values a graph can name directly in any expression. Each is computed once at the top
+# of the surface function from the pass's CustomLitFragment ``IN`` (see ir/build.py).
+BUILTINS: dict[str, tuple[str, str, str]] = {
+    # name: (type, expression over IN and earlier builtins, description)
+    "uv0": ("float2", "IN.uv0.xy", "mesh UV channel 0"),
+    "uv1": ("float2", "IN.uv1.xy", "mesh UV channel 1 (the lightmap layout)"),
+    "uv2": ("float2", "IN.uv2.xy", "mesh UV channel 2"),
+    "uv3": ("float2", "IN.uv3.xy", "mesh UV channel 3"),
+    "positionWS": ("float3", "IN.positionWS", "world-space position"),
+    "positionOS": ("float3", "TransformWorldToObject(IN.positionWS)", "object-space position"),
+    "positionVS": ("float3", "TransformWorldToView(IN.positionWS)", "view-space position"),
+    "normalWS": ("float3", "normalize(IN.normalWS)", "world-space vertex normal"),
+    "normalOS": ("float3", "TransformWorldToObjectNormal(normalize(IN.normalWS))", "object-space normal"),
+    "normalTS": ("float3", "float3(0.0, 0.0, 1.0)", "tangent-space normal (always +Z)"),
+    "tangentWS": ("float3", "normalize(IN.tangentWS.xyz)", "world-space tangent (direction of +U)"),
+    "tangentOS": ("float3", "TransformWorldToObjectDir(normalize(IN.tangentWS.xyz))", "object-space tangent"),
+    "tangentTS": ("float3", "float3(1.0, 0.0, 0.0)", "tangent-space tangent"),
+    "bitangentWS": ("float3", "normalize(cross(IN.normalWS, IN.tangentWS.xyz) * IN.tangentWS.w)",
+                    "world-space bitangent (direction of +V)"),
+    "tangentToWorld": ("float3x3", "CL_TangentToWorld(IN)", "rows: tangent, bitangent, normal"),
+    "viewDirWS": ("float3", "GetWorldSpaceNormalizeViewDir(IN.positionWS)", "unit vector towards the camera"),
+    "viewDirOS": ("float3", "TransformWorldToObjectDir(GetWorldSpaceNormalizeViewDir(IN.positionWS))",
+                  "object-space view direction"),
+    "viewDirTS": ("float3", "normalize(mul(CL_TangentToWorld(IN), GetWorldSpaceNormalizeViewDir(IN.positionWS)))",
+                  "tangent-space view direction"),
+    "vertexColor": ("float4", "IN.color", "vertex colour"),
+    "time": ("float", "_Time.y", "seconds since start"),
+}
+
+
+@dataclass(frozen=True)
+class Port:
+    name: str
+    type: str  # a subset type name, or 'T' for a dynamic vector
+    default: str | None = None  # expression used when unconnected; None = required
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class Output:
+    name: str
+    type: str
+    expr: str  # over the input port names (and params bound as names)
+
+
+@dataclass(frozen=True)
+class Param:
+    """A setting that is not a value flowing in: a texture name, a space, a mask."""
+
+    name: str
+    kind: str  # 'property:texture2d', 'choice:a|b|c', 'swizzle', 'int:0..3', 'string', 'any'
+    default: object = None
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    name: str
+    doc: str
+    inputs: tuple[Port, ...] = ()
+    outputs: tuple[Output, ...] = ()
+    params: tuple[Param, ...] = ()
+    category: str = "math"
+    # Nodes whose outputs depend on params are built in code (ir/build.py) by this name.
+    builder: str | None = None
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def default_output(self) -> str:
+        return self.outputs[0].name if self.outputs else "Out"
+
+
+def _unary(name: str, expr: str, doc: str) -> NodeSpec:
+    return NodeSpec(name, doc, (Port("In", "T"),), (Output("Out", "T", expr),))
+
+
+def _binary(name: str, expr: str, doc: str) -> NodeSpec:
+    return NodeSpec(name, doc, (Port("A", "T"), Port("B", "T")), (Output("Out", "T", expr),))
+
+
+SPACES = "object|world|view|tangent"
+
+NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
+    # ---- Values ---------------------------------------------------------------------------
+    NodeSpec("Property", "The value of a material property.", params=(Param("property", "property:value"),),
+             category="input", builder="property"),
+    NodeSpec("Constant", "A constant number or vector.", params=(Param("value", "any"),), category="input",
+             builder="constant"),
+    NodeSpec("Expression", "Any expression of the shading subset over properties, builtins and nodes.",
+             params=(Param("expr", "string"),), category="input", builder="expression"),
+    NodeSpec("CustomFunction", "A function written in HLSL syntax (the shading subset); outputs are out "
+             "parameters the body assigns.",
+             params=(Param("name", "string"), Param("inputs", "any"), Param("outputs", "any"),
+                     Param("body", "string")), category="utility", builder="custom_function"),
+    # ---- Textures -------------------------------------------------------------------------
+    NodeSpec("SampleTexture2D", "Samples a texture property; type: normal unpacks a normal map.",
+             inputs=(Port("uv", "float2", "uv0"),),
+             outputs=(Output("RGBA", "float4", ""), Output("RGB", "float3", ""), Output("R", "float", ""),
+                      Output("G", "float", ""), Output("B", "float", ""), Output("A", "float", "")),
+             params=(Param("texture", "property:texture2d"), Param("type", "choice:default|normal", "default"),
+                     Param("sampler", "sampler", None), Param("lod", "any", None)),
+             category="texture", builder="sample_texture"),
+    NodeSpec("UnpackNormal", "A normal map texel (RGB or DXT5nm AG) to a tangent-space normal.",
+             (Port("In", "float4"),), (Output("Out", "float3", "UnpackNormal(In)"),), category="normal"),
+    NodeSpec("UnpackNormalScale", "UnpackNormal with the XY strength scaled.",
+             (Port("In", "float4"), Port("Scale", "float", "1.0")),
+             (Output("Out", "float3", "UnpackNormalScale(In, Scale)"),), category="normal"),
+    NodeSpec("UnpackNormalRG", "A tangent-space normal from two channels of a packed map.",
+             (Port("In", "float2"), Port("Scale", "float", "1.0")),
+             (Output("Out", "float3", "CL_UnpackNormalRG(In, Scale)"),), category="normal"),
+    NodeSpec("TransformNormalTangentToWorld", "A tangent-space normal to world space.",
+             (Port("In", "float3"),), (Output("Out", "float3", "normalize(mul(In, tangentToWorld))"),),
+             category="normal"),
+    # ---- Geometry -------------------------------------------------------------------------
+    NodeSpec("UV", "A mesh UV channel.", outputs=(Output("Out", "float2", ""),),
+             params=(Param("channel", "int:0..3", 0),), category="geometry", builder="uv"),
+    NodeSpec("Position", "The surface position.", outputs=(Output("Out", "float3", ""),),
+             params=(Param("space", "choice:object|world|view", "world"),), category="geometry",
+             builder="space:position"),
+    NodeSpec("Normal", "The vertex normal.", outputs=(Output("Out", "float3", ""),),
+             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry", builder="space:normal"),
+    NodeSpec("Tangent", "The vertex tangent (direction of increasing U).", outputs=(Output("Out", "float3", ""),),
+             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry",
+             builder="space:tangent"),
+    NodeSpec("ViewDirection", "The unit vector towards the camera.", outputs=(Output("Out", "float3", ""),),
+             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry",
+             builder="space:viewDir"),
+    NodeSpec("VertexColor", "The vertex colour.", outputs=(Output("Out", "float4", "vertexColor"),),
+             category="geometry"),
+    NodeSpec("Time", "Time in seconds and its sine and cosine.",
+             outputs=(Output("Time", "float", "time"), Output("SineTime", "float", "sin(time)"),
+                      Output("CosineTime", "float", "cos(time)")), category="input"),
+    # ---- Math -----------------------------------------------------------------------------
+    _binary("Add", "A + B", "A + B"),
+    _binary("Subtract", "A - B", "A - B"),
+    _binary("Multiply", "A * B", "Component-wise A * B"),
+    _binary("Divide", "A / B", "A / B"),
+    _binary("Power", "pow(A, B)", "A to the power B (undefined for A < 0, as in HLSL)"),
+    _binary("Minimum", "min(A, B)", "min(A, B)"),
+    _binary("Maximum", "max(A, B)", "max(A, B)"),
+    _unary("Saturate", "saturate(In)", "Clamp to [0, 1] (NaN becomes 0)"),
+    _unary("OneMinus", "1.0 - In", "1 - In"),
+    _unary("Negate", "-In", "-In"),
+    _unary("Absolute", "abs(In)", "|In|"),
+    _unary("Normalize", "normalize(In)", "In / length(In)"),
+    _unary("Fraction", "frac(In)", "In - floor(In)"),
+    NodeSpec("Lerp", "Linear blend: A + (B - A) * T.", (Port("A", "T"), Port("B", "T"), Port("T", "T")),
+             (Output("Out", "T", "lerp(A, B, T)"),)),
+    NodeSpec("Clamp", "Clamp In to [Min, Max].", (Port("In", "T"), Port("Min", "T", "0.0"), Port("Max", "T", "1.0")),
+             (Output("Out", "T", "clamp(In, Min, Max)"),)),
+    NodeSpec("Step", "1 where In >= Edge, else 0.", (Port("Edge", "T"), Port("In", "T")),
+             (Output("Out", "T", "step(Edge, In)"),)),
+    NodeSpec("Smoothstep", "Hermite step between Edge1 and Edge2.",
+             (Port("Edge1", "T"), Port("Edge2", "T"), Port("In", "T")),
+             (Output("Out", "T", "smoothstep(Edge1, Edge2, In)"),)),
+    NodeSpec("Dot", "Dot product.", (Port("A", "T"), Port("B", "T")), (Output("Out", "float", "dot(A, B)"),)),
+    NodeSpec("Cross", "Cross product.", (Port("A", "float3"), Port("B", "float3")),
+             (Output("Out", "float3", "cross(A, B)"),)),
+    NodeSpec("Length", "Vector length.", (Port("In", "T"),), (Output("Out", "float", "length(In)"),)),
+    NodeSpec("Remap", "Remap In from InMinMax to OutMinMax.",
+             (Port("In", "T"), Port("InMinMax", "float2", "float2(0.0, 1.0)"),
+              Port("OutMinMax", "float2", "float2(0.0, 1.0)")),
+             (Output("Out", "T", "OutMinMax.x + (In - InMinMax.x) * (OutMinMax.y - OutMinMax.x) "
+                                 "/ (InMinMax.y - InMinMax.x)"),)),
+    NodeSpec("Fresnel", "Schlick-style rim term: (1 - saturate(N.V))^Power.",
+             (Port("Normal", "float3", "normalWS"), Port("ViewDir", "float3", "viewDirWS"),
+              Port("Power", "float", "1.0")),
+             (Output("Out", "float", "pow(1.0 - saturate(dot(normalize(Normal), normalize(ViewDir))), Power)"),)),
+    NodeSpec("Split", "The components of a vector.", (Port("In", "float4"),),
+             (Output("R", "float", "In.x"), Output("G", "float", "In.y"), Output("B", "float", "In.z"),
+              Output("A", "float", "In.w"))),
+    NodeSpec("Combine", "A vector from components.",
+             (Port("R", "float", "0.0"), Port("G", "float", "0.0"), Port("B", "float", "0.0"),
+              Port("A", "float", "0.0")),
+             (Output("RGBA", "float4", "float4(R, G, B, A)"), Output("RGB", "float3", "float3(R, G, B)"),
+              Output("RG", "float2", "float2(R, G)"))),
+    NodeSpec("Swizzle", "Reorders components with a mask such as 'zyx' or 'rrr'.", (Port("In", "float4"),),
+             outputs=(Output("Out", "float4", ""),), params=(Param("mask", "swizzle", "xyzw"),), builder="swizzle"),
+)}
+
+
+def node_names() -> list[str]:
+    return sorted(NODES)

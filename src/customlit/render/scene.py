@@ -1,0 +1,961 @@
+"""The scene format: what a preview renders, and the scene profile the compiler specialises for.
+
+A scene (``scenes/*.yaml``) names procedural meshes, a camera, lights with URP shadow settings,
+ambient light, an environment, an optional lightmap and fog, and how the image is tone mapped.
+:meth:`Scene.features` turns it into the URP keywords it implies, so the compiler keeps only the
+shader variants that scene needs.
+
+Every value is validated where it is read; a bad scene raises :class:`CustomLitError` at the
+``file:line:col`` of the offending key or value, saying what is wrong and what would be right.
+
+Format (``customlit_scene: 1``; every key except ``customlit_scene`` and ``mesh`` is optional)::
+
+    customlit_scene: 1
+    mesh: {type: sphere, radius: 1.0}      # or a list of such objects
+    ground: {type: plane, size: 12, translate: [0, -1, 0], albedo: [0.5, 0.5, 0.5]}
+    camera: {position: [0, 0, 3.2], target: [0, 0, 0], up: [0, 1, 0], fov: 35, near: 0.05, far: 50}
+    lights:
+      - {type: directional, color: [1, 0.96, 0.9], intensity: 3, direction: [-0.4, -0.8, -0.45],
+         shadows: soft, shadow: {resolution: 2048, depth_bits: 24, bias: [1, 1], distance: 10}}
+      - {type: point, position: [1, 1, 1], range: 6, intensity: 2}
+      - {type: spot, position: [0, 2, 2], direction: [0, -1, -1], spot_angle: 40, inner_spot_angle: 25}
+    ambient: {sh: environment}             # or {sky, equator, ground} | {color} | {sh: [9 x [r,g,b]]}
+    environment: {type: procedural, sky_top: [..], sky_horizon: [..], ground: [..], sun_size: 2,
+                  sun_intensity: 20}       # or {type: equirect, path: sky.png, rotation: 0}
+    lightmap: {type: procedural, shadowmask: true}
+    fog: {mode: linear, color: [..], start: 5, end: 30}
+    tonemap: aces                          # aces | neutral | none
+    exposure: 1.0
+    background: environment                # or [r, g, b]
+
+See ``docs`` in the module's dataclasses for each key's meaning, default and range.
+
+Coordinates are right-handed, +Y up, metres (a Unity scene is the mirror image in Z). Light
+``direction`` is the direction the light *travels* (Unity's ``transform.forward``); URP's
+``Light.direction`` (toward the light) is :attr:`Light.to_light`.
+
+**Main light.** URP uses ``RenderSettings.sun`` or else the brightest directional light; here the
+main light is simply the *first* directional light in ``lights`` (set the sun to it in Unity to
+match). Every other light, including further directional lights, is an additional light.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.graph.yamlpos import YNode, load_yaml
+from customlit.render import environment as env
+from customlit.render import meshes
+
+SCENE_VERSION = 1
+LIGHT_TYPES = ("directional", "point", "spot")
+SHADOW_MODES = ("off", "hard", "soft")
+SOFT_QUALITIES = ("low", "medium", "high")
+DEPTH_BITS = (16, 24, 32)
+TONEMAPS = ("aces", "neutral", "none")
+FOG_MODES = ("linear", "exp", "exp2")
+ENVIRONMENT_TYPES = ("procedural", "equirect")
+LIGHTMAP_TYPES = ("procedural", "image")
+#: URP Forward's per-object additional light limit; the preview runtime has as many slots.
+MAX_ADDITIONAL_LIGHTS = 8
+
+_VEC3 = tuple[float, float, float]
+
+# --------------------------------------------------------------------------------------------------
+# Data model
+# --------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """One procedural mesh placed in the world. ``matrix`` = ``T @ R @ S`` from ``translate``,
+    ``rotate`` (Unity Euler degrees, Z then X then Y) and ``scale``."""
+
+    type: str
+    params: dict[str, Any]
+    matrix: np.ndarray
+    name: str = ""
+    albedo: _VEC3 = (0.5, 0.5, 0.5)  # used for the ground, which the preview shades as plain lit
+    pos: SourcePos | None = None
+
+    def build(self) -> meshes.Mesh:
+        """Generate the mesh (deterministic) and move it into world space."""
+        mesh = meshes.MESHES[self.type](**self.params)
+        if not np.allclose(self.matrix, np.eye(4)):
+            mesh = meshes.transform(mesh, self.matrix)
+        if self.name:
+            mesh.name = self.name
+        return mesh
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A perspective camera. ``fov`` is the vertical field of view in degrees."""
+
+    position: _VEC3 = (0.0, 0.0, 3.2)
+    target: _VEC3 = (0.0, 0.0, 0.0)
+    up: _VEC3 = (0.0, 1.0, 0.0)
+    fov: float = 35.0
+    near: float = 0.05
+    far: float = 50.0
+
+    def view_matrix(self) -> np.ndarray:
+        """World -> view (OpenGL: camera looks down -Z, +Y up), 4x4 float64, column vectors."""
+        eye = np.asarray(self.position, dtype=np.float64)
+        f = np.asarray(self.target, dtype=np.float64) - eye
+        f /= np.linalg.norm(f)
+        s = np.cross(f, np.asarray(self.up, dtype=np.float64))
+        s /= np.linalg.norm(s)
+        u = np.cross(s, f)
+        m = np.eye(4)
+        m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+        m[:3, 3] = -m[:3, :3] @ eye
+        return m
+
+    def projection_matrix(self, aspect: float) -> np.ndarray:
+        """OpenGL perspective (clip z in [-1, 1]) for ``aspect = width / height``."""
+        t = 1.0 / math.tan(math.radians(self.fov) * 0.5)
+        n, f = self.near, self.far
+        m = np.zeros((4, 4))
+        m[0, 0] = t / aspect
+        m[1, 1] = t
+        m[2, 2] = (f + n) / (n - f)
+        m[2, 3] = 2.0 * f * n / (n - f)
+        m[3, 2] = -1.0
+        return m
+
+
+@dataclass(frozen=True)
+class ShadowSettings:
+    """Per-light shadow settings, as on a Unity Light / URP asset.
+
+    ``bias`` is the light's (Depth Bias, Normal Bias) pair in URP's units -- multiples of the
+    shadow-map texel size in world space; :meth:`urp_shadow_bias` turns it into ``_ShadowBias``.
+    ``distance`` is the shadow distance (metres from the camera), ``cascades`` applies to the
+    main light only, ``near_plane`` to point and spot lights only.
+    """
+
+    resolution: int = 2048
+    depth_bits: int = 24
+    bias: tuple[float, float] = (1.0, 1.0)
+    distance: float = 10.0
+    strength: float = 1.0
+    near_plane: float = 0.1
+    cascades: int = 1
+    soft_quality: str = "medium"
+
+    def urp_shadow_bias(self, frustum_size: float, soft: bool,
+                        light_type: str = "directional") -> tuple[float, float]:
+        """URP's ``ShadowUtils.GetShadowBias``: ``(depth, normal)`` world-space caster offsets.
+
+        ``frustum_size`` is the shadow frustum width: ``2 / proj.m00`` for a directional light,
+        ``tan(spot_angle / 2) * range`` for a spot light. Both biases are ``-bias * texel`` with
+        ``texel = frustum_size / resolution``, scaled by the soft-shadow kernel radius (1.5 / 2.5 /
+        3.5 for low / medium / high) for soft shadows; point lights get no normal bias.
+        """
+        texel = frustum_size / self.resolution
+        depth = -self.bias[0] * texel
+        normal = 0.0 if light_type == "point" else -self.bias[1] * texel
+        if soft:
+            kernel = {"low": 1.5, "medium": 2.5, "high": 3.5}[self.soft_quality]
+            depth *= kernel
+            normal *= kernel
+        return depth, normal
+
+
+@dataclass(frozen=True)
+class Light:
+    """A light. ``direction`` (directional, spot) is unit length and points where the light travels.
+
+    ``spot_angle`` / ``inner_spot_angle`` are full cone angles in degrees, as Unity's. ``range`` is
+    where URP's smooth distance fade reaches zero (point, spot).
+    """
+
+    type: str
+    color: _VEC3 = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    direction: _VEC3 | None = None
+    position: _VEC3 | None = None
+    range: float = 10.0
+    spot_angle: float = 30.0
+    inner_spot_angle: float = 0.0
+    shadows: str = "off"
+    shadow: ShadowSettings = field(default_factory=ShadowSettings)
+    pos: SourcePos | None = None
+
+    @property
+    def radiance(self) -> np.ndarray:
+        """``color * intensity`` (URP's ``_MainLightColor`` / ``_AdditionalLightsColor`` rgb)."""
+        return np.asarray(self.color, dtype=np.float64) * self.intensity
+
+    @property
+    def to_light(self) -> np.ndarray | None:
+        """Unit vector toward the light for directional lights (URP ``Light.direction``)."""
+        return None if self.direction is None else -np.asarray(self.direction, dtype=np.float64)
+
+    @property
+    def casts_shadows(self) -> bool:
+        return self.shadows != "off"
+
+    def urp_attenuation(self) -> tuple[float, float, float, float]:
+        """URP's ``_AdditionalLightsAttenuation`` vector for this light.
+
+        ``x = 1 / range^2`` and ``y = -range^2 / (0.36 range^2 - range^2)`` drive the smooth distance
+        fade (``LightUtils.GetPunctualLightDistanceAttenuation``); ``z = 1 / max(cos(inner/2) -
+        cos(outer/2), 0.001)`` and ``w = -cos(outer/2) * z`` the spot cone
+        (``GetSpotAngleAttenuation``). A directional light gets ``(0, 1, 0, 1)`` (no falloff).
+        """
+        if self.type == "directional":
+            return (0.0, 1.0, 0.0, 1.0)
+        r2 = self.range * self.range
+        fade = 0.8 * 0.8 * r2 - r2
+        x, y = 1.0 / max(1e-4, r2), -r2 / fade
+        if self.type == "point":
+            return (x, y, 0.0, 1.0)
+        cos_outer = math.cos(math.radians(self.spot_angle) * 0.5)
+        cos_inner = math.cos(math.radians(self.inner_spot_angle) * 0.5)
+        inv = 1.0 / max(0.001, cos_inner - cos_outer)
+        return (x, y, inv, -cos_outer * inv)
+
+
+def default_inner_spot_angle(spot_angle: float) -> float:
+    """Unity's inner angle when none is set: ``2 atan(tan(outer / 2) * 46 / 64)`` (degrees)."""
+    return math.degrees(2.0 * math.atan(math.tan(math.radians(spot_angle) * 0.5) * (64.0 - 18.0) / 64.0))
+
+
+@dataclass(frozen=True)
+class Ambient:
+    """Ambient (SH) light. ``mode``: ``environment`` (project the environment), ``gradient``
+    (Unity's trilight: sky / equator / ground), ``color`` (flat) or ``coefficients`` (9 RGB
+    radiance coefficients in :mod:`customlit.reference.sh` order)."""
+
+    mode: str = "environment"
+    sky: _VEC3 = (0.40, 0.48, 0.60)
+    equator: _VEC3 = (0.30, 0.30, 0.30)
+    ground: _VEC3 = (0.12, 0.11, 0.10)
+    color: _VEC3 = (0.3, 0.3, 0.3)
+    coefficients: tuple[_VEC3, ...] | None = None
+    intensity: float = 1.0
+
+
+@dataclass(frozen=True)
+class Environment:
+    """The sky: ``procedural`` (:class:`customlit.render.environment.ProceduralSky`) or ``equirect``
+    (an image, ``path`` resolved against the scene's folder). ``sun_direction`` is the direction
+    sunlight travels, as for lights; by default the main light's (so the disc sits where the
+    shadows say it is), ``sun_color`` likewise."""
+
+    type: str = "procedural"
+    sky_top: _VEC3 = (0.16, 0.30, 0.62)
+    sky_horizon: _VEC3 = (0.60, 0.64, 0.70)
+    ground: _VEC3 = (0.20, 0.18, 0.16)
+    sun_size: float = 2.0
+    sun_intensity: float = 20.0
+    sun_direction: _VEC3 = (-0.38, -0.76, -0.43)
+    sun_color: _VEC3 = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    path: Path | None = None
+    rotation: float = 0.0
+
+    def model(self) -> env.ProceduralSky | env.EquirectMap:
+        """The radiance model (an object with ``radiance(dirs)``); loads the image for ``equirect``."""
+        if self.type == "equirect":
+            assert self.path is not None
+            return env.load_equirect(self.path, self.intensity, self.rotation)
+        to_sun = tuple(-c for c in self.sun_direction)
+        return env.ProceduralSky(self.sky_top, self.sky_horizon, self.ground, to_sun,  # type: ignore[arg-type]
+                                 self.sun_color, self.sun_size, self.sun_intensity, self.intensity)
+
+
+@dataclass(frozen=True)
+class Lightmap:
+    """Baked lighting on UV1. ``procedural`` is generated by the preview at ``resolution``;
+    ``image`` reads ``path`` (and ``shadowmask_path``). ``shadowmask`` -> ``SHADOWS_SHADOWMASK``,
+    ``shadow_mixing`` -> ``LIGHTMAP_SHADOW_MIXING`` (URP sets it for Subtractive mixed lighting and
+    for the Shadowmask -- not Distance Shadowmask -- quality mode), ``directional`` ->
+    ``DIRLIGHTMAP_COMBINED``."""
+
+    type: str = "procedural"
+    path: Path | None = None
+    shadowmask_path: Path | None = None
+    resolution: int = 256
+    intensity: float = 1.0
+    shadowmask: bool = False
+    shadow_mixing: bool = False
+    directional: bool = False
+
+
+@dataclass(frozen=True)
+class Fog:
+    """URP fog: ``linear`` (``start``, ``end`` in metres from the camera) or ``exp`` / ``exp2``
+    (``density``)."""
+
+    mode: str = "linear"
+    color: _VEC3 = (0.5, 0.55, 0.6)
+    start: float = 5.0
+    end: float = 30.0
+    density: float = 0.05
+
+
+@dataclass
+class Scene:
+    """A loaded, validated scene. Build meshes with :meth:`meshes` / :meth:`ground_mesh`."""
+
+    path: str
+    objects: list[SceneObject]
+    ground: SceneObject | None = None
+    camera: Camera = field(default_factory=Camera)
+    lights: list[Light] = field(default_factory=list)
+    ambient: Ambient = field(default_factory=Ambient)
+    environment: Environment = field(default_factory=Environment)
+    lightmap: Lightmap | None = None
+    fog: Fog | None = None
+    tonemap: str = "aces"
+    exposure: float = 1.0
+    background: _VEC3 | str = "environment"
+
+    @property
+    def name(self) -> str:
+        return Path(self.path).stem
+
+    @property
+    def main_light(self) -> Light | None:
+        """The first directional light (see the module docstring), or None."""
+        return next((lt for lt in self.lights if lt.type == "directional"), None)
+
+    @property
+    def additional_lights(self) -> list[Light]:
+        main = self.main_light
+        return [lt for lt in self.lights if lt is not main]
+
+    def features(self) -> set[str]:
+        """The URP keywords this scene turns on (its scene profile).
+
+        ``_MAIN_LIGHT_SHADOWS`` (or ``_MAIN_LIGHT_SHADOWS_CASCADE`` with cascades > 1) when the main
+        light casts shadows; ``_ADDITIONAL_LIGHTS`` when there is any other light and
+        ``_ADDITIONAL_LIGHT_SHADOWS`` when one of them casts shadows; ``_SHADOWS_SOFT`` when any
+        shadowed light is soft; ``LIGHTMAP_ON``, ``SHADOWS_SHADOWMASK``, ``LIGHTMAP_SHADOW_MIXING``,
+        ``DIRLIGHTMAP_COMBINED`` from ``lightmap``; ``FOG_LINEAR`` / ``FOG_EXP`` / ``FOG_EXP2``.
+        """
+        out: set[str] = set()
+        main = self.main_light
+        if main is not None and main.casts_shadows:
+            out.add("_MAIN_LIGHT_SHADOWS_CASCADE" if main.shadow.cascades > 1 else "_MAIN_LIGHT_SHADOWS")
+        extra = self.additional_lights
+        if extra:
+            out.add("_ADDITIONAL_LIGHTS")
+        if any(lt.casts_shadows for lt in extra):
+            out.add("_ADDITIONAL_LIGHT_SHADOWS")
+        if any(lt.shadows == "soft" for lt in self.lights):
+            out.add("_SHADOWS_SOFT")
+        if self.lightmap is not None:
+            out.add("LIGHTMAP_ON")
+            if self.lightmap.shadowmask:
+                out.add("SHADOWS_SHADOWMASK")
+            if self.lightmap.shadow_mixing:
+                out.add("LIGHTMAP_SHADOW_MIXING")
+            if self.lightmap.directional:
+                out.add("DIRLIGHTMAP_COMBINED")
+        if self.fog is not None:
+            out.add({"linear": "FOG_LINEAR", "exp": "FOG_EXP", "exp2": "FOG_EXP2"}[self.fog.mode])
+        return out
+
+    def meshes(self) -> list[meshes.Mesh]:
+        """The scene's objects (not the ground), generated and in world space."""
+        return [o.build() for o in self.objects]
+
+    def ground_mesh(self) -> meshes.Mesh | None:
+        return None if self.ground is None else self.ground.build()
+
+    def environment_model(self) -> env.ProceduralSky | env.EquirectMap:
+        return self.environment.model()
+
+    def ambient_radiance(self) -> Callable[[np.ndarray], np.ndarray] | None:
+        """The ambient light as a radiance function, to project to SH
+        (``customlit.reference.sh.project_sh9``); None for ``coefficients`` (already projected)."""
+        a = self.ambient
+        if a.mode == "coefficients":
+            return None
+        if a.mode == "gradient":
+            return env.GradientAmbient(a.sky, a.equator, a.ground, a.intensity).radiance
+        if a.mode == "color":
+            return env.ConstantRadiance(a.color, a.intensity).radiance
+        model = self.environment_model()
+        return lambda d: model.radiance(d) * a.intensity
+
+
+# --------------------------------------------------------------------------------------------------
+# Validation helpers
+# --------------------------------------------------------------------------------------------------
+
+
+def _describe(node: YNode) -> str:
+    v = node.value
+    if isinstance(v, dict):
+        return "a mapping"
+    if isinstance(v, list):
+        return f"a list of {len(v)}"
+    if v is None:
+        return "nothing (null)"
+    if isinstance(v, bool):
+        return "a boolean (YAML reads yes/no/on/off as booleans)" if not node.quoted else f"'{v}'"
+    if isinstance(v, (int, float)):
+        return f"the number {v}"
+    return f"the string '{v}'"
+
+
+class _Reader:
+    """Reads one YAML mapping of the scene: typed getters with positioned errors, and a check
+    that every key present is one the section knows (with a did-you-mean)."""
+
+    def __init__(self, node: YNode, what: str, at: SourcePos | None = None) -> None:
+        if not node.is_map():
+            raise CustomLitError(f"{what} must be a mapping of keys, got {_describe(node)}", node.pos,
+                                 "write it as 'key: value' lines or {key: value, ...}")
+        self.node = node
+        self.what = what
+        self.at = at or node.pos
+
+    def keys(self) -> list[str]:
+        return list(self.node.value)
+
+    def has(self, key: str) -> bool:
+        return key in self.node.value
+
+    def get(self, key: str) -> YNode | None:
+        return self.node.value.get(key)
+
+    def key_pos(self, key: str) -> SourcePos:
+        return self.node.key_pos.get(key, self.node.pos)
+
+    def check_keys(self, allowed: Iterable[str], elsewhere: dict[str, str] | None = None) -> None:
+        """Reject unknown keys. ``elsewhere`` maps keys valid in a sibling form (another light
+        type, fog mode, ...) to an explanation, so the error says why rather than guessing."""
+        allowed = list(allowed)
+        for key in self.node.value:
+            if key in allowed:
+                continue
+            pos = self.key_pos(key)
+            if elsewhere and key in elsewhere:
+                raise CustomLitError(f"'{key}' {elsewhere[key]}", pos,
+                                     f"{self.what} accepts: {', '.join(allowed)}")
+            hint = did_you_mean(key, allowed) or f"{self.what} accepts: {', '.join(allowed)}"
+            raise CustomLitError(f"unknown key '{key}' in {self.what}", pos, hint)
+
+    def require(self, key: str, example: str) -> YNode:
+        node = self.get(key)
+        if node is None:
+            raise CustomLitError(f"{self.what} is missing '{key}'", self.at, f"add {key}: {example}")
+        return node
+
+    # Typed getters: return the default when the key is absent -----------------------------------
+    def number(self, key: str, default: float, **limits: Any) -> float:
+        node = self.get(key)
+        return default if node is None else _number(node, f"{self.what}.{key}", **limits)
+
+    def integer(self, key: str, default: int, **limits: Any) -> int:
+        node = self.get(key)
+        return default if node is None else _integer(node, f"{self.what}.{key}", **limits)
+
+    def boolean(self, key: str, default: bool) -> bool:
+        node = self.get(key)
+        return default if node is None else _boolean(node, f"{self.what}.{key}")
+
+    def choice(self, key: str, default: str, choices: tuple[str, ...]) -> str:
+        node = self.get(key)
+        return default if node is None else _choice(node, f"{self.what}.{key}", choices)
+
+    def vector(self, key: str, default: Any, n: int, **limits: Any) -> Any:
+        node = self.get(key)
+        return default if node is None else _vector(node, f"{self.what}.{key}", n, **limits)
+
+    def color(self, key: str, default: _VEC3) -> _VEC3:
+        node = self.get(key)
+        return default if node is None else _color(node, f"{self.what}.{key}")
+
+
+def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
+    parts = []
+    if lo is not None:
+        parts.append(f"{'>' if lo_open else '>='} {lo:g}")
+    if hi is not None:
+        parts.append(f"{'<' if hi_open else '<='} {hi:g}")
+    return " and ".join(parts)
+
+
+def _number(node: YNode, what: str, lo: float | None = None, hi: float | None = None, lo_open: bool = False,
+            hi_open: bool = False, unit: str = "") -> float:
+    v = node.value
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or node.quoted:
+        raise CustomLitError(f"{what} must be a number, got {_describe(node)}", node.pos)
+    x = float(v)
+    if not math.isfinite(x):
+        raise CustomLitError(f"{what} must be a finite number, got {v}", node.pos)
+    too_low = lo is not None and (x <= lo if lo_open else x < lo)
+    too_high = hi is not None and (x >= hi if hi_open else x > hi)
+    bad = too_low or too_high
+    if bad:
+        raise CustomLitError(f"{what} is out of range: {v:g}{unit}", node.pos,
+                             f"it must be {_range_text(lo, hi, lo_open, hi_open)}{unit}")
+    return x
+
+
+def _integer(node: YNode, what: str, lo: int | None = None, hi: int | None = None,
+             choices: tuple[int, ...] | None = None, power_of_two: bool = False) -> int:
+    v = node.value
+    if isinstance(v, bool) or not isinstance(v, int) or node.quoted:
+        if isinstance(v, float) and not node.quoted and v.is_integer():
+            v = int(v)
+        else:
+            raise CustomLitError(f"{what} must be a whole number, got {_describe(node)}", node.pos)
+    if choices is not None and v not in choices:
+        raise CustomLitError(f"{what} must be one of {', '.join(map(str, choices))}, got {v}", node.pos)
+    if (lo is not None and v < lo) or (hi is not None and v > hi):
+        raise CustomLitError(f"{what} is out of range: {v}", node.pos,
+                             f"it must be {_range_text(lo, hi, False, False)}")
+    if power_of_two and v & (v - 1):
+        lower = 1 << (v.bit_length() - 1)
+        raise CustomLitError(f"{what} must be a power of two, got {v}", node.pos,
+                             f"try {lower} or {lower * 2}")
+    return int(v)
+
+
+def _boolean(node: YNode, what: str) -> bool:
+    if not isinstance(node.value, bool) or node.quoted:
+        raise CustomLitError(f"{what} must be true or false, got {_describe(node)}", node.pos)
+    return node.value
+
+
+def _string(node: YNode, what: str) -> str:
+    if not isinstance(node.value, str):
+        raise CustomLitError(f"{what} must be a string, got {_describe(node)}", node.pos)
+    return node.value
+
+
+def _choice(node: YNode, what: str, choices: tuple[str, ...]) -> str:
+    v = node.value
+    if isinstance(v, bool) and not node.quoted:
+        # YAML 1.1 reads off/no/false as False and on/yes/true as True.
+        if not v and "off" in choices:
+            return "off"
+        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {_describe(node)}", node.pos,
+                             "'on' is ambiguous here: say which one" if "off" in choices else None)
+    if not isinstance(v, str):
+        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {_describe(node)}", node.pos)
+    if v not in choices:
+        hint = did_you_mean(v, choices) or f"expected one of: {', '.join(choices)}"
+        raise CustomLitError(f"unknown {what.rsplit('.', 1)[-1]} '{v}' for {what}", node.pos, hint)
+    return v
+
+
+def _vector(node: YNode, what: str, n: int, lo: float | None = None, hi: float | None = None,
+            nonzero: bool = False, unit: str = "") -> tuple[float, ...]:
+    names = ["x", "y", "z", "w"][:n] if n <= 4 else [f"v{i}" for i in range(n)]
+    shape = "[" + ", ".join(names) + "]"
+    if not node.is_list():
+        raise CustomLitError(f"{what} must be a list of {n} numbers {shape}, got {_describe(node)}", node.pos)
+    items = node.value
+    if len(items) != n:
+        raise CustomLitError(f"{what} must have {n} numbers {shape}, got {len(items)}", node.pos)
+    out = tuple(_number(item, f"{what}[{i}]", lo=lo, hi=hi, unit=unit) for i, item in enumerate(items))
+    if nonzero and math.sqrt(sum(c * c for c in out)) < 1e-6:
+        raise CustomLitError(f"{what} must not be the zero vector", node.pos,
+                             "give a direction, e.g. [0, -1, 0]")
+    return out
+
+
+def _color(node: YNode, what: str) -> _VEC3:
+    if node.is_list() and len(node.value) == 4:
+        raise CustomLitError(f"{what} must have 3 numbers [r, g, b], got 4", node.pos,
+                             "colours here are linear RGB without alpha; use intensity for brightness")
+    if node.is_list() and len(node.value) != 3:
+        raise CustomLitError(f"{what} must have 3 numbers [r, g, b], got {len(node.value)}", node.pos)
+    if not node.is_list():
+        raise CustomLitError(f"{what} must be a colour [r, g, b], got {_describe(node)}", node.pos)
+    return tuple(_number(item, f"{what}[{i}]", lo=0.0) for i, item in enumerate(node.value))  # type: ignore[return-value]
+
+
+def _unit(v: tuple[float, ...]) -> _VEC3:
+    n = math.sqrt(sum(c * c for c in v))
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+# --------------------------------------------------------------------------------------------------
+# Sections
+# --------------------------------------------------------------------------------------------------
+
+_TOP_KEYS = ("customlit_scene", "mesh", "ground", "camera", "lights", "ambient", "environment", "lightmap",
+             "fog", "tonemap", "exposure", "background")
+_OBJECT_KEYS = ("type", "name", "translate", "rotate", "scale")
+
+
+def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> SceneObject:
+    r = _Reader(node, what, at)
+    if ground:
+        type_name = r.choice("type", "plane", tuple(meshes.MESHES)) if r.has("type") else "plane"
+    else:
+        type_name = _choice(r.require("type", "sphere"), f"{what}.type", tuple(meshes.MESHES))
+    params_spec = meshes.mesh_params(type_name)
+    reserved = _OBJECT_KEYS + (("albedo",) if ground else ())
+    r.check_keys(reserved + tuple(params_spec), {"albedo": "is only for the ground"} if not ground else None)
+    params: dict[str, Any] = {}
+    for key, (default, rng) in params_spec.items():
+        pnode = r.get(key)
+        if pnode is None:
+            continue
+        pwhat = f"{what}.{key}"
+        if isinstance(default, bool):
+            params[key] = _boolean(pnode, pwhat)
+        elif isinstance(default, int):
+            params[key] = _integer(pnode, pwhat)
+        else:
+            params[key] = _number(pnode, pwhat)
+        if not isinstance(default, bool) and not rng.contains(params[key]):
+            raise CustomLitError(f"{pwhat} is out of range: {params[key]:g}", pnode.pos,
+                                 f"a {type_name} {key} must be {rng.describe()}")
+    translate = r.vector("translate", (0.0, 0.0, 0.0), 3)
+    rotate = r.vector("rotate", (0.0, 0.0, 0.0), 3, unit=" degrees")
+    snode = r.get("scale")
+    scale: tuple[float, ...] = (1.0, 1.0, 1.0)
+    if snode is not None:
+        if snode.is_list():
+            scale = _vector(snode, f"{what}.scale", 3)
+            for i, c in enumerate(scale):
+                if abs(c) < 1e-9:
+                    raise CustomLitError(f"{what}.scale[{i}] must not be 0", snode.value[i].pos,
+                                         "a zero scale flattens the mesh; use a small positive value")
+        else:
+            s = _number(snode, f"{what}.scale", lo=0.0, lo_open=True)
+            scale = (s, s, s)
+    name = _string(r.get("name"), f"{what}.name") if r.has("name") else ""  # type: ignore[arg-type]
+    albedo = r.color("albedo", (0.5, 0.5, 0.5)) if ground else (0.5, 0.5, 0.5)
+    anode = r.get("albedo")
+    if ground and anode is not None:
+        for i, c in enumerate(albedo):
+            if c > 1.0:
+                raise CustomLitError(f"{what}.albedo[{i}] is out of range: {c:g}", anode.value[i].pos,
+                                     "an albedo must be <= 1 (it is a reflectance)")
+    matrix = meshes.trs_matrix(translate, rotate, scale)  # type: ignore[arg-type]
+    return SceneObject(type_name, params, matrix, name, albedo, node.pos)
+
+
+def _objects(node: YNode, at: SourcePos) -> list[SceneObject]:
+    if node.is_list():
+        if not node.value:
+            raise CustomLitError("mesh is an empty list", node.pos, "give at least one {type: ...} object")
+        return [_object(item, f"mesh[{i}]", ground=False, at=item.pos) for i, item in enumerate(node.value)]
+    if node.is_map():
+        return [_object(node, "mesh", ground=False, at=at)]
+    raise CustomLitError(f"mesh must be a mapping {{type: ...}} or a list of them, got {_describe(node)}",
+                         node.pos, f"mesh types: {', '.join(meshes.MESHES)}")
+
+
+def _camera(node: YNode, at: SourcePos) -> Camera:
+    r = _Reader(node, "camera", at)
+    r.check_keys(("position", "target", "up", "fov", "near", "far"))
+    d = Camera()
+    position = r.vector("position", d.position, 3)
+    target = r.vector("target", d.target, 3)
+    up = r.vector("up", d.up, 3, nonzero=True)
+    fov = r.number("fov", d.fov, lo=0.0, hi=180.0, lo_open=True, hi_open=True, unit=" degrees")
+    near = r.number("near", d.near, lo=0.0, lo_open=True)
+    far = r.number("far", d.far, lo=0.0, lo_open=True)
+    if far <= near:
+        raise CustomLitError(f"camera.far ({far:g}) must be greater than camera.near ({near:g})",
+                             (r.get("far") or r.get("near") or node).pos)
+    view = np.subtract(target, position)
+    if np.linalg.norm(view) < 1e-9:
+        where = (r.get("target") or r.get("position") or node).pos
+        raise CustomLitError("camera.target is the camera position", where, "the camera must look somewhere")
+    if np.linalg.norm(np.cross(view / np.linalg.norm(view), _unit(up))) < 1e-6:
+        raise CustomLitError("camera.up is parallel to the view direction", (r.get("up") or node).pos,
+                             "pick an up vector that is not along target - position, e.g. [0, 0, -1]")
+    return Camera(position, target, _unit(up), fov, near, far)  # type: ignore[arg-type]
+
+
+_LIGHT_COMMON = ("type", "color", "intensity", "shadows", "shadow")
+_LIGHT_KEYS = {
+    "directional": _LIGHT_COMMON + ("direction",),
+    "point": _LIGHT_COMMON + ("position", "range"),
+    "spot": _LIGHT_COMMON + ("position", "direction", "range", "spot_angle", "inner_spot_angle"),
+}
+
+
+def _shadow(node: YNode, what: str, light_type: str, is_main: bool) -> ShadowSettings:
+    r = _Reader(node, what)
+    keys = ["resolution", "depth_bits", "bias", "distance", "strength", "soft_quality"]
+    elsewhere = {}
+    if is_main:
+        keys.append("cascades")
+    else:
+        elsewhere["cascades"] = "applies only to the main light (URP cascades the main light's shadow map)"
+    if light_type == "directional":
+        elsewhere["near_plane"] = "applies only to point and spot lights"
+    else:
+        keys.append("near_plane")
+    r.check_keys(keys, elsewhere)
+    d = ShadowSettings()
+    bias = r.vector("bias", d.bias, 2, lo=0.0, hi=10.0)
+    return ShadowSettings(
+        resolution=r.integer("resolution", d.resolution, lo=128, hi=8192, power_of_two=True),
+        depth_bits=r.integer("depth_bits", d.depth_bits, choices=DEPTH_BITS),
+        bias=(bias[0], bias[1]),
+        distance=r.number("distance", d.distance, lo=0.0, lo_open=True),
+        strength=r.number("strength", d.strength, lo=0.0, hi=1.0),
+        near_plane=r.number("near_plane", d.near_plane, lo=0.0, lo_open=True),
+        cascades=r.integer("cascades", d.cascades, lo=1, hi=4),
+        soft_quality=r.choice("soft_quality", d.soft_quality, SOFT_QUALITIES),
+    )
+
+
+def _light(node: YNode, what: str, is_first_directional: bool) -> Light:
+    r = _Reader(node, what)
+    type_name = _choice(r.require("type", "directional"), f"{what}.type", LIGHT_TYPES)
+    allowed = _LIGHT_KEYS[type_name]
+    elsewhere = {}
+    for keys in _LIGHT_KEYS.values():
+        for k in keys:
+            if k not in allowed and k not in elsewhere:
+                owners = " and ".join(t for t, ks in _LIGHT_KEYS.items() if k in ks)
+                elsewhere[k] = f"does not apply to a {type_name} light (only to {owners} lights)"
+    r.check_keys(allowed, elsewhere)
+    is_main = type_name == "directional" and is_first_directional
+    color = r.color("color", (1.0, 1.0, 1.0))
+    intensity = r.number("intensity", 1.0, lo=0.0)
+    direction = None
+    if type_name in ("directional", "spot"):
+        direction = _unit(_vector(r.require("direction", "[0, -1, 0]"), f"{what}.direction", 3, nonzero=True))
+    position = None
+    if type_name in ("point", "spot"):
+        position = _vector(r.require("position", "[0, 2, 0]"), f"{what}.position", 3)
+    light_range = r.number("range", 10.0, lo=0.0, lo_open=True)
+    spot_angle = r.number("spot_angle", 30.0, lo=1.0, hi=179.0, unit=" degrees")
+    inner = default_inner_spot_angle(spot_angle)
+    inode = r.get("inner_spot_angle")
+    if inode is not None:
+        inner = _number(inode, f"{what}.inner_spot_angle", lo=0.0, unit=" degrees")
+        if inner > spot_angle:
+            raise CustomLitError(
+                f"{what}.inner_spot_angle ({inner:g}) is wider than spot_angle ({spot_angle:g})", inode.pos,
+                "the inner cone must fit inside the outer one")
+    shadows = r.choice("shadows", "off", SHADOW_MODES)
+    if shadows != "off" and type_name == "directional" and not is_main:
+        raise CustomLitError(f"{what} cannot cast shadows: it is not the main light", r.get("shadows").pos,  # type: ignore[union-attr]
+                             "URP shadows only the main (here: first) directional light; use shadows: off")
+    snode = r.get("shadow")
+    shadow = _shadow(snode, f"{what}.shadow", type_name, is_main) if snode is not None else ShadowSettings()
+    return Light(type_name, color, intensity, direction, position, light_range, spot_angle, inner,  # type: ignore[arg-type]
+                 shadows, shadow, node.pos)
+
+
+def _lights(node: YNode) -> list[Light]:
+    if node.value is None:
+        return []
+    if not node.is_list():
+        raise CustomLitError(f"lights must be a list, got {_describe(node)}", node.pos,
+                             "write each light as '- {type: directional, ...}'")
+    out: list[Light] = []
+    seen_directional = False
+    for i, item in enumerate(node.value):
+        light = _light(item, f"lights[{i}]", not seen_directional)
+        seen_directional = seen_directional or light.type == "directional"
+        out.append(light)
+    main = next((lt for lt in out if lt.type == "directional"), None)
+    extra = [lt for lt in out if lt is not main]
+    if len(extra) > MAX_ADDITIONAL_LIGHTS:
+        bad = extra[MAX_ADDITIONAL_LIGHTS]
+        raise CustomLitError(f"too many additional lights: {len(extra)}", bad.pos,
+                             f"URP Forward shades at most {MAX_ADDITIONAL_LIGHTS} additional lights")
+    return out
+
+
+def _ambient(node: YNode, at: SourcePos) -> Ambient:
+    r = _Reader(node, "ambient", at)
+    r.check_keys(("sh", "sky", "equator", "ground", "color", "intensity"))
+    intensity = r.number("intensity", 1.0, lo=0.0)
+    groups = {"sh": ("sh",), "gradient": ("sky", "equator", "ground"), "color": ("color",)}
+    used = [g for g, ks in groups.items() if any(r.has(k) for k in ks)]
+    if len(used) > 1:
+        second = next(k for k in r.keys() if k in groups[used[1]])
+        raise CustomLitError(f"ambient mixes '{used[0]}' and '{used[1]}' sources", r.key_pos(second),
+                             "use one of: sh, a gradient (sky/equator/ground) or color")
+    d = Ambient()
+    if not used:
+        return Ambient(intensity=intensity)
+    if used[0] == "gradient":
+        return Ambient("gradient", r.color("sky", d.sky), r.color("equator", d.equator),
+                       r.color("ground", d.ground), intensity=intensity)
+    if used[0] == "color":
+        return Ambient("color", color=r.color("color", d.color), intensity=intensity)
+    sh = r.get("sh")
+    assert sh is not None
+    if isinstance(sh.value, str):
+        if sh.value != "environment":
+            hint = did_you_mean(sh.value, ["environment"]) or "use sh: environment or a list of 9 [r, g, b]"
+            raise CustomLitError(f"unknown ambient.sh source '{sh.value}'", sh.pos, hint)
+        return Ambient("environment", intensity=intensity)
+    if not sh.is_list() or len(sh.value) != 9:
+        got = f"{len(sh.value)} entries" if sh.is_list() else _describe(sh)
+        raise CustomLitError(f"ambient.sh must be 'environment' or 9 [r, g, b] coefficients, got {got}",
+                             sh.pos)
+    coeffs = tuple(_vector(c, f"ambient.sh[{i}]", 3) for i, c in enumerate(sh.value))
+    return Ambient("coefficients", coefficients=coeffs, intensity=intensity)  # type: ignore[arg-type]
+
+
+def _resolve_file(node: YNode, what: str, base: Path, exts: tuple[str, ...]) -> Path:
+    text = _string(node, what)
+    p = (base / text).resolve() if not Path(text).is_absolute() else Path(text)
+    if p.suffix.lower() not in exts:
+        raise CustomLitError(f"{what} '{text}' has an unsupported extension", node.pos,
+                             f"use one of: {', '.join(exts)}")
+    if not p.is_file():
+        raise CustomLitError(f"{what} '{text}' does not exist", node.pos, f"paths are relative to {base}")
+    return p
+
+
+def _environment(node: YNode, at: SourcePos, base: Path, main: Light | None) -> Environment:
+    r = _Reader(node, "environment", at)
+    type_name = r.choice("type", "procedural", ENVIRONMENT_TYPES)
+    proc = ("sky_top", "sky_horizon", "ground", "sun_size", "sun_intensity", "sun_direction", "sun_color")
+    both = ("type", "intensity")
+    if type_name == "equirect":
+        r.check_keys(both + ("path", "rotation"), {k: "applies only to type: procedural" for k in proc})
+        exts = (".png", ".jpg", ".jpeg", ".npy")
+        path = _resolve_file(r.require("path", "sky.png"), "environment.path", base, exts)
+        return Environment("equirect", intensity=r.number("intensity", 1.0, lo=0.0), path=path,
+                           rotation=r.number("rotation", 0.0, unit=" degrees"))
+    r.check_keys(both + proc, {k: "applies only to type: equirect" for k in ("path", "rotation")})
+    d = Environment()
+    sun_dir = d.sun_direction if main is None or main.direction is None else main.direction
+    sun_col = d.sun_color if main is None else main.color
+    if r.has("sun_direction"):
+        sun_dir = _unit(_vector(r.get("sun_direction"), "environment.sun_direction", 3, nonzero=True))  # type: ignore[arg-type]
+    return Environment(
+        "procedural",
+        sky_top=r.color("sky_top", d.sky_top),
+        sky_horizon=r.color("sky_horizon", d.sky_horizon),
+        ground=r.color("ground", d.ground),
+        sun_size=r.number("sun_size", d.sun_size, lo=0.0, hi=45.0, unit=" degrees"),
+        sun_intensity=r.number("sun_intensity", d.sun_intensity, lo=0.0),
+        sun_direction=_unit(sun_dir),
+        sun_color=r.color("sun_color", sun_col),
+        intensity=r.number("intensity", d.intensity, lo=0.0),
+    )
+
+
+def _lightmap(node: YNode, at: SourcePos, base: Path) -> Lightmap:
+    r = _Reader(node, "lightmap", at)
+    tnode = r.get("type")
+    if tnode is not None and tnode.value == "path":
+        raise CustomLitError("unknown type 'path' for lightmap.type", tnode.pos,
+                             "for a baked lightmap file write type: image and path: <file>")
+    type_name = r.choice("type", "procedural", LIGHTMAP_TYPES)
+    common = ("type", "intensity", "shadowmask", "shadow_mixing", "directional")
+    images = (".png", ".jpg", ".jpeg", ".npy")
+    if type_name == "image":
+        r.check_keys(common + ("path", "shadowmask_path"), {"resolution": "applies only to type: procedural"})
+        path = _resolve_file(r.require("path", "lightmap.png"), "lightmap.path", base, images)
+        smask = r.get("shadowmask_path")
+        smask_path = None if smask is None else _resolve_file(smask, "lightmap.shadowmask_path", base, images)
+        resolution = 0
+    else:
+        r.check_keys(common + ("resolution",),
+                     {k: "applies only to type: image" for k in ("path", "shadowmask_path")})
+        path = smask_path = None
+        resolution = r.integer("resolution", 256, lo=16, hi=4096, power_of_two=True)
+    shadowmask = r.boolean("shadowmask", False)
+    if smask_path is not None and not shadowmask:
+        raise CustomLitError("lightmap.shadowmask_path is given but shadowmask is false",
+                             r.key_pos("shadowmask_path"), "add shadowmask: true")
+    return Lightmap(type_name, path, smask_path, resolution, r.number("intensity", 1.0, lo=0.0), shadowmask,
+                    r.boolean("shadow_mixing", False), r.boolean("directional", False))
+
+
+def _fog(node: YNode, at: SourcePos) -> Fog:
+    r = _Reader(node, "fog", at)
+    mode = r.choice("mode", "linear", FOG_MODES)
+    d = Fog()
+    if mode == "linear":
+        r.check_keys(("mode", "color", "start", "end"), {"density": "applies only to exp and exp2 fog"})
+        start = r.number("start", d.start, lo=0.0)
+        end = r.number("end", d.end, lo=0.0)
+        if end <= start:
+            raise CustomLitError(f"fog.end ({end:g}) must be greater than fog.start ({start:g})",
+                                 (r.get("end") or r.get("start") or node).pos)
+        return Fog(mode, r.color("color", d.color), start, end)
+    r.check_keys(("mode", "color", "density"), {k: "applies only to linear fog" for k in ("start", "end")})
+    return Fog(mode, r.color("color", d.color), density=r.number("density", d.density, lo=0.0, lo_open=True))
+
+
+def _background(node: YNode) -> _VEC3 | str:
+    if isinstance(node.value, str):
+        if node.value != "environment":
+            hint = did_you_mean(node.value, ["environment"]) or "use environment or a colour [r, g, b]"
+            raise CustomLitError(f"unknown background '{node.value}'", node.pos, hint)
+        return "environment"
+    return _color(node, "background")
+
+
+# --------------------------------------------------------------------------------------------------
+# Entry point
+# --------------------------------------------------------------------------------------------------
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Load and validate a scene file. Raises :class:`CustomLitError` with a position on any problem."""
+    path = str(path)
+    root = load_yaml(path)
+    return scene_from_yaml(root, path)
+
+
+def scene_from_yaml(root: YNode, path: str) -> Scene:
+    """Validate an already-parsed scene (``load_yaml`` / ``load_yaml_text``)."""
+    if not root.is_map():
+        raise CustomLitError(f"a scene must be a mapping of keys, got {_describe(root)}", root.pos,
+                             "start the file with 'customlit_scene: 1'")
+    r = _Reader(root, "the scene")
+    version = root.get("customlit_scene")
+    if version is None:
+        raise CustomLitError("not a customlit scene: 'customlit_scene' is missing", root.pos,
+                             f"start the file with 'customlit_scene: {SCENE_VERSION}'")
+    r.check_keys(_TOP_KEYS)
+    v = _integer(version, "customlit_scene")
+    if v != SCENE_VERSION:
+        raise CustomLitError(f"unsupported scene format version {v}", version.pos,
+                             f"this customlit reads version {SCENE_VERSION}")
+    base = Path(path).resolve().parent
+    objects = _objects(r.require("mesh", "{type: sphere}"), r.key_pos("mesh"))
+    ground = None
+    gnode = r.get("ground")
+    if gnode is not None and gnode.value is not None and gnode.value is not False:
+        ground = _object(gnode, "ground", ground=True, at=r.key_pos("ground"))
+    camera = _camera(r.get("camera"), r.key_pos("camera")) if r.has("camera") else Camera()  # type: ignore[arg-type]
+    lights = _lights(r.get("lights")) if r.has("lights") else []  # type: ignore[arg-type]
+    main = next((lt for lt in lights if lt.type == "directional"), None)
+    ambient = _ambient(r.get("ambient"), r.key_pos("ambient")) if r.has("ambient") else Ambient()  # type: ignore[arg-type]
+    environment = Environment()
+    if main is not None and main.direction is not None:
+        environment = Environment(sun_direction=main.direction, sun_color=main.color)
+    if r.has("environment"):
+        environment = _environment(r.get("environment"), r.key_pos("environment"), base, main)  # type: ignore[arg-type]
+    lightmap = _lightmap(r.get("lightmap"), r.key_pos("lightmap"), base) if r.has("lightmap") else None  # type: ignore[arg-type]
+    fog = _fog(r.get("fog"), r.key_pos("fog")) if r.has("fog") else None  # type: ignore[arg-type]
+    tonemap = r.choice("tonemap", "aces", TONEMAPS)
+    exposure = r.number("exposure", 1.0, lo=0.0, lo_open=True)
+    bnode = r.get("background")
+    background = _background(bnode) if bnode is not None else "environment"
+    return Scene(path, objects, ground, camera, lights, ambient, environment, lightmap, fog, tonemap,
+                 exposure, background)
+
+
+def bundled_scenes(folder: str | Path | None = None) -> list[Path]:
+    """The ``scenes/*.yaml`` files shipped with the project (sorted), for tests and the CLI."""
+    root = Path(folder) if folder is not None else Path(__file__).resolve().parents[3] / "scenes"
+    return sorted(root.glob("*.yaml"))
