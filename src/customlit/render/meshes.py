@@ -270,23 +270,34 @@ def estimate_curvature(positions: np.ndarray, normals: np.ndarray, indices: np.n
     Each edge ``ij`` gives the normal curvature ``(n_i - n_j).(p_i - p_j) / |p_i - p_j|^2`` along
     its direction (exact, ``1/R``, on a sphere); averaging over a vertex's edges approximates the
     mean curvature. It needs only smooth vertex normals, so it behaves at poles and seams where a
-    parametric second-derivative formula would not.
+    parametric second-derivative formula would not. Coincident vertices with the same normal
+    (a pole's fan of copies, a UV seam) are pooled first, so a pole sees edges in every direction
+    rather than the one or two of its own copy; the two faces of a double-sided sheet (opposite
+    normals) stay apart.
     """
     p = np.asarray(positions, dtype=np.float64)
     n = np.asarray(normals, dtype=np.float64)
     tri = np.asarray(indices, dtype=np.int64)
+    scale = float(np.ptp(p, axis=0).max()) if len(p) else 1.0
+    key = np.concatenate([np.round(p / max(scale, 1e-30) * 1e6), np.round(n * 8.0)], axis=1)
+    _, weld = np.unique(key, axis=0, return_inverse=True)
+    weld = weld.ravel()
     edges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
     edges = np.unique(np.sort(edges, axis=1), axis=0)
     i, j = edges[:, 0], edges[:, 1]
     dp = p[i] - p[j]
-    kappa = np.sum((n[i] - n[j]) * dp, axis=1) / np.maximum(np.sum(dp * dp, axis=1), 1e-30)
-    total = np.zeros(len(p))
-    count = np.zeros(len(p))
-    np.add.at(total, i, kappa)
-    np.add.at(total, j, kappa)
-    np.add.at(count, i, 1.0)
-    np.add.at(count, j, 1.0)
-    return total / np.maximum(count, 1.0)
+    d2 = np.sum(dp * dp, axis=1)
+    keep = d2 > 1e-24 * scale * scale
+    i, j, dp, d2 = i[keep], j[keep], dp[keep], d2[keep]
+    kappa = np.sum((n[i] - n[j]) * dp, axis=1) / d2
+    groups = int(weld.max()) + 1 if len(weld) else 0
+    total = np.zeros(groups)
+    count = np.zeros(groups)
+    np.add.at(total, weld[i], kappa)
+    np.add.at(total, weld[j], kappa)
+    np.add.at(count, weld[i], 1.0)
+    np.add.at(count, weld[j], 1.0)
+    return (total / np.maximum(count, 1.0))[weld]
 
 
 def curvature_to_color(kappa_per_metre: np.ndarray) -> np.ndarray:
@@ -498,7 +509,7 @@ def _smoothstep(e0: float, e1: float, x: np.ndarray) -> np.ndarray:
 )
 def ear_shell(height: float = 0.065, width: float = 0.038, cup: float = 0.012, rim_thickness: float = 0.002,
               lobe_thickness: float = 0.005, base_thickness: float = 0.012, segments: int = 96,
-              rings: int = 48) -> Mesh:
+              rings: int = 64) -> Mesh:
     """A thin, closed, cupped ear-like shell for transmission (deep scattering) tests.
 
     The outline is an egg shape ``width`` x ``height`` in XY (narrower at the lobe, -Y), centred on
@@ -517,7 +528,12 @@ def ear_shell(height: float = 0.065, width: float = 0.038, cup: float = 0.012, r
 
     def fields(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, ...]:
         alpha = 2.0 * np.pi * u
-        beta = np.pi * v  # 0 = front pole, pi/2 = rim, pi = back pole
+        # beta: 0 = front pole, pi/2 = rim, pi = back pole, eased with a smoothstep on each side so
+        # the profile is sampled about evenly in both rho (across the face) and zeta (around the
+        # rim) -- uniform beta would leave the centre and the rim edge with one coarse ring each.
+        t = np.where(v <= 0.5, 2.0 * v, 2.0 * v - 1.0)
+        ease = 0.5 * np.pi * t * t * (3.0 - 2.0 * t)
+        beta = np.where(v <= 0.5, ease, 0.5 * np.pi + ease)
         sb, cb = np.sin(beta), np.cos(beta)
         sb = np.where(np.abs(sb) < 1e-12, 0.0, sb)  # sin(pi) != 0 in floats: keep the poles exact
         rho = np.abs(sb) ** e

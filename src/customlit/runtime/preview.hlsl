@@ -762,3 +762,44 @@ half3 SAMPLE_GI(half3 vertexSH, float3 absolutePositionWS, half3 normalWS, half3
 {
     return SampleSH(normalWS);
 }
+
+// ---- Vertex-stage helpers -----------------------------------------------------------------
+float4 ComputeScreenPos(float4 positionCS)
+{
+    float4 o = positionCS * 0.5;
+    return float4(o.x + o.w, o.y * _ProjectionParams.x + o.w, positionCS.z, positionCS.w);
+}
+
+float4 GetShadowCoord(VertexPositionInputs vertexInput)
+{
+    #if defined(_MAIN_LIGHT_SHADOWS_SCREEN)
+    return ComputeScreenPos(vertexInput.positionCS);
+    #else
+    return TransformWorldToShadowCoord(vertexInput.positionWS);
+    #endif
+}
+
+half3 LightingLambert(half3 lightColor, half3 lightDir, half3 normal)
+{
+    half NdotL = saturate(dot(normal, lightDir));
+    return lightColor * NdotL;
+}
+
+half3 VertexLighting(float3 positionWS, half3 normalWS)
+{
+    half3 vertexLightColor = half3(0.0, 0.0, 0.0);
+    #if defined(_ADDITIONAL_LIGHTS_VERTEX)
+    int lightCount = GetAdditionalLightsCount();
+    for (int i = 0; i < MAX_VISIBLE_LIGHTS; i++)
+    {
+        if (i >= lightCount)
+        {
+            break;
+        }
+        Light light = GetAdditionalLight(uint(i), positionWS);
+        half3 lightColor = light.color * light.distanceAttenuation;
+        vertexLightColor += LightingLambert(lightColor, light.direction, normalWS);
+    }
+    #endif
+    return vertexLightColor;
+}

@@ -12,6 +12,20 @@
     #define SAMPLE_TEXTURE2D_LIGHTMAP SAMPLE_TEXTURE2D
 #endif
 
+#if CUSTOMLIT_URP_171_OR_NEWER
+// URP 17.1 LIGHTMAP_BICUBIC_SAMPLING path of SAMPLE_SHADOWMASK. The exact core-RP
+// declaration was not available to the stub's authors; these overloads accept the
+// argument lists URP 17.1 passes (texture, sampler, uv [, slice]).
+float4 SampleLightmapBicubic(TEXTURE2D_PARAM(lightmapTex, lightmapSampler), float2 uv)
+{
+    return SAMPLE_TEXTURE2D(lightmapTex, lightmapSampler, uv);
+}
+float4 SampleLightmapBicubic(TEXTURE2D_ARRAY_PARAM(lightmapTex, lightmapSampler), float2 uv, float slice)
+{
+    return SAMPLE_TEXTURE2D_ARRAY(lightmapTex, lightmapSampler, uv, slice);
+}
+#endif
+
 real3 SHEvalLinearL0L1(real3 N, real4 shAr, real4 shAg, real4 shAb)
 {
     real4 vA = real4(N, 1.0);

@@ -1,0 +1,137 @@
+"""What both targets share: one graph compiled to per-pass surface functions and the library.
+
+The URP target prints this as HLSL into a ``.shader`` and a lighting include; the preview
+target prints it as GLSL programs. Neither re-derives anything from the graph.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+
+from customlit.graph.schema import Graph
+from customlit.ir.build import FEATURE_PROPERTIES, Builder, ResolvedModel, build_ir
+from customlit.ir.passes import optimize, surface_function
+from customlit.ir.values import SurfaceIR
+from customlit.lang import ast as A
+from customlit.lang.checker import Checker
+from customlit.lang.parser import parse_expression
+from customlit.nodes.library import BUILTINS
+
+
+@dataclass(frozen=True)
+class PassSpec:
+    name: str  # ShaderLab pass name
+    light_mode: str
+    template: str  # template stem in templates/urp and templates/glsl
+    ports: tuple[str, ...]  # master ports the pass reads (alpha clipping adds Alpha/AlphaClip)
+    lit: bool = False  # takes the URP light/shadow/GI keywords
+
+
+PASSES = (
+    PassSpec("ForwardLit", "UniversalForwardOnly", "forward", ("*",), lit=True),
+    PassSpec("ShadowCaster", "ShadowCaster", "shadowcaster", ()),
+    PassSpec("DepthOnly", "DepthOnly", "depthonly", ()),
+    PassSpec("DepthNormals", "DepthNormalsOnly", "depthnormals", ("NormalTS",)),
+    PassSpec("Meta", "Meta", "meta", ("BaseColor", "Emission")),
+)
+
+# Library functions graphs and pass glue may call directly (kept even when no model code does).
+PUBLIC_HELPERS = ("CL_UnpackNormalRG", "CL_TangentToWorld", "CL_MicroShadow")
+ENTRY_POINTS = ("CalculateLighting", "CL_ForwardFragment")
+
+
+@dataclass
+class PassSurface:
+    spec: PassSpec
+    function: A.FuncDef  # CL_Surface for this pass, checked
+    custom_functions: list[A.FuncDef]
+    builtins: list[str]
+    uses_normal_ts: bool
+    ir: SurfaceIR
+
+
+@dataclass
+class CompiledGraph:
+    graph: Graph
+    model: ResolvedModel
+    profile: str
+    builder: Builder
+    library: dict[str, A.Module]  # specialised and checked, in dependency order
+    passes: dict[str, PassSurface] = field(default_factory=dict)
+    features: list[str] = field(default_factory=list)  # feature keywords the graph declares
+
+    @property
+    def spec(self):
+        return self.model.spec
+
+    def pass_ports(self, spec: PassSpec) -> list[str]:
+        ports = [p.name for p in self.spec.ports] if spec.ports == ("*",) else \
+            [p for p in spec.ports if self.spec.port(p) is not None]
+        if self.graph.surface.alpha_clip:
+            ports += [p for p in ("Alpha", "AlphaClip") if p not in ports]
+        return ports
+
+    def uniforms(self) -> list[tuple[str, str]]:
+        """(type, name) of every scalar/vector material property, in the cbuffer's order."""
+        from customlit.ir.build import property_type
+
+        out: list[tuple[str, str]] = []
+        for p in sorted(self.graph.properties.values(), key=lambda p: p.name):
+            if p.is_texture:
+                out.append(("float4", p.name + "_TexelSize"))
+                if p.scale_offset:
+                    out.append(("float4", p.name + "_ST"))
+            else:
+                out.append((str(property_type(p.type)), p.name))
+        for kw in self.features:
+            prop = FEATURE_PROPERTIES[kw][0]
+            if prop not in self.graph.properties:
+                out.append(("float", prop))
+        return out
+
+    def textures(self) -> list[str]:
+        return sorted(p.name for p in self.graph.properties.values() if p.is_texture)
+
+
+def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
+    builder, ir = build_ir(graph, profile)
+    model = builder.model
+    cg = CompiledGraph(graph, model, profile, builder, builder.library)
+    cg.features = [k for k in model.spec.feature_keywords if k in graph.keywords]
+    defaults = {}
+    for p in model.spec.ports:
+        e = builder.resolve(parse_expression(p.default, lambda line, col: None))
+        defaults[p.name] = Checker(builder.program).coerce(e, p.type, None, p.name)
+    all_ports = [p.name for p in model.spec.ports]
+    for spec in PASSES:
+        needed = cg.pass_ports(spec)
+        pir = optimize(ir, needed)
+        func = surface_function(pir, all_ports, defaults)
+        checker = Checker(builder.program)
+        for f in pir.functions:
+            checker.program.functions.setdefault(f.name, [])
+        checker.check_function(func)
+        normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
+        cg.passes[spec.name] = PassSurface(spec, func, copy.deepcopy(pir.functions), pir.builtins, normal_ts, pir)
+    return cg
+
+
+def _is_default_normal(e: A.Expr | None) -> bool:
+    from customlit.ir.passes import const_value
+
+    if e is None:
+        return True
+    v = const_value(e)
+    return v is not None and list(v) == [0.0, 0.0, 1.0]
+
+
+def builtin_fields(builtins: list[str]) -> set[str]:
+    """The CustomLitFragment fields the builtins in use read (so glue fills only those)."""
+    fields = set()
+    for b in builtins:
+        text = BUILTINS[b][1]
+        for name in ("uv0", "uv1", "uv2", "uv3", "color", "tangentWS"):
+            if f"IN.{name}" in text or (name == "tangentWS" and "CL_TangentToWorld" in text):
+                fields.add(name)
+    return fields

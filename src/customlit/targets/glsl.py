@@ -1,0 +1,81 @@
+"""The GLSL target: GLSL 330 core vertex/fragment programs for each pass, for the preview
+renderer, the probe and validation. The library (runtime, model, light loop) and the graph's
+surface function are printed by the GLSL dialect; templates/glsl holds only the stage glue."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from customlit.emit.glsl import GLSL
+from customlit.emit.printer import Printer
+from customlit.ir.specialize import prune_items, reachable_functions
+from customlit.lang import ast as A
+from customlit.targets.compile import PASSES, CompiledGraph
+from customlit.targets.templates import environment, template_text
+
+_IDENT = re.compile(r"\b([A-Za-z_][A-Za-z0-9_]*)\s*\(")
+
+
+@dataclass(frozen=True)
+class GLSLProgram:
+    pass_name: str
+    vertex: str
+    fragment: str
+    defines: tuple[str, ...]
+
+
+def _library_modules(cg: CompiledGraph) -> list[A.Module]:
+    # The feature module only declares properties for type checking; GLSL gets the real
+    # uniforms from the graph's property list.
+    return [m for name, m in cg.library.items() if name != "features"]
+
+
+def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str], body: str,
+                source: str) -> str:
+    ps = cg.passes[pass_name]
+    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function])
+    modules = _library_modules(cg) + [surface_mod]
+    roots = set(_IDENT.findall(body))
+    keep = reachable_functions(modules, roots)
+    p = Printer(GLSL())
+    parts: list[str] = []
+    for m in modules:
+        lines = p.items(prune_items(m.items, keep))
+        if lines:
+            parts.append(f"// ---- {m.name} ----")
+            parts.extend(lines)
+            parts.append("")
+    uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
+    uniforms += [f"uniform sampler2D {t};" for t in cg.textures()]
+    # Material uniforms go before the library: the light loop reads feature properties.
+    library = "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "", *p.helper_text(),
+                         *parts])
+    env = environment()
+    return env.get_template("glsl/program.j2").render(
+        pass_name=pass_name, stage=stage, source=source, defines=defines,
+        urp_defines=template_text("glsl/urp_defines.glsl"), library=library, body=body).rstrip() + "\n"
+
+
+def _ty(name: str):
+    from customlit.lang.types import parse_type_name
+
+    return parse_type_name(name)
+
+
+def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None) -> dict[str, GLSLProgram]:
+    """One program per pass. ``keywords``: pass name -> keywords defined in that variant."""
+    env = environment()
+    out: dict[str, GLSLProgram] = {}
+    for spec in PASSES:
+        ps = cg.passes[spec.name]
+        defines = sorted((keywords or {}).get(spec.name, set()))
+        if ps.uses_normal_ts:
+            defines.append("CL_NORMAL_TS")
+        ctx = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": ps.uses_normal_ts}
+        vbody = env.get_template(f"glsl/{spec.template}.vert.j2").render(**ctx)
+        fbody = env.get_template(f"glsl/{spec.template}.frag.j2").render(**ctx)
+        src = cg.graph.path
+        out[spec.name] = GLSLProgram(spec.name, print_stage(cg, spec.name, "vertex", defines, vbody, src),
+                                     print_stage(cg, spec.name, "fragment", defines, fbody, src), tuple(defines))
+    return out
