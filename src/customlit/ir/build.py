@@ -176,6 +176,7 @@ class Builder:
         self.builtins_used: set[str] = set()
         self.functions: dict[str, tuple[A.FuncDef, str]] = {}
         self.samplers: dict[str, dict] = {}
+        self.inline_samplers: set[str] = set()
         self.taken_names: set[str] = set(BUILTINS) | set(graph.properties) | {"IN", "surface"}
 
     # Scope ----------------------------------------------------------------------------------
@@ -369,7 +370,11 @@ class Builder:
             raise CustomLitError(f"texture '{tex}' is sampled with two sampler states ({prev} and {sampler})",
                                  node.params["sampler"].pos if "sampler" in node.params else node.pos,
                                  "use one sampler state per texture")
-        samp = "sampler" + tex
+        # An explicit state uses one of Unity's inline sampler names (sampler_linear_clamp, ...).
+        samp = "sampler" + tex if "sampler" not in node.params else f"sampler_{sampler['filter']}_{sampler['wrap']}"
+        self.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), "texture", writable=False))
+        if "sampler" in node.params:
+            self.inline_samplers.add(samp)
         uv = "uv"
         if "lod" in node.params:
             from customlit.graph.loader import edge_from

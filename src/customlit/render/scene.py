@@ -28,7 +28,7 @@ Format (``customlit_scene: 1``; every key except ``customlit_scene`` and ``mesh`
     exposure: 1.0
     background: environment                # or [r, g, b]
 
-See ``docs`` in the module's dataclasses for each key's meaning, default and range.
+Each dataclass below documents its keys: meaning, default and range.
 
 Coordinates are right-handed, +Y up, metres (a Unity scene is the mirror image in Z). Light
 ``direction`` is the direction the light *travels* (Unity's ``transform.forward``); URP's
@@ -207,7 +207,7 @@ class Light:
     def urp_attenuation(self) -> tuple[float, float, float, float]:
         """URP's ``_AdditionalLightsAttenuation`` vector for this light.
 
-        ``x = 1 / range^2`` and ``y = -range^2 / (0.36 range^2 - range^2)`` drive the smooth distance
+        ``x = 1 / range^2`` and ``y = -range^2 / (0.64 range^2 - range^2)`` drive the smooth distance
         fade (``LightUtils.GetPunctualLightDistanceAttenuation``); ``z = 1 / max(cos(inner/2) -
         cos(outer/2), 0.001)`` and ``w = -cos(outer/2) * z`` the spot cone
         (``GetSpotAngleAttenuation``). A directional light gets ``(0, 1, 0, 1)`` (no falloff).
@@ -405,7 +405,7 @@ def _describe(node: YNode) -> str:
     if v is None:
         return "nothing (null)"
     if isinstance(v, bool):
-        return "a boolean (YAML reads yes/no/on/off as booleans)" if not node.quoted else f"'{v}'"
+        return "true (YAML reads on/yes/true as true)" if v else "false (YAML reads off/no/false as false)"
     if isinstance(v, (int, float)):
         return f"the number {v}"
     return f"the string '{v}'"
@@ -545,8 +545,9 @@ def _choice(node: YNode, what: str, choices: tuple[str, ...]) -> str:
         # YAML 1.1 reads off/no/false as False and on/yes/true as True.
         if not v and "off" in choices:
             return "off"
+        others = [c for c in choices if c != "off"]
         raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {_describe(node)}", node.pos,
-                             "'on' is ambiguous here: say which one" if "off" in choices else None)
+                             f"say which: {' or '.join(others)}" if "off" in choices else None)
     if not isinstance(v, str):
         raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {_describe(node)}", node.pos)
     if v not in choices:
@@ -641,7 +642,7 @@ def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> Sc
         for i, c in enumerate(albedo):
             if c > 1.0:
                 raise CustomLitError(f"{what}.albedo[{i}] is out of range: {c:g}", anode.value[i].pos,
-                                     "an albedo must be <= 1 (it is a reflectance)")
+                                     "an albedo is a reflectance: at most 1")
     matrix = meshes.trs_matrix(translate, rotate, scale)  # type: ignore[arg-type]
     return SceneObject(type_name, params, matrix, name, albedo, node.pos)
 

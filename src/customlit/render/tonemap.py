@@ -59,7 +59,9 @@ def aces(x: np.ndarray) -> np.ndarray:
     dim-surround gamma, the ODT desaturation and the D60 -> D65, AP1 -> Rec.709 conversion. Chosen
     over Narkowicz's one-line fit because preview images are compared with Unity's, and the two
     differ visibly in saturated colours and in white (URP's curve tops out near 0.95, not 1).
-    The result is clipped to [0, 1], as the UNORM back buffer does.
+    The result is clipped to [0, 1], as the UNORM back buffer does. It is monotonic on grey ramps;
+    like URP's, pure primaries far past white (blue > ~25, red > ~40) drift down by < 0.5 % as their
+    hue shifts, and near-black greys carry a < 2e-4 tint from the xyY clamp.
     """
     rgb = np.asarray(x, dtype=np.float64)
     shape = rgb.shape
@@ -182,7 +184,7 @@ def to_png(hdr: np.ndarray, path: str | Path, tonemap: str = "aces", exposure: f
     """Tone map ``hdr`` (linear, ``(h, w, 3)``, row 0 at the top), encode sRGB, write an 8-bit PNG."""
     from PIL import Image
 
-    return _save_atomic(Image.fromarray(apply_tonemap(hdr, tonemap, exposure), mode="RGB"), path)
+    return _save_atomic(Image.fromarray(apply_tonemap(hdr, tonemap, exposure)), path)
 
 
 def _as_rgb8(img: object, tonemap: str, exposure: float) -> np.ndarray:
@@ -235,10 +237,11 @@ def contact_sheet(images: Sequence[object], labels: Sequence[str], columns: int,
         x0 = gap + (k % cols) * (tw + gap)
         y0 = gap + (k // cols) * (th + label_h + gap)
         draw.rectangle([x0 - 1, y0 - 1, x0 + tw, y0 + th], outline=(52, 54, 60), fill=(32, 33, 38))
-        im = Image.fromarray(arr, mode="RGB")
+        im = Image.fromarray(np.ascontiguousarray(arr, dtype=np.uint8))
         if tile is not None and (im.width != tw or im.height != th):
             scale = min(tw / im.width, th / im.height)
-            im = im.resize((max(1, round(im.width * scale)), max(1, round(im.height * scale))), Image.LANCZOS)
+            size = (max(1, round(im.width * scale)), max(1, round(im.height * scale)))
+            im = im.resize(size, Image.Resampling.LANCZOS)
         sheet.paste(im, (x0 + (tw - im.width) // 2, y0 + (th - im.height) // 2))
         text = str(label)
         if draw.textlength(text, font=font) > tw:

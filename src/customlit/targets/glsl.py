@@ -33,6 +33,19 @@ def _library_modules(cg: CompiledGraph) -> list[A.Module]:
 
 def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str], body: str,
                 source: str) -> str:
+    """The whole stage. The library text does not depend on the defines, so it is printed once
+    per pass and stage and cached on the compiled graph (a check prints dozens of variants)."""
+    key = (pass_name, stage, body)
+    cache = cg.__dict__.setdefault("_glsl_cache", {})
+    if key not in cache:
+        cache[key] = _library_text(cg, pass_name, body)
+    env = environment()
+    return env.get_template("glsl/program.j2").render(
+        pass_name=pass_name, stage=stage, source=source, defines=defines,
+        urp_defines=template_text("glsl/urp_defines.glsl"), library=cache[key], body=body).rstrip() + "\n"
+
+
+def _library_text(cg: CompiledGraph, pass_name: str, body: str) -> str:
     ps = cg.passes[pass_name]
     surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function])
     modules = _library_modules(cg) + [surface_mod]
@@ -49,12 +62,8 @@ def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str
     uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
     uniforms += [f"uniform sampler2D {t};" for t in cg.textures()]
     # Material uniforms go before the library: the light loop reads feature properties.
-    library = "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "", *p.helper_text(),
-                         *parts])
-    env = environment()
-    return env.get_template("glsl/program.j2").render(
-        pass_name=pass_name, stage=stage, source=source, defines=defines,
-        urp_defines=template_text("glsl/urp_defines.glsl"), library=library, body=body).rstrip() + "\n"
+    return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "", *p.helper_text(),
+                      *parts])
 
 
 def _ty(name: str):
@@ -63,11 +72,14 @@ def _ty(name: str):
     return parse_type_name(name)
 
 
-def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None) -> dict[str, GLSLProgram]:
+def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None,
+                  only: str | None = None) -> dict[str, GLSLProgram]:
     """One program per pass. ``keywords``: pass name -> keywords defined in that variant."""
     env = environment()
     out: dict[str, GLSLProgram] = {}
     for spec in PASSES:
+        if only is not None and spec.name != only:
+            continue
         ps = cg.passes[spec.name]
         defines = sorted((keywords or {}).get(spec.name, set()))
         if ps.uses_normal_ts:

@@ -7,10 +7,22 @@
 
 #if defined(UNITY_DOTS_INSTANCING_ENABLED) && (!CUSTOMLIT_URP_17_OR_NEWER || !defined(USE_LEGACY_LIGHTMAPS))
     // Lightmaps bound as texture arrays: one extra (slice) argument.
+    #define TEXTURE2D_LIGHTMAP_PARAM TEXTURE2D_ARRAY_PARAM
+    #define TEXTURE2D_LIGHTMAP_ARGS TEXTURE2D_ARRAY_ARGS
     #define SAMPLE_TEXTURE2D_LIGHTMAP SAMPLE_TEXTURE2D_ARRAY
+    #define LIGHTMAP_EXTRA_ARGS float2 uv, float slice
+    #define LIGHTMAP_EXTRA_ARGS_USE uv, slice
 #else
+    #define TEXTURE2D_LIGHTMAP_PARAM TEXTURE2D_PARAM
+    #define TEXTURE2D_LIGHTMAP_ARGS TEXTURE2D_ARGS
     #define SAMPLE_TEXTURE2D_LIGHTMAP SAMPLE_TEXTURE2D
+    #define LIGHTMAP_EXTRA_ARGS float2 uv
+    #define LIGHTMAP_EXTRA_ARGS_USE uv
 #endif
+// Note: URP passes "uv, slice" through one macro argument (LIGHTMAP_EXTRA_ARGS_USE,
+// SHADOWMASK_SAMPLE_EXTRA_ARGS), which only Microsoft-style preprocessors split into
+// two arguments. glslang does not, so the stub samples lightmap arrays through plain
+// functions instead of those macro chains.
 
 #if CUSTOMLIT_URP_171_OR_NEWER
 // URP 17.1 LIGHTMAP_BICUBIC_SAMPLING path of SAMPLE_SHADOWMASK. The exact core-RP

@@ -97,7 +97,11 @@ half3 SampleLightmap(float2 staticLightmapUV, float2 dynamicLightmapUV, half3 no
 {
     half3 diffuseLighting = 0;
 #if defined(LIGHTMAP_ON)
-    diffuseLighting += half3(SAMPLE_TEXTURE2D_LIGHTMAP(LIGHTMAP_NAME, LIGHTMAP_SAMPLER_NAME, LIGHTMAP_SAMPLE_EXTRA_ARGS).rgb);
+    #if defined(UNITY_DOTS_INSTANCING_ENABLED) && (!CUSTOMLIT_URP_17_OR_NEWER || !defined(USE_LEGACY_LIGHTMAPS))
+    diffuseLighting += half3(SAMPLE_TEXTURE2D_ARRAY(LIGHTMAP_NAME, LIGHTMAP_SAMPLER_NAME, staticLightmapUV, unity_LightmapIndex.x).rgb);
+    #else
+    diffuseLighting += half3(SAMPLE_TEXTURE2D(LIGHTMAP_NAME, LIGHTMAP_SAMPLER_NAME, staticLightmapUV).rgb);
+    #endif
 #endif
 #if defined(DYNAMICLIGHTMAP_ON)
     diffuseLighting += half3(SAMPLE_TEXTURE2D(unity_DynamicLightmap, samplerunity_DynamicLightmap, dynamicLightmapUV).rgb);

@@ -40,15 +40,26 @@
 // Note the trailing ';' in every form: URP's macro is a statement, not an expression.
 #if defined(SHADOWS_SHADOWMASK) && defined(LIGHTMAP_ON)
     #if CUSTOMLIT_URP_171_OR_NEWER && defined(LIGHTMAP_BICUBIC_SAMPLING)
-        #define SAMPLE_SHADOWMASK(uv) SampleLightmapBicubic(SHADOWMASK_NAME, SHADOWMASK_SAMPLER_NAME, uv SHADOWMASK_SAMPLE_EXTRA_ARGS);
+        #define SAMPLE_SHADOWMASK(uv) CustomLitStub_SampleShadowMask(uv);
     #else
-        #define SAMPLE_SHADOWMASK(uv) SAMPLE_TEXTURE2D_LIGHTMAP(SHADOWMASK_NAME, SHADOWMASK_SAMPLER_NAME, uv SHADOWMASK_SAMPLE_EXTRA_ARGS);
+        #define SAMPLE_SHADOWMASK(uv) CustomLitStub_SampleShadowMask(uv);
     #endif
 #elif !defined(LIGHTMAP_ON)
     #define SAMPLE_SHADOWMASK(uv) unity_ProbesOcclusion;
 #else
     #define SAMPLE_SHADOWMASK(uv) half4(1, 1, 1, 1);
 #endif
+
+// Stub helper (URP expands SAMPLE_TEXTURE2D_LIGHTMAP / SampleLightmapBicubic here, see
+// EntityLighting.hlsl for why the stub uses a function).
+half4 CustomLitStub_SampleShadowMask(float2 uv)
+{
+#if defined(UNITY_DOTS_INSTANCING_ENABLED) && (!CUSTOMLIT_URP_17_OR_NEWER || !defined(USE_LEGACY_LIGHTMAPS))
+    return half4(SAMPLE_TEXTURE2D_ARRAY(SHADOWMASK_NAME, SHADOWMASK_SAMPLER_NAME, uv, unity_LightmapIndex.x));
+#else
+    return half4(SAMPLE_TEXTURE2D(SHADOWMASK_NAME, SHADOWMASK_SAMPLER_NAME, uv));
+#endif
+}
 
 #define REQUIRES_WORLD_SPACE_POS_INTERPOLATOR
 

@@ -1,0 +1,148 @@
+"""Keywords, passes and variants: which keyword lines each pass declares, how many variants
+they make, what a scene needs, and covering sets to compile when the full product is too big.
+
+A *variant* is the set of keywords defined for one compile. The full forward product is in
+the hundreds of thousands; ``pairwise`` picks variants so that every pair of values of any
+two lines appears together at least once (the classic all-pairs covering array), which is
+what catches the interactions that break real shaders (lightmap x shadowmask, Forward+ x
+light layers) at a few dozen compiles.
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+
+from customlit.targets.urp_profiles import KeywordLine, get_profile, variant_count
+
+# Lines an unlit model does not need: everything about lights, shadows and baked GI.
+LIGHTING_KEYWORDS = frozenset({
+    "_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_MAIN_LIGHT_SHADOWS_SCREEN", "_ADDITIONAL_LIGHTS_VERTEX",
+    "_ADDITIONAL_LIGHTS", "EVALUATE_SH_MIXED", "EVALUATE_SH_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS",
+    "_CLUSTER_LIGHT_LOOP", "_ADDITIONAL_LIGHT_SHADOWS", "_REFLECTION_PROBE_BLENDING",
+    "_REFLECTION_PROBE_BOX_PROJECTION", "_REFLECTION_PROBE_ATLAS", "_SHADOWS_SOFT", "_SHADOWS_SOFT_LOW",
+    "_SHADOWS_SOFT_MEDIUM", "_SHADOWS_SOFT_HIGH", "_SCREEN_SPACE_OCCLUSION", "_LIGHT_COOKIES",
+    "LIGHTMAP_SHADOW_MIXING", "SHADOWS_SHADOWMASK", "DIRLIGHTMAP_COMBINED", "LIGHTMAP_ON", "DYNAMICLIGHTMAP_ON",
+    "USE_LEGACY_LIGHTMAPS", "LIGHTMAP_BICUBIC_SAMPLING", "PROBE_VOLUMES_L1", "PROBE_VOLUMES_L2",
+})
+
+_PASS_ATTR = {"ForwardLit": "forward", "ShadowCaster": "shadow_caster", "DepthOnly": "depth_only",
+              "DepthNormals": "depth_normals", "Meta": "meta"}
+
+
+def material_lines(cg, pass_name: str) -> list[KeywordLine]:
+    """The graph's own keywords as pragma lines (library feature keywords: forward only)."""
+    lines = []
+    for kw in sorted(cg.graph.keywords.values(), key=lambda k: k.name):
+        if kw.name in cg.spec.feature_keywords and pass_name != "ForwardLit":
+            continue
+        stage = None if kw.stage == "all" else kw.stage
+        lines.append(KeywordLine(kw.directive, ("_", kw.name), stage, implicit_off=kw.kind == "shader_feature"))
+    return lines
+
+
+def pass_keyword_lines(cg, pass_name: str, scene_features: set[str] | None = None) -> list[KeywordLine]:
+    """Keyword lines of a pass: URP's for the profile (minus lighting lines for unlit models),
+    then the graph's. With ``scene_features``, each URP line keeps only the values the scene
+    uses, and lines left with only the off value are dropped."""
+    prof = get_profile(cg.profile)
+    lines = list(getattr(prof, _PASS_ATTR[pass_name]).keywords)
+    if not cg.spec.lit:
+        lines = [ln for ln in lines if not (set(ln.values) & LIGHTING_KEYWORDS)]
+    if scene_features is not None:
+        lines = [s for s in (strip_line(ln, scene_features) for ln in lines) if s is not None]
+    return lines + material_lines(cg, pass_name)
+
+
+def strip_line(line: KeywordLine, features: set[str]) -> KeywordLine | None:
+    if not line.declares_keywords:
+        return line
+    values = tuple(v for v in line.values if v == "_" or v in features)
+    if values in ((), ("_",)):
+        return None
+    if line.directive in ("multi_compile_fog", "multi_compile_instancing", "include_with_pragmas") and \
+            values != line.values:
+        # Lines that expand themselves cannot be narrowed: keep the scene's values explicitly.
+        directive = "multi_compile" if line.stage is None else f"multi_compile_{line.stage}"
+        return KeywordLine(directive, values, line.stage)
+    return KeywordLine(line.directive, values, line.stage, line.include, line.expansion, line.implicit_off)
+
+
+def count(lines: list[KeywordLine]) -> int:
+    return variant_count(lines)
+
+
+def _choices(lines: list[KeywordLine]) -> list[tuple[str, ...]]:
+    return [ln.values for ln in lines if ln.declares_keywords]
+
+
+def _variant(choice: list[str]) -> frozenset[str]:
+    return frozenset(v for v in choice if v != "_")
+
+
+def default_variant(lines: list[KeywordLine]) -> list[frozenset[str]]:
+    return [frozenset()]
+
+
+def each_value(lines: list[KeywordLine]) -> list[frozenset[str]]:
+    """Every value of every line at least once (as many variants as the widest line)."""
+    choices = _choices(lines)
+    width = max((len(c) for c in choices), default=1)
+    return [_variant([c[i % len(c)] for c in choices]) for i in range(width)]
+
+
+def pairwise(lines: list[KeywordLine]) -> list[frozenset[str]]:
+    """A deterministic greedy all-pairs covering set (AETG-style)."""
+    choices = _choices(lines)
+    n = len(choices)
+    if n == 0:
+        return [frozenset()]
+    if n == 1:
+        return [_variant([v]) for v in choices[0]]
+    uncovered = {(i, a, j, b) for i, j in combinations(range(n), 2) for a in range(len(choices[i]))
+                 for b in range(len(choices[j]))}
+    out: list[frozenset[str]] = []
+    while uncovered:
+        # Seed with the first uncovered pair, then fill each other line with the value that
+        # covers most new pairs against what is already chosen.
+        i0, a0, j0, b0 = min(uncovered)
+        pick: dict[int, int] = {i0: a0, j0: b0}
+        for k in range(n):
+            if k in pick:
+                continue
+            best, best_gain = 0, -1
+            for v in range(len(choices[k])):
+                gain = sum(1 for m, w in pick.items()
+                           if ((m, w, k, v) if m < k else (k, v, m, w)) in uncovered)
+                if gain > best_gain:
+                    best, best_gain = v, gain
+            pick[k] = best
+        for i, j in combinations(range(n), 2):
+            uncovered.discard((i, pick[i], j, pick[j]))
+        out.append(_variant([choices[k][pick[k]] for k in range(n)]))
+    return out
+
+
+def full_product(lines: list[KeywordLine], limit: int = 4096) -> list[frozenset[str]]:
+    from itertools import product
+
+    total = count(lines)
+    if total > limit:
+        raise ValueError(f"the full product has {total} variants (limit {limit}); use pairwise")
+    return [_variant(list(c)) for c in product(*_choices(lines))]
+
+
+def select(lines: list[KeywordLine], mode: str) -> list[frozenset[str]]:
+    if mode == "default":
+        return default_variant(lines)
+    if mode == "each":
+        return each_value(lines)
+    if mode == "pairwise":
+        return pairwise(lines)
+    if mode == "all":
+        return full_product(lines)
+    raise ValueError(mode)
+
+
+def is_valid(variant: frozenset[str]) -> bool:
+    """Combinations URP never produces and that are not worth compiling."""
+    return not ({"_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP"} <= variant)
