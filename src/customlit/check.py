@@ -128,7 +128,8 @@ def check_graph(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         def run(unit: Unit) -> list[Failure]:
             found = []
             if unit.language == "hlsl":
-                defines = sorted(unit.keywords) + [f"CUSTOMLIT_URP_VERSION={version}"]
+                # Unity defines each enabled keyword as 1 (so URP's own '#define KW 1' agrees).
+                defines = [f"{k}=1" for k in sorted(unit.keywords)] + [f"CUSTOMLIT_URP_VERSION={version}"]
                 for stage, entry in (("vert", "vert"), ("frag", "frag")):
                     err = compile_hlsl_stage(hlsl_files[unit.pass_name], stage, entry, defines, [stub_root(), work],
                                              work)

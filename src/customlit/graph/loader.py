@@ -84,6 +84,8 @@ def _string(node: YNode, what: str) -> str:
 
 def _choice(node: YNode, choices: tuple[str, ...], what: str) -> str:
     v = node.value
+    if isinstance(v, bool):  # YAML 1.1 reads a bare off/on as false/true
+        v = {False: "off", True: "on"}[v]
     if not isinstance(v, str) or v not in choices:
         hint = did_you_mean(str(v), choices) or f"one of: {', '.join(choices)}"
         raise CustomLitError(f"{what} must be one of {', '.join(choices)}, not {v!r}", node.pos, hint)
@@ -108,7 +110,7 @@ def edge_from(node: YNode, what: str) -> Edge:
 def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
     _ident(name, kpos, "property name")
     m = _expect_map(node, f"property '{name}'")
-    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes"),
+    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order"),
                 f"property '{name}'")
     if "type" not in m:
         raise CustomLitError(f"property '{name}' needs a type", node.pos, f"one of: {', '.join(PROPERTY_TYPES)}")
@@ -144,6 +146,10 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
         prop.default = 1.0 if (default is not None and _bool(default, f"default of '{name}'")) else 0.0
         if "keyword" in m:
             prop.keyword = _ident(_string(m["keyword"], "keyword"), m["keyword"].pos, "keyword")
+    if "order" in m:
+        if not isinstance(m["order"].value, int) or isinstance(m["order"].value, bool):
+            raise CustomLitError("order must be an integer (the inspector position)", m["order"].pos)
+        prop.order = m["order"].value
     if "attributes" in m:
         attrs = m["attributes"]
         if not attrs.is_list():

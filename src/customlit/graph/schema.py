@@ -34,6 +34,7 @@ class Property:
     scale_offset: bool = False  # textures: declare NAME_ST tiling/offset
     hdr: bool = False  # colors: [HDR]
     attributes: tuple[str, ...] = ()  # extra inspector attributes, e.g. "NoScaleOffset"
+    order: int = 0  # inspector position; ties sort by name, so YAML key order never matters
 
     @property
     def is_texture(self) -> bool:

@@ -100,7 +100,10 @@ def load_yaml_text(text: str, file: str) -> YNode:
         mark = exc.problem_mark or exc.context_mark
         pos = _pos(file, mark) if mark else SourcePos(file, 1, 1)
         problem = exc.problem or exc.context or "malformed YAML"
-        raise CustomLitError(f"malformed YAML: {problem}", pos) from None
+        hint = None
+        if exc.context and exc.context_mark and exc.problem_mark:
+            hint = f"{exc.context} that starts at {_pos(file, exc.context_mark)}"
+        raise CustomLitError(f"malformed YAML: {problem}", pos, hint) from None
     except yaml.YAMLError as exc:  # pragma: no cover - PyYAML always marks its errors
         raise CustomLitError(f"malformed YAML: {exc}", SourcePos(file, 1, 1)) from None
     finally:

@@ -447,7 +447,8 @@ class Builder:
         inputs = node.params.get("inputs")
         if inputs is not None and not inputs.is_map():
             raise CustomLitError("inputs must map names to values (or to {type, value})", inputs.pos)
-        for pname, pnode in (inputs.value.items() if inputs is not None else []):
+        # Parameters are sorted by name so that the generated code never depends on YAML key order.
+        for pname, pnode in (sorted(inputs.value.items()) if inputs is not None else []):
             ppos = inputs.key_pos[pname]
             if not pname.isidentifier():
                 raise CustomLitError(f"input name '{pname}' is not an identifier", ppos)
@@ -467,7 +468,7 @@ class Builder:
             raise CustomLitError("outputs must map each output name to its type, e.g. {Out: float3}", outputs.pos)
         out_vals: list[Value] = []
         outs = self.node_outputs[node.id]
-        for oname, onode in outputs.value.items():
+        for oname, onode in sorted(outputs.value.items()):
             if not oname.isidentifier():
                 raise CustomLitError(f"output name '{oname}' is not an identifier", outputs.key_pos[oname])
             ty = _type_param(onode)

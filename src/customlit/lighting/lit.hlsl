@@ -69,14 +69,16 @@ half3 CL_EnvironmentBRDF(CL_BRDFData b, half3 indirectDiffuse, half3 indirectSpe
 }
 
 half3 CL_GlobalIllumination(CL_BRDFData b, half3 bakedGI, half occlusion, float3 positionWS, half3 normalWS,
-                            half3 viewDirectionWS)
+                            half3 viewDirectionWS, float2 normalizedScreenSpaceUV)
 {
     half3 reflectVector = reflect(-viewDirectionWS, normalWS);
     half NoV = saturate(dot(normalWS, viewDirectionWS));
     half oneMinusNoV = 1.0 - NoV;
     half fresnelTerm = oneMinusNoV * oneMinusNoV * oneMinusNoV * oneMinusNoV;
     half3 indirectDiffuse = bakedGI;
-    half3 indirectSpecular = GlossyEnvironmentReflection(reflectVector, positionWS, b.perceptualRoughness, 1.0);
+    // The screen-space UV form: the only one that exists under Forward+ (it reads the probe atlas).
+    half3 indirectSpecular = GlossyEnvironmentReflection(reflectVector, positionWS, b.perceptualRoughness, 1.0,
+                                                         normalizedScreenSpaceUV);
     return CL_EnvironmentBRDF(b, indirectDiffuse, indirectSpecular, fresnelTerm) * occlusion;
 }
 
@@ -101,5 +103,5 @@ half3 CL_ModelDirect(CL_ModelData m, CustomLitSurface s, Light light, InputData 
 half3 CL_ModelIndirect(CL_ModelData m, CustomLitSurface s, InputData inputData, half occlusion)
 {
     return CL_GlobalIllumination(m.brdf, inputData.bakedGI, occlusion, inputData.positionWS, inputData.normalWS,
-                                 inputData.viewDirectionWS);
+                                 inputData.viewDirectionWS, inputData.normalizedScreenSpaceUV);
 }

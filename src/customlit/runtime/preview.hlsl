@@ -682,6 +682,13 @@ half3 GlossyEnvironmentReflection(half3 reflectVector, float3 positionWS, half p
     return encodedIrradiance.rgb * unity_SpecCube0_HDR.x * occlusion;
 }
 
+half3 GlossyEnvironmentReflection(half3 reflectVector, float3 positionWS, half perceptualRoughness, half occlusion,
+                                  float2 normalizedScreenSpaceUV)
+{
+    // One probe in the preview: no atlas to index with the screen position.
+    return GlossyEnvironmentReflection(reflectVector, positionWS, perceptualRoughness, occlusion);
+}
+
 half3 GlossyEnvironmentReflection(half3 reflectVector, half perceptualRoughness, half occlusion)
 {
     return GlossyEnvironmentReflection(reflectVector, float3(0.0, 0.0, 0.0), perceptualRoughness, occlusion);

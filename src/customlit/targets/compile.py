@@ -77,9 +77,13 @@ class CompiledGraph:
         from customlit.ir.build import property_type
 
         out: list[tuple[str, str]] = []
+        used = self.referenced_names()
         for p in sorted(self.graph.properties.values(), key=lambda p: p.name):
             if p.is_texture:
-                out.append(("float4", p.name + "_TexelSize"))
+                # Unity fills NAME_ST and NAME_TexelSize only when declared; declare what is read
+                # (and _ST whenever the inspector shows tiling, so materials keep their values).
+                if p.name + "_TexelSize" in used:
+                    out.append(("float4", p.name + "_TexelSize"))
                 if p.scale_offset:
                     out.append(("float4", p.name + "_ST"))
             else:
@@ -89,6 +93,17 @@ class CompiledGraph:
             if prop not in self.graph.properties:
                 out.append(("float", prop))
         return out
+
+    def referenced_names(self) -> set[str]:
+        from customlit.ir.specialize import _stmt_exprs
+        from customlit.ir.values import walk
+
+        names: set[str] = set()
+        for ps in self.passes.values():
+            for f in [ps.function, *ps.custom_functions]:
+                for e in _stmt_exprs(f.body):
+                    names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
+        return names
 
     def textures(self) -> list[str]:
         return sorted(p.name for p in self.graph.properties.values() if p.is_texture)

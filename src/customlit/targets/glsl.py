@@ -4,6 +4,7 @@ surface function are printed by the GLSL dialect; templates/glsl holds only the 
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
 
@@ -84,10 +85,11 @@ def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None
         defines = sorted((keywords or {}).get(spec.name, set()))
         if ps.uses_normal_ts:
             defines.append("CL_NORMAL_TS")
-        ctx = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": ps.uses_normal_ts}
+        ctx = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": ps.uses_normal_ts,
+               "has_emission": cg.spec.port("Emission") is not None}
         vbody = env.get_template(f"glsl/{spec.template}.vert.j2").render(**ctx)
         fbody = env.get_template(f"glsl/{spec.template}.frag.j2").render(**ctx)
-        src = cg.graph.path
+        src = os.path.basename(cg.graph.path)
         out[spec.name] = GLSLProgram(spec.name, print_stage(cg, spec.name, "vertex", defines, vbody, src),
                                      print_stage(cg, spec.name, "fragment", defines, fbody, src), tuple(defines))
     return out

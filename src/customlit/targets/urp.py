@@ -3,6 +3,7 @@ SRP-Batcher cbuffer) and the model's lighting include with ``CalculateLighting``
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 from customlit.emit.hlsl import HLSL
@@ -94,7 +95,8 @@ def property_line(p: Property) -> str:
 def _properties(cg: CompiledGraph) -> list[str]:
     from customlit.ir.build import FEATURE_PROPERTIES
 
-    lines = [property_line(p) for p in cg.graph.properties.values()]
+    props = sorted(cg.graph.properties.values(), key=lambda p: (p.order, p.name))
+    lines = [property_line(p) for p in props]
     for kw in cg.features:
         prop, label, default = FEATURE_PROPERTIES[kw]
         if prop not in cg.graph.properties:
@@ -118,11 +120,11 @@ def _state(cg: CompiledGraph, spec: PassSpec) -> list[str]:
     return [blend, f"ZWrite {'On' if s.zwrite else 'Off'}", f"Cull {cull}"]
 
 
-def _pragmas(cg: CompiledGraph, spec: PassSpec) -> list[str]:
+def _pragmas(cg: CompiledGraph, spec: PassSpec, scene_features: set[str] | None) -> list[str]:
     prof = get_profile(cg.profile)
     pp = getattr(prof, _PASS_PROFILE[spec.name])
     lines = list(pp.pragmas) + ["#pragma vertex vert", "#pragma fragment frag"]
-    for line in pass_keyword_lines(cg, spec.name):
+    for line in pass_keyword_lines(cg, spec.name, scene_features):
         lines.extend(render_line(line, True).splitlines())
     return lines
 
@@ -170,16 +172,17 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
     return "\n".join(("            " + line) if line.strip() else "" for line in text.splitlines())
 
 
-def urp_output(cg: CompiledGraph) -> URPOutput:
+def urp_output(cg: CompiledGraph, scene_features: set[str] | None = None) -> URPOutput:
+    """The shader and include. ``scene_features``: keep only the keyword values a scene uses."""
     env = environment()
     passes = []
     for spec in PASSES:
         passes.append({"name": spec.name, "light_mode": spec.light_mode, "state": _state(cg, spec),
-                       "pragmas": _pragmas(cg, spec), "body": pass_body(cg, spec)})
+                       "pragmas": _pragmas(cg, spec, scene_features), "body": pass_body(cg, spec)})
     s = cg.graph.surface
     transparent = s.blend != "opaque"
     shader = env.get_template("urp/shader.j2").render(
-        source=cg.graph.path.replace("\\", "/"), profile=cg.profile, shader=cg.graph.shader,
+        source=os.path.basename(cg.graph.path), profile=cg.profile, shader=cg.graph.shader,
         properties=_properties(cg), passes=passes,
         render_type="Transparent" if transparent else ("TransparentCutout" if s.alpha_clip else "Opaque"),
         queue="Transparent" if transparent else ("AlphaTest" if s.alpha_clip else "Geometry"),

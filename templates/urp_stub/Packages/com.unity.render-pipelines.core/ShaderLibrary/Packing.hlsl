@@ -63,4 +63,25 @@ float2 PackNormalOctQuadEncode(float3 n)
     return n.xy;
 }
 
+real2 PackNormalOctRectEncode(real3 n)
+{
+    return n.xy * rcp(max(dot(abs(n), 1.0), 1e-6));
+}
+
+real3 UnpackNormalOctRectEncode(real2 f)
+{
+    return normalize(real3(f, 1.0 - abs(f.x) - abs(f.y)));
+}
+
+// Two [0,1] values packed into three 8-bit channels (used for _GBUFFER_NORMALS_OCT).
+float3 PackFloat2To888(float2 f)
+{
+    return float3(f, 0.0);
+}
+
+float2 Unpack888ToFloat2(float3 x)
+{
+    return x.xy;
+}
+
 #endif // CUSTOMLIT_STUB_PACKING_INCLUDED

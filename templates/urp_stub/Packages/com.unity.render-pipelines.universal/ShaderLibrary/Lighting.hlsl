@@ -159,9 +159,27 @@ half4 UniversalFragmentBlinnPhong(InputData inputData, SurfaceData surfaceData)
     return half4(color + surfaceData.emission, surfaceData.alpha);
 }
 
+half4 UniversalFragmentBlinnPhong(InputData inputData, half3 diffuse, half4 specularGloss, half smoothness, half3 emission, half alpha, half3 normalTS)
+{
+    SurfaceData s = (SurfaceData)0;
+    s.albedo = diffuse;
+    s.specular = specularGloss.rgb;
+    s.smoothness = smoothness;
+    s.normalTS = normalTS;
+    s.emission = emission;
+    s.occlusion = 1.0;
+    s.alpha = alpha;
+    return UniversalFragmentBlinnPhong(inputData, s);
+}
+
 half4 UniversalFragmentBakedLit(InputData inputData, SurfaceData surfaceData)
 {
     return half4(inputData.bakedGI * surfaceData.albedo + surfaceData.emission, surfaceData.alpha);
+}
+
+half4 UniversalFragmentBakedLit(InputData inputData, half3 color, half alpha, half3 normalTS)
+{
+    return half4(inputData.bakedGI * color, alpha);
 }
 
 #endif // UNIVERSAL_LIGHTING_INCLUDED

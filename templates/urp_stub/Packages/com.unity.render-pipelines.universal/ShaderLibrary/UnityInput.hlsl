@@ -4,6 +4,8 @@
 #ifndef UNIVERSAL_SHADER_VARIABLES_INCLUDED
 #define UNIVERSAL_SHADER_VARIABLES_INCLUDED
 
+#include "CustomLitStub/Version.hlsl"
+
 // Time (t = time since current level load) values from Unity
 float4 _Time;               // (t/20, t, t*2, t*3)
 float4 _SinTime;            // sin(t/8), sin(t/4), sin(t/2), sin(t)
@@ -61,8 +63,10 @@ float4 unity_RendererBounds_Max;
 float4x4 unity_MatrixPreviousM;
 float4x4 unity_MatrixPreviousMI;
 float4 unity_MotionVectorsParams;
+#if CUSTOMLIT_URP_17_OR_NEWER
 float4 unity_SpriteColor;
 float4 unity_SpriteProps;
+#endif
 CBUFFER_END
 
 // Stub convenience: in Unity this comes from the DOTS instancing data (lightmap

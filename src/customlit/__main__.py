@@ -1,0 +1,3 @@
+from customlit.cli import main
+
+raise SystemExit(main())

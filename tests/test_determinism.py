@@ -1,0 +1,42 @@
+"""The same input gives byte-identical output, whatever the order of keys in the YAML."""
+
+from __future__ import annotations
+
+import yaml
+
+from conftest import GRAPHS
+
+
+def _build(run_cli, graph, out, *extra):
+    code, _, err = run_cli("build", graph, "--out", out, *extra)
+    assert code == 0, err
+    return {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+
+
+def _reverse_keys(obj):
+    if isinstance(obj, dict):
+        return {k: _reverse_keys(obj[k]) for k in reversed(list(obj))}
+    if isinstance(obj, list):
+        return [_reverse_keys(v) for v in obj]
+    return obj
+
+
+def test_two_builds_are_byte_identical(run_cli, tmp_path):
+    for target in ("urp", "glsl"):
+        a = _build(run_cli, GRAPHS[0], tmp_path / f"a_{target}", "--target", target)
+        b = _build(run_cli, GRAPHS[0], tmp_path / f"b_{target}", "--target", target)
+        assert a == b
+
+
+def test_output_does_not_depend_on_yaml_key_order(run_cli, tmp_path):
+    for graph in GRAPHS:
+        data = yaml.safe_load(graph.read_text())
+        shuffled = tmp_path / "shuffled" / graph.name
+        shuffled.parent.mkdir(exist_ok=True)
+        # customlit: 1 must stay first; everything below is reversed, recursively.
+        rest = _reverse_keys({k: v for k, v in data.items() if k != "customlit"})
+        shuffled.write_text(yaml.safe_dump({"customlit": 1, **rest}, sort_keys=False))
+        for target in ("urp", "glsl"):
+            a = _build(run_cli, graph, tmp_path / f"orig_{graph.stem}_{target}", "--target", target)
+            b = _build(run_cli, shuffled, tmp_path / f"shuf_{graph.stem}_{target}", "--target", target)
+            assert a == b, graph.name
