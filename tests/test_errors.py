@@ -43,7 +43,7 @@ CASES = [
                            "  tex: {type: SampleTexture2D, texture: _Tex, uv: b.Out}\n"
                            "  a: {type: OneMinus, In: tex.rg}\n  b: {type: Saturate, In: a}"), 10, 27,
      "reference cycle", None),
-    ("undefined_property", GOOD.replace('BaseColor: "tex.rgb * _BaseColor.rgb"', 'BaseColor: "tex.rgb * _BaseColr.rgb"'),
+    ("undefined_property", GOOD.replace("_BaseColor.rgb\"", "_BaseColr.rgb\""),
      10, 25, "undefined name '_BaseColr'", "did you mean '_BaseColor'?"),
     ("duplicate_id", GOOD.replace("  tex: {type: SampleTexture2D, texture: _Tex}",
                                   "  tex: {type: SampleTexture2D, texture: _Tex}\n  tex: {type: Saturate, In: 1}"),

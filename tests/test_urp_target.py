@@ -60,8 +60,8 @@ def test_exact_pragma_lines_per_profile(profile):
     cg, out = shader(LIT, profile)
     prof = PROFILES[profile]
     for (name, _mode, body), pp in zip(passes(out.shader), prof.passes, strict=True):
-        got = [ln.strip() for ln in body.splitlines() if ln.strip().startswith(("#pragma multi", "#pragma shader",
-                                                                                  "#include_with", "#pragma instancing"))]
+        starts = ("#pragma multi", "#pragma shader", "#include_with", "#pragma instancing")
+        got = [ln.strip() for ln in body.splitlines() if ln.strip().startswith(starts)]
         want = []
         for line in pass_keyword_lines(cg, name):
             want.extend(render_line(line, True).splitlines())

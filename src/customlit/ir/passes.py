@@ -112,8 +112,10 @@ def fold(e: A.Expr) -> A.Expr:
 
 
 def _is_trivial(e: A.Expr) -> bool:
-    """Worth substituting into every user: a constant, or another value's name."""
-    return const_value(e) is not None or (isinstance(e, A.Var) and e.kind in ("value", "builtin"))
+    """Worth substituting into every user: a constant, a name, or a swizzle of a name."""
+    if isinstance(e, A.Member) and e.swizzle:
+        e = e.base
+    return const_value(e) is not None or isinstance(e, A.Var)
 
 
 def _replace_refs(e: A.Expr, subst: dict[str, A.Expr]) -> A.Expr:

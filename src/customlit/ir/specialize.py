@@ -11,8 +11,8 @@ reachable from a target's entry points calls.
 
 from __future__ import annotations
 
-from customlit.lang import ast as A
 from customlit.ir.values import walk
+from customlit.lang import ast as A
 
 
 def _partial(c: A.PPCond, fixed: dict[str, bool]) -> bool | A.PPCond:

@@ -16,7 +16,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from customlit.errors import CustomLitError, SourcePos
 from customlit.lang import ast as A
-from customlit.lang.types import TEXDECL_TYPES, Ty, parse_type_name
+from customlit.lang.types import Ty, parse_type_name
 
 Origin = Callable[[int, int], SourcePos]
 

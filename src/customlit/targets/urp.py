@@ -11,7 +11,14 @@ from customlit.emit.printer import Printer
 from customlit.graph.schema import Property
 from customlit.ir.specialize import prune_items, reachable_functions
 from customlit.lang import ast as A
-from customlit.targets.compile import ENTRY_POINTS, PASSES, PUBLIC_HELPERS, CompiledGraph, PassSpec, builtin_fields
+from customlit.targets.compile import (
+    ENTRY_POINTS,
+    PASSES,
+    PUBLIC_HELPERS,
+    CompiledGraph,
+    PassSpec,
+    builtin_fields,
+)
 from customlit.targets.templates import environment
 from customlit.targets.urp_profiles import get_profile, render_line
 from customlit.variants import pass_keyword_lines

@@ -17,7 +17,9 @@
         #define USE_CLUSTER_LIGHT_LOOP 0
     #endif
     #if USE_CLUSTER_LIGHT_LOOP
+        #if !defined(_ADDITIONAL_LIGHTS) // URP: unconditional '#define _ADDITIONAL_LIGHTS 1' (see below)
         #define _ADDITIONAL_LIGHTS 1
+        #endif
         #undef _ADDITIONAL_LIGHTS_VERTEX
     #endif
     // Stub-internal: 1 when the clustered (Forward+) light loop is compiled.
@@ -25,7 +27,11 @@
 #else
     // URP 14 / 17.0: _FORWARD_PLUS. (_CLUSTER_LIGHT_LOOP means nothing here.)
     #if defined(_FORWARD_PLUS)
+        // URP defines this unconditionally; guarded so that a keyword passed as a bare
+        // -D_ADDITIONAL_LIGHTS (empty in glslang, 1 in Unity) is not a redefinition error.
+        #if !defined(_ADDITIONAL_LIGHTS)
         #define _ADDITIONAL_LIGHTS 1
+        #endif
         #undef _ADDITIONAL_LIGHTS_VERTEX
         #define USE_FORWARD_PLUS 1
     #else

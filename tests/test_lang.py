@@ -1,0 +1,115 @@
+"""The shading subset: parsing, HLSL typing rules, and that GLSL computes what HLSL would."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from customlit.emit.glsl import GLSL
+from customlit.emit.hlsl import HLSL
+from customlit.emit.printer import Printer
+from customlit.errors import CustomLitError
+from customlit.lang.checker import Checker
+from customlit.lang.parser import parse_module
+
+
+def check(src: str):
+    m = parse_module(src, "t.hlsl")
+    Checker().add_module(m)
+    return m
+
+
+def glsl(src: str) -> str:
+    m = check(src)
+    p = Printer(GLSL())
+    body = p.items(m.items)
+    return "\n".join(p.helper_text() + body)
+
+
+def hlsl(src: str) -> str:
+    return "\n".join(Printer(HLSL()).items(check(src).items))
+
+
+def test_implicit_conversions_become_explicit_in_glsl():
+    src = "float3 f(float4 a, int i) { float3 b = a; float s = i; return b * s + 1; }"
+    out = glsl(src)
+    assert "vec3 b = vec3(a);" in out
+    assert "float s = float(i);" in out
+    assert "return b * vec3(s) + vec3(1.0);" in out
+    assert "float3 b = a.xyz;" in hlsl(src)  # truncation printed as a swizzle, no warning
+
+
+def test_dialect_table_names():
+    out = glsl("float4 f(float4 a, float4 b) { return lerp(a, b, 0.5) + frac(a) + rsqrt(b) + saturate(a)"
+               " + atan2(a, b) + fmod(a, b); }")
+    for name in ("mix(", "fract(", "inversesqrt(", "cl_saturate(", "atan(", "cl_fmod("):
+        assert name in out
+    assert "float cl_saturate(float x)" in out  # helpers emitted only when used
+
+
+def test_errors_have_positions():
+    with pytest.raises(CustomLitError) as e:
+        check("float f(float3 v) {\n  float4x4 m = v;\n  return 1; }")
+    assert (e.value.pos.line, e.value.pos.col) == (2, 16)
+    assert "float3, expected float4x4" in e.value.message
+    with pytest.raises(CustomLitError, match="constant bound"):
+        check("float f(float x) { for (int i = 0; i < x; i++) {} return x; }")
+    with pytest.raises(CustomLitError, match="'%' on floats"):
+        check("float f(float x) { return x % 2.0; }")
+    with pytest.raises(CustomLitError, match="LIGHT_LOOP_BEGIN needs a local 'InputData inputData'"):
+        check("struct InputData { float3 positionWS; };\n"
+              "float f() { InputData d; LIGHT_LOOP_BEGIN(2u) LIGHT_LOOP_END return 1; }")
+
+
+def test_preprocessor_blocks_print_in_both_languages():
+    src = ("float f(float x) {\n#if defined(A) && !defined(B)\n x *= 2;\n#elif defined(C)\n x = 3;\n#else\n x = 4;\n"
+           "#endif\n return x; }")
+    for out in (glsl(src), hlsl(src)):
+        assert "#if defined(A) && !defined(B)" in out and "#elif defined(C)" in out and "#else" in out
+
+
+# Semantics executed on the GPU: GLSL output must compute HLSL's results (matrix layout,
+# fmod sign, NaN-safe saturate), checked against numpy doing what HLSL defines.
+KERNEL = """
+float4 run(float4 a, float4 b)
+{
+    float3x3 m = float3x3(a.xyz, b.xyz, float3(1.0, 2.0, 3.0));
+    float3 v = mul(m, float3(1.0, -1.0, 0.5));
+    float3 w = mul(float3(0.25, 0.5, 2.0), m);
+    float r = m[1].z + m[2][0];
+    float fm = fmod(-a.x * 7.0, 2.0);
+    float s = saturate(a.w / 0.0 - a.w / 0.0);
+    return float4(v.x + w.y * 10.0, v.z - w.x, r + fm, s);
+}
+"""
+
+
+def _run_on_gpu(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    from customlit.render.context import gl_context
+
+    ctx = gl_context()
+    body = glsl(KERNEL)
+    vs = "#version 330 core\nin vec2 p; void main() { gl_Position = vec4(p, 0.0, 1.0); }"
+    fs = ("#version 330 core\nuniform vec4 ua; uniform vec4 ub; out vec4 o;\n" + body +
+          "\nvoid main() { o = run(ua, ub); }")
+    prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
+    prog["ua"].value = tuple(map(float, a))
+    prog["ub"].value = tuple(map(float, b))
+    fbo = ctx.simple_framebuffer((1, 1), components=4, dtype="f4")
+    fbo.use()
+    vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
+    ctx.vertex_array(prog, [(vbo, "2f", "p")]).render()
+    return np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4")
+
+
+def test_glsl_matches_hlsl_semantics_on_the_gpu():
+    a = np.array([0.3, -0.7, 1.5, 1.0], dtype=np.float32)
+    b = np.array([2.0, 0.5, -1.25, 0.0], dtype=np.float32)
+    m = np.stack([a[:3], b[:3], np.array([1.0, 2.0, 3.0])])  # HLSL: constructor lists rows
+    v = m @ np.array([1.0, -1.0, 0.5])                         # mul(M, v): column vector
+    w = np.array([0.25, 0.5, 2.0]) @ m                         # mul(v, M): row vector
+    r = m[1, 2] + m[2, 0]                                      # m[i] is row i
+    fm = np.fmod(-a[0] * 7.0, 2.0)                             # HLSL fmod keeps the sign of x
+    want = np.array([v[0] + w[1] * 10.0, v[2] - w[0], r + fm, 0.0])  # saturate(NaN) = 0
+    got = _run_on_gpu(a, b)
+    np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-5)
