@@ -336,8 +336,7 @@ half GetMainLightShadowFade(float3 positionWS)
 {
     float3 camToPixel = positionWS - _WorldSpaceCameraPos;
     float distanceCamToPixel2 = dot(camToPixel, camToPixel);
-    float fade = saturate(distanceCamToPixel2 * _MainLightShadowParams.z + _MainLightShadowParams.w);
-    return fade * fade;
+    return saturate(distanceCamToPixel2 * _MainLightShadowParams.z + _MainLightShadowParams.w);
 }
 
 half GetMainLightShadowStrength()
@@ -422,8 +421,7 @@ half AdditionalLightShadow(int lightIndex, float3 positionWS, half3 lightDirecti
     half shadowFade = 1.0;
     #if defined(_ADDITIONAL_LIGHT_SHADOWS)
     float3 camToPixel = positionWS - _WorldSpaceCameraPos;
-    float fade = saturate(dot(camToPixel, camToPixel) * _AdditionalShadowFadeParams.x + _AdditionalShadowFadeParams.y);
-    shadowFade = fade * fade;
+    shadowFade = saturate(dot(camToPixel, camToPixel) * _AdditionalShadowFadeParams.x + _AdditionalShadowFadeParams.y);
     #endif
     return MixRealtimeAndBakedShadows(realtimeShadow, bakedShadow, shadowFade);
 }

@@ -1,0 +1,706 @@
+"""The preview renderer: a graph under a scene, rendered as URP would, to a linear HDR image.
+
+Passes, in order:
+
+1. shadow maps, drawn with the graph's own ShadowCaster program (caster-side bias exactly as
+   URP's ``ApplyShadowBias``): the main light (orthographic) and shadowed spot/point lights
+   (perspective slices of one atlas, six per point light);
+2. the forward pass, compiled for the variant the scene implies (``Scene.features``), into a
+   float32 target, the environment drawn behind;
+3. tone mapping (URP's ACES or Khronos Neutral) and sRGB encoding (``render.tonemap``).
+
+Everything the runtime reads (matrices, light arrays, SH, shadow parameters, fog) is set here
+with URP's packing, so the numbers in a preview mean what they would in Unity.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from customlit.errors import CustomLitError, SourcePos
+from customlit.graph.loader import load_graph, load_graph_text
+from customlit.render import environment as envmod
+from customlit.render.context import gl_context
+from customlit.render.meshes import Mesh
+from customlit.render.scene import Light, Scene, load_scene
+from customlit.targets.compile import CompiledGraph, compile_graph
+from customlit.targets.glsl import glsl_programs
+
+# Keywords the preview runtime implements; anything else a scene asks for is left off.
+SUPPORTED = frozenset({"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_ADDITIONAL_LIGHTS",
+                       "_ADDITIONAL_LIGHT_SHADOWS", "_SHADOWS_SOFT", "LIGHTMAP_ON", "SHADOWS_SHADOWMASK",
+                       "LIGHTMAP_SHADOW_MIXING", "DIRLIGHTMAP_COMBINED", "FOG_LINEAR", "FOG_EXP", "FOG_EXP2",
+                       "_ADDITIONAL_LIGHTS_VERTEX", "_LIGHT_LAYERS", "_MICRO_SHADOW"})
+ATTRIBUTES = (("positionOS", "3f"), ("normalOS", "3f"), ("tangentOS", "4f"), ("texcoord0", "2f"),
+              ("texcoord1", "2f"), ("color", "4f"))
+CUBE_SIZE = 128
+CUBE_LEVELS = 7
+SHADOW_FADE_BORDER = 0.1  # URP's default fade band: the last 10% of the shadow distance
+
+GROUND_GRAPH = """\
+customlit: 1
+shader: Hidden/CustomLit/PreviewGround
+lighting: {model: lit}
+properties:
+  _BaseColor: {type: color, default: [0.5, 0.5, 0.5, 1]}
+inputs:
+  BaseColor: _BaseColor.rgb
+  Smoothness: 0.2
+"""
+
+UNITY_TEXTURE_DEFAULTS = {
+    "white": (1.0, 1.0, 1.0, 1.0), "black": (0.0, 0.0, 0.0, 0.0), "grey": (0.5, 0.5, 0.5, 0.5),
+    "gray": (0.5, 0.5, 0.5, 0.5), "linearGrey": (0.5, 0.5, 0.5, 0.5), "red": (1.0, 0.0, 0.0, 0.0),
+    # A flat normal for UnpackNormalmapRGorAG (a * r = 0.5, g = 0.5).
+    "bump": (0.5, 0.5, 1.0, 1.0),
+}
+
+
+def _mat_bytes(m: np.ndarray) -> bytes:
+    """A row-major math matrix as GLSL's column-major uniform bytes (the same matrix in GLSL)."""
+    return np.asarray(m, dtype=np.float64).T.astype("f4").tobytes()
+
+
+def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
+    f = target - eye
+    f = f / np.linalg.norm(f)
+    if abs(np.dot(f, up)) > 0.999:
+        up = np.array([1.0, 0.0, 0.0]) if abs(f[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def ortho(half_w: float, half_h: float, near: float, far: float) -> np.ndarray:
+    m = np.eye(4)
+    m[0, 0], m[1, 1] = 1.0 / half_w, 1.0 / half_h
+    m[2, 2] = -2.0 / (far - near)
+    m[2, 3] = -(far + near) / (far - near)
+    return m
+
+
+def perspective(fov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    f = 1.0 / math.tan(math.radians(fov_deg) / 2.0)
+    m = np.zeros((4, 4))
+    m[0, 0], m[1, 1] = f / aspect, f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2.0 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+# Clip space (GL: xyz in [-w, w]) to shadow-texture space ([0, 1]^3), as URP's world-to-shadow.
+TEXTURE_FROM_CLIP = np.array([[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1.0]])
+
+
+@dataclass
+class ShadowMap:
+    texture: object  # moderngl depth texture
+    raw: object  # a second sampler binding without compare mode
+    world_to_shadow: np.ndarray
+    size: tuple[int, int]
+    bias: tuple[float, float]
+
+
+@dataclass
+class Frame:
+    """What one render produced: linear HDR colour (row 0 at the top) and the settings used."""
+
+    hdr: np.ndarray
+    keywords: frozenset[str]
+    main_shadow: ShadowMap | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+def scene_keywords(scene: Scene, overrides: dict[str, bool] | None = None) -> frozenset[str]:
+    kws = {k for k in scene.features() if k in SUPPORTED}
+    for k, on in (overrides or {}).items():
+        (kws.add if on else kws.discard)(k)
+    return frozenset(kws)
+
+
+def parse_variant_args(items: list[str]) -> dict[str, bool]:
+    out = {}
+    for item in items:
+        name, _, value = item.partition("=")
+        if not name or value.lower() not in ("on", "off", "1", "0", "true", "false"):
+            raise CustomLitError(f"--variant takes KEYWORD=on|off, not '{item}'", SourcePos("<command line>", 1, 1))
+        out[name] = value.lower() in ("on", "1", "true")
+    return out
+
+
+class Renderer:
+    """Owns the GL resources for one scene; renders any number of graphs under it."""
+
+    def __init__(self, scene: Scene, size: tuple[int, int] = (512, 512)):
+        self.ctx = gl_context()
+        self.scene = scene
+        self.size = (int(size[0]), int(size[1]))
+        self.meshes = scene.meshes()
+        ground = scene.ground_mesh()
+        self.ground = ground
+        self._vbos: dict[int, tuple[object, object, int]] = {}
+        self._programs: dict[tuple, object] = {}
+        env = scene.environment_model()
+        self.env_faces = envmod.prefiltered_mips(env, CUBE_SIZE, CUBE_LEVELS)
+        self.cube = self._cubemap(self.env_faces)
+        self.sh = self._sh()
+        self.ground_graph = compile_graph(load_graph_text(GROUND_GRAPH, "<preview ground>"), "urp17")
+        self.lightmap, self.shadowmask = self._lightmaps()
+        self.white = self._texture1(UNITY_TEXTURE_DEFAULTS["white"])
+        self._textures: dict[tuple, object] = {}
+
+    # ---- resources -------------------------------------------------------------------------
+    def _texture1(self, rgba) -> object:
+        t = self.ctx.texture((1, 1), 4, np.asarray(rgba, dtype="f4").tobytes(), dtype="f4")
+        return t
+
+    def _cubemap(self, mips) -> object:
+        """A cubemap whose mip m holds the environment prefiltered for URP's roughness of mip m."""
+        ctx = self.ctx
+        size = mips[0].shape[1]
+        cube = ctx.texture_cube((size, size), 3, None, dtype="f4")
+        cube.build_mipmaps(0, len(mips) - 1)
+        for face in range(6):
+            cube.write(face, np.ascontiguousarray(mips[0][face], dtype="f4").tobytes())
+        # moderngl writes only mip 0 of a cube; the prefiltered levels go through GL directly.
+        cube.use(0)
+        for level, faces in enumerate(mips[1:], start=1):
+            for face in range(6):
+                data = np.ascontiguousarray(faces[face], dtype="f4")
+                _gl().glTexSubImage2D(_GL_CUBE_POSITIVE_X + face, level, 0, 0, data.shape[1], data.shape[0],
+                                      _GL_RGB, _GL_FLOAT, data.ctypes.data)
+        cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+        return cube
+
+    def _sh(self) -> dict[str, tuple]:
+        from customlit.reference.sh import pack_unity_sh, project_sh9
+
+        radiance = self.scene.ambient_radiance()
+        coeffs = np.asarray(self.scene.ambient.coefficients) if radiance is None else project_sh9(radiance)
+        return {k: tuple(float(x) for x in v) for k, v in pack_unity_sh(coeffs).items()}
+
+    def _lightmaps(self):
+        lm = self.scene.lightmap
+        if lm is None:
+            return None, None
+        res = lm.resolution
+        if lm.type == "image" and lm.path is not None:
+            from PIL import Image
+
+            from customlit.render.tonemap import srgb_to_linear
+
+            with Image.open(lm.path) as im:
+                light = srgb_to_linear(np.asarray(im.convert("RGB"), dtype=np.float64) / 255.0)
+            mask = np.ones(light.shape[:2] + (4,))
+            if lm.shadowmask_path is not None:
+                with Image.open(lm.shadowmask_path) as im:
+                    mask = np.asarray(im.convert("RGBA"), dtype=np.float64) / 255.0
+            light, mask = light[::-1], mask[::-1]
+        else:
+            light, mask = procedural_lightmap(res, self.sh)
+        light = light * lm.intensity
+        h, w = light.shape[:2]
+        lt = self.ctx.texture((w, h), 3, np.ascontiguousarray(light, dtype="f4").tobytes(), dtype="f4")
+        mt = self.ctx.texture((mask.shape[1], mask.shape[0]), 4, np.ascontiguousarray(mask, dtype="f4").tobytes(),
+                              dtype="f4")
+        return lt, mt
+
+    def texture_for(self, cg: CompiledGraph, name: str) -> object:
+        prop = cg.graph.properties[name]
+        state = cg.builder.samplers.get(name, {"filter": "linear", "wrap": "repeat"})
+        path = getattr(prop, "file", None)
+        key = (path, prop.default, state["filter"], state["wrap"], os.path.dirname(cg.graph.path))
+        if key not in self._textures:
+            if path:
+                tex = load_texture(self.ctx, os.path.join(os.path.dirname(cg.graph.path), path), prop)
+            else:
+                tex = self._texture1(UNITY_TEXTURE_DEFAULTS[prop.default])
+            ctx = self.ctx
+            if state["filter"] == "point":
+                tex.filter = (ctx.NEAREST, ctx.NEAREST)
+            elif state["filter"] == "trilinear" and path:
+                tex.build_mipmaps()
+                tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+            else:
+                tex.filter = (ctx.LINEAR, ctx.LINEAR)
+            tex.repeat_x = tex.repeat_y = state["wrap"] != "clamp"
+            self._textures[key] = tex
+        return self._textures[key]
+
+    def _vao(self, prog, mesh: Mesh):
+        key = id(mesh)
+        if key not in self._vbos:
+            vbo = self.ctx.buffer(np.ascontiguousarray(mesh.interleaved(), dtype="f4").tobytes())
+            ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype="u4").tobytes())
+            self._vbos[key] = (vbo, ibo, mesh.indices.size)
+        vbo, ibo, _count = self._vbos[key]
+        fmt, names = [], []
+        for name, f in ATTRIBUTES:
+            n = int(f[0])
+            if name in prog:
+                fmt.append(f)
+                names.append(name)
+            else:
+                fmt.append(f"{n * 4}x")
+        return self.ctx.vertex_array(prog, [(vbo, " ".join(fmt), *names)], index_buffer=ibo, index_element_size=4)
+
+    def program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]):
+        key = (id(cg), pass_name, keywords)
+        if key not in self._programs:
+            kws = {pass_name: set(keywords)}
+            progs = glsl_programs(cg, kws, only=pass_name)
+            p = progs[pass_name]
+            try:
+                self._programs[key] = self.ctx.program(vertex_shader=p.vertex, fragment_shader=p.fragment)
+            except Exception as exc:  # a driver rejection of generated code is a customlit bug
+                raise RuntimeError(f"the GL driver rejected the {pass_name} program: {exc}") from None
+        return self._programs[key]
+
+    # ---- uniforms --------------------------------------------------------------------------
+    def material_uniforms(self, prog, cg: CompiledGraph, first_unit: int, base_color=None) -> int:
+        unit = first_unit
+        for p in cg.graph.properties.values():
+            if p.is_texture:
+                if p.name in prog:
+                    self.texture_for(cg, p.name).use(unit)
+                    prog[p.name].value = unit
+                    unit += 1
+                if p.name + "_ST" in prog:
+                    prog[p.name + "_ST"].value = (1.0, 1.0, 0.0, 0.0)
+                continue
+            if p.name not in prog:
+                continue
+            v = p.default
+            prog[p.name].value = tuple(float(x) for x in v) if isinstance(v, list) else float(v)
+        if base_color is not None and "_BaseColor" in prog:
+            prog["_BaseColor"].value = (*base_color, 1.0)
+        if "_MicroShadowStrength" in prog and "_MicroShadowStrength" not in cg.graph.properties:
+            prog["_MicroShadowStrength"].value = 1.0
+        return unit
+
+    def frame_uniforms(self, prog, view: np.ndarray, proj: np.ndarray, cam_pos: np.ndarray) -> None:
+        w, h = self.size
+        set_ = _setter(prog)
+        set_("unity_ObjectToWorld", _mat_bytes(np.eye(4)))
+        set_("unity_WorldToObject", _mat_bytes(np.eye(4)))
+        set_("unity_MatrixV", _mat_bytes(view))
+        set_("unity_MatrixVP", _mat_bytes(proj @ view))
+        set_("unity_WorldTransformParams", (0.0, 0.0, 0.0, 1.0))
+        set_("_WorldSpaceCameraPos", tuple(float(x) for x in cam_pos))
+        set_("_ScreenParams", (float(w), float(h), 1.0 + 1.0 / w, 1.0 + 1.0 / h))
+        cam = self.scene.camera
+        set_("_ProjectionParams", (1.0, float(cam.near), float(cam.far), 1.0 / float(cam.far)))
+        set_("_Time", (0.0, 0.0, 0.0, 0.0))
+        set_("unity_LightmapST", (1.0, 1.0, 0.0, 0.0))
+        set_("unity_DynamicLightmapST", (1.0, 1.0, 0.0, 0.0))
+        set_("_MeshRenderingLayer", 1)
+        set_("unity_ProbesOcclusion", (1.0, 1.0, 1.0, 1.0))
+        for k, v in self.sh.items():
+            set_(k, v)
+        set_("unity_SpecCube0_HDR", (1.0, 1.0, 1.0, 1.0))
+        fog = self.scene.fog
+        if fog is not None:
+            if fog.mode == "linear":
+                inv = 1.0 / max(fog.end - fog.start, 1e-4)
+                set_("unity_FogParams", (0.0, 0.0, -inv, fog.end * inv))
+            else:
+                d = fog.density
+                set_("unity_FogParams", (d / math.sqrt(math.log(2)) if fog.mode == "exp2" else d / math.log(2),
+                                         0.0, 0.0, 0.0))
+            set_("unity_FogColor", (*fog.color, 1.0))
+
+    def light_uniforms(self, prog, main_shadow: ShadowMap | None, extra: list[tuple[Light, int]],
+                       atlas: dict | None) -> None:
+        set_ = _setter(prog)
+        main = self.scene.main_light
+        if main is not None:
+            set_("_MainLightPosition", (*[float(x) for x in main.to_light], 0.0))
+            set_("_MainLightColor", (*[float(x) for x in main.radiance], 1.0))
+        else:
+            set_("_MainLightPosition", (0.0, 1.0, 0.0, 0.0))
+            set_("_MainLightColor", (0.0, 0.0, 0.0, 1.0))
+        set_("_MainLightLayerMask", 0xFFFFFFFF)
+        set_("_MainLightOcclusionProbes", (1.0, 0.0, 0.0, 0.0) if self.scene.lightmap is not None else
+             (0.0, 0.0, 0.0, 0.0))
+        if main_shadow is not None:
+            s = main.shadow
+            set_("_MainLightWorldToShadow", _mat_bytes(main_shadow.world_to_shadow))
+            scale, bias = shadow_fade(s.distance)
+            set_("_MainLightShadowParams", (float(s.strength), 1.0 if main.shadows == "soft" else 0.0, scale, bias))
+            w, h = main_shadow.size
+            set_("_MainLightShadowmapSize", (1.0 / w, 1.0 / h, float(w), float(h)))
+        else:
+            set_("_MainLightShadowParams", (0.0, 0.0, 0.0, 1.0))
+        lights = self.scene.additional_lights[:8]
+        set_("_AdditionalLightsCount", len(lights))
+        pos, col, att, spot, occ, masks = [], [], [], [], [], []
+        for lt in lights:
+            if lt.type == "directional":
+                pos.append((*[float(x) for x in lt.to_light], 0.0))
+            else:
+                pos.append((*[float(x) for x in lt.position], 1.0))
+            col.append((*[float(x) for x in lt.radiance], 1.0))
+            att.append(lt.urp_attenuation())
+            d = lt.direction if lt.direction is not None else (0.0, -1.0, 0.0)
+            spot.append((-float(d[0]), -float(d[1]), -float(d[2]), 0.0))
+            occ.append((0.0, 0.0, 0.0, 0.0))
+            masks.append(0xFFFFFFFF)
+        pad = 8 - len(lights)
+        _set_array(prog, "_AdditionalLightsPosition", pos + [(0.0, 0.0, 0.0, 1.0)] * pad)
+        _set_array(prog, "_AdditionalLightsColor", col + [(0.0, 0.0, 0.0, 0.0)] * pad)
+        _set_array(prog, "_AdditionalLightsAttenuation", att + [(0.0, 1.0, 0.0, 1.0)] * pad)
+        _set_array(prog, "_AdditionalLightsSpotDir", spot + [(0.0, 0.0, 1.0, 0.0)] * pad)
+        _set_array(prog, "_AdditionalLightsOcclusionProbes", occ + [(0.0, 0.0, 0.0, 0.0)] * pad)
+        if "_AdditionalLightsLayerMasks" in prog:
+            prog["_AdditionalLightsLayerMasks"].value = masks + [0] * pad
+        params = [(0.0, 0.0, 0.0, -1.0)] * 8
+        mats = [np.eye(4)] * 8
+        if atlas is not None:
+            for i, lt in enumerate(lights):
+                if i in atlas["first"]:
+                    params[i] = (float(lt.shadow.strength), 1.0 if lt.shadows == "soft" else 0.0,
+                                 1.0 if lt.type == "point" else 0.0, float(atlas["first"][i]))
+            for j, m in enumerate(atlas["matrices"][:8]):
+                mats[j] = m
+            scale, bias = shadow_fade(max((lt.shadow.distance for lt in lights), default=10.0))
+            set_("_AdditionalShadowFadeParams", (scale, bias, 0.0, 0.0))
+        _set_array(prog, "_AdditionalShadowParams", params)
+        if "_AdditionalLightsWorldToShadow" in prog:
+            prog["_AdditionalLightsWorldToShadow"].write(b"".join(_mat_bytes(m) for m in mats))
+
+    # ---- passes ----------------------------------------------------------------------------
+    def draw_list(self, cg: CompiledGraph):
+        items = [(cg, m, None) for m in self.meshes]
+        if self.ground is not None:
+            items.append((self.ground_graph, self.ground, self.scene.ground.albedo))
+        return items
+
+    def scene_bounds(self) -> tuple[np.ndarray, float]:
+        pts = np.concatenate([m.positions for m in self.meshes + ([self.ground] if self.ground is not None else [])])
+        lo, hi = pts.min(0), pts.max(0)
+        center = (lo + hi) / 2
+        return center, float(np.linalg.norm(hi - lo) / 2) + 1e-3
+
+    def main_shadow(self, cg: CompiledGraph, keywords: frozenset[str]) -> ShadowMap | None:
+        main = self.scene.main_light
+        if main is None or not main.casts_shadows or not ({"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE"}
+                                                          & keywords):
+            return None
+        s = main.shadow
+        center, radius = self.scene_bounds()
+        to_light = np.asarray(main.to_light)
+        eye = center + to_light * radius * 2.0
+        view = look_at(eye, center, np.array([0.0, 1.0, 0.0]))
+        proj = ortho(radius, radius, radius * 0.5, radius * 3.5)
+        bias = s.urp_shadow_bias(2.0 * radius, main.shadows == "soft")
+        sm = self._render_depth(cg, view, proj, (s.resolution, s.resolution), s.depth_bits, bias, to_light, None,
+                                keywords)
+        sm.world_to_shadow = TEXTURE_FROM_CLIP @ proj @ view
+        return sm
+
+    def additional_shadows(self, cg: CompiledGraph, keywords: frozenset[str]) -> dict | None:
+        if "_ADDITIONAL_LIGHT_SHADOWS" not in keywords:
+            return None
+        lights = self.scene.additional_lights[:8]
+        slices = []  # (light index, view, proj)
+        first: dict[int, int] = {}
+        for i, lt in enumerate(lights):
+            if not lt.casts_shadows or lt.type == "directional":
+                continue
+            first[i] = len(slices)
+            p = np.asarray(lt.position, dtype=np.float64)
+            near = lt.shadow.near_plane
+            if lt.type == "spot":
+                d = np.asarray(lt.direction, dtype=np.float64)
+                slices.append((i, look_at(p, p + d, np.array([0.0, 1.0, 0.0])),
+                               perspective(lt.spot_angle, 1.0, near, lt.range)))
+            else:
+                # Faces in CL_CubeMapFaceID order: +X, -X, +Y, -Y, +Z, -Z (direction light -> pixel).
+                for axis in np.eye(3)[[0, 0, 1, 1, 2, 2]] * np.array([[1], [-1], [1], [-1], [1], [-1]]):
+                    up = np.array([0.0, 1.0, 0.0]) if abs(axis[1]) < 0.5 else np.array([0.0, 0.0, 1.0])
+                    slices.append((i, look_at(p, p + axis, up), perspective(90.0, 1.0, near, lt.range)))
+        if not slices:
+            return None
+        res = max(lights[i].shadow.resolution for i in first) // 2
+        cols = math.ceil(math.sqrt(len(slices)))
+        rows = math.ceil(len(slices) / cols)
+        atlas_size = (res * cols, res * rows)
+        depth = self.ctx.depth_texture(atlas_size)
+        fbo = self.ctx.framebuffer(depth_attachment=depth)
+        fbo.use()
+        fbo.clear(depth=1.0)
+        mats = []
+        prev_viewport = self.ctx.viewport
+        for k, (i, view, proj) in enumerate(slices):
+            cx, cy = k % cols, k // cols
+            self.ctx.viewport = (cx * res, cy * res, res, res)
+            lt = lights[i]
+            frustum = math.tan(math.radians(lt.spot_angle if lt.type == "spot" else 90.0) / 2) * lt.range
+            bias = lt.shadow.urp_shadow_bias(frustum, lt.shadows == "soft", lt.type)
+            self._draw_casters(cg, view, proj, bias, None, np.asarray(lt.position, dtype=np.float64), keywords)
+            tile = np.array([[cols and 1.0 / cols, 0, 0, cx / cols], [0, 1.0 / rows, 0, cy / rows], [0, 0, 1, 0],
+                             [0, 0, 0, 1]])
+            mats.append(tile @ TEXTURE_FROM_CLIP @ proj @ view)
+        self.ctx.viewport = prev_viewport
+        depth.compare_func = "<="
+        depth.filter = (self.ctx.LINEAR, self.ctx.LINEAR)
+        return {"texture": depth, "first": first, "matrices": mats, "fbo": fbo}
+
+    def _draw_casters(self, cg, view, proj, bias, to_light, light_pos, keywords):
+        ctx = self.ctx
+        ctx.enable(ctx.DEPTH_TEST)
+        ctx.disable(ctx.CULL_FACE)
+        pass_kws = frozenset({"_CASTING_PUNCTUAL_LIGHT_SHADOW"} if light_pos is not None else set())
+        for g, mesh, albedo in self.draw_list(cg):
+            prog = self.program(g, "ShadowCaster", pass_kws)
+            set_ = _setter(prog)
+            self.frame_uniforms(prog, view, proj, np.zeros(3))
+            self.material_uniforms(prog, g, 0, albedo)
+            set_("_ShadowBias", (float(bias[0]), float(bias[1]), 0.0, 0.0))
+            if to_light is not None:
+                set_("_LightDirection", tuple(float(x) for x in to_light))
+            if light_pos is not None:
+                set_("_LightPosition", tuple(float(x) for x in light_pos))
+            self._vao(prog, mesh).render()
+
+    def _render_depth(self, cg, view, proj, size, bits, bias, to_light, light_pos, keywords) -> ShadowMap:
+        ctx = self.ctx
+        depth = ctx.depth_texture(size)  # moderngl picks a 24/32-bit float depth format
+        fbo = ctx.framebuffer(depth_attachment=depth)
+        fbo.use()
+        fbo.clear(depth=1.0)
+        ctx.viewport = (0, 0, *size)
+        self._draw_casters(cg, view, proj, bias, to_light, light_pos, keywords)
+        if bits == 16:
+            # Emulate a 16-bit depth buffer by quantising what was rendered (unorm16).
+            data = np.frombuffer(depth.read(), dtype="f4")
+            data = np.round(data * 65535.0) / 65535.0
+            depth.write(data.astype("f4").tobytes())
+        raw = ctx.texture(size, 1, depth.read(), dtype="f4")
+        raw.filter = (ctx.NEAREST, ctx.NEAREST)
+        depth.compare_func = "<="
+        depth.filter = (ctx.LINEAR, ctx.LINEAR)
+        depth.repeat_x = depth.repeat_y = False
+        fbo.release()
+        return ShadowMap(depth, raw, np.eye(4), size, bias)
+
+    def render(self, cg: CompiledGraph, keywords: frozenset[str]) -> Frame:
+        import time
+
+        ctx = self.ctx
+        t0 = time.perf_counter()
+        main_sm = self.main_shadow(cg, keywords)
+        atlas = self.additional_shadows(cg, keywords)
+        t1 = time.perf_counter()
+        w, h = self.size
+        color = ctx.texture((w, h), 4, dtype="f4")
+        depth = ctx.depth_renderbuffer((w, h))
+        fbo = ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+        fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        cam = self.scene.camera
+        view = np.asarray(cam.view_matrix(), dtype=np.float64)
+        proj = np.asarray(cam.projection_matrix(w / h), dtype=np.float64)
+        self._background(view, proj)
+        ctx.enable(ctx.DEPTH_TEST)
+        ctx.enable(ctx.CULL_FACE) if cg.graph.surface.cull == "back" else ctx.disable(ctx.CULL_FACE)
+        for g, mesh, albedo in self.draw_list(cg):
+            prog = self.program(g, "ForwardLit", keywords | frozenset(k for k in g.features))
+            self.frame_uniforms(prog, view, proj, np.asarray(cam.position, dtype=np.float64))
+            self.light_uniforms(prog, main_sm, [], atlas)
+            unit = self.material_uniforms(prog, g, 0, albedo)
+            unit = self._bind(prog, "unity_SpecCube0", self.cube, unit)
+            if main_sm is not None:
+                unit = self._bind(prog, "_MainLightShadowmapTexture", main_sm.texture, unit)
+                unit = self._bind(prog, "_MainLightShadowmapTexture_Raw", main_sm.raw, unit)
+            if atlas is not None:
+                unit = self._bind(prog, "_AdditionalLightsShadowmapTexture", atlas["texture"], unit)
+            if self.lightmap is not None:
+                unit = self._bind(prog, "unity_Lightmap", self.lightmap, unit)
+                unit = self._bind(prog, "unity_ShadowMask", self.shadowmask, unit)
+            self._vao(prog, mesh).render()
+        ctx.disable(ctx.CULL_FACE)
+        ctx.finish()
+        t2 = time.perf_counter()
+        img = np.frombuffer(color.read(), dtype=np.float32).reshape(h, w, 4)[::-1, :, :3].copy()
+        fbo.release()
+        color.release()
+        depth.release()
+        if atlas is not None:
+            atlas["fbo"].release()
+            atlas["texture"].release()
+        return Frame(img, keywords, main_sm, {"shadows": t1 - t0, "forward": t2 - t1,
+                                              "readback": time.perf_counter() - t2})
+
+    def _bind(self, prog, name: str, tex, unit: int) -> int:
+        if name in prog:
+            tex.use(unit)
+            prog[name].value = unit
+            return unit + 1
+        return unit
+
+    def _background(self, view, proj) -> None:
+        ctx = self.ctx
+        bg = self.scene.background
+        if not isinstance(bg, str):
+            ctx.clear(*[float(c) for c in bg], 1.0, depth=1.0)
+            return
+        prog = _sky_program(ctx)
+        inv = np.linalg.inv(proj @ np.diag([1.0, 1.0, 1.0, 1.0]) @ _rotation_only(view))
+        prog["invViewProj"].write(_mat_bytes(inv))
+        self.cube.use(0)
+        prog["sky"].value = 0
+        ctx.disable(ctx.DEPTH_TEST)
+        _fullscreen(ctx, prog).render()
+
+
+_GL_CUBE_POSITIVE_X = 0x8515
+_GL_RGB = 0x1907
+_GL_FLOAT = 0x1406
+
+
+@functools.lru_cache(maxsize=1)
+def _gl():
+    """libOpenGL through ctypes, for the one call moderngl lacks (writing cube mip levels)."""
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("OpenGL") or ctypes.util.find_library("GL")
+    if name is None:
+        raise RuntimeError("libOpenGL not found (apt-get install libopengl0)")
+    lib = ctypes.CDLL(name)
+    lib.glTexSubImage2D.argtypes = [ctypes.c_uint, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
+                                    ctypes.c_int, ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p]
+    return lib
+
+
+def _rotation_only(view: np.ndarray) -> np.ndarray:
+    r = np.eye(4)
+    r[:3, :3] = view[:3, :3]
+    return r
+
+
+@functools.lru_cache(maxsize=4)
+def _sky_program(ctx):
+    vs = ("#version 330 core\nin vec2 p; out vec2 ndc;\n"
+          "void main() { ndc = p; gl_Position = vec4(p, 1.0, 1.0); }")
+    fs = ("#version 330 core\nin vec2 ndc; uniform mat4 invViewProj; uniform samplerCube sky; out vec4 o;\n"
+          "void main() { vec4 w = invViewProj * vec4(ndc, 1.0, 1.0); vec3 d = normalize(w.xyz / w.w);\n"
+          "  o = vec4(textureLod(sky, d, 0.0).rgb, 1.0); }")
+    return ctx.program(vertex_shader=vs, fragment_shader=fs)
+
+
+_QUADS: dict[int, object] = {}
+
+
+def _fullscreen(ctx, prog):
+    if id(prog) not in _QUADS:
+        vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
+        _QUADS[id(prog)] = ctx.vertex_array(prog, [(vbo, "2f", "p")])
+    return _QUADS[id(prog)]
+
+
+def _setter(prog):
+    def set_(name, value):
+        if name in prog:
+            if isinstance(value, bytes):
+                prog[name].write(value)
+            else:
+                prog[name].value = value
+    return set_
+
+
+def _set_array(prog, name: str, values) -> None:
+    if name in prog:
+        prog[name].write(np.asarray(values, dtype="f4").tobytes())
+
+
+def shadow_fade(distance: float) -> tuple[float, float]:
+    """URP's ``GetShadowFadeScaleAndBias``: fade = saturate(d^2 * scale + bias) over the last
+    ``SHADOW_FADE_BORDER`` of the shadow distance."""
+    max_sq = distance * distance
+    start = distance * (1.0 - SHADOW_FADE_BORDER)
+    start_sq = start * start
+    scale = 1.0 / max(max_sq - start_sq, 1e-6)
+    return scale, -start_sq * scale
+
+
+def procedural_lightmap(res: int, sh: dict[str, tuple]) -> tuple[np.ndarray, np.ndarray]:
+    """A stand-in bake on UV1: the sky irradiance seen from +Y (SH L0 + L1 y), modulated by a
+    soft checker so that lightmapped shading is easy to tell apart from SH shading; and a
+    shadowmask whose R channel (the main light's) is 0 inside a disc, 1 outside."""
+    u = (np.arange(res) + 0.5) / res
+    uu, vv = np.meshgrid(u, u)
+    ambient = np.array([sh["unity_SHAr"][3] + sh["unity_SHAr"][1], sh["unity_SHAg"][3] + sh["unity_SHAg"][1],
+                        sh["unity_SHAb"][3] + sh["unity_SHAb"][1]])
+    checker = 0.65 + 0.35 * ((np.floor(uu * 8) + np.floor(vv * 8)) % 2)
+    light = np.clip(ambient, 0, None)[None, None, :] * checker[..., None]
+    mask = np.ones((res, res, 4))
+    mask[..., 0] = np.where((uu - 0.5) ** 2 + (vv - 0.5) ** 2 < 0.2 ** 2, 0.0, 1.0)
+    return light, mask
+
+
+def load_texture(ctx, path: str, prop) -> object:
+    from PIL import Image
+
+    if not os.path.isfile(path):
+        raise CustomLitError(f"texture file '{path}' does not exist", prop.pos)
+    with Image.open(path) as im:
+        img = np.asarray(im.convert("RGBA"), dtype=np.float32) / 255.0
+    img = img[::-1]  # GL's row 0 is the bottom: v = 0 at the bottom as in Unity
+    if prop.default not in ("bump", "linearGrey") and "Linear" not in prop.attributes:
+        from customlit.render.tonemap import srgb_to_linear
+
+        img[..., :3] = srgb_to_linear(img[..., :3])
+    h, w = img.shape[:2]
+    return ctx.texture((w, h), 4, np.ascontiguousarray(img).tobytes(), dtype="f4")
+
+
+def render_graph(graph_path: str, scene_path: str, size=(512, 512), overrides=None,
+                 renderer: Renderer | None = None) -> Frame:
+    scene = renderer.scene if renderer is not None else load_scene(scene_path)
+    cg = compile_graph(load_graph(graph_path), "urp17")
+    r = renderer or Renderer(scene, size)
+    return r.render(cg, scene_keywords(scene, overrides))
+
+
+def preview_command(args) -> int:
+    import glob
+    import time
+
+    from customlit.render.tonemap import contact_sheet, to_png
+
+    t0 = time.perf_counter()
+    overrides = parse_variant_args(args.variant)
+    scene = load_scene(args.scene)
+    renderer = Renderer(scene, tuple(args.size))
+    if args.sheet is not None:
+        graphs = args.sheet or ([args.graph] if args.graph else sorted(glob.glob("graphs/*.yaml")))
+        images, labels = [], []
+        for g in graphs:
+            cg = compile_graph(load_graph(g), "urp17")
+            frame = renderer.render(cg, scene_keywords(scene, overrides))
+            images.append(frame.hdr * scene.exposure)
+            labels.append(f"{os.path.basename(g)}  ({cg.spec.name})")
+        contact_sheet(images, labels, min(3, len(images)), args.out, tonemap=scene.tonemap)
+        print(f"wrote {args.out}: {len(images)} graphs under {args.scene} in {time.perf_counter() - t0:.2f} s")
+        return 0
+    if not args.graph:
+        raise CustomLitError("preview needs a GRAPH (or --sheet)", SourcePos("<command line>", 1, 1))
+    cg = compile_graph(load_graph(args.graph), "urp17")
+    frame = renderer.render(cg, scene_keywords(scene, overrides))
+    to_png(frame.hdr, args.out, tonemap=scene.tonemap, exposure=scene.exposure)
+    kws = " ".join(sorted(frame.keywords)) or "no keywords"
+    print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, {kws}) in {time.perf_counter() - t0:.2f} s")
+    return 0

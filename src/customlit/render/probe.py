@@ -1,0 +1,294 @@
+"""The numeric probe: evaluate a graph's lighting model on the GPU for arbitrary samples.
+
+This is the contract every numeric test and accuracy chart uses::
+
+    customlit.probe(graph, samples, **options) -> np.ndarray (n, 3) float32
+
+``samples`` maps names to arrays with one row per sample:
+
+* ``N``, ``V``, ``L`` (n, 3): world-space unit vectors (normal, to the viewer, to the light);
+* ``T`` (n, 3): the strand/tangent direction (models that read one; default: any unit vector
+  perpendicular to N);
+* ``light_color`` (n, 3) and ``attenuation`` (n,) (default 1);
+* any master port of the model by name (``BaseColor`` (n, 3), ``Smoothness`` (n,), ...);
+  ports not given take the model's defaults.
+
+The result is the direct radiance from one light (``CL_DirectLight``: the model's direct term
+with the micro shadow when the graph enables it), or with ``indirect=True`` the model's
+indirect term for the SH coefficients given as ``sh`` (a dict of URP's packed ``unity_SH*``
+float4s, or (9, 3) radiance coefficients) and a uniform reflection colour ``env_color``.
+
+Samples are laid out one per texel of RGBA32F data textures, tiled ``width`` texels wide, so
+one call handles millions of samples.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from customlit.emit.glsl import GLSL
+from customlit.emit.printer import Printer
+from customlit.graph.schema import Graph
+from customlit.ir.specialize import prune_items, reachable_functions
+from customlit.lang.types import Ty
+from customlit.targets.compile import CompiledGraph, compile_graph
+from customlit.targets.templates import environment, template_text
+
+GEOMETRY = ("N", "V", "L", "T")
+WIDTH = 1024
+_VS = "#version 330 core\nin vec2 p;\nvoid main() { gl_Position = vec4(p, 0.0, 1.0); }\n"
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """Where each master port sits in the data textures (texture index, first channel)."""
+
+    slots: dict[str, tuple[int, int, int]]  # port -> (texture, channel, components)
+    textures: int
+
+
+def _layout(ports: list[tuple[str, Ty]]) -> _Layout:
+    slots: dict[str, tuple[int, int, int]] = {}
+    tex, ch = 0, 0
+    for name, ty in ports:
+        n = ty.dim
+        if ch + n > 4:
+            tex, ch = tex + 1, 0
+        slots[name] = (tex, ch, n)
+        ch += n
+    return _Layout(slots, tex + 1 if ports else 0)
+
+
+def _port_types(cg: CompiledGraph) -> list[tuple[str, Ty]]:
+    return [(p.name, p.type) for p in cg.spec.ports]
+
+
+@functools.lru_cache(maxsize=32)
+def _program_source(graph_key: str, indirect: bool) -> tuple[str, tuple[str, ...], _Layout]:
+    cg = _GRAPHS[graph_key]
+    layout = _layout(_port_types(cg))
+    textures = [f"probeGeom{i}" for i in range(5)] + [f"probePort{i}" for i in range(layout.textures)]
+    ports = []
+    for name, ty in _port_types(cg):
+        tex, ch, n = layout.slots[name]
+        comps = "xyzw"[ch: ch + n]
+        ports.append((name, f"d_probePort{tex}.{comps}"))
+    body = environment().get_template("glsl/probe.frag.j2").render(textures=textures, ports=ports,
+                                                                    indirect=indirect)
+    mods = [m for name, m in cg.library.items() if name != "features"]
+    roots = {"CL_ModelSetup", "CL_ModelIndirect" if indirect else "CL_DirectLight", "SampleSH"}
+    keep = reachable_functions(mods, roots)
+    p = Printer(GLSL())
+    parts = []
+    for m in mods:
+        parts.extend(p.items(prune_items(m.items, keep)))
+    uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
+    defines = [f"#define {k}" for k in cg.features]
+    src = "\n".join(["#version 330 core", *defines, template_text("glsl/urp_defines.glsl"), *uniforms,
+                     *p.helper_text(), *parts, body])
+    return src, tuple(textures), layout
+
+
+def _ty(name: str) -> Ty:
+    from customlit.lang.types import parse_type_name
+
+    return parse_type_name(name)
+
+
+_GRAPHS: dict[str, CompiledGraph] = {}
+
+
+def _compiled(graph: str | Graph | CompiledGraph) -> tuple[str, CompiledGraph]:
+    if isinstance(graph, CompiledGraph):
+        cg = graph
+    elif isinstance(graph, Graph):
+        cg = compile_graph(graph, "urp17")
+    else:
+        from customlit.graph.loader import load_graph
+
+        key = f"path:{graph}"
+        if key not in _GRAPHS:
+            _GRAPHS[key] = compile_graph(load_graph(str(graph)), "urp17")
+        return key, _GRAPHS[key]
+    key = f"id:{id(cg)}"
+    _GRAPHS[key] = cg
+    return key, cg
+
+
+def _column(samples: dict, key: str, n: int, dim: int, default=None) -> np.ndarray:
+    if key not in samples:
+        if default is None:
+            shape = f"({n}, {dim})" if dim > 1 else f"({n},)"
+            raise ValueError(f"probe: missing sample key '{key}' (expected shape {shape})")
+        return np.broadcast_to(np.asarray(default, dtype=np.float32), (n, dim) if dim > 1 else (n,))
+    a = np.asarray(samples[key], dtype=np.float32)
+    want = (n, dim) if dim > 1 else (n,)
+    if dim == 1 and a.shape == (n, 1):
+        a = a[:, 0]
+    if a.shape != want:
+        raise ValueError(f"probe: sample '{key}' has shape {a.shape}, expected {want}")
+    return a
+
+
+def _default_tangent(N: np.ndarray) -> np.ndarray:
+    helper = np.where(np.abs(N[:, 1:2]) < 0.99, np.array([[0.0, 1.0, 0.0]]), np.array([[1.0, 0.0, 0.0]]))
+    t = np.cross(helper, N)
+    return (t / np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-20)).astype(np.float32)
+
+
+def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=None,
+          env_color=(0.0, 0.0, 0.0), uniforms: dict | None = None) -> np.ndarray:
+    """Evaluate the graph's lighting model for each sample; returns (n, 3) float32 radiance."""
+    from customlit.render.context import gl_context
+
+    if "N" not in samples:
+        raise ValueError("probe: missing sample key 'N' (expected shape (n, 3))")
+    n = int(np.asarray(samples["N"]).shape[0])
+    if n == 0:
+        return np.zeros((0, 3), dtype=np.float32)
+    key, cg = _compiled(graph)
+    known = set(GEOMETRY) | {"light_color", "attenuation"} | {p for p, _ in _port_types(cg)}
+    for k in samples:
+        if k not in known:
+            from customlit.errors import did_you_mean
+
+            hint = did_you_mean(k, known)
+            raise ValueError(f"probe: unknown sample key '{k}'" + (f" ({hint})" if hint else ""))
+    N = _column(samples, "N", n, 3)
+    geom = [N, _column(samples, "V", n, 3), _column(samples, "L", n, 3) if not indirect else
+            _column(samples, "L", n, 3, default=(0.0, 1.0, 0.0))]
+    geom.append(_column(samples, "T", n, 3) if "T" in samples else _default_tangent(N))
+    color = _column(samples, "light_color", n, 3, default=None if not indirect else (0.0, 0.0, 0.0))
+    atten = _column(samples, "attenuation", n, 1, default=1.0)
+    src, textures, layout = _program_source(key, indirect)
+    ctx = gl_context()
+    prog = _program(ctx, src)
+    height = (n + WIDTH - 1) // WIDTH
+    size = (WIDTH, height)
+
+    def upload(arr4: np.ndarray):
+        full = np.zeros((WIDTH * height, 4), dtype=np.float32)
+        full[:n] = arr4
+        return ctx.texture(size, 4, full.tobytes(), dtype="f4")
+
+    data = [np.concatenate([g, np.zeros((n, 1), np.float32)], axis=1) for g in geom]
+    data.append(np.concatenate([color, atten[:, None]], axis=1))
+    ports = [np.zeros((n, 4), dtype=np.float32) for _ in range(layout.textures)]
+    defaults = _port_defaults(cg)
+    for name, ty in _port_types(cg):
+        tex, ch, dim = layout.slots[name]
+        ports[tex][:, ch: ch + dim] = _column(samples, name, n, dim, default=defaults[name]).reshape(n, dim)
+    texs = [upload(a) for a in data + ports]
+    try:
+        for unit, (name, tex) in enumerate(zip(textures, texs, strict=True)):
+            tex.filter = (ctx.NEAREST, ctx.NEAREST)
+            tex.use(unit)
+            if name in prog:
+                prog[name].value = unit
+        _set_uniforms(ctx, prog, cg, indirect, sh, env_color, uniforms or {}, len(textures))
+        fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
+        fbo.use()
+        ctx.viewport = (0, 0, WIDTH, height)
+        _fullscreen(ctx, prog).render()
+        out = np.frombuffer(fbo.color_attachments[0].read(), dtype=np.float32).reshape(-1, 4)[:n, :3].copy()
+        fbo.color_attachments[0].release()
+        fbo.release()
+    finally:
+        for t in texs:
+            t.release()
+    return out
+
+
+def _port_defaults(cg: CompiledGraph) -> dict[str, list[float]]:
+    from customlit.ir.passes import const_value
+
+    out = {}
+    for p in cg.spec.ports:
+        e = cg.passes["ForwardLit"].ir.ports.get(p.name)
+        v = None
+        if e is not None:
+            v = const_value(e)
+        if v is None:
+            from customlit.lang.parser import parse_expression
+
+            v = const_value(cg.builder.resolve(parse_expression(p.default, lambda line, col: None)))
+        out[p.name] = list(np.broadcast_to(v, (p.type.dim,))) if v is not None else [0.0] * p.type.dim
+    return out
+
+
+_PROGRAMS: dict[tuple[int, str], object] = {}
+
+
+def _program(ctx, src: str):
+    key = (id(ctx), src)
+    if key not in _PROGRAMS:
+        _PROGRAMS[key] = ctx.program(vertex_shader=_VS, fragment_shader=src)
+    return _PROGRAMS[key]
+
+
+_QUADS: dict[int, object] = {}
+
+
+def _fullscreen(ctx, prog):
+    key = id(prog)
+    if key not in _QUADS:
+        vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
+        _QUADS[key] = ctx.vertex_array(prog, [(vbo, "2f", "p")])
+    return _QUADS[key]
+
+
+def _set_uniforms(ctx, prog, cg, indirect, sh, env_color, extra, first_unit: int) -> None:
+    from customlit.reference.sh import pack_unity_sh
+
+    values: dict[str, object] = {"unity_SpecCube0_HDR": (1.0, 1.0, 1.0, 1.0), "_ScreenParams": (1.0, 1.0, 2.0, 2.0),
+                                 "_MicroShadowStrength": 1.0}
+    if indirect:
+        if sh is None:
+            sh = np.zeros((9, 3))
+        packed = sh if isinstance(sh, dict) else pack_unity_sh(np.asarray(sh, dtype=np.float64))
+        values.update({k: tuple(float(x) for x in v) for k, v in packed.items()})
+        cube = _uniform_cube(ctx, tuple(float(c) for c in env_color))
+        cube.use(first_unit)
+        values["unity_SpecCube0"] = first_unit
+    values.update(extra)
+    for name, value in values.items():
+        if name in prog:
+            prog[name].value = value
+
+
+@functools.lru_cache(maxsize=8)
+def _cube_cache(ctx_id: int, color: tuple[float, float, float]):
+    from customlit.render.context import gl_context
+
+    ctx = gl_context()
+    data = np.tile(np.array([*color, 1.0], dtype=np.float32), (6, 1))
+    cube = ctx.texture_cube((1, 1), 4, data.tobytes(), dtype="f4")
+    return cube
+
+
+def _uniform_cube(ctx, color):
+    return _cube_cache(id(ctx), color)
+
+
+def probe_command(args) -> int:
+    """``customlit probe GRAPH --inputs in.npz --out out.npy``."""
+    import os
+
+    from customlit.errors import CustomLitError, SourcePos
+
+    if not os.path.isfile(args.inputs):
+        raise CustomLitError("no such input file", SourcePos(args.inputs, 1, 1), "write one with numpy.savez")
+    with np.load(args.inputs) as z:
+        samples = {k: z[k] for k in z.files}
+    try:
+        out = probe(args.graph, samples, indirect=args.indirect)
+    except ValueError as exc:
+        raise CustomLitError(str(exc), SourcePos(args.inputs, 1, 1)) from None
+    tmp = args.out + ".tmp.npy"
+    np.save(tmp, out)
+    os.replace(tmp, args.out)
+    print(f"probed {out.shape[0]} samples -> {args.out}")
+    return 0
