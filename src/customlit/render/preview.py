@@ -543,6 +543,58 @@ class Renderer:
         return Frame(img, keywords, main_sm, {"shadows": t1 - t0, "forward": t2 - t1,
                                               "readback": time.perf_counter() - t2})
 
+    def render_debug(self, cg: CompiledGraph, keywords: frozenset[str], channel: str,
+                     index: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Per pixel: a runtime quantity (``main_shadow``, ``additional_attenuation`` (distance
+        attenuation, shadow, N.L of additional light ``index``), ``sh``, ``baked_gi``,
+        ``shadowmask``, ``normal``) and the world position, both (h, w, 4) float32, row 0 on top."""
+        from customlit.targets.glsl import print_stage
+        from customlit.targets.templates import environment
+
+        ctx = self.ctx
+        main_sm = self.main_shadow(cg, keywords)
+        atlas = self.additional_shadows(cg, keywords)
+        env = environment()
+        ctxvars = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": False, "has_emission": True}
+        vbody = env.get_template("glsl/forward.vert.j2").render(**ctxvars)
+        fbody = env.get_template("glsl/debug.frag.j2").render(channel=channel, index=index, **ctxvars)
+        defines = sorted(keywords)
+        key = (id(cg), "debug", channel, index, keywords)
+        if key not in self._programs:
+            self._programs[key] = ctx.program(
+                vertex_shader=print_stage(cg, "ForwardLit", "vertex", defines, vbody, "debug"),
+                fragment_shader=print_stage(cg, "ForwardLit", "fragment", defines, fbody, "debug"))
+        prog = self._programs[key]
+        w, h = self.size
+        value = ctx.texture((w, h), 4, dtype="f4")
+        position = ctx.texture((w, h), 4, dtype="f4")
+        depth = ctx.depth_renderbuffer((w, h))
+        fbo = ctx.framebuffer(color_attachments=[value, position], depth_attachment=depth)
+        fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        cam = self.scene.camera
+        view = np.asarray(cam.view_matrix(), dtype=np.float64)
+        proj = np.asarray(cam.projection_matrix(w / h), dtype=np.float64)
+        ctx.enable(ctx.DEPTH_TEST)
+        ctx.disable(ctx.CULL_FACE)
+        for _g, mesh, _albedo in self.draw_list(cg):
+            self.frame_uniforms(prog, view, proj, np.asarray(cam.position, dtype=np.float64))
+            self.light_uniforms(prog, main_sm, [], atlas)
+            unit = self.material_uniforms(prog, cg, 0)
+            if main_sm is not None:
+                unit = self._bind(prog, "_MainLightShadowmapTexture", main_sm.texture, unit)
+            if atlas is not None:
+                unit = self._bind(prog, "_AdditionalLightsShadowmapTexture", atlas["texture"], unit)
+            if self.lightmap is not None:
+                unit = self._bind(prog, "unity_Lightmap", self.lightmap, unit)
+                unit = self._bind(prog, "unity_ShadowMask", self.shadowmask, unit)
+            self._vao(prog, mesh).render()
+        out = [np.frombuffer(t.read(), dtype=np.float32).reshape(h, w, 4)[::-1].copy() for t in (value, position)]
+        for t in (value, position, depth, fbo):
+            t.release()
+        return out[0], out[1]
+
     def _bind(self, prog, name: str, tex, unit: int) -> int:
         if name in prog:
             tex.use(unit)

@@ -13,8 +13,8 @@ This is the contract every numeric test and accuracy chart uses::
 * any master port of the model by name (``BaseColor`` (n, 3), ``Smoothness`` (n,), ...);
   ports not given take the model's defaults.
 
-The result is the direct radiance from one light (``CL_DirectLight``: the model's direct term
-with the micro shadow when the graph enables it), or with ``indirect=True`` the model's
+The result is the direct radiance from one light (``CL_DirectLight``: the model's direct term,
+with the micro shadow when ``keywords`` has ``_MICRO_SHADOW``), or with ``indirect=True`` the model's
 indirect term for the SH coefficients given as ``sh`` (a dict of URP's packed ``unity_SH*``
 float4s, or (9, 3) radiance coefficients) and a uniform reflection colour ``env_color``.
 
@@ -67,12 +67,12 @@ def _port_types(cg: CompiledGraph) -> list[tuple[str, Ty]]:
 
 
 @functools.lru_cache(maxsize=32)
-def _program_source(graph_key: str, indirect: bool) -> tuple[str, tuple[str, ...], _Layout]:
+def _program_source(graph_key: str, indirect: bool, keywords: frozenset[str]) -> tuple[str, tuple[str, ...], _Layout]:
     cg = _GRAPHS[graph_key]
     layout = _layout(_port_types(cg))
     textures = [f"probeGeom{i}" for i in range(5)] + [f"probePort{i}" for i in range(layout.textures)]
     ports = []
-    for name, ty in _port_types(cg):
+    for name, _pty in _port_types(cg):
         tex, ch, n = layout.slots[name]
         comps = "xyzw"[ch: ch + n]
         ports.append((name, f"d_probePort{tex}.{comps}"))
@@ -86,7 +86,7 @@ def _program_source(graph_key: str, indirect: bool) -> tuple[str, tuple[str, ...
     for m in mods:
         parts.extend(p.items(prune_items(m.items, keep)))
     uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
-    defines = [f"#define {k}" for k in cg.features]
+    defines = [f"#define {k}" for k in sorted(keywords)]
     src = "\n".join(["#version 330 core", *defines, template_text("glsl/urp_defines.glsl"), *uniforms,
                      *p.helper_text(), *parts, body])
     return src, tuple(textures), layout
@@ -140,8 +140,12 @@ def _default_tangent(N: np.ndarray) -> np.ndarray:
 
 
 def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=None,
-          env_color=(0.0, 0.0, 0.0), uniforms: dict | None = None) -> np.ndarray:
-    """Evaluate the graph's lighting model for each sample; returns (n, 3) float32 radiance."""
+          env_color=(0.0, 0.0, 0.0), uniforms: dict | None = None, keywords=()) -> np.ndarray:
+    """Evaluate the graph's lighting model for each sample; returns (n, 3) float32 radiance.
+
+    ``keywords``: keywords defined for the evaluation (e.g. ``{"_MICRO_SHADOW"}``, which then
+    reads ``Occlusion`` and the ``_MicroShadowStrength`` uniform, 1 unless ``uniforms`` says).
+    ``graph`` is a path, a loaded Graph or a CompiledGraph."""
     from customlit.render.context import gl_context
 
     if "N" not in samples:
@@ -163,7 +167,7 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
     geom.append(_column(samples, "T", n, 3) if "T" in samples else _default_tangent(N))
     color = _column(samples, "light_color", n, 3, default=None if not indirect else (0.0, 0.0, 0.0))
     atten = _column(samples, "attenuation", n, 1, default=1.0)
-    src, textures, layout = _program_source(key, indirect)
+    src, textures, layout = _program_source(key, indirect, frozenset(keywords))
     ctx = gl_context()
     prog = _program(ctx, src)
     height = (n + WIDTH - 1) // WIDTH
@@ -178,7 +182,7 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
     data.append(np.concatenate([color, atten[:, None]], axis=1))
     ports = [np.zeros((n, 4), dtype=np.float32) for _ in range(layout.textures)]
     defaults = _port_defaults(cg)
-    for name, ty in _port_types(cg):
+    for name, _pty in _port_types(cg):
         tex, ch, dim = layout.slots[name]
         ports[tex][:, ch: ch + dim] = _column(samples, name, n, dim, default=defaults[name]).reshape(n, dim)
     texs = [upload(a) for a in data + ports]
