@@ -42,10 +42,16 @@ CL_BRDFData CL_InitializeBRDFData(half3 albedo, half metallic, half smoothness)
 half CL_DirectBRDFSpecular(CL_BRDFData b, half3 normalWS, half3 lightDirectionWS, half3 viewDirectionWS)
 {
     float3 halfDir = SafeNormalize(float3(lightDirectionWS) + float3(viewDirectionWS));
-    float NoH = saturate(dot(float3(normalWS), halfDir));
+    float cosNH = dot(float3(normalWS), halfDir);
+    float NoH = saturate(cosNH);
     half LoH = saturate(dot(float3(lightDirectionWS), halfDir));
-    // 1.00001 rather than 1: d never reaches 0 when roughness2 -> 0 and NoH -> 1.
-    float d = NoH * NoH * b.roughness2MinusOne + 1.00001;
+    // URP's d = NoH^2 (roughness2 - 1) + 1.00001, rearranged as (1 - NoH^2) + NoH^2 roughness2
+    // + 0.00001 with 1 - NoH^2 = |N x H|^2 (Filament's trick): the same value, but without the
+    // cancellation that costs float32 its last digits at the peak of a sharp highlight.
+    // 0.00001 keeps d > 0 when roughness2 -> 0 and NoH -> 1.
+    float3 NxH = cross(float3(normalWS), halfDir);
+    float oneMinusNoH2 = cosNH > 0.0 ? dot(NxH, NxH) : 1.0;
+    float d = oneMinusNoH2 + NoH * NoH * b.roughness2 + 0.00001;
     half LoH2 = LoH * LoH;
     half specularTerm = b.roughness2 / ((d * d) * max(0.1, LoH2) * b.normalizationTerm);
     return specularTerm;

@@ -361,8 +361,7 @@ class Renderer:
         _set_array(prog, "_AdditionalLightsAttenuation", att + [(0.0, 1.0, 0.0, 1.0)] * pad)
         _set_array(prog, "_AdditionalLightsSpotDir", spot + [(0.0, 0.0, 1.0, 0.0)] * pad)
         _set_array(prog, "_AdditionalLightsOcclusionProbes", occ + [(0.0, 0.0, 0.0, 0.0)] * pad)
-        if "_AdditionalLightsLayerMasks" in prog:
-            prog["_AdditionalLightsLayerMasks"].value = masks + [0] * pad
+        _set_array(prog, "_AdditionalLightsLayerMasks", masks + [0] * pad, dtype="u4")
         params = [(0.0, 0.0, 0.0, -1.0)] * 8
         mats = [np.eye(4)] * 8
         if atlas is not None:
@@ -375,8 +374,7 @@ class Renderer:
             scale, bias = shadow_fade(max((lt.shadow.distance for lt in lights), default=10.0))
             set_("_AdditionalShadowFadeParams", (scale, bias, 0.0, 0.0))
         _set_array(prog, "_AdditionalShadowParams", params)
-        if "_AdditionalLightsWorldToShadow" in prog:
-            prog["_AdditionalLightsWorldToShadow"].write(b"".join(_mat_bytes(m) for m in mats))
+        _set_array(prog, "_AdditionalLightsWorldToShadow", [np.asarray(m).T for m in mats])
 
     # ---- passes ----------------------------------------------------------------------------
     def draw_list(self, cg: CompiledGraph):
@@ -673,9 +671,11 @@ def _setter(prog):
     return set_
 
 
-def _set_array(prog, name: str, values) -> None:
+def _set_array(prog, name: str, values, dtype: str = "f4") -> None:
+    """Write a uniform array; drivers may trim unused trailing elements, so write what is left."""
     if name in prog:
-        prog[name].write(np.asarray(values, dtype="f4").tobytes())
+        u = prog[name]
+        prog[name].write(np.asarray(values, dtype=dtype)[: u.array_length].tobytes())
 
 
 def shadow_fade(distance: float) -> tuple[float, float]:

@@ -1,0 +1,56 @@
+"""`customlit preview`: PNG output, determinism, contact sheets, variant overrides, bad scenes."""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+
+from conftest import ROOT
+
+LIT = ROOT / "graphs" / "lit.yaml"
+SPHERE = ROOT / "scenes" / "sphere.yaml"
+
+
+def test_preview_writes_a_deterministic_png(run_cli, tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    for out in (a, b):
+        code, stdout, err = run_cli("preview", LIT, "--scene", SPHERE, "--out", out, "--size", 96, 64)
+        assert code == 0, err
+        assert "_MAIN_LIGHT_SHADOWS" in stdout
+    assert a.read_bytes() == b.read_bytes()
+    img = np.asarray(Image.open(a))
+    assert img.shape == (64, 96, 3)
+    assert img.std() > 10  # an image, not a flat colour
+
+
+def test_variant_override_changes_the_shadow(run_cli, tmp_path):
+    on, off = tmp_path / "on.png", tmp_path / "off.png"
+    run_cli("preview", LIT, "--scene", SPHERE, "--out", on, "--size", 96, 96)
+    code, stdout, _ = run_cli("preview", LIT, "--scene", SPHERE, "--out", off, "--size", 96, 96,
+                              "--variant", "_MAIN_LIGHT_SHADOWS=off")
+    assert code == 0 and "_MAIN_LIGHT_SHADOWS" not in stdout
+    assert np.asarray(Image.open(off), dtype=float).mean() > np.asarray(Image.open(on), dtype=float).mean()
+
+
+def test_contact_sheet_of_all_graphs(run_cli, tmp_path):
+    out = tmp_path / "sheet.png"
+    graphs = sorted((ROOT / "graphs").glob("*.yaml"))
+    code, stdout, err = run_cli("preview", "--scene", SPHERE, "--out", out, "--size", 64, 64, "--sheet", *graphs)
+    assert code == 0, err
+    assert f"{len(graphs)} graphs" in stdout
+    assert Image.open(out).size[0] >= 64 * min(3, len(graphs))
+
+
+def test_bad_scene_is_reported_with_its_position(run_cli, write, tmp_path):
+    text = SPHERE.read_text().replace("camera:", "camra:", 1)
+    bad = write("bad.yaml", text)
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if ln.startswith("camra:"))
+    code, _, err = run_cli("preview", LIT, "--scene", bad, "--out", tmp_path / "x.png")
+    assert code == 2 and "Traceback" not in err
+    assert err.startswith(f"{bad}:{line}:1: error:") and "camera" in err
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_bad_variant_argument(run_cli, tmp_path):
+    code, _, err = run_cli("preview", LIT, "--scene", SPHERE, "--out", tmp_path / "x.png", "--variant", "FOG")
+    assert code == 2 and "KEYWORD=on|off" in err
