@@ -7,7 +7,7 @@ camera: {position: [0, 0.9, 4.4], target: [0, -0.15, 0], fov: 35, near: 0.05, fa
 lights:
   - type: directional
     color: [1.0, 0.96, 0.9]
-    intensity: 3.0
+    intensity: 2.0
     direction: [-0.4, -0.8, -0.45]
     shadows: soft
     shadow: {resolution: 2048, depth_bits: 24, bias: [1.0, 1.0], distance: 10}
@@ -20,4 +20,5 @@ environment:
   sun_size: 2.0
   sun_intensity: 20
 tonemap: aces
+exposure: 0.8
 background: environment

@@ -51,14 +51,19 @@ def write_atomically(files: dict[str, str | bytes], out_dir: str) -> None:
                 os.unlink(tmp)
 
 
-def build_files(compiled, target: str, scene_features: set[str] | None = None) -> dict[str, str]:
-    files: dict[str, str] = {}
+def build_files(compiled, target: str, scene_features: set[str] | None = None) -> dict[str, str | bytes]:
+    files: dict[str, str | bytes] = {}
     for cg in compiled:
         if target == "urp":
             from customlit.targets.urp import urp_output
 
             out = urp_output(cg, scene_features)
-            for name, text in ((out.shader_name, out.shader), (out.include_name, out.include)):
+            outputs: list[tuple[str, str | bytes]] = [(out.shader_name, out.shader), (out.include_name, out.include)]
+            for p in sorted(cg.graph.properties.values(), key=lambda p: p.name):
+                if p.file:  # textures the graph ships travel with the shader
+                    with open(os.path.join(os.path.dirname(cg.graph.path), p.file), "rb") as f:
+                        outputs.append((os.path.join("Textures", os.path.basename(p.file)), f.read()))
+            for name, text in outputs:
                 if name in files and files[name] != text:
                     raise CustomLitError(f"two graphs write '{name}' with different contents",
                                          SourcePos(cg.graph.path, 1, 1), "give the graphs different names")

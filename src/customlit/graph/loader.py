@@ -110,7 +110,8 @@ def edge_from(node: YNode, what: str) -> Edge:
 def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
     _ident(name, kpos, "property name")
     m = _expect_map(node, f"property '{name}'")
-    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order"),
+    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order",
+                       "file"),
                 f"property '{name}'")
     if "type" not in m:
         raise CustomLitError(f"property '{name}' needs a type", node.pos, f"one of: {', '.join(PROPERTY_TYPES)}")
@@ -142,6 +143,13 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
                                  did_you_mean(d, TEXTURE_DEFAULTS) or f"one of: {', '.join(TEXTURE_DEFAULTS)}")
         prop.default = d
         prop.scale_offset = _bool(m["scale_offset"], "scale_offset") if "scale_offset" in m else False
+        if "file" in m:
+            rel = _string(m["file"], "file")
+            full = os.path.join(os.path.dirname(os.path.abspath(m["file"].pos.file)), rel)
+            if not os.path.isfile(full):
+                raise CustomLitError(f"texture file '{rel}' does not exist (looked in {os.path.dirname(full)})",
+                                     m["file"].pos, "paths are relative to the graph file")
+            prop.file = rel
     elif ptype == "toggle":
         prop.default = 1.0 if (default is not None and _bool(default, f"default of '{name}'")) else 0.0
         if "keyword" in m:

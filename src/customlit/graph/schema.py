@@ -35,6 +35,7 @@ class Property:
     hdr: bool = False  # colors: [HDR]
     attributes: tuple[str, ...] = ()  # extra inspector attributes, e.g. "NoScaleOffset"
     order: int = 0  # inspector position; ties sort by name, so YAML key order never matters
+    file: str | None = None  # textures: an image beside the graph the preview binds and builds copy
 
     @property
     def is_texture(self) -> bool:
