@@ -27,7 +27,7 @@ from customlit.graph.loader import load_graph, load_graph_text
 from customlit.render import environment as envmod
 from customlit.render.context import gl_context
 from customlit.render.meshes import Mesh
-from customlit.render.scene import Light, Scene, load_scene
+from customlit.render.scene import Scene, load_scene
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
 
@@ -319,7 +319,7 @@ class Renderer:
                                          0.0, 0.0, 0.0))
             set_("unity_FogColor", (*fog.color, 1.0))
 
-    def light_uniforms(self, prog, main_shadow: ShadowMap | None, extra: list[tuple[Light, int]],
+    def light_uniforms(self, prog, main_shadow: ShadowMap | None,
                        atlas: dict | None) -> None:
         set_ = _setter(prog)
         main = self.scene.main_light
@@ -515,19 +515,7 @@ class Renderer:
         ctx.enable(ctx.CULL_FACE) if cg.graph.surface.cull == "back" else ctx.disable(ctx.CULL_FACE)
         for g, mesh, albedo in self.draw_list(cg):
             prog = self.program(g, "ForwardLit", keywords | frozenset(k for k in g.features))
-            self.frame_uniforms(prog, view, proj, np.asarray(cam.position, dtype=np.float64))
-            self.light_uniforms(prog, main_sm, [], atlas)
-            unit = self.material_uniforms(prog, g, 0, albedo)
-            unit = self._bind(prog, "unity_SpecCube0", self.cube, unit)
-            if main_sm is not None:
-                unit = self._bind(prog, "_MainLightShadowmapTexture", main_sm.texture, unit)
-                unit = self._bind(prog, "_MainLightShadowmapTexture_Raw", main_sm.raw, unit)
-            if atlas is not None:
-                unit = self._bind(prog, "_AdditionalLightsShadowmapTexture", atlas["texture"], unit)
-            if self.lightmap is not None:
-                unit = self._bind(prog, "unity_Lightmap", self.lightmap, unit)
-                unit = self._bind(prog, "unity_ShadowMask", self.shadowmask, unit)
-            self._vao(prog, mesh).render()
+            self._draw_lit(prog, g, mesh, albedo, view, proj, main_sm, atlas)
         ctx.disable(ctx.CULL_FACE)
         ctx.finish()
         t2 = time.perf_counter()
@@ -577,21 +565,27 @@ class Renderer:
         ctx.enable(ctx.DEPTH_TEST)
         ctx.disable(ctx.CULL_FACE)
         for _g, mesh, _albedo in self.draw_list(cg):
-            self.frame_uniforms(prog, view, proj, np.asarray(cam.position, dtype=np.float64))
-            self.light_uniforms(prog, main_sm, [], atlas)
-            unit = self.material_uniforms(prog, cg, 0)
-            if main_sm is not None:
-                unit = self._bind(prog, "_MainLightShadowmapTexture", main_sm.texture, unit)
-            if atlas is not None:
-                unit = self._bind(prog, "_AdditionalLightsShadowmapTexture", atlas["texture"], unit)
-            if self.lightmap is not None:
-                unit = self._bind(prog, "unity_Lightmap", self.lightmap, unit)
-                unit = self._bind(prog, "unity_ShadowMask", self.shadowmask, unit)
-            self._vao(prog, mesh).render()
+            self._draw_lit(prog, cg, mesh, None, view, proj, main_sm, atlas)
         out = [np.frombuffer(t.read(), dtype=np.float32).reshape(h, w, 4)[::-1].copy() for t in (value, position)]
         for t in (value, position, depth, fbo):
             t.release()
         return out[0], out[1]
+
+    def _draw_lit(self, prog, cg: CompiledGraph, mesh: Mesh, albedo, view, proj, main_sm, atlas) -> None:
+        """One mesh with everything a forward-style program reads bound."""
+        self.frame_uniforms(prog, view, proj, np.asarray(self.scene.camera.position, dtype=np.float64))
+        self.light_uniforms(prog, main_sm, atlas)
+        unit = self.material_uniforms(prog, cg, 0, albedo)
+        unit = self._bind(prog, "unity_SpecCube0", self.cube, unit)
+        if main_sm is not None:
+            unit = self._bind(prog, "_MainLightShadowmapTexture", main_sm.texture, unit)
+            unit = self._bind(prog, "_MainLightShadowmapTexture_Raw", main_sm.raw, unit)
+        if atlas is not None:
+            unit = self._bind(prog, "_AdditionalLightsShadowmapTexture", atlas["texture"], unit)
+        if self.lightmap is not None:
+            unit = self._bind(prog, "unity_Lightmap", self.lightmap, unit)
+            unit = self._bind(prog, "unity_ShadowMask", self.shadowmask, unit)
+        self._vao(prog, mesh).render()
 
     def _bind(self, prog, name: str, tex, unit: int) -> int:
         if name in prog:
