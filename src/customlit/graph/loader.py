@@ -183,13 +183,8 @@ def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
     if "type" not in m:
         raise CustomLitError(f"node '{node_id}' needs a type", node.pos, "e.g. type: SampleTexture2D")
     t = m["type"]
-    n = Node(node_id, _string(t, "node type"), kpos, t.pos)
-    for key, value in m.items():
-        if key == "type":
-            continue
-        n.params[key] = value
-        n.params_pos = getattr(n, "params_pos", {})
-    n.key_pos = dict(node.key_pos)  # type: ignore[attr-defined]
+    n = Node(node_id, _string(t, "node type"), kpos, t.pos, key_pos=dict(node.key_pos))
+    n.params = {key: value for key, value in m.items() if key != "type"}
     return n
 
 

@@ -76,6 +76,7 @@ class Node:
     type_pos: SourcePos
     inputs: dict[str, Edge] = field(default_factory=dict)
     params: dict[str, YNode] = field(default_factory=dict)
+    key_pos: dict[str, SourcePos] = field(default_factory=dict)  # where each port/param key is
 
 
 @dataclass

@@ -287,7 +287,7 @@ class Builder:
         names = ports + [p.name for p in spec.params]
         for key in node.params:
             if key not in names:
-                pos = node.key_pos.get(key, node.pos)  # type: ignore[attr-defined]
+                pos = node.key_pos.get(key, node.pos)
                 hint = did_you_mean(key, names) or (f"{spec.name} takes: {', '.join(names)}" if names
                                                     else f"{spec.name} takes no inputs")
                 raise CustomLitError(f"{spec.name} node '{node.id}' has no port '{key}'", pos, hint)

@@ -145,8 +145,6 @@ class Checker:
                                f"(first {other.ret} at {other.pos})", f.pos)
                 if other.body is not None and f.body is not None and not in_pp:
                     raise _err(f"function '{f.signature}' is defined twice (first at {other.pos})", f.pos)
-                if f.body is not None:
-                    other.body = other.body  # keep the first; the definition is checked on its own
         overloads.append(f)
 
     def _check_items(self, items: list) -> None:

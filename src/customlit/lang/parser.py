@@ -77,7 +77,7 @@ def _error(exc: UnexpectedInput, origin: Origin, what: str) -> CustomLitError:
     return CustomLitError(f"syntax error in {what}", origin(line, col))  # pragma: no cover
 
 
-def _type(tok: Token | str, origin: Origin, line: int, col: int) -> Ty:
+def _type(tok: Token | str) -> Ty:
     ty = parse_type_name(str(tok))
     if ty is None:  # a struct name; resolved by the checker
         return Ty("struct", name=str(tok))
@@ -153,12 +153,6 @@ class _ToAst(Transformer):
             ty = Ty(ty.base, ty.rows, ty.cols, ty.name, int(str(count).rstrip("uU"), 0))
         return A.UniformDecl(self._tpos(name), ty, str(name))
 
-    def _branches(self, cond, body, rest):
-        branches = [(cond, list(body))]
-        for kind, c, b in rest:
-            branches.append((c if kind == "elif" else None, b))
-        return branches
-
     @v_args(meta=True)
     def pp_top(self, meta, items):
         return A.PPTop(self._pos(meta), self._split_pp(items, ("pp_top_elif", "pp_top_else")))
@@ -201,10 +195,10 @@ class _ToAst(Transformer):
 
     # Types -------------------------------------------------------------------------------
     def builtin_type(self, items):
-        return _type(items[0], self.origin, items[0].line, items[0].column)
+        return _type(items[0])
 
     def named_type(self, items):
-        return _type(items[0], self.origin, items[0].line, items[0].column)
+        return _type(items[0])
 
     # Statements --------------------------------------------------------------------------
     @v_args(meta=True)
@@ -291,7 +285,7 @@ class _ToAst(Transformer):
     @v_args(meta=True)
     def cast(self, meta, items):
         tok, operand = items
-        return A.Cast(self._pos(meta), _type(tok, self.origin, tok.line, tok.column), operand)
+        return A.Cast(self._pos(meta), _type(tok), operand)
 
     @v_args(meta=True)
     def member(self, meta, items):
@@ -310,7 +304,7 @@ class _ToAst(Transformer):
     @v_args(meta=True)
     def construct(self, meta, items):
         tok, args = items
-        return A.Construct(self._tpos(tok), _type(tok, self.origin, tok.line, tok.column), args or [])
+        return A.Construct(self._tpos(tok), _type(tok), args or [])
 
     def args(self, items):
         return list(items)

@@ -123,10 +123,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         needed = cg.pass_ports(spec)
         pir = optimize(ir, needed)
         func = surface_function(pir, all_ports, defaults)
-        checker = Checker(builder.program)
-        for f in pir.functions:
-            checker.program.functions.setdefault(f.name, [])
-        checker.check_function(func)
+        Checker(builder.program).check_function(func)
         normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
         cg.passes[spec.name] = PassSurface(spec, func, copy.deepcopy(pir.functions), pir.builtins, normal_ts, pir)
     return cg
