@@ -97,14 +97,20 @@ def test_additional_light_attenuation_matches_urp():
             assert (want == 0).any()  # and the cone cuts it off
 
 
-def test_spot_light_shadow_darkens_behind_the_sphere():
-    scene = load_scene(str(ROOT / "scenes" / "lights.yaml"))
+@pytest.mark.parametrize("kind", ["spot", "point"])
+def test_additional_light_shadow_darkens_behind_the_sphere(write, kind):
+    # The point light of lights.yaml casts no shadow; switch it on (six atlas slices).
+    scene = scene_from(write, "lights.yaml", ("range: 6,\n     shadows: off", "range: 6,\n     shadows: hard"))
     r = Renderer(scene, (200, 200))
-    spot = next(i for i, lt in enumerate(scene.additional_lights) if lt.type == "spot")
-    value, pos = r.render_debug(LIT, scene_keywords(scene), "additional_attenuation", index=spot)
+    index = next(i for i, lt in enumerate(scene.additional_lights) if lt.type == kind)
+    value, pos = r.render_debug(LIT, scene_keywords(scene), "additional_attenuation", index=index)
     lit_ground = (pos[..., 3] > 0.5) & (pos[..., 1] < -0.79) & (value[..., 0] > 1e-3)
     shadow = value[..., 1][lit_ground]
     assert (shadow < 0.05).mean() > 0.02 and (shadow > 0.95).mean() > 0.3
+    # The shadowed ground is on the far side of the sphere from the light.
+    light = np.asarray(scene.additional_lights[index].position)
+    dark = pos[lit_ground][shadow < 0.05][:, [0, 2]]
+    assert np.all((dark - light[[0, 2]]) @ -light[[0, 2]] > 0)
 
 
 def test_sh_ambient_matches_numpy_evaluation():
