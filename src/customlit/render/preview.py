@@ -226,13 +226,13 @@ class Renderer:
             else:
                 tex = self._texture1(UNITY_TEXTURE_DEFAULTS[prop.default])
             ctx = self.ctx
-            if state["filter"] == "point":
-                tex.filter = (ctx.NEAREST, ctx.NEAREST)
-            elif state["filter"] == "trilinear" and path:
+            # Unity imports textures with mipmaps: Point, Bilinear (nearest mip) or Trilinear.
+            if path:
                 tex.build_mipmaps()
-                tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
-            else:
-                tex.filter = (ctx.LINEAR, ctx.LINEAR)
+            minify = {"point": ctx.NEAREST_MIPMAP_NEAREST, "linear": ctx.LINEAR_MIPMAP_NEAREST,
+                      "trilinear": ctx.LINEAR_MIPMAP_LINEAR}[state["filter"]] if path else ctx.LINEAR
+            tex.filter = (ctx.NEAREST if state["filter"] == "point" and not path else minify,
+                          ctx.NEAREST if state["filter"] == "point" else ctx.LINEAR)
             tex.repeat_x = tex.repeat_y = state["wrap"] != "clamp"
             self._textures[key] = tex
         return self._textures[key]
@@ -457,9 +457,11 @@ class Renderer:
     def _draw_casters(self, cg, view, proj, bias, to_light, light_pos, keywords):
         ctx = self.ctx
         ctx.enable(ctx.DEPTH_TEST)
-        ctx.disable(ctx.CULL_FACE)
         pass_kws = frozenset({"_CASTING_PUNCTUAL_LIGHT_SHADOW"} if light_pos is not None else set())
         for g, mesh, albedo in self.draw_list(cg):
+            # The ShadowCaster pass culls like the material (URP: Cull [_Cull]); drawing the back
+            # faces of two-sided cards would let the normal bias push them in front of the front.
+            _cull(ctx, g.graph.surface.cull)
             prog = self.program(g, "ShadowCaster", pass_kws)
             set_ = _setter(prog)
             self.frame_uniforms(prog, view, proj, np.zeros(3))
@@ -512,8 +514,8 @@ class Renderer:
         proj = np.asarray(cam.projection_matrix(w / h), dtype=np.float64)
         self._background(view, proj)
         ctx.enable(ctx.DEPTH_TEST)
-        ctx.enable(ctx.CULL_FACE) if cg.graph.surface.cull == "back" else ctx.disable(ctx.CULL_FACE)
         for g, mesh, albedo in self.draw_list(cg):
+            _cull(ctx, g.graph.surface.cull)
             prog = self.program(g, "ForwardLit", keywords | frozenset(k for k in g.features))
             self._draw_lit(prog, g, mesh, albedo, view, proj, main_sm, atlas)
         ctx.disable(ctx.CULL_FACE)
@@ -627,6 +629,15 @@ def _gl():
     lib.glTexSubImage2D.argtypes = [ctypes.c_uint, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
                                     ctypes.c_int, ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p]
     return lib
+
+
+def _cull(ctx, mode: str) -> None:
+    """ShaderLab's Cull Back/Front/Off (counter-clockwise front faces, as the meshes are)."""
+    if mode == "off":
+        ctx.disable(ctx.CULL_FACE)
+        return
+    ctx.enable(ctx.CULL_FACE)
+    ctx.cull_face = "back" if mode == "back" else "front"
 
 
 def _rotation_only(view: np.ndarray) -> np.ndarray:
