@@ -18,4 +18,5 @@ lights:
 ambient: {sh: environment, intensity: 0.6}
 environment: {type: procedural, sun_size: 2.0, sun_intensity: 20}
 tonemap: aces
+exposure: 0.55
 background: [0.08, 0.085, 0.1]

@@ -10,7 +10,7 @@ from conftest import GRAPHS
 def _build(run_cli, graph, out, *extra):
     code, _, err = run_cli("build", graph, "--out", out, *extra)
     assert code == 0, err
-    return {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
 
 
 def _reverse_keys(obj):
@@ -35,6 +35,9 @@ def test_output_does_not_depend_on_yaml_key_order(run_cli, tmp_path):
         shuffled.parent.mkdir(exist_ok=True)
         # customlit: 1 must stay first; everything below is reversed, recursively.
         rest = _reverse_keys({k: v for k, v in data.items() if k != "customlit"})
+        for prop in rest.get("properties", {}).values():  # shipped files stay where they are
+            if isinstance(prop, dict) and "file" in prop:
+                prop["file"] = str((graph.parent / prop["file"]).resolve())
         shuffled.write_text(yaml.safe_dump({"customlit": 1, **rest}, sort_keys=False))
         for target in ("urp", "glsl"):
             a = _build(run_cli, graph, tmp_path / f"orig_{graph.stem}_{target}", "--target", target)

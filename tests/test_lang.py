@@ -95,11 +95,12 @@ def _run_on_gpu(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
     prog["ua"].value = tuple(map(float, a))
     prog["ub"].value = tuple(map(float, b))
-    fbo = ctx.simple_framebuffer((1, 1), components=4, dtype="f4")
+    fbo = ctx.framebuffer(color_attachments=[ctx.texture((1, 1), 4, dtype="f4")])
     fbo.use()
+    ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
     vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
     ctx.vertex_array(prog, [(vbo, "2f", "p")]).render()
-    return np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4")
+    return np.frombuffer(fbo.color_attachments[0].read(), dtype="f4")
 
 
 def test_glsl_matches_hlsl_semantics_on_the_gpu():

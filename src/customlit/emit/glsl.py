@@ -27,7 +27,8 @@ switch case default if else subroutine in out inout int void bool true false dis
 mat4 lowp mediump highp precision sampler1D sampler2D sampler3D samplerCube input output filter common
 partition active asm class union enum typedef template this resource goto inline noinline public static
 extern external interface long short double half fixed unsigned superp sizeof cast namespace using
-vec2 vec3 vec4 dvec2 dvec3 dvec4 ivec2 ivec3 ivec4 uvec2 uvec3 uvec4 bvec2 bvec3 bvec4 texture
+vec2 vec3 vec4 dvec2 dvec3 dvec4 ivec2 ivec3 ivec4 uvec2 uvec3 uvec4 bvec2 bvec3 bvec4 texture packed hvec2
+hvec3 hvec4 fvec2 fvec3 fvec4 sampler2DRect sampler3DRect sampler2DRectShadow
 """.split())
 
 _SAT = """

@@ -91,7 +91,7 @@ def resolve_model(graph: Graph) -> ResolvedModel:
         options[name] = _option_value(known[name], raw, lit.option_pos.get(name + ".value", lit.pos))
     for o in spec.options:
         options.setdefault(o.name, o.default)
-    return ResolvedModel(spec, options)
+    return ResolvedModel(spec, {o.name: options[o.name] for o in spec.options})  # spec order, not YAML's
 
 
 # ---- Library programs --------------------------------------------------------------------
@@ -182,7 +182,13 @@ class Builder:
     # Scope ----------------------------------------------------------------------------------
     def _declare_properties(self) -> None:
         g = self.program.globals
+        feature_props = {prop for prop, _label, _d in FEATURE_PROPERTIES.values()}
         for p in self.graph.properties.values():
+            if p.name in feature_props:  # declared by the features module; the graph sets its UI
+                if p.type not in ("float", "range"):
+                    raise CustomLitError(f"property '{p.name}' is read by a feature keyword as a float", p.pos,
+                                         "declare it as type: range or float")
+                continue
             if p.name in g:
                 raise CustomLitError(f"property name '{p.name}' is already used by the URP library", p.pos,
                                      "rename the property")

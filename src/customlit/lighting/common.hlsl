@@ -57,9 +57,10 @@ InputData CL_InitializeInputData(CustomLitFragment f, half3 normalTS)
     inputData.positionWS = f.positionWS;
     inputData.positionCS = f.positionCS;
     half3 viewDirWS = GetWorldSpaceNormalizeViewDir(f.positionWS);
-    #if defined(CL_NORMAL_TS)
+    // Every model may read the frame (hair takes its strand from row 0), normal map or not.
     half3x3 tangentToWorld = CL_TangentToWorld(f);
     inputData.tangentToWorld = tangentToWorld;
+    #if defined(CL_NORMAL_TS)
     inputData.normalWS = TransformTangentToWorld(normalTS, tangentToWorld);
     #else
     inputData.normalWS = f.normalWS;

@@ -81,6 +81,30 @@ MODELS: dict[str, ModelSpec] = {
         ),
         modules=("common.hlsl", "lit.hlsl", "lightloop.hlsl"),
     ),
+    "hair": ModelSpec(
+        name="hair",
+        title="Hair",
+        doc="Karis 2016 hair (Unreal's R/TT/TRT approximation) with a Lambert or Kajiya-Kay diffuse.",
+        ports=COMMON_PORTS + SURFACE_PORTS + (
+            PortSpec("Smoothness", FLOAT, "0.5", "1 - roughness; lobe widths are (1 - smoothness)^2 based"),
+            PortSpec("TangentTS", FLOAT3, "float3(1.0, 0.0, 0.0)",
+                     "strand direction in tangent space (x = +U, y = bitangent, z = normal); read by tangent: map"),
+        ),
+        modules=("common.hlsl", "hair.hlsl", "lightloop.hlsl"),
+        options=(
+            OptionSpec("angles", ("fast", "reference"), "fast",
+                       "fast: cos(theta_d) and cos(phi/2) from dot-product identities (no trigonometry); "
+                       "reference: from asin/acos"),
+            OptionSpec("diffuse", ("lambert", "kajiya"), "lambert",
+                       "lambert: BaseColor * NoL; kajiya: Unreal's Kajiya-Kay multiple-scattering hack"),
+            OptionSpec("lobes", ("R", "TT", "TRT"), ("R", "TT", "TRT"),
+                       "the lobes S sums: any non-empty subset of R, TT, TRT", multi=True),
+            OptionSpec("tangent", ("uv", "map"), "uv",
+                       "uv: the strand runs along the mesh tangent (+U); map: along the TangentTS port"),
+            OptionSpec("strand", ("root_to_tip", "tip_to_root"), "root_to_tip",
+                       "which way U (or TangentTS) points along a strand; Karis' t points to the root"),
+        ),
+    ),
     "unlit": ModelSpec(
         name="unlit",
         title="Unlit",

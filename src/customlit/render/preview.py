@@ -535,7 +535,7 @@ class Renderer:
                      index: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Per pixel: a runtime quantity (``main_shadow``, ``additional_attenuation`` (distance
         attenuation, shadow, N.L of additional light ``index``), ``sh``, ``baked_gi``,
-        ``shadowmask``, ``normal``) and the world position, both (h, w, 4) float32, row 0 on top."""
+        ``shadowmask``, ``normal``, ``tangent``) and the world position, both (h, w, 4) float32, row 0 on top."""
         from customlit.targets.glsl import print_stage
         from customlit.targets.templates import environment
 
@@ -607,7 +607,7 @@ class Renderer:
         prog["invViewProj"].write(_mat_bytes(inv))
         self.cube.use(0)
         prog["sky"].value = 0
-        ctx.disable(ctx.DEPTH_TEST)
+        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
         _fullscreen(ctx, prog).render()
 
 

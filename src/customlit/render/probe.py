@@ -196,6 +196,8 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
         fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
         fbo.use()
         ctx.viewport = (0, 0, WIDTH, height)
+        # One context serves renders and probes: set every state the draw depends on.
+        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
         _fullscreen(ctx, prog).render()
         out = np.frombuffer(fbo.color_attachments[0].read(), dtype=np.float32).reshape(-1, 4)[:n, :3].copy()
         fbo.color_attachments[0].release()
