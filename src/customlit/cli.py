@@ -149,7 +149,8 @@ def cmd_schema(args) -> int:
         for p in m.ports:
             print(f"    {p.name}: {p.type} = {p.default}  ({p.doc})")
         for o in m.options:
-            print(f"    option {o.name}: {' | '.join(o.values)} (default {o.default}) {o.doc}")
+            default = "+".join(o.default) if isinstance(o.default, tuple) else o.default
+            print(f"    option {o.name}: {' | '.join(o.values)} (default {default}) {o.doc}")
     print("\nNodes:")
     for n in NODES.values():
         ins = ", ".join(f"{p.name}: {p.type}" + ("" if p.default is None else f" = {p.default}") for p in n.inputs)
