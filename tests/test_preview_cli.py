@@ -54,3 +54,32 @@ def test_bad_scene_is_reported_with_its_position(run_cli, write, tmp_path):
 def test_bad_variant_argument(run_cli, tmp_path):
     code, _, err = run_cli("preview", LIT, "--scene", SPHERE, "--out", tmp_path / "x.png", "--variant", "FOG")
     assert code == 2 and "KEYWORD=on|off" in err
+
+
+def test_watch_rerenders_after_an_edit_and_survives_a_bad_one(run_cli, tmp_path, write):
+    import threading
+    import time
+
+    graph = write("g.yaml", LIT.read_text())
+    out = tmp_path / "w.png"
+
+    def edit():
+        # Wait for the first render, then save a broken graph, then a fixed one.
+        deadline = time.time() + 60
+        while not out.exists() and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.3)
+        graph.write_text(LIT.read_text().replace("{model: lit}", "{model: lti}"))
+        time.sleep(0.6)
+        graph.write_text(LIT.read_text().replace("0.6}", "0.2}"))
+
+    t = threading.Thread(target=edit)
+    t.start()
+    code, stdout, _ = run_cli("watch", graph, "--scene", SPHERE, "--out", out, "--size", 48, 48,
+                              "--interval", "0.05", "--renders", 3)
+    t.join()
+    assert code == 0
+    lines = stdout.strip().splitlines()
+    assert lines[0].startswith(f"rendered {out}")
+    assert "unknown lighting model 'lti'" in lines[1] and f"{graph}:" in lines[1]
+    assert lines[2].startswith(f"rendered {out}")

@@ -1,4 +1,4 @@
-"""The ``customlit`` command: build, check, variants, schema, preview and probe.
+"""The ``customlit`` command: build, check, variants, schema, preview, watch and probe.
 
 Bad input (graphs, scenes, options) is a :class:`CustomLitError`: one ``file:line:col: error:``
 line on stderr and exit code 2, with nothing written. Anything else escaping is a bug and
@@ -170,6 +170,12 @@ def cmd_preview(args) -> int:
     return preview_command(args)
 
 
+def cmd_watch(args) -> int:
+    from customlit.render.preview import watch_command
+
+    return watch_command(args)
+
+
 def cmd_probe(args) -> int:
     from customlit.render.probe import probe_command
 
@@ -212,6 +218,16 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--variant", action="append", default=[], metavar="KW=on|off")
     p.add_argument("--sheet", nargs="*", metavar="GRAPH", help="a contact sheet of these graphs (default: graphs/)")
     p.set_defaults(func=cmd_preview)
+
+    w = sub.add_parser("watch", help="re-render a preview every time the graph or scene is saved")
+    w.add_argument("graph", metavar="GRAPH")
+    w.add_argument("--scene", required=True)
+    w.add_argument("--out", required=True, metavar="FILE.png")
+    w.add_argument("--size", nargs=2, type=int, default=(512, 512), metavar=("W", "H"))
+    w.add_argument("--variant", action="append", default=[], metavar="KW=on|off")
+    w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")
+    w.add_argument("--renders", type=int, default=None, help=argparse.SUPPRESS)  # for tests: stop after N
+    w.set_defaults(func=cmd_watch)
 
     q = sub.add_parser("probe", help="evaluate a graph's lighting model on arbitrary samples")
     q.add_argument("graph", metavar="GRAPH")

@@ -761,3 +761,40 @@ def preview_command(args) -> int:
     kws = " ".join(sorted(frame.keywords)) or "no keywords"
     print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, {kws}) in {time.perf_counter() - t0:.2f} s")
     return 0
+
+
+def watch_command(args) -> int:
+    """``customlit watch GRAPH --scene SCENE --out FILE.png``: re-render whenever the graph or the
+    scene changes. Scene resources stay on the GPU between edits (the warm loop), and a bad edit
+    prints its error and waits for the next save instead of exiting."""
+    import time
+
+    from customlit.render.tonemap import to_png
+
+    def stamp() -> tuple[float, float]:
+        return tuple(os.stat(p).st_mtime_ns if os.path.exists(p) else 0 for p in (args.graph, args.scene))
+
+    overrides = parse_variant_args(args.variant)
+    renderer, scene_stamp, last, renders = None, None, None, 0
+    try:
+        while args.renders is None or renders < args.renders:
+            now = stamp()
+            if now != last:
+                last = now
+                t0 = time.perf_counter()
+                try:
+                    if renderer is None or now[1] != scene_stamp:
+                        renderer = Renderer(load_scene(args.scene), tuple(args.size))
+                        scene_stamp = now[1]
+                    cg = compile_graph(load_graph(args.graph), "urp17")
+                    frame = renderer.render(cg, scene_keywords(renderer.scene, overrides))
+                    to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
+                    print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
+                except CustomLitError as exc:
+                    print(exc.format(), flush=True)
+                renders += 1
+            else:
+                time.sleep(args.interval)
+    except KeyboardInterrupt:
+        pass
+    return 0
