@@ -25,9 +25,10 @@ import numpy as np
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.render import environment as envmod
-from customlit.render.context import gl_context
+from customlit.render.context import fullscreen_triangle, gl_context
 from customlit.render.meshes import Mesh
 from customlit.render.scene import Scene, load_scene
+from customlit.render.transforms import look_at, ortho, perspective
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
 
@@ -64,38 +65,6 @@ UNITY_TEXTURE_DEFAULTS = {
 def _mat_bytes(m: np.ndarray) -> bytes:
     """A row-major math matrix as GLSL's column-major uniform bytes (the same matrix in GLSL)."""
     return np.asarray(m, dtype=np.float64).T.astype("f4").tobytes()
-
-
-def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
-    f = target - eye
-    f = f / np.linalg.norm(f)
-    if abs(np.dot(f, up)) > 0.999:
-        up = np.array([1.0, 0.0, 0.0]) if abs(f[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
-    s = np.cross(f, up)
-    s /= np.linalg.norm(s)
-    u = np.cross(s, f)
-    m = np.eye(4)
-    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-    m[:3, 3] = -m[:3, :3] @ eye
-    return m
-
-
-def ortho(half_w: float, half_h: float, near: float, far: float) -> np.ndarray:
-    m = np.eye(4)
-    m[0, 0], m[1, 1] = 1.0 / half_w, 1.0 / half_h
-    m[2, 2] = -2.0 / (far - near)
-    m[2, 3] = -(far + near) / (far - near)
-    return m
-
-
-def perspective(fov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
-    f = 1.0 / math.tan(math.radians(fov_deg) / 2.0)
-    m = np.zeros((4, 4))
-    m[0, 0], m[1, 1] = f / aspect, f
-    m[2, 2] = (far + near) / (near - far)
-    m[2, 3] = 2.0 * far * near / (near - far)
-    m[3, 2] = -1.0
-    return m
 
 
 # Clip space (GL: xyz in [-w, w]) to shadow-texture space ([0, 1]^3), as URP's world-to-shadow.
@@ -503,15 +472,7 @@ class Renderer:
         atlas = self.additional_shadows(cg, keywords)
         t1 = time.perf_counter()
         w, h = self.size
-        color = ctx.texture((w, h), 4, dtype="f4")
-        depth = ctx.depth_renderbuffer((w, h))
-        fbo = ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
-        fbo.use()
-        ctx.viewport = (0, 0, w, h)
-        fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        cam = self.scene.camera
-        view = np.asarray(cam.view_matrix(), dtype=np.float64)
-        proj = np.asarray(cam.projection_matrix(w / h), dtype=np.float64)
+        fbo, (color,), depth, view, proj = self._camera_target(1)
         self._background(view, proj)
         ctx.enable(ctx.DEPTH_TEST)
         for g, mesh, albedo in self.draw_list(cg):
@@ -554,16 +515,7 @@ class Renderer:
                 fragment_shader=print_stage(cg, "ForwardLit", "fragment", defines, fbody, "debug"))
         prog = self._programs[key]
         w, h = self.size
-        value = ctx.texture((w, h), 4, dtype="f4")
-        position = ctx.texture((w, h), 4, dtype="f4")
-        depth = ctx.depth_renderbuffer((w, h))
-        fbo = ctx.framebuffer(color_attachments=[value, position], depth_attachment=depth)
-        fbo.use()
-        ctx.viewport = (0, 0, w, h)
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        cam = self.scene.camera
-        view = np.asarray(cam.view_matrix(), dtype=np.float64)
-        proj = np.asarray(cam.projection_matrix(w / h), dtype=np.float64)
+        fbo, (value, position), depth, view, proj = self._camera_target(2)
         ctx.enable(ctx.DEPTH_TEST)
         ctx.disable(ctx.CULL_FACE)
         for _g, mesh, _albedo in self.draw_list(cg):
@@ -572,6 +524,20 @@ class Renderer:
         for t in (value, position, depth, fbo):
             t.release()
         return out[0], out[1]
+
+    def _camera_target(self, attachments: int):
+        """A cleared float32 target of the preview's size seen through the scene camera:
+        (framebuffer, colour textures, depth, view, projection)."""
+        ctx = self.ctx
+        w, h = self.size
+        colors = [ctx.texture((w, h), 4, dtype="f4") for _ in range(attachments)]
+        depth = ctx.depth_renderbuffer((w, h))
+        fbo = ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
+        fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        fbo.clear(0.0, 0.0, 0.0, 1.0 if attachments == 1 else 0.0, depth=1.0)
+        cam = self.scene.camera
+        return fbo, colors, depth, cam.view_matrix(), cam.projection_matrix(w / h)
 
     def _draw_lit(self, prog, cg: CompiledGraph, mesh: Mesh, albedo, view, proj, main_sm, atlas) -> None:
         """One mesh with everything a forward-style program reads bound."""
@@ -608,7 +574,7 @@ class Renderer:
         self.cube.use(0)
         prog["sky"].value = 0
         ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
-        _fullscreen(ctx, prog).render()
+        fullscreen_triangle(prog).render()
 
 
 _GL_CUBE_POSITIVE_X = 0x8515
@@ -654,16 +620,6 @@ def _sky_program(ctx):
           "void main() { vec4 w = invViewProj * vec4(ndc, 1.0, 1.0); vec3 d = normalize(w.xyz / w.w);\n"
           "  o = vec4(textureLod(sky, d, 0.0).rgb, 1.0); }")
     return ctx.program(vertex_shader=vs, fragment_shader=fs)
-
-
-_QUADS: dict[int, object] = {}
-
-
-def _fullscreen(ctx, prog):
-    if id(prog) not in _QUADS:
-        vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
-        _QUADS[id(prog)] = ctx.vertex_array(prog, [(vbo, "2f", "p")])
-    return _QUADS[id(prog)]
 
 
 def _setter(prog):

@@ -146,7 +146,7 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
     ``keywords``: keywords defined for the evaluation (e.g. ``{"_MICRO_SHADOW"}``, which then
     reads ``Occlusion`` and the ``_MicroShadowStrength`` uniform, 1 unless ``uniforms`` says).
     ``graph`` is a path, a loaded Graph or a CompiledGraph."""
-    from customlit.render.context import gl_context
+    from customlit.render.context import fullscreen_triangle, gl_context
 
     if "N" not in samples:
         raise ValueError("probe: missing sample key 'N' (expected shape (n, 3))")
@@ -198,7 +198,7 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
         ctx.viewport = (0, 0, WIDTH, height)
         # One context serves renders and probes: set every state the draw depends on.
         ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
-        _fullscreen(ctx, prog).render()
+        fullscreen_triangle(prog).render()
         out = np.frombuffer(fbo.color_attachments[0].read(), dtype=np.float32).reshape(-1, 4)[:n, :3].copy()
         fbo.color_attachments[0].release()
         fbo.release()
@@ -233,17 +233,6 @@ def _program(ctx, src: str):
     if key not in _PROGRAMS:
         _PROGRAMS[key] = ctx.program(vertex_shader=_VS, fragment_shader=src)
     return _PROGRAMS[key]
-
-
-_QUADS: dict[int, object] = {}
-
-
-def _fullscreen(ctx, prog):
-    key = id(prog)
-    if key not in _QUADS:
-        vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
-        _QUADS[key] = ctx.vertex_array(prog, [(vbo, "2f", "p")])
-    return _QUADS[key]
 
 
 def _set_uniforms(ctx, prog, cg, indirect, sh, env_color, extra, first_unit: int) -> None:

@@ -53,6 +53,7 @@ from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.yamlpos import YNode, load_yaml
 from customlit.render import environment as env
 from customlit.render import meshes
+from customlit.render.transforms import look_at, perspective
 
 SCENE_VERSION = 1
 LIGHT_TYPES = ("directional", "point", "spot")
@@ -108,28 +109,11 @@ class Camera:
 
     def view_matrix(self) -> np.ndarray:
         """World -> view (OpenGL: camera looks down -Z, +Y up), 4x4 float64, column vectors."""
-        eye = np.asarray(self.position, dtype=np.float64)
-        f = np.asarray(self.target, dtype=np.float64) - eye
-        f /= np.linalg.norm(f)
-        s = np.cross(f, np.asarray(self.up, dtype=np.float64))
-        s /= np.linalg.norm(s)
-        u = np.cross(s, f)
-        m = np.eye(4)
-        m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-        m[:3, 3] = -m[:3, :3] @ eye
-        return m
+        return look_at(self.position, self.target, self.up)
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         """OpenGL perspective (clip z in [-1, 1]) for ``aspect = width / height``."""
-        t = 1.0 / math.tan(math.radians(self.fov) * 0.5)
-        n, f = self.near, self.far
-        m = np.zeros((4, 4))
-        m[0, 0] = t / aspect
-        m[1, 1] = t
-        m[2, 2] = (f + n) / (n - f)
-        m[2, 3] = 2.0 * f * n / (n - f)
-        m[3, 2] = -1.0
-        return m
+        return perspective(self.fov, aspect, self.near, self.far)
 
 
 @dataclass(frozen=True)
