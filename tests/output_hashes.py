@@ -1,0 +1,63 @@
+"""Hashes of every file ``customlit build`` writes for the bundled graphs: the refactoring guard.
+
+Issue 10 rebuilt the compiler's core (a frozen, shared AST; structural CSE; one home per concept).
+Users must not see any of it: the manifest in ``fixtures/output_hashes.json`` was recorded from
+main *before* that work, and ``test_output_identity.py`` fails on any byte that moved. Record it
+again (``python tests/output_hashes.py --record``) only for a change that is meant to alter
+output, and say so in the commit.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+import pathlib
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+MANIFEST = ROOT / "tests" / "fixtures" / "output_hashes.json"
+PROFILES = ("urp14", "urp17", "urp17.1")
+TARGETS = ("urp", "glsl")
+
+
+def builds() -> list[tuple[str, list[str]]]:
+    """(key, CLI arguments after the graph) for every graph × profile × target, and every scene."""
+    out: list[tuple[str, list[str]]] = []
+    for graph in sorted((ROOT / "graphs").glob("*.yaml")):
+        for profile in PROFILES:
+            for target in TARGETS:
+                out.append((f"{graph.stem}/{profile}/{target}",
+                            [str(graph), "--profile", profile, "--target", target]))
+        for scene in sorted((ROOT / "scenes").glob("*.yaml")):
+            out.append((f"{graph.stem}/urp14/urp/scene={scene.stem}",
+                        [str(graph), "--target", "urp", "--scene", str(scene)]))
+    return out
+
+
+def hashes(args: list[str]) -> dict[str, str]:
+    """sha256 of each file one build writes, keyed by its path relative to --out."""
+    from customlit.cli import main
+
+    with tempfile.TemporaryDirectory() as tmp:
+        err = io.StringIO()
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+            code = main(["build", *args, "--out", tmp])
+        if code != 0:
+            raise RuntimeError(f"build {' '.join(args)} failed: {err.getvalue()}")
+        base = pathlib.Path(tmp)
+        return {str(p.relative_to(base)): hashlib.sha256(p.read_bytes()).hexdigest()
+                for p in sorted(base.rglob("*")) if p.is_file()}
+
+
+def manifest() -> dict[str, dict[str, str]]:
+    return {key: hashes(args) for key, args in builds()}
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--record"]:
+        sys.exit("usage: python tests/output_hashes.py --record")
+    MANIFEST.write_text(json.dumps(manifest(), indent=1, sort_keys=True) + "\n")
+    print(f"wrote {MANIFEST}")
