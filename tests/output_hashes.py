@@ -4,7 +4,8 @@ Issue 10 rebuilt the compiler's core (a frozen, shared AST; structural CSE; one 
 Users must not see any of it: the manifest in ``fixtures/output_hashes.json`` was recorded from
 main *before* that work, and ``test_output_identity.py`` fails on any byte that moved. Record it
 again (``python tests/output_hashes.py --record``) only for a change that is meant to alter
-output, and say so in the commit.
+output, and say so in the commit. A new sample graph or scene adds its keys with ``--add``, which
+leaves every recorded key as it is.
 """
 
 from __future__ import annotations
@@ -57,7 +58,18 @@ def manifest() -> dict[str, dict[str, str]]:
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] != ["--record"]:
-        sys.exit("usage: python tests/output_hashes.py --record")
-    MANIFEST.write_text(json.dumps(manifest(), indent=1, sort_keys=True) + "\n")
+    if sys.argv[1:] == ["--record"]:
+        recorded = manifest()
+    elif sys.argv[1:] == ["--add"]:
+        recorded = json.loads(MANIFEST.read_text())
+        wanted = builds()
+        known = {key for key, _ in wanted}
+        recorded = {k: v for k, v in recorded.items() if k in known}
+        for key, args in wanted:
+            if key not in recorded:
+                recorded[key] = hashes(args)
+                print(f"added {key}")
+    else:
+        sys.exit("usage: python tests/output_hashes.py --record | --add")
+    MANIFEST.write_text(json.dumps(recorded, indent=1, sort_keys=True) + "\n")
     print(f"wrote {MANIFEST}")
