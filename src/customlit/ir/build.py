@@ -19,6 +19,7 @@ from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, valu
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_body, parse_expression, string_origin
+from customlit.lang.tree import clone
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
@@ -130,7 +131,7 @@ def _text_module(text: str, name: str) -> A.Module:
 
 
 def load_text_module(text: str, name: str) -> A.Module:
-    return copy.deepcopy(_text_module(text, name))
+    return clone(_text_module(text, name))
 
 
 def feature_module() -> A.Module:
@@ -171,14 +172,16 @@ def _checked_library(model_name: str, options_key: tuple, profile: str) -> tuple
     mods = library_modules(model, profile)
     for m in mods.values():
         checker.add_module(m)
-    return checker.program, mods
+    program = checker.program.freeze()
+    return program, {name: m for name, m in zip(mods, program.modules, strict=True)}
 
 
 def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[str, A.Module]]:
-    """The type-checked library for a model, cached: a build checks it once per model/profile."""
+    """The type-checked library for a model, cached and shared: a build checks it once per
+    model/profile, and every graph gets an overlay of the frozen program for its own names."""
     key = tuple(sorted(model.options.items()))
     program, mods = _checked_library(model.spec.name, key, profile)
-    return copy.deepcopy(program), copy.deepcopy(mods)
+    return program.overlay(), dict(mods)
 
 
 # ---- Building ----------------------------------------------------------------------------
@@ -561,7 +564,8 @@ class Builder:
                                      "give one of them another name")
         else:
             fc = Checker(self.program)
-            fc.program.functions.setdefault(func.name, []).append(func)
+            fns = fc.program.functions
+            fns[func.name] = [*fns.get(func.name, ()), func]
             fc.check_function(func)
             for p in params:
                 if p.qual == "out" and not _assigns(stmts, p.name):
@@ -687,7 +691,7 @@ def _topological_order(deps: dict[str, list[tuple[str, SourcePos]]]) -> list[str
 def _substitute_ports(e: A.Expr, ports: dict[str, A.Expr]) -> A.Expr:
     """Replace each reference to a port by a copy of that port's (already typed) expression."""
     if isinstance(e, A.Var) and e.kind == "port":
-        return copy.deepcopy(ports[e.name])
+        return ports[e.name]  # shared: typed trees are never edited in place
     return map_children(e, lambda c: _substitute_ports(c, ports))
 
 
@@ -783,13 +787,13 @@ def _constant_expr(value, pos: SourcePos) -> A.Expr:
 
 def _substitute(e: A.Expr, inputs: dict[str, A.Expr]) -> A.Expr:
     if isinstance(e, A.Var) and e.name in inputs and e.kind == "port":
-        return copy.deepcopy(inputs[e.name])
+        return inputs[e.name]  # shared: typed trees are never edited in place
     return map_children(e, lambda c: _substitute(c, inputs))
 
 
 def build_ir(graph: Graph, profile: str = "urp17") -> tuple[Builder, SurfaceIR]:
     b = Builder(graph, profile)
-    return b, b.build()
+    return b, b.build().freeze()
 
 
 __all__ = ["Builder", "build_ir", "resolve_model", "ResolvedModel", "value_refs", "PROFILE_SYMBOLS"]

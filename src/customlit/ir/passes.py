@@ -7,16 +7,16 @@ value the GPU would have produced.
 
 from __future__ import annotations
 
-import copy
+import dataclasses
+import functools
 import math
 
 import numpy as np
 
-from customlit.emit.hlsl import HLSL
-from customlit.emit.printer import Printer
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
+from customlit.lang.tree import clone, key
 from customlit.lang.types import Ty
 from customlit.nodes.library import BUILTINS
 
@@ -120,12 +120,8 @@ def _is_trivial(e: A.Expr) -> bool:
 
 def _replace_refs(e: A.Expr, subst: dict[str, A.Expr]) -> A.Expr:
     if isinstance(e, A.Var) and e.kind == "value" and e.name in subst:
-        return copy.deepcopy(subst[e.name])
+        return subst[e.name]  # shared: passes build new nodes and never edit one
     return map_children(e, lambda c: _replace_refs(c, subst))
-
-
-def _key(e: A.Expr) -> str:
-    return Printer(HLSL()).expr(e) + "|" + str(e.ty)
 
 
 def live_values(values: dict[str, Value], ports: dict[str, A.Expr]) -> set[str]:
@@ -159,35 +155,33 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     """Fold, propagate, merge and prune. ``needed_ports``: the master ports a pass reads
     (None = all); values no needed port reaches are dropped."""
     ports = {p: e for p, e in ir.ports.items() if needed_ports is None or p in needed_ports}
-    # Copy only what the ports can reach: the passes below edit in place, and copying the values a
-    # pass never reads made every pass cost the size of the whole graph.
-    ir = _reachable(ir, ports).copy()
-    ports = {p: ir.ports[p] for p in ports}
+    # Only what the ports can reach: the values a pass never reads must not cost it anything.
+    # Nothing below edits a tree or a value; each change builds a new one, sharing the rest.
+    ir = _reachable(ir, ports)
     subst: dict[str, A.Expr] = {}
-    seen: dict[str, str] = {}
+    seen: dict[tuple, str] = {}
     kept: dict[str, Value] = {}
     for name, v in ir.values.items():
         if v.call is not None:
-            v.call = _replace_refs(v.call, subst)
-            v.call.args = [fold(a) for a in v.call.args]
-            kept[name] = v
+            call = _replace_refs(v.call, subst)
+            call = map_children(call, fold)
+            kept[name] = v if call is v.call else dataclasses.replace(v, call=call)
             continue
         if v.expr is None:
             kept[name] = v
             continue
         expr = fold(_replace_refs(v.expr, subst))
-        v.expr = expr
         if _is_trivial(expr):
             subst[name] = expr
             continue
-        key = _key(expr)
-        if key in seen:
-            ref = A.Var(v.pos, seen[key])
+        k = key(expr)
+        if k in seen:
+            ref = A.Var(v.pos, seen[k])
             ref.kind, ref.ty = "value", v.ty
             subst[name] = ref
             continue
-        seen[key] = name
-        kept[name] = v
+        seen[k] = name
+        kept[name] = v if expr is v.expr else dataclasses.replace(v, expr=expr)
     ports = {p: fold(_replace_refs(e, subst)) for p, e in ports.items()}
     live = live_values(kept, ports)
     values = {n: v for n, v in kept.items() if n in live}
@@ -204,17 +198,24 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
 # ---- Lowering ----------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=64)
+def _builtin_expr(text: str) -> A.Expr:
+    """A builtin's defining expression, parsed once per process (the checker types a clone)."""
+    from customlit.lang.parser import parse_expression
+    from customlit.lang.tree import freeze
+
+    return freeze(parse_expression(text, lambda line, col: None))
+
+
 def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.Expr]) -> A.FuncDef:
     """``CustomLitSurface CL_Surface(CustomLitFragment IN)``: builtins, values, then each port.
     Ports the pass does not read get the model's default (a constant the compiler drops)."""
-    from customlit.lang.parser import parse_expression
     from customlit.lang.types import parse_type_name
 
     stmts: list[A.Stmt] = []
     for b in ir.builtins:
         ty_name, text, _doc = BUILTINS[b]
-        expr = parse_expression(text, lambda line, col: None)
-        stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [expr]))
+        stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [clone(_builtin_expr(text))]))
     for v in ir.values.values():
         if v.call is not None:
             stmts.append(A.ExprStmt(v.pos, v.call))
@@ -222,12 +223,11 @@ def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.
             stmts.append(A.Decl(v.pos, v.ty, [v.name], [None]))
         else:
             stmts.append(A.Decl(v.pos, v.ty, [v.name], [v.expr]))
-    surf = A.Var(None, "surface")
     stmts.append(A.Decl(None, Ty("struct", name="CustomLitSurface"), ["surface"], [None]))
     for port in all_ports:
         value = ir.ports.get(port, defaults[port])
-        target = A.Member(None, copy.deepcopy(surf), port)
+        target = A.Member(None, A.Var(None, "surface"), port)
         stmts.append(A.Assign(None, target, "=", value))
-    stmts.append(A.Return(None, copy.deepcopy(surf)))
+    stmts.append(A.Return(None, A.Var(None, "surface")))
     frag = A.Param("in", Ty("struct", name="CustomLitFragment"), "IN")
     return A.FuncDef(None, Ty("struct", name="CustomLitSurface"), "CL_Surface", [frag], A.Block(None, stmts))

@@ -11,8 +11,8 @@ reachable from a target's entry points calls.
 
 from __future__ import annotations
 
-from customlit.ir.values import walk
 from customlit.lang import ast as A
+from customlit.lang.tree import children, map_fields, replace, same_items, walk
 
 
 def _partial(c: A.PPCond, fixed: dict[str, bool]) -> bool | A.PPCond:
@@ -56,6 +56,8 @@ def _branches(branches: list, fixed: dict[str, bool], body_fn) -> tuple[list, li
 
 
 def specialize_stmts(stmts: list[A.Stmt], fixed: dict[str, bool]) -> list[A.Stmt]:
+    """The statements with every ``#if`` that ``fixed`` decides resolved. Copy-on-write: a
+    statement with nothing to resolve is the same object, so the cached parse stays shared."""
     out: list[A.Stmt] = []
     for s in stmts:
         if isinstance(s, A.PPIf):
@@ -65,18 +67,19 @@ def specialize_stmts(stmts: list[A.Stmt], fixed: dict[str, bool]) -> list[A.Stmt
             else:
                 out.append(A.PPIf(s.pos, kept))
             continue
-        if isinstance(s, A.Block):
-            s.stmts = specialize_stmts(s.stmts, fixed)
-        elif isinstance(s, A.If):
-            s.then = _one(s.then, fixed)
-            if s.other is not None:
-                s.other = _one(s.other, fixed)
-        elif isinstance(s, A.For):
-            s.body = _one(s.body, fixed)
-        elif isinstance(s, A.LightLoop):
-            s.body = specialize_stmts(s.body, fixed)
-        out.append(s)
+        out.append(map_fields(s, lambda v: _field(v, fixed)))
     return out
+
+
+def _field(value: object, fixed: dict[str, bool]) -> object:
+    """A statement's field specialised: a statement list is spliced (an ``#if`` decided true
+    becomes its statements), a single statement wrapped in a block when it becomes several."""
+    if isinstance(value, A.Stmt):
+        return _one(value, fixed)
+    if isinstance(value, (list, tuple)) and value and all(isinstance(x, A.Stmt) for x in value):
+        out = specialize_stmts(list(value), fixed)
+        return value if same_items(out, value) else out
+    return value
 
 
 def _one(s: A.Stmt, fixed: dict[str, bool]) -> A.Stmt:
@@ -95,7 +98,9 @@ def specialize_items(items: list, fixed: dict[str, bool]) -> list:
                 out.append(A.PPTop(item.pos, kept))
             continue
         if isinstance(item, A.FuncDef) and item.body is not None:
-            item.body.stmts = specialize_stmts(item.body.stmts, fixed)
+            stmts = specialize_stmts(list(item.body.stmts), fixed)
+            if not same_items(stmts, item.body.stmts):
+                item = replace(item, body=replace(item.body, stmts=stmts))
         out.append(item)
     return out
 
@@ -108,40 +113,16 @@ def specialize_module(module: A.Module, fixed: dict[str, bool]) -> A.Module:
 
 
 def _stmt_exprs(s: A.Stmt):
-    if isinstance(s, A.Block):
-        for t in s.stmts:
-            yield from _stmt_exprs(t)
-    elif isinstance(s, A.Decl):
-        yield from (i for i in s.inits if i is not None)
-    elif isinstance(s, A.ExprStmt):
-        yield s.expr
-    elif isinstance(s, A.Assign):
-        yield s.target
-        if s.value is not None:
-            yield s.value
-    elif isinstance(s, A.If):
-        yield s.cond
-        yield from _stmt_exprs(s.then)
-        if s.other is not None:
-            yield from _stmt_exprs(s.other)
-    elif isinstance(s, A.For):
-        for part in (s.init, s.step):
-            if part is not None:
-                yield from _stmt_exprs(part)
-        if s.cond is not None:
-            yield s.cond
-        yield from _stmt_exprs(s.body)
-    elif isinstance(s, A.Return):
-        if s.value is not None:
-            yield s.value
-    elif isinstance(s, A.PPIf):
-        for _c, body in s.branches:
-            for t in body:
-                yield from _stmt_exprs(t)
-    elif isinstance(s, A.LightLoop):
-        yield s.count
-        for t in s.body:
-            yield from _stmt_exprs(t)
+    """The outermost expressions of a statement tree (those not inside another expression)."""
+    stack = [s]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, A.Expr):
+            yield n
+            continue
+        kids = children(n)
+        kids.reverse()
+        stack.extend(kids)
 
 
 def called_functions(f: A.FuncDef) -> set[str]:

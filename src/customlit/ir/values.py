@@ -7,11 +7,11 @@ walk, fold, merge and drop values without knowing about YAML or node types.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 from customlit.errors import SourcePos
 from customlit.lang import ast as A
+from customlit.lang.tree import children, freeze, map_children, walk
 from customlit.lang.types import Ty
 
 
@@ -38,53 +38,15 @@ class SurfaceIR:
     functions: list[A.FuncDef]  # CustomFunction definitions
     samplers: dict[str, dict]  # texture property -> sampler state used by its samples
 
-    def copy(self) -> SurfaceIR:
-        import copy
-
-        return copy.deepcopy(self)
-
-
-def children(e: A.Expr) -> list[A.Expr]:
-    if isinstance(e, A.Unary):
-        return [e.operand]
-    if isinstance(e, A.Binary):
-        return [e.left, e.right]
-    if isinstance(e, A.Cond):
-        return [e.cond, e.then, e.other]
-    if isinstance(e, (A.Call, A.Construct)):
-        return list(e.args)
-    if isinstance(e, A.Cast):
-        return [e.operand]
-    if isinstance(e, A.Member):
-        return [e.base]
-    if isinstance(e, A.Index):
-        return [e.base, e.index]
-    return []
-
-
-def map_children(e: A.Expr, fn: Callable[[A.Expr], A.Expr]) -> A.Expr:
-    """Replace each direct child ``c`` of ``e`` by ``fn(c)``, in place; returns ``e``."""
-    if isinstance(e, A.Unary):
-        e.operand = fn(e.operand)
-    elif isinstance(e, A.Binary):
-        e.left, e.right = fn(e.left), fn(e.right)
-    elif isinstance(e, A.Cond):
-        e.cond, e.then, e.other = fn(e.cond), fn(e.then), fn(e.other)
-    elif isinstance(e, (A.Call, A.Construct)):
-        e.args = [fn(a) for a in e.args]
-    elif isinstance(e, A.Cast):
-        e.operand = fn(e.operand)
-    elif isinstance(e, A.Member):
-        e.base = fn(e.base)
-    elif isinstance(e, A.Index):
-        e.base, e.index = fn(e.base), fn(e.index)
-    return e
-
-
-def walk(e: A.Expr) -> Iterator[A.Expr]:
-    yield e
-    for c in children(e):
-        yield from walk(c)
+    def freeze(self) -> SurfaceIR:
+        """Freeze every tree, so the passes (which share them across a graph's passes) cannot
+        edit one in place; returns ``self``."""
+        for v in self.values.values():
+            v.expr = freeze(v.expr) if v.expr is not None else None
+            v.call = freeze(v.call) if v.call is not None else None
+        self.ports = {p: freeze(e) for p, e in self.ports.items()}
+        self.functions = [freeze(f) for f in self.functions]
+        return self
 
 
 def value_refs(e: A.Expr) -> set[str]:
@@ -96,3 +58,6 @@ def value_var(v: Value, pos: SourcePos | None = None) -> A.Var:
     out.kind = "value"
     out.ty = v.ty
     return out
+
+
+__all__ = ["Value", "SurfaceIR", "children", "map_children", "walk", "value_refs", "value_var"]

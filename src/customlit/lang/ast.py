@@ -315,3 +315,45 @@ class PPTop(Node):
 class Module:
     name: str
     items: list[Node]
+
+
+# Frozen twins -----------------------------------------------------------------------------
+#
+# Once checked, a tree is shared (the cached library, a graph's IR across its passes) and must
+# not change. ``customlit.lang.tree.freeze`` turns a node into its class's frozen twin: the same
+# name and fields, a subclass (so ``isinstance`` and the printer see no difference), whose
+# ``__setattr__`` raises. Swapping the class costs nothing on the live nodes a pass builds,
+# which a per-instance flag checked in ``__setattr__`` would (every field of every new node).
+
+
+class FrozenNodeError(AttributeError):
+    """A pass tried to change a shared, checked tree in place."""
+
+
+def _refuse(self, name: str, value: object = None) -> None:
+    raise FrozenNodeError(f"{type(self).__name__} is part of a frozen (checked, shared) tree: build a new node "
+                          f"with customlit.lang.tree.replace() instead of setting '{name}'")
+
+
+class FROZEN:
+    """Namespace of the frozen twins (``FROZEN.Var`` ...), so pickle can find them by name."""
+
+
+#: Frozen twin -> the class it freezes, and the other way round.
+THAWED: dict[type, type] = {}
+FROZEN_OF: dict[type, type] = {}
+
+
+def _make_twins() -> None:
+    for cls in list(globals().values()):
+        if not (isinstance(cls, type) and hasattr(cls, "__dataclass_fields__") and cls.__module__ == __name__):
+            continue
+        twin = type(cls.__name__, (cls,), {"__setattr__": _refuse, "__delattr__": _refuse,
+                                           "__module__": __name__, "__qualname__": f"FROZEN.{cls.__name__}",
+                                           "__doc__": cls.__doc__})
+        setattr(FROZEN, cls.__name__, twin)
+        THAWED[twin] = cls
+        FROZEN_OF[cls] = twin
+
+
+_make_twins()

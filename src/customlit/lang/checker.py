@@ -33,7 +33,7 @@ from customlit.lang.types import (
 SWIZZLE_SETS = ("xyzw", "rgba")
 
 
-@dataclass
+@dataclass(frozen=True)
 class Symbol:
     ty: Ty
     kind: str  # 'local', 'param', 'global', 'texture', 'external', 'loopvar'
@@ -51,6 +51,29 @@ class Program:
     globals: dict[str, Symbol] = field(default_factory=dict)
     # Every module item with the module it came from, for emitters.
     modules: list[A.Module] = field(default_factory=list)
+    # The shared program this one overlays (None for a base program).
+    base: Program | None = None
+
+    def freeze(self) -> Program:
+        """Freeze a checked program to share it: its trees become immutable, its tables read-only
+        (an overload list becomes a tuple, so appending to the shared one raises)."""
+        from types import MappingProxyType
+
+        from customlit.lang.tree import freeze
+
+        self.modules = [freeze(m) for m in self.modules]
+        self.structs = MappingProxyType(dict(self.structs))  # type: ignore[assignment]
+        self.functions = MappingProxyType({k: tuple(v) for k, v in self.functions.items()})  # type: ignore[assignment]
+        self.globals = MappingProxyType(dict(self.globals))  # type: ignore[assignment]
+        return self
+
+    def overlay(self) -> Program:
+        """A program for one graph's own declarations (properties, samplers, CustomFunctions) over
+        this shared one. Its tables start as shallow copies, so a graph's names land in the
+        overlay and never in the library; the values they share (checked trees, symbols, overload
+        tuples) are immutable. A copy of a few hundred entries costs microseconds, where a
+        ``ChainMap`` would cost a Python call on every name the checker looks up."""
+        return Program(dict(self.structs), dict(self.functions), dict(self.globals), list(self.modules), self)
 
 
 def _err(msg: str, pos: SourcePos | None, hint: str | None = None) -> CustomLitError:
@@ -137,7 +160,7 @@ class Checker:
             self.resolve(p.type_, p.pos)
         if f.name in INTRINSICS:
             raise _err(f"'{f.name}' is an intrinsic and cannot be redefined", f.pos)
-        overloads = self.program.functions.setdefault(f.name, [])
+        overloads = self.program.functions.get(f.name, ())
         for other in overloads:
             if [p.type_ for p in other.params] == [p.type_ for p in f.params]:
                 if other.ret != f.ret:
@@ -145,7 +168,7 @@ class Checker:
                                f"(first {other.ret} at {other.pos})", f.pos)
                 if other.body is not None and f.body is not None and not in_pp:
                     raise _err(f"function '{f.signature}' is defined twice (first at {other.pos})", f.pos)
-        overloads.append(f)
+        self.program.functions[f.name] = [*overloads, f]
 
     def _check_items(self, items: list) -> None:
         for item in items:
@@ -351,6 +374,8 @@ class Checker:
     # ------------------------------------------------------------------------------------
     # Expressions
     def expr(self, e: A.Expr) -> A.Expr:
+        if e.ty is not None and type(e) in A.THAWED:
+            return e  # frozen means checked (the library, a graph's IR): trusted, and never edited
         method = getattr(self, "e_" + type(e).__name__)
         out = method(e)
         assert out.ty is not None, e

@@ -407,12 +407,15 @@ def library_source(package: str, name: str) -> tuple[str, str]:
 
 @functools.lru_cache(maxsize=64)
 def _parse_cached(text: str, file: str) -> A.Module:
-    return parse_module(text, file)
+    from customlit.lang.tree import freeze
+
+    return freeze(parse_module(text, file))
 
 
 def load_library_module(package: str, name: str) -> A.Module:
-    """Parse a shipped library module once per process. The checker annotates a fresh copy."""
-    import copy
+    """Parse a shipped library module once per process (the parse is frozen and shared), and
+    hand out a fresh copy, which the checker annotates in place."""
+    from customlit.lang.tree import clone
 
     path, text = library_source(package, name)
-    return copy.deepcopy(_parse_cached(text, path))
+    return clone(_parse_cached(text, path))

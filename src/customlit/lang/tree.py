@@ -1,0 +1,208 @@
+"""Generic traversal, copy-on-write rebuilding, freezing and structural identity of AST trees.
+
+Every function here reads a node's children from its dataclass fields, so a new node type in
+``lang/ast.py`` is walked, rebuilt, frozen and compared without being listed anywhere else (the
+way sqlglot's ``Expression.walk``/``transform`` read ``arg_types``). Trees are shared once they
+are checked: a pass never edits a node, it asks :func:`map_children`/:func:`replace` for a new
+one, and :func:`freeze` makes any edit of a shared tree raise.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Iterator
+from typing import TypeVar
+
+from customlit.lang import ast as A
+
+N = TypeVar("N")
+
+# Field annotations that never hold a child node: skipping them keeps the walk to the few fields
+# that can. Anything not listed is looked at (and filtered by type) at run time.
+_LEAF_ANNOTATIONS = frozenset({
+    "str", "bool", "int", "float", "Ty", "Ty | None", "SourcePos | None", "list[str]", "str | None", "PPCond",
+})
+_CHILD_FIELDS: dict[type, tuple[str, ...]] = {}
+_ALL_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _child_fields(cls: type) -> tuple[str, ...]:
+    names = _CHILD_FIELDS.get(cls)
+    if names is None:
+        names = tuple(f.name for f in dataclasses.fields(cls) if f.type not in _LEAF_ANNOTATIONS)
+        _CHILD_FIELDS[cls] = names
+    return names
+
+
+def _fields(cls: type) -> tuple[str, ...]:
+    names = _ALL_FIELDS.get(cls)
+    if names is None:
+        names = tuple(f.name for f in dataclasses.fields(cls))
+        _ALL_FIELDS[cls] = names
+    return names
+
+
+def _collect(value: object, out: list) -> None:
+    if isinstance(value, A.Node):
+        out.append(value)
+    elif isinstance(value, (list, tuple)):
+        for item in value:
+            _collect(item, out)
+
+
+def children(node: A.Node) -> list[A.Node]:
+    """The direct child nodes, in field order (lists and ``#if`` branches flattened)."""
+    out: list[A.Node] = []
+    for name in _child_fields(type(node)):
+        _collect(getattr(node, name), out)
+    return out
+
+
+def walk(node: A.Node) -> Iterator[A.Node]:
+    """``node`` and every node below it, pre-order. Iterative: a 10^4-deep expression chain
+    must not reach Python's recursion limit."""
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        yield n
+        kids = children(n)
+        if kids:
+            kids.reverse()
+            stack.extend(kids)
+
+
+def find_all(node: A.Node, *types: type[N]) -> Iterator[N]:
+    """The nodes under ``node`` (itself included) of the given types, pre-order."""
+    return (n for n in walk(node) if isinstance(n, types))
+
+
+def replace(node: N, **changes: object) -> N:
+    """A new, unfrozen node like ``node`` with ``changes`` to its fields (copy-on-write: the
+    fields not changed are shared, not copied)."""
+    cls = type(node)
+    cls = A.THAWED.get(cls, cls)
+    new = cls.__new__(cls)
+    d = new.__dict__
+    d.update(node.__dict__)
+    d.pop("_key", None)
+    d.update(changes)
+    return new
+
+
+def _map_value(value: object, fn: Callable[[A.Node], A.Node]) -> object:
+    if isinstance(value, A.Node):
+        return fn(value)
+    if isinstance(value, (list, tuple)):
+        items = [_map_value(v, fn) for v in value]
+        if all(a is b for a, b in zip(items, value, strict=True)):
+            return value
+        return type(value)(items)
+    return value
+
+
+def map_children(node: N, fn: Callable[[A.Node], A.Node]) -> N:
+    """``node`` with each direct child ``c`` replaced by ``fn(c)``: ``node`` itself when nothing
+    changed, else a new node sharing the unchanged children. Never edits ``node``."""
+    changes = {}
+    for name in _child_fields(type(node)):
+        old = getattr(node, name)
+        new = _map_value(old, fn)
+        if new is not old:
+            changes[name] = new
+    return replace(node, **changes) if changes else node
+
+
+def map_fields(node: N, fn: Callable[[object], object]) -> N:
+    """Like :func:`map_children`, but ``fn`` gets each child-holding field's whole value (a node,
+    or a list of them), for passes that rewrite a statement list as a list (splicing)."""
+    changes = {}
+    for name in _child_fields(type(node)):
+        old = getattr(node, name)
+        new = fn(old)
+        if new is not old:
+            changes[name] = new
+    return replace(node, **changes) if changes else node
+
+
+def same_items(a: list | tuple, b: list | tuple) -> bool:
+    """Whether two sequences hold the same objects (a copy-on-write pass changed nothing)."""
+    return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
+
+
+def transform(node: A.Node, fn: Callable[[A.Node], A.Node]) -> A.Node:
+    """Bottom-up rewrite: children first, then ``fn`` on the (possibly rebuilt) node."""
+    return fn(map_children(node, lambda c: transform(c, fn)))
+
+
+def clone(value: N) -> N:
+    """A deep, unfrozen copy of a tree, with lists for the tuples :func:`freeze` made (types and
+    positions, which are immutable, are shared).
+    For the checker, which annotates the trees it is given: a cached parse is cloned, not
+    re-parsed, and this is several times faster than ``copy.deepcopy``'s memo bookkeeping."""
+    if isinstance(value, (list, tuple)):
+        return [clone(v) for v in value]  # type: ignore[return-value]  # freeze made the lists tuples
+    cls = type(value)
+    cls = A.THAWED.get(cls, cls)
+    if cls not in A.FROZEN_OF:
+        return value
+    new = cls.__new__(cls)
+    d = new.__dict__
+    for k, v in value.__dict__.items():
+        if k != "_key":
+            d[k] = clone(v) if isinstance(v, (list, tuple)) or type(v) in A.FROZEN_OF or type(v) in A.THAWED else v
+    return new
+
+
+def is_frozen(value: object) -> bool:
+    return type(value) in A.THAWED
+
+
+def freeze(value: N) -> N:
+    """Make a tree immutable in place, and return it: lists become tuples and each node becomes
+    its class's frozen twin (see ``lang/ast.py``). Already-frozen subtrees are not walked again,
+    so freezing a graph's trees, which share the library's, costs only the graph's own nodes."""
+    if isinstance(value, list):
+        return tuple(freeze(v) for v in value)  # type: ignore[return-value]
+    if isinstance(value, tuple):
+        return tuple(freeze(v) for v in value)  # type: ignore[return-value]
+    cls = type(value)
+    twin = A.FROZEN_OF.get(cls)
+    if twin is None:
+        return value  # frozen already, or not a tree class (Ty, SourcePos, str ...)
+    d = value.__dict__
+    for k, v in d.items():
+        if isinstance(v, (list, tuple)) or type(v) in A.FROZEN_OF:
+            d[k] = freeze(v)
+    value.__class__ = twin
+    return value
+
+
+def _key_of(value: object) -> object:
+    if isinstance(value, float):
+        return repr(value)  # 0.0 and -0.0 print differently, so they are different constants
+    if isinstance(value, (list, tuple)):
+        return tuple(_key_of(v) for v in value)
+    if type(value) in A.FROZEN_OF or type(value) in A.THAWED:
+        return key(value)  # type: ignore[arg-type]
+    return value
+
+
+def key(node: object) -> tuple:
+    """Structural identity: equal for trees that mean the same (class, types, names, values and
+    children), whatever their positions. Cached on frozen nodes, which cannot change under it.
+    This, not printed text, is what CSE merges on, so the IR does not need a printer."""
+    d = node.__dict__
+    cached = d.get("_key")
+    if cached is not None:
+        return cached
+    cls = type(node)
+    cls = A.THAWED.get(cls, cls)
+    out = (cls.__name__, *(_key_of(d[f]) for f in _fields(cls) if f != "pos"),
+           *((d["ty"],) if "ty" in d and "ty" not in _fields(cls) else ()))
+    if type(node) in A.THAWED:
+        d["_key"] = out
+    return out
+
+
+__all__ = ["children", "walk", "find_all", "replace", "map_children", "map_fields", "same_items", "transform",
+           "clone", "freeze", "is_frozen", "key"]
