@@ -368,9 +368,20 @@ class _ToAst(Transformer):
         return A.BoolLit(self._tpos(items[0]), str(items[0]) == "true")
 
 
+@functools.lru_cache(maxsize=4096)
+def _syntax_tree(text: str, start: str) -> Tree:
+    """lark's parse of a text, by content: a build parses the same port defaults, node templates
+    and builtins for every graph and pass, and lark's LALR loop is most of a parse's cost. The
+    tree holds no positions of ours, so one parse serves every place the text appears (the
+    transform below attaches each place's positions); lark's Transformer never edits it."""
+    return _lark().parse(text, start=start)
+
+
 def _parse(text: str, start: str, origin: Origin, what: str):
     try:
-        tree = _lark().parse(text, start=start)
+        # Library modules are parsed once and cached whole (_parse_cached); only the short texts
+        # graphs repeat go through the syntax-tree cache.
+        tree = _lark().parse(text, start=start) if start == "module" else _syntax_tree(text, start)
     except UnexpectedInput as exc:
         raise _error(exc, origin, what, text) from None
     result = _ToAst(origin).transform(tree)

@@ -6,7 +6,6 @@ target prints it as GLSL programs. Neither re-derives anything from the graph.
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass, field
 
 from customlit.graph.schema import Graph
@@ -15,6 +14,7 @@ from customlit.ir.passes import optimize, surface_function
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
+from customlit.lang.tree import find_all, freeze
 from customlit.lighting.features import FEATURES, material_toggles
 from customlit.lighting.models import ModelTexture, TextureData
 from customlit.limits import deep_recursion
@@ -102,15 +102,15 @@ class CompiledGraph:
         return out
 
     def referenced_names(self) -> set[str]:
-        from customlit.ir.specialize import _stmt_exprs
-        from customlit.ir.values import walk
-
-        names: set[str] = set()
-        for ps in self.passes.values():
-            for f in [ps.function, *ps.custom_functions]:
-                for e in _stmt_exprs(f.body):
-                    names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
-        return names
+        """Every name the passes' surface functions read. Computed once: the passes are frozen
+        when compile_graph returns, and each pass body asks (through :meth:`uniforms`)."""
+        cached = self.__dict__.get("_referenced_names")
+        if cached is None or cached[0] != len(self.passes):
+            names = {n.name for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)
+                     for n in find_all(f, A.Var)}
+            cached = (len(self.passes), frozenset(names))
+            self.__dict__["_referenced_names"] = cached
+        return set(cached[1])
 
     def textures(self) -> list[str]:
         return sorted(p.name for p in self.graph.properties.values() if p.is_texture)
@@ -166,7 +166,9 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         func = surface_function(pir, all_ports, defaults)
         Checker(builder.program).check_function(func)
         normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
-        cg.passes[spec.name] = PassSurface(spec, func, copy.deepcopy(pir.functions), pir.builtins, normal_ts, pir)
+        # Checked, so frozen: the targets, the probe and the benchmarks share these trees.
+        cg.passes[spec.name] = PassSurface(spec, freeze(func), list(pir.functions), pir.builtins, normal_ts,
+                                           pir.freeze())
     return cg
 
 
