@@ -197,8 +197,7 @@ def key(node: object) -> tuple:
         return cached
     cls = type(node)
     cls = A.THAWED.get(cls, cls)
-    out = (cls.__name__, *(_key_of(d[f]) for f in _fields(cls) if f != "pos"),
-           *((d["ty"],) if "ty" in d and "ty" not in _fields(cls) else ()))
+    out = (cls.__name__, *(_key_of(getattr(node, f)) for f in _fields(cls) if f != "pos"))
     if type(node) in A.THAWED:
         d["_key"] = out
     return out
