@@ -19,7 +19,7 @@ from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, valu
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_body, parse_expression, string_origin
-from customlit.lang.tree import clone
+from customlit.lang.tree import clone, find_all
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
@@ -696,42 +696,20 @@ def _substitute_ports(e: A.Expr, ports: dict[str, A.Expr]) -> A.Expr:
 
 
 def _assigns(stmts: list[A.Stmt], name: str) -> bool:
-    from customlit.ir.specialize import _stmt_exprs
-
+    """Whether the statements assign ``name`` (or a part of it), or pass it to a call, which may
+    take it as an out argument."""
     for s in stmts:
-        for t in _walk_stmts(s):
-            if isinstance(t, A.Assign):
-                root = t.target
-                while isinstance(root, (A.Member, A.Index)):
-                    root = root.base
-                if isinstance(root, A.Var) and root.name == name:
-                    return True
-        for e in _stmt_exprs(s):
-            for n in walk(e):
-                if isinstance(n, A.Call) and any(isinstance(a, A.Var) and a.name == name for a in n.args):
+        for t in find_all(s, A.Assign, A.Call):
+            if isinstance(t, A.Call):
+                if any(isinstance(a, A.Var) and a.name == name for a in t.args):
                     return True  # passed on as an out argument
+                continue
+            root = t.target
+            while isinstance(root, (A.Member, A.Index)):
+                root = root.base
+            if isinstance(root, A.Var) and root.name == name:
+                return True
     return False
-
-
-def _walk_stmts(s: A.Stmt):
-    yield s
-    if isinstance(s, A.Block):
-        for t in s.stmts:
-            yield from _walk_stmts(t)
-    elif isinstance(s, A.If):
-        yield from _walk_stmts(s.then)
-        if s.other is not None:
-            yield from _walk_stmts(s.other)
-    elif isinstance(s, A.For):
-        if s.init is not None:
-            yield from _walk_stmts(s.init)
-        if s.step is not None:
-            yield from _walk_stmts(s.step)
-        yield from _walk_stmts(s.body)
-    elif isinstance(s, A.PPIf):
-        for _c, body in s.branches:
-            for t in body:
-                yield from _walk_stmts(t)
 
 
 def _type_param(y: YNode) -> Ty:

@@ -6,13 +6,12 @@ progress. Each one names the place and the likely fix, like an error does.
 
 from __future__ import annotations
 
-import copy
-
 from customlit.errors import CustomLitWarning
 from customlit.graph.schema import Graph
 from customlit.ir.passes import const_value, fold, live_values
 from customlit.ir.values import SurfaceIR, walk
 from customlit.lang import ast as A
+from customlit.lang.tree import find_all
 from customlit.lighting.models import ModelSpec
 
 
@@ -45,7 +44,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
     for port in spec.ports:
         if port.range is None or port.name not in graph.inputs:
             continue
-        value = const_value(fold(copy.deepcopy(ir.ports[port.name])))
+        value = const_value(fold(ir.ports[port.name]))  # fold builds new nodes
         lo, hi = port.range
         if value is not None and not all(lo <= float(x) <= hi for x in value):
             out.append(CustomLitWarning(
@@ -57,20 +56,8 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
 def _pp_symbols(stmt: A.Stmt) -> set[str]:
     """Symbols an ``#if`` anywhere in ``stmt`` tests."""
     found: set[str] = set()
-    todo = [stmt]
-    while todo:
-        s = todo.pop()
-        if isinstance(s, A.PPIf):
-            for cond, body in s.branches:
-                if cond is not None:
-                    found |= A.pp_names(cond)
-                todo.extend(body)
-        elif isinstance(s, A.Block):
-            todo.extend(s.stmts)
-        elif isinstance(s, A.If):
-            todo.append(s.then)
-            if s.other is not None:
-                todo.append(s.other)
-        elif isinstance(s, A.For):
-            todo.append(s.body)
+    for s in find_all(stmt, A.PPIf):
+        for cond, _body in s.branches:
+            if cond is not None:
+                found |= A.pp_names(cond)
     return found

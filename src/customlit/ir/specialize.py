@@ -12,7 +12,7 @@ reachable from a target's entry points calls.
 from __future__ import annotations
 
 from customlit.lang import ast as A
-from customlit.lang.tree import children, map_fields, replace, same_items, walk
+from customlit.lang.tree import children, find_all, map_fields, replace, same_items
 
 
 def _partial(c: A.PPCond, fixed: dict[str, bool]) -> bool | A.PPCond:
@@ -126,14 +126,9 @@ def _stmt_exprs(s: A.Stmt):
 
 
 def called_functions(f: A.FuncDef) -> set[str]:
-    names: set[str] = set()
     if f.body is None:
-        return names
-    for e in _stmt_exprs(f.body):
-        for n in walk(e):
-            if isinstance(n, A.Call) and n.target == "function":
-                names.add(n.name)
-    return names
+        return set()
+    return {n.name for n in find_all(f.body, A.Call) if n.target == "function"}
 
 
 def _functions(items: list):

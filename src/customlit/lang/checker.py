@@ -8,12 +8,12 @@ output computes what the HLSL computes.
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass, field
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.lang import ast as A
 from customlit.lang.builtins import INTRINSICS
+from customlit.lang.tree import clone
 from customlit.lang.types import (
     BOOL,
     FLOAT,
@@ -802,7 +802,7 @@ def _constant_bound(s: A.For, checker: Checker) -> bool:
 def check_program(modules: list[A.Module]) -> Program:
     checker = Checker()
     for m in modules:
-        checker.add_module(copy.deepcopy(m))
+        checker.add_module(clone(m))  # the checker annotates what it checks
     return checker.program
 
 
