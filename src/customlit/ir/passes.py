@@ -16,7 +16,7 @@ import numpy as np
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
-from customlit.lang.tree import clone, key
+from customlit.lang.tree import clone, freeze, key
 from customlit.lang.types import Ty
 from customlit.nodes.library import BUILTINS
 
@@ -76,7 +76,20 @@ _BIN = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide}
 
 
 def fold(e: A.Expr) -> A.Expr:
-    """Fold constant subtrees and the identities x*1, x+0, x-0, x/1 (bottom-up)."""
+    """Fold constant subtrees and the identities x*1, x+0, x-0, x/1 (bottom-up).
+
+    Folding is a pure function of the tree, so a frozen tree's result is kept on it (frozen in
+    turn): a graph's five passes fold its shared values once, not five times."""
+    if type(e) in A.THAWED:
+        d = e.__dict__
+        done = d.get("_folded")
+        if done is None:
+            done = d["_folded"] = freeze(_fold(e))
+        return done
+    return _fold(e)
+
+
+def _fold(e: A.Expr) -> A.Expr:
     e = map_children(e, fold)
     if not (e.ty is not None and e.ty.is_floatlike and (e.ty.is_scalar or e.ty.is_vector)):
         return e

@@ -335,6 +335,12 @@ def _refuse(self, name: str, value: object = None) -> None:
                           f"with customlit.lang.tree.replace() instead of setting '{name}'")
 
 
+def _state(self) -> dict:
+    """Pickled/copied state without the caches a frozen node keeps (``_key``, ``_folded``), so a
+    fingerprint of a shared tree sees its meaning, not which passes have looked at it."""
+    return {k: v for k, v in self.__dict__.items() if not k.startswith("_")}
+
+
 class FROZEN:
     """Namespace of the frozen twins (``FROZEN.Var`` ...), so pickle can find them by name."""
 
@@ -348,7 +354,7 @@ def _make_twins() -> None:
     for cls in list(globals().values()):
         if not (isinstance(cls, type) and hasattr(cls, "__dataclass_fields__") and cls.__module__ == __name__):
             continue
-        twin = type(cls.__name__, (cls,), {"__setattr__": _refuse, "__delattr__": _refuse,
+        twin = type(cls.__name__, (cls,), {"__setattr__": _refuse, "__delattr__": _refuse, "__getstate__": _state,
                                            "__module__": __name__, "__qualname__": f"FROZEN.{cls.__name__}",
                                            "__doc__": cls.__doc__})
         setattr(FROZEN, cls.__name__, twin)

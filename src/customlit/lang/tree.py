@@ -23,6 +23,7 @@ _LEAF_ANNOTATIONS = frozenset({
     "str", "bool", "int", "float", "Ty", "Ty | None", "SourcePos | None", "list[str]", "str | None", "PPCond",
 })
 _CHILD_FIELDS: dict[type, tuple[str, ...]] = {}
+_FROZEN_OF = A.FROZEN_OF
 _ALL_FIELDS: dict[type, tuple[str, ...]] = {}
 
 
@@ -85,6 +86,7 @@ def replace(node: N, **changes: object) -> N:
     d = new.__dict__
     d.update(node.__dict__)
     d.pop("_key", None)
+    d.pop("_folded", None)
     d.update(changes)
     return new
 
@@ -148,7 +150,7 @@ def clone(value: N) -> N:
     new = cls.__new__(cls)
     d = new.__dict__
     for k, v in value.__dict__.items():
-        if k != "_key":
+        if k not in ("_key", "_folded"):
             d[k] = clone(v) if isinstance(v, (list, tuple)) or type(v) in A.FROZEN_OF or type(v) in A.THAWED else v
     return new
 
@@ -161,17 +163,15 @@ def freeze(value: N) -> N:
     """Make a tree immutable in place, and return it: lists become tuples and each node becomes
     its class's frozen twin (see ``lang/ast.py``). Already-frozen subtrees are not walked again,
     so freezing a graph's trees, which share the library's, costs only the graph's own nodes."""
-    if isinstance(value, list):
-        return tuple(freeze(v) for v in value)  # type: ignore[return-value]
-    if isinstance(value, tuple):
-        return tuple(freeze(v) for v in value)  # type: ignore[return-value]
-    cls = type(value)
-    twin = A.FROZEN_OF.get(cls)
+    if isinstance(value, (list, tuple)):
+        return tuple([freeze(v) for v in value])  # type: ignore[return-value]
+    twin = _FROZEN_OF.get(type(value))
     if twin is None:
         return value  # frozen already, or not a tree class (Ty, SourcePos, str ...)
     d = value.__dict__
     for k, v in d.items():
-        if isinstance(v, (list, tuple)) or type(v) in A.FROZEN_OF:
+        t = type(v)
+        if t is list or t is tuple or t in _FROZEN_OF:
             d[k] = freeze(v)
     value.__class__ = twin
     return value
