@@ -19,7 +19,7 @@ from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, valu
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_body, parse_expression, string_origin
-from customlit.lang.tree import clone, find_all
+from customlit.lang.tree import clone, find_all, freeze
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
@@ -186,6 +186,29 @@ def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[s
 
 # ---- Building ----------------------------------------------------------------------------
 
+_CONSTANT_DEFAULTS: dict[tuple[int, object], tuple[Program, A.Expr | None]] = {}
+
+
+def _constant_default(base: Program | None, port) -> A.Expr | None:
+    """A model port's default that names no port (``float3(0.0, 0.0, 1.0)``), typed once per
+    shared library and frozen, or None for one that does (those stand for what a graph connected,
+    and are built per graph). Every graph and pass asks for every default; parsing and checking
+    the same dozen constants each time was a fifth of a compile. It is the model's text, not the
+    graph's, so it has no position in the graph file."""
+    if base is None:
+        return None
+    hit = _CONSTANT_DEFAULTS.get((id(base), port))
+    if hit is not None and hit[0] is base:
+        return hit[1]
+    tree = parse_expression(port.default, lambda line, col: None)
+    e: A.Expr | None = None
+    if not any(isinstance(n, A.Var) for n in walk(tree)):
+        checker = Checker(base)
+        e = freeze(checker.coerce(checker.expr(tree), port.type, None, port.name))
+    _CONSTANT_DEFAULTS[(id(base), port)] = (base, e)
+    return e
+
+
 
 def property_type(ptype: str) -> Ty:
     """The cbuffer type backing a property. ShaderLab's ``Integer`` is backed by an ``int``
@@ -261,6 +284,9 @@ class Builder:
         """A port's default expression. It may name ports declared before it (the cloth model's
         SheenColor defaults to ``sqrt(BaseColor)``), which then stand for whatever the graph
         connected to them."""
+        shared = _constant_default(self.program.base, p)
+        if shared is not None:
+            return shared
         pos = self.graph.lighting.pos
         earlier = {name: Symbol(port_types[name], "port", writable=False) for name in ports}
         e = self.resolve(parse_expression(p.default, string_origin(pos)), extra=earlier)

@@ -51,22 +51,58 @@ def _collect(value: object, out: list) -> None:
             _collect(item, out)
 
 
+def _flat(value: object) -> list:
+    out: list = []
+    _collect(value, out)
+    return out
+
+
+# How a field's annotation says to read its children: a node, an optional node, a list of nodes;
+# anything else is flattened and filtered at run time.
+_SINGLE = frozenset({"Expr", "Stmt", "Block"})
+_OPTIONAL = frozenset({"Expr | None", "Stmt | None", "Block | None"})
+_LIST = frozenset({"list[Expr]", "list[Stmt]", "list[Node]"})
+_GETTERS: dict[type, Callable[[object], list]] = {}
+
+
+def _getter(cls: type) -> Callable[[object], list]:
+    """A function returning a node's children, generated once per class from its fields (a
+    walk calls it for every node, and a generic loop over getattr/isinstance was most of it)."""
+    parts = []
+    for f in dataclasses.fields(cls):
+        if f.type in _LEAF_ANNOTATIONS:
+            continue
+        if f.type in _SINGLE:
+            parts.append(f"[n.{f.name}]")
+        elif f.type in _OPTIONAL:
+            parts.append(f"([] if n.{f.name} is None else [n.{f.name}])")
+        elif f.type in _LIST:
+            parts.append(f"list(n.{f.name})")
+        else:
+            parts.append(f"_flat(n.{f.name})")
+    fn = eval("lambda n: " + (" + ".join(parts) if parts else "[]"), {"_flat": _flat})  # noqa: S307
+    _GETTERS[cls] = fn
+    return fn
+
+
 def children(node: A.Node) -> list[A.Node]:
     """The direct child nodes, in field order (lists and ``#if`` branches flattened)."""
-    out: list[A.Node] = []
-    for name in _child_fields(type(node)):
-        _collect(getattr(node, name), out)
-    return out
+    get = _GETTERS.get(type(node))
+    if get is None:
+        get = _getter(type(node))
+    return get(node)
 
 
 def walk(node: A.Node) -> Iterator[A.Node]:
     """``node`` and every node below it, pre-order. Iterative: a 10^4-deep expression chain
     must not reach Python's recursion limit."""
+    getters = _GETTERS
     stack = [node]
     while stack:
         n = stack.pop()
         yield n
-        kids = children(n)
+        get = getters.get(type(n))
+        kids = (get or _getter(type(n)))(n)
         if kids:
             kids.reverse()
             stack.extend(kids)
