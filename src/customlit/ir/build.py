@@ -125,9 +125,11 @@ def surface_module(spec: ModelSpec) -> A.Module:
 
 @functools.lru_cache(maxsize=32)
 def _text_module(text: str, name: str) -> A.Module:
+    """A generated module's frozen parse, kept like the shipped ones (in the process and on disk)."""
+    from customlit.lang.diskcache import cached
     from customlit.lang.parser import parse_module
 
-    return parse_module(text, name)
+    return cached("module", name + "\0" + text, lambda: freeze(parse_module(text, name)))
 
 
 def load_text_module(text: str, name: str) -> A.Module:

@@ -13,10 +13,10 @@ import math
 
 import numpy as np
 
-from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
+from customlit.ir.values import SurfaceIR, Value, map_children, value_refs
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
-from customlit.lang.tree import clone, freeze, key
+from customlit.lang.tree import clone, freeze, key, var_refs
 from customlit.lang.types import Ty
 from customlit.nodes.library import BUILTINS
 
@@ -201,7 +201,7 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     used_builtins = set()
     for e in list(ports.values()) + [v.expr for v in values.values() if v.expr is not None] + \
             [v.call for v in values.values() if v.call is not None]:
-        used_builtins |= {n.name for n in walk(e) if isinstance(n, A.Var) and n.kind == "builtin"}
+        used_builtins |= {name for name, kind in var_refs(e) if kind == "builtin"}
     builtins = [b for b in BUILTINS if b in used_builtins]
     called = {v.call.name for v in values.values() if v.call is not None}
     functions = [f for f in ir.functions if f.name in called]

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from customlit.errors import SourcePos
 from customlit.lang import ast as A
-from customlit.lang.tree import children, freeze, map_children, walk
+from customlit.lang.tree import children, freeze, map_children, var_refs, walk
 from customlit.lang.types import Ty
 
 
@@ -50,7 +50,7 @@ class SurfaceIR:
 
 
 def value_refs(e: A.Expr) -> set[str]:
-    return {n.name for n in walk(e) if isinstance(n, A.Var) and n.kind == "value"}
+    return {name for name, kind in var_refs(e) if kind == "value"}
 
 
 def value_var(v: Value, pos: SourcePos | None = None) -> A.Var:

@@ -8,6 +8,7 @@ lighting library is re-read for every graph in a build.
 from __future__ import annotations
 
 import functools
+import io
 import re
 from collections.abc import Callable
 from importlib import resources
@@ -42,9 +43,22 @@ def string_origin(start: SourcePos, block: bool = False) -> Origin:
 
 @functools.lru_cache(maxsize=1)
 def _lark() -> Lark:
+    """The LALR parser, its tables loaded from the disk cache when a previous process built them
+    (building them is most of a cold start; see ``lang/diskcache.py``)."""
+    from customlit.lang.diskcache import cached
+
     grammar = resources.files("customlit.lang").joinpath("grammar.lark").read_text(encoding="utf-8")
-    return Lark(grammar, start=["module", "expr_only", "body_only"], parser="lalr", propagate_positions=True,
-                maybe_placeholders=True)
+
+    def build() -> Lark:
+        return Lark(grammar, start=["module", "expr_only", "body_only"], parser="lalr", propagate_positions=True,
+                    maybe_placeholders=True)
+
+    def dump(parser: Lark) -> bytes:
+        buf = io.BytesIO()
+        parser.save(buf)
+        return buf.getvalue()
+
+    return cached("grammar", grammar, build, dump, lambda data: Lark.load(io.BytesIO(data)))
 
 
 _TOKEN_WORDS = {
@@ -418,9 +432,12 @@ def library_source(package: str, name: str) -> tuple[str, str]:
 
 @functools.lru_cache(maxsize=64)
 def _parse_cached(text: str, file: str) -> A.Module:
+    """A shipped module's frozen parse: once per process, and once per machine through the disk
+    cache (lark's parse of the whole lighting library took a cold build most of a second)."""
+    from customlit.lang.diskcache import cached
     from customlit.lang.tree import freeze
 
-    return freeze(parse_module(text, file))
+    return cached("module", file + "\0" + text, lambda: freeze(parse_module(text, file)))
 
 
 def load_library_module(package: str, name: str) -> A.Module:

@@ -108,6 +108,23 @@ def walk(node: A.Node) -> Iterator[A.Node]:
             stack.extend(kids)
 
 
+def var_refs(node: A.Node) -> frozenset[tuple[str, str]]:
+    """(name, kind) of every ``Var`` under ``node``. Kept on frozen nodes: a graph's passes share
+    its value trees, and liveness asks each pass for the references of every value."""
+    d = node.__dict__
+    hit = d.get("_vars")
+    if hit is not None:
+        return hit
+    if isinstance(node, A.Var):
+        out = frozenset(((node.name, node.kind),))
+    else:
+        kids = children(node)
+        out = frozenset().union(*(var_refs(c) for c in kids)) if kids else frozenset()
+    if type(node) in A.THAWED:
+        d["_vars"] = out
+    return out
+
+
 def find_all(node: A.Node, *types: type[N]) -> Iterator[N]:
     """The nodes under ``node`` (itself included) of the given types, pre-order."""
     return (n for n in walk(node) if isinstance(n, types))
@@ -121,8 +138,8 @@ def replace(node: N, **changes: object) -> N:
     new = cls.__new__(cls)
     d = new.__dict__
     d.update(node.__dict__)
-    d.pop("_key", None)
-    d.pop("_folded", None)
+    for cache in ("_key", "_folded", "_vars"):
+        d.pop(cache, None)
     d.update(changes)
     return new
 
@@ -186,7 +203,7 @@ def clone(value: N) -> N:
     new = cls.__new__(cls)
     d = new.__dict__
     for k, v in value.__dict__.items():
-        if k not in ("_key", "_folded"):
+        if k not in ("_key", "_folded", "_vars"):
             d[k] = clone(v) if isinstance(v, (list, tuple)) or type(v) in A.FROZEN_OF or type(v) in A.THAWED else v
     return new
 
@@ -240,4 +257,4 @@ def key(node: object) -> tuple:
 
 
 __all__ = ["children", "walk", "find_all", "replace", "map_children", "map_fields", "same_items", "transform",
-           "clone", "freeze", "is_frozen", "key"]
+           "clone", "freeze", "is_frozen", "key", "var_refs"]

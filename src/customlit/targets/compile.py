@@ -14,7 +14,7 @@ from customlit.ir.passes import optimize, surface_function
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
-from customlit.lang.tree import find_all, freeze
+from customlit.lang.tree import freeze, var_refs
 from customlit.lighting.features import FEATURES, material_toggles
 from customlit.lighting.models import ModelTexture, TextureData
 from customlit.limits import deep_recursion
@@ -106,8 +106,8 @@ class CompiledGraph:
         when compile_graph returns, and each pass body asks (through :meth:`uniforms`)."""
         cached = self.__dict__.get("_referenced_names")
         if cached is None or cached[0] != len(self.passes):
-            names = {n.name for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)
-                     for n in find_all(f, A.Var)}
+            names = {name for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)
+                     for name, _kind in var_refs(f)}
             cached = (len(self.passes), frozenset(names))
             self.__dict__["_referenced_names"] = cached
         return set(cached[1])
