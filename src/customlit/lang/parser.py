@@ -391,11 +391,26 @@ def _syntax_tree(text: str, start: str) -> Tree:
     return _lark().parse(text, start=start)
 
 
+_RELATIVE = file_origin("<relative>")
+
+
+@functools.lru_cache(maxsize=4096)
+def _relative_ast(text: str, start: str):
+    """The frozen AST of a short text with positions relative to the text itself, by content: a
+    build parses the same port defaults, node templates and edges (``uv0``, ``_BaseColor.rgb``)
+    for every graph and pass; :func:`_parse` copies it to where each occurrence is."""
+    from customlit.lang.tree import freeze
+
+    return freeze(_ToAst(_RELATIVE).transform(_syntax_tree(text, start)))
+
+
 def _parse(text: str, start: str, origin: Origin, what: str):
     try:
-        # Library modules are parsed once and cached whole (_parse_cached); only the short texts
-        # graphs repeat go through the syntax-tree cache.
-        tree = _lark().parse(text, start=start) if start == "module" else _syntax_tree(text, start)
+        if start != "module":  # library modules are parsed once and cached whole (_parse_cached)
+            from customlit.lang.tree import clone
+
+            return clone(_relative_ast(text, start), origin)
+        tree = _lark().parse(text, start=start)
     except UnexpectedInput as exc:
         raise _error(exc, origin, what, text) from None
     result = _ToAst(origin).transform(tree)

@@ -138,7 +138,7 @@ def replace(node: N, **changes: object) -> N:
     new = cls.__new__(cls)
     d = new.__dict__
     d.update(node.__dict__)
-    for cache in ("_key", "_folded", "_vars"):
+    for cache in _CACHES:
         d.pop(cache, None)
     d.update(changes)
     return new
@@ -189,22 +189,35 @@ def transform(node: A.Node, fn: Callable[[A.Node], A.Node]) -> A.Node:
     return fn(map_children(node, lambda c: transform(c, fn)))
 
 
-def clone(value: N) -> N:
+_CACHES = ("_key", "_folded", "_vars")
+
+
+def clone(value: N, place: Callable[[int, int], object] | None = None) -> N:
     """A deep, unfrozen copy of a tree, with lists for the tuples :func:`freeze` made (types and
     positions, which are immutable, are shared).
     For the checker, which annotates the trees it is given: a cached parse is cloned, not
-    re-parsed, and this is several times faster than ``copy.deepcopy``'s memo bookkeeping."""
+    re-parsed, and this is several times faster than ``copy.deepcopy``'s memo bookkeeping.
+    ``place``: map each position's (line, col) to the position to give the copy (a parse cached
+    by its text is placed where this occurrence of the text is)."""
     if isinstance(value, (list, tuple)):
-        return [clone(v) for v in value]  # type: ignore[return-value]  # freeze made the lists tuples
+        return [clone(v, place) for v in value]  # type: ignore[return-value]  # freeze made the lists tuples
     cls = type(value)
     cls = A.THAWED.get(cls, cls)
-    if cls not in A.FROZEN_OF:
+    if cls not in _FROZEN_OF:
         return value
     new = cls.__new__(cls)
     d = new.__dict__
+    thawed = A.THAWED
     for k, v in value.__dict__.items():
-        if k not in ("_key", "_folded", "_vars"):
-            d[k] = clone(v) if isinstance(v, (list, tuple)) or type(v) in A.FROZEN_OF or type(v) in A.THAWED else v
+        if k in _CACHES:
+            continue
+        t = type(v)
+        if t is list or t is tuple or t in _FROZEN_OF or t in thawed:
+            d[k] = clone(v, place)
+        elif k == "pos" and place is not None and v is not None:
+            d[k] = place(v.line, v.col)
+        else:
+            d[k] = v
     return new
 
 
