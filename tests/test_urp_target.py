@@ -11,7 +11,7 @@ from customlit.graph.loader import load_graph
 from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 from customlit.targets.urp_profiles import PROFILES, render_line
-from customlit.variants import pass_keyword_lines
+from customlit.targets.variants import pass_keyword_lines
 
 LIT = next(g for g in GRAPHS if g.name == "lit.yaml")
 UNLIT = next(g for g in GRAPHS if g.name == "unlit.yaml")

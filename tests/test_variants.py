@@ -9,7 +9,7 @@ from customlit.graph.loader import load_graph
 from customlit.render.scene import load_scene
 from customlit.targets.compile import compile_graph
 from customlit.targets.urp_profiles import variant_count
-from customlit.variants import _choices, each_value, pairwise, pass_keyword_lines
+from customlit.targets.variants import _choices, each_value, pairwise, pass_keyword_lines
 
 LIT = compile_graph(load_graph(str(next(g for g in GRAPHS if g.name == "lit.yaml"))))
 

@@ -29,8 +29,8 @@ from customlit.targets.compile import PASSES, CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.targets.urp_profiles import get_profile
+from customlit.targets.variants import is_valid, pass_keyword_lines, select
 from customlit.tools import tool
-from customlit.variants import is_valid, pass_keyword_lines, select
 
 
 @dataclass(frozen=True)

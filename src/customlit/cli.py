@@ -15,8 +15,6 @@ import time
 from customlit.errors import CustomLitError, SourcePos
 from customlit.files import check_output_names, write_atomically
 
-PROFILES = ("urp14", "urp17", "urp17.1")
-
 
 def _compile(paths: list[str], profile: str, werror: bool = False):
     """Compile every graph (nothing is written before all have compiled); print their warnings."""
@@ -117,7 +115,7 @@ def cmd_check(args) -> int:
 def cmd_variants(args) -> int:
     from customlit.targets.compile import PASSES
     from customlit.targets.urp_profiles import variant_count
-    from customlit.variants import pass_keyword_lines
+    from customlit.targets.variants import pass_keyword_lines
 
     features = _scene_features(args.scene) if args.scene else None
     for cg in _compile(args.graphs, args.profile):
@@ -199,13 +197,17 @@ def cmd_lut(args) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
+    # The URP versions are the profile records' names, read when the parser is made.
+    from customlit.targets.urp_profiles import DEFAULT_PROFILE, PROFILES
+
+    profiles = list(PROFILES)
     ap = argparse.ArgumentParser(prog="customlit", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
 
     b = sub.add_parser("build", help="compile graphs to a URP .shader + lighting include (or GLSL)")
     b.add_argument("graphs", nargs="+", metavar="GRAPH")
     b.add_argument("--out", required=True, metavar="DIR")
-    b.add_argument("--profile", choices=PROFILES, default="urp17")
+    b.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
     b.add_argument("--target", choices=("urp", "glsl"), default="urp")
     b.add_argument("--scene", help="keep only the keyword variants this scene uses")
     b.add_argument("--werror", action="store_true", help="treat warnings as errors")
@@ -214,14 +216,14 @@ def parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="compile variants with glslang (GLSL and HLSL) and the GL driver")
     c.add_argument("graphs", nargs="+", metavar="GRAPH")
     c.add_argument("--variants", choices=("default", "each", "pairwise", "all"), default="pairwise")
-    c.add_argument("--profile", choices=PROFILES, default="urp17")
+    c.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
     c.add_argument("--language", choices=("both", "glsl", "hlsl"), default="both")
     c.add_argument("--werror", action="store_true", help="treat warnings as errors")
     c.set_defaults(func=cmd_check)
 
     v = sub.add_parser("variants", help="count keyword variants per pass")
     v.add_argument("graphs", nargs="+", metavar="GRAPH")
-    v.add_argument("--profile", choices=PROFILES, default="urp17")
+    v.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
     v.add_argument("--scene")
     v.set_defaults(func=cmd_variants)
 

@@ -485,19 +485,12 @@ def _kernel_source(cg: CompiledGraph, roots: tuple[str, ...] = (), defines: tupl
     extra library ``roots``, ``#define``s, ports given a per-pixel GLSL expression instead of a
     uniform (``fixed_ports``), the world position and a statement run after each light."""
     from customlit.emit.glsl import GLSL
-    from customlit.emit.printer import Printer
-    from customlit.ir.specialize import prune_items, reachable_functions
-    from customlit.lang.types import parse_type_name
+    from customlit.targets.library import glsl_uniforms, print_library, target_modules
     from customlit.targets.templates import template_text
 
-    mods = [m for name, m in cg.library.items() if name != "features"]
-    keep = reachable_functions(mods, {"CL_ModelSetup", "CL_DirectLight", *roots})
-    p = Printer(GLSL())
-    parts: list[str] = []
-    for m in mods:
-        parts.extend(p.items(prune_items(m.items, keep)))
+    library = print_library(target_modules(cg.library, "glsl"), {"CL_ModelSetup", "CL_DirectLight", *roots}, GLSL())
     glsl = GLSL()
-    uniforms = [f"uniform {glsl.type_name(parse_type_name(t))} {name};" for t, name in cg.uniforms()]
+    uniforms = glsl_uniforms(cg.uniforms())
     fixed = fixed_ports or {}
     ports = [port for port in cg.spec.ports if port.name not in fixed]
     uniforms += [f"uniform {glsl.type_name(port.type)} kPort{port.name};" for port in ports]
@@ -505,7 +498,7 @@ def _kernel_source(cg: CompiledGraph, roots: tuple[str, ...] = (), defines: tupl
                         [f"    s.{name} = {expr};" for name, expr in fixed.items()])
     main = _KERNEL_MAIN.format(lights=KERNEL_LIGHTS, assigns=assigns, position=position, light_extra=light_extra)
     return "\n".join(["#version 330 core", *defines, template_text("glsl/urp_defines.glsl"), *uniforms,
-                      *p.helper_text(), *parts, main])
+                      *library.lines(), main])
 
 
 def kernel_seconds_per_light(cg: CompiledGraph, repeat: int = 5, *, size: int = KERNEL_SIZE,

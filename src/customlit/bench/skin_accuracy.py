@@ -396,22 +396,15 @@ def evaluate_deep_scattering(cg: CompiledGraph, position: np.ndarray, normal: np
     sample against a given raw shadow map (h, w) float32 (row 0 = v of 0) and world-to-shadow
     matrix: -> (transmitted (n, 3), thickness (n,) world units or -1)."""
     from customlit.emit.glsl import GLSL
-    from customlit.emit.printer import Printer
-    from customlit.ir.specialize import prune_items, reachable_functions
-    from customlit.lang.types import parse_type_name
     from customlit.render.context import fullscreen_triangle, gl_context
+    from customlit.targets.library import glsl_uniforms, print_library, target_modules
     from customlit.targets.templates import template_text
 
-    mods = [m for name, m in cg.library.items() if name != "features"]
-    keep = reachable_functions(mods, {"CL_SkinDeepScattering", "CL_SkinShadowThickness", "SafeNormalize"})
-    p = Printer(GLSL())
-    parts: list[str] = []
-    for m in mods:
-        parts.extend(p.items(prune_items(m.items, keep)))
-    glsl = GLSL()
-    uniforms_src = [f"uniform {glsl.type_name(parse_type_name(t))} {name};" for t, name in cg.uniforms()]
+    library = print_library(target_modules(cg.library, "glsl"),
+                            {"CL_SkinDeepScattering", "CL_SkinShadowThickness", "SafeNormalize"}, GLSL())
     src = "\n".join(["#version 330 core", "#define _MAIN_LIGHT_SHADOWS", "#define _DEEP_SCATTERING",
-                     template_text("glsl/urp_defines.glsl"), *uniforms_src, *p.helper_text(), *parts, _DS_MAIN])
+                     template_text("glsl/urp_defines.glsl"), *glsl_uniforms(cg.uniforms()), *library.lines(),
+                     _DS_MAIN])
     ctx = gl_context()
     vs = "#version 330 core\nin vec2 p;\nvoid main() { gl_Position = vec4(p, 0.0, 1.0); }\n"
     if src not in _DS_PROGRAMS:  # kept: fullscreen_triangle caches its vertex array per program

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import copy
 import functools
-from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.schema import Edge, Graph, Node
@@ -21,92 +20,11 @@ from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_body, parse_expression, string_origin
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
 from customlit.lighting.features import feature_properties
-from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
+from customlit.lighting.models import MODELS, ModelSpec
+from customlit.lighting.resolve import ResolvedModel, resolve_model
 from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Port
 
 FLOAT4 = Ty("float", 4)
-PROFILE_SYMBOLS = {"urp14": "CL_URP14", "urp17": "CL_URP17", "urp17.1": "CL_URP171", "preview": "CL_URP17"}
-
-
-@dataclass(frozen=True)
-class ResolvedModel:
-    spec: ModelSpec
-    options: dict[str, object]
-
-    def fixed_symbols(self, profile: str) -> dict[str, bool]:
-        fixed = {sym: False for sym in set(PROFILE_SYMBOLS.values())}
-        fixed[PROFILE_SYMBOLS[profile]] = True
-        if profile in ("urp17.1",):
-            fixed["CL_URP17"] = True
-        fixed["CL_MODEL_MAIN_LIGHT_TERM"] = self.spec.main_light_term
-        for opt in self.spec.options:
-            for sym in opt.all_symbols(self.spec.name):
-                fixed[sym] = False
-            for sym in opt.symbols(self.spec.name, self.options[opt.name]):
-                fixed[sym] = True
-        return fixed
-
-    def textures(self) -> list:
-        """The model's data textures these options use (``ModelSpec.textures`` whose ``when`` holds)."""
-        from customlit.lighting.textures import used_textures
-
-        return used_textures(self.spec, self.options, self.fixed_symbols("urp17"))
-
-    @property
-    def option_tag(self) -> str:
-        """A file-name suffix naming the non-default options ('' for the defaults)."""
-        parts = []
-        for opt in self.spec.options:
-            value = self.options[opt.name]
-            if value != opt.default:
-                text = "+".join(value) if isinstance(value, tuple) else str(value)
-                parts.append(f"{opt.name}-{text}")
-        return ("_" + "_".join(parts)) if parts else ""
-
-
-def _option_value(opt: OptionSpec, raw, pos: SourcePos):
-    if opt.multi:
-        items = raw if isinstance(raw, list) else [raw]
-        for it in items:
-            if it not in opt.values:
-                raise CustomLitError(f"option '{opt.name}' has no value {it!r}", pos,
-                                     did_you_mean(str(it), opt.values) or f"choose from {', '.join(opt.values)}")
-        if not items:
-            raise CustomLitError(f"option '{opt.name}' needs at least one of {', '.join(opt.values)}", pos)
-        return tuple(v for v in opt.values if v in items)
-    if isinstance(raw, int) and not isinstance(raw, bool):
-        raw = str(raw)  # YAML reads `lut: 64` as a number
-    if raw not in opt.values and opt.pattern and isinstance(raw, str):
-        import re
-
-        if re.fullmatch(opt.pattern, raw):
-            return raw
-        raise CustomLitError(f"option '{opt.name}' must be one of {', '.join(opt.values)} or match "
-                             f"{opt.pattern}, not {raw!r}", pos, did_you_mean(raw, opt.values))
-    if raw not in opt.values:
-        raise CustomLitError(f"option '{opt.name}' must be one of {', '.join(opt.values)}, not {raw!r}", pos,
-                             did_you_mean(str(raw), opt.values))
-    return raw
-
-
-def resolve_model(graph: Graph) -> ResolvedModel:
-    lit = graph.lighting
-    spec = MODELS.get(lit.model)
-    if spec is None:
-        raise CustomLitError(f"unknown lighting model '{lit.model}'", lit.pos,
-                             did_you_mean(lit.model, MODELS) or f"models: {', '.join(sorted(MODELS))}")
-    options: dict[str, object] = {}
-    known = {o.name: o for o in spec.options}
-    for name, raw in lit.options.items():
-        if name not in known:
-            hint = did_you_mean(name, known) or (
-                f"'{spec.name}' options: {', '.join(known)}" if known else f"'{spec.name}' has no options")
-            raise CustomLitError(f"unknown option '{name}' for lighting model '{spec.name}'",
-                                 lit.option_pos.get(name, lit.pos), hint)
-        options[name] = _option_value(known[name], raw, lit.option_pos.get(name + ".value", lit.pos))
-    for o in spec.options:
-        options.setdefault(o.name, o.default)
-    return ResolvedModel(spec, {o.name: options[o.name] for o in spec.options})  # spec order, not YAML's
 
 
 # ---- Library programs --------------------------------------------------------------------
@@ -792,4 +710,4 @@ def build_ir(graph: Graph, profile: str = "urp17") -> tuple[Builder, SurfaceIR]:
     return b, b.build()
 
 
-__all__ = ["Builder", "build_ir", "resolve_model", "ResolvedModel", "value_refs", "PROFILE_SYMBOLS"]
+__all__ = ["Builder", "build_ir", "value_refs"]

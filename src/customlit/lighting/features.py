@@ -1,5 +1,11 @@
 """Feature keywords the lighting library knows, and the material properties each one needs.
 
+A lighting model names the features its code tests (``ModelSpec.feature_keywords``); each is a
+:class:`FeatureSpec` here: the keyword, the toggle property that switches it, its inspector
+label, and the float properties its code reads with their defaults. Everything that needs one —
+the library's declarations (``ir/build.py``), the URP properties and cbuffer (``targets/``), the
+preview's and the probe's uniform defaults, the lint — reads this table.
+
 A feature keyword (``_MICRO_SHADOW``) selects library code with ``#if defined(KW)`` and is a
 *material* keyword in Unity: only a material property can switch it. Without one, a
 ``shader_feature`` keyword is off on every new material whatever the graph's default says, and
@@ -25,20 +31,20 @@ class FeatureProperty:
 
 
 @dataclass(frozen=True)
-class Feature:
+class FeatureSpec:
     keyword: str
-    toggle: str  # the [Toggle(keyword)] material property that switches it
+    property: str  # the [Toggle(keyword)] material property that switches it
     label: str
-    properties: tuple[FeatureProperty, ...]
+    properties: tuple[FeatureProperty, ...]  # what its code reads, each with its default
 
 
-FEATURES: dict[str, Feature] = {f.keyword: f for f in (
+FEATURES: dict[str, FeatureSpec] = {f.keyword: f for f in (
     # Uncharted 4's micro shadow (common.hlsl CL_MicroShadow); strength 0 disables it.
-    Feature("_MICRO_SHADOW", "_MicroShadow", "Micro Shadow",
+    FeatureSpec("_MICRO_SHADOW", "_MicroShadow", "Micro Shadow",
             (FeatureProperty("_MicroShadowStrength", "Micro Shadow Strength", 1.0),)),
     # Skin transmittance through the main-light shadow map (lighting/skin.hlsl): strength, mm of
     # thickness per world unit, and the receiver-side biases (shadow texels, as URP's caster bias).
-    Feature("_DEEP_SCATTERING", "_DeepScattering", "Deep Scattering",
+    FeatureSpec("_DEEP_SCATTERING", "_DeepScattering", "Deep Scattering",
             (FeatureProperty("_DSStrength", "Deep Scattering Strength", 1.0, (0.0, 4.0)),
              FeatureProperty("_DSThicknessScale", "Deep Scattering Thickness Scale (mm per unit)", 1000.0,
                              (0.0, 5000.0)),
@@ -56,7 +62,7 @@ def toggle_property_name(keyword: str) -> str:
     """The switch of a keyword without one: a library feature's own name, else the keyword in
     Unity's property style (``_RIM_LIGHT`` -> ``_RimLight``)."""
     if keyword in FEATURES:
-        return FEATURES[keyword].toggle
+        return FEATURES[keyword].property
     parts = [p for p in keyword.split("_") if p]
     return "_" + "".join(p[:1].upper() + p[1:].lower() for p in parts)
 

@@ -34,7 +34,7 @@ from customlit.render.scene import Scene, load_scene
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
-from customlit.variants import pass_variant
+from customlit.targets.variants import pass_variant
 
 # Pipeline (global) keywords the preview runtime implements; anything else a scene asks for is
 # left off. A graph's own keywords (graph.keywords) are always available on top of these.
@@ -100,7 +100,7 @@ class Frame:
 def scene_keywords(scene: Scene, overrides: dict[str, bool] | None = None) -> frozenset[str]:
     """The pipeline keywords on while the scene renders (URP sets them globally), with the
     ``--variant`` overrides of pipeline keywords applied; material keywords are per graph
-    (:func:`customlit.variants.material_keywords_on`)."""
+    (:func:`customlit.targets.variants.material_keywords_on`)."""
     kws = {k for k in scene.features() if k in SUPPORTED}
     for k, on in (overrides or {}).items():
         if k in SUPPORTED:
@@ -133,7 +133,7 @@ def check_variant_names(overrides: dict[str, bool], graphs: list[CompiledGraph])
     keyword the graph declares. Any other name used to be ignored (a typo) or compiled into a
     variant the runtime does not implement (``_SCREEN_SPACE_OCCLUSION`` lost the ground plane)."""
     from customlit.errors import did_you_mean
-    from customlit.variants import profile_keywords
+    from customlit.targets.variants import profile_keywords
 
     own = {k for g in graphs for k in g.graph.keywords}
     possible = sorted(SUPPORTED | own)

@@ -35,9 +35,9 @@ from customlit.emit.glsl import GLSL
 from customlit.emit.printer import Printer
 from customlit.errors import CustomLitError
 from customlit.graph.schema import Graph
-from customlit.ir.specialize import prune_items, reachable_functions
 from customlit.lang.types import Ty
 from customlit.targets.compile import CompiledGraph, compile_graph
+from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
 
 GEOMETRY = ("N", "V", "L", "T")
@@ -124,27 +124,15 @@ def _program_source(graph_key: str, indirect: bool, keywords: frozenset[str],
     unlit = not cg.spec.lit
     body = environment().get_template("glsl/probe.frag.j2").render(textures=textures, ports=ports,
                                                                     indirect=indirect, unlit=unlit)
-    mods = [m for name, m in cg.library.items() if name != "features"]
     if unlit:  # no CL_ModelSetup / CL_DirectLight: the model's whole output is CalculateLighting
         roots = {"CalculateLighting"}
     else:
         roots = {"CL_ModelSetup", "CL_ModelIndirect" if indirect else "CL_DirectLight", "SampleSH"}
-    keep = reachable_functions(mods, roots)
-    p = Printer(GLSL())
-    parts = []
-    for m in mods:
-        parts.extend(p.items(prune_items(m.items, keep)))
-    uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
+    library = print_library(target_modules(cg.library, "glsl"), roots, GLSL())
     defines = [f"#define {k}" for k in sorted(keywords)]
-    src = "\n".join(["#version 330 core", *defines, template_text("glsl/urp_defines.glsl"), *uniforms,
-                     *p.helper_text(), *parts, body])
+    src = "\n".join(["#version 330 core", *defines, template_text("glsl/urp_defines.glsl"),
+                     *glsl_uniforms(cg.uniforms()), *library.lines(), body])
     return src, tuple(textures), layout
-
-
-def _ty(name: str) -> Ty:
-    from customlit.lang.types import parse_type_name
-
-    return parse_type_name(name)
 
 
 _GRAPHS: dict[str, CompiledGraph] = {}

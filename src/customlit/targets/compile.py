@@ -10,13 +10,14 @@ import copy
 from dataclasses import dataclass, field
 
 from customlit.graph.schema import Graph
-from customlit.ir.build import Builder, ResolvedModel, build_ir
+from customlit.ir.build import Builder, build_ir
 from customlit.ir.passes import optimize, surface_function
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
 from customlit.lighting.features import FEATURES, material_toggles
 from customlit.lighting.models import ModelTexture, TextureData
+from customlit.lighting.resolve import ResolvedModel
 from customlit.limits import deep_recursion
 from customlit.nodes.library import BUILTINS
 
@@ -148,7 +149,7 @@ class CompiledGraph:
 
 @deep_recursion
 def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
-    from customlit.variants import check_graph_keywords
+    from customlit.targets.variants import check_graph_keywords
 
     check_graph_keywords(graph)
     material_toggles(graph)  # refuses a keyword whose switch's name is taken, before any work

@@ -9,11 +9,10 @@ import re
 from dataclasses import dataclass
 
 from customlit.emit.glsl import GLSL
-from customlit.emit.printer import Printer
-from customlit.ir.specialize import prune_items, reachable_functions
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
 from customlit.targets.compile import PASSES, CompiledGraph, flips_back_faces
+from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
 
 _IDENT = re.compile(r"\b([A-Za-z_][A-Za-z0-9_]*)\s*\(")
@@ -25,12 +24,6 @@ class GLSLProgram:
     vertex: str
     fragment: str
     defines: tuple[str, ...]
-
-
-def _library_modules(cg: CompiledGraph) -> list[A.Module]:
-    # The feature module only declares properties for type checking; GLSL gets the real
-    # uniforms from the graph's property list.
-    return [m for name, m in cg.library.items() if name != "features"]
 
 
 def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str], body: str,
@@ -50,28 +43,11 @@ def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str
 def _library_text(cg: CompiledGraph, pass_name: str, body: str) -> str:
     ps = cg.passes[pass_name]
     surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function])
-    modules = _library_modules(cg) + [surface_mod]
-    roots = set(_IDENT.findall(body))
-    keep = reachable_functions(modules, roots)
-    p = Printer(GLSL())
-    parts: list[str] = []
-    for m in modules:
-        lines = p.items(prune_items(m.items, keep))
-        if lines:
-            parts.append(f"// ---- {m.name} ----")
-            parts.extend(lines)
-            parts.append("")
-    uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
-    uniforms += [f"uniform sampler2D {t};" for t in cg.textures()]
+    library = print_library(target_modules(cg.library, "glsl") + [surface_mod], set(_IDENT.findall(body)), GLSL())
+    uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform sampler2D {t};" for t in cg.textures()]
     # Material uniforms go before the library: the light loop reads feature properties.
-    return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "", *p.helper_text(),
-                      *parts])
-
-
-def _ty(name: str):
-    from customlit.lang.types import parse_type_name
-
-    return parse_type_name(name)
+    return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "",
+                      *library.lines(lambda name: f"// ---- {name} ----")])
 
 
 @deep_recursion

@@ -1,4 +1,13 @@
-"""URP version profiles for the CustomLit target: the pipeline keyword lines and pass pragmas.
+"""URP version profiles for the CustomLit target: one record per URP version.
+
+A :class:`URPProfile` holds everything that depends on the URP version: each pass's keyword
+lines and pragmas (and which CustomLit pass they belong to), the compile-time symbols the
+lighting library's ``#if``s read, the ``SAMPLE_GI`` and vertex-SH forms, the Forward+ keyword
+and the stub version. Every other place reads it from :data:`PROFILES`: the CLI's
+``--profile`` choices, the variant counter and checker (``targets/variants.py``), the URP
+templates (``targets/urp.py``), the library's specialisation (``lighting/resolve.py``) and
+the tests. Adding a URP version is one record here plus its number in the compile-check
+stub's ``templates/urp_stub/CustomLitStub/Version.hlsl`` (see docs/extending.md).
 
 Why this module exists: a custom-lighting shader only gets URP's shadows, lightmaps,
 shadowmask, light layers and Forward+ in a build if its passes declare the same keyword
@@ -137,9 +146,12 @@ class PassProfile:
     ``pragmas`` are the pass-level ``#pragma target`` / ``#pragma exclude_renderers``
     lines, ``keywords`` the pipeline keyword lines in source order, ``includes`` the files
     ComplexLit's pass includes, and ``library_includes`` the URP ShaderLibrary files
-    those pass files pull in (what a generated pass has to include itself).
+    those pass files pull in (what a generated pass has to include itself). ``pass_name``
+    is the CustomLit pass (``targets/compile.py`` ``PASSES``) that gets these lines: the
+    profile's pass map.
     """
 
+    pass_name: str
     name: str
     light_mode: str
     pragmas: tuple[str, ...]
@@ -158,7 +170,9 @@ class URPProfile:
     ``templates/urp_stub``. ``cluster_keyword`` / ``cluster_macro`` are the Forward+
     keyword and the 0/1 macro Core.hlsl derives from it. ``sample_gi`` lists the
     ``SAMPLE_GI`` forms as (``#if`` condition, argument names) in URP's branch order, and
-    ``output_sh`` the vertex-side SH macro the Lit forward pass uses.
+    ``output_sh`` the vertex-side SH macro the Lit forward pass uses. ``symbols`` are the
+    compile-time symbols defined for this version (the library's ``#if defined(CL_URP17)``
+    selects URP 17's call forms); every other profile's symbol is fixed false.
     """
 
     name: str
@@ -174,6 +188,7 @@ class URPProfile:
     meta: PassProfile
     sample_gi: tuple[tuple[str, tuple[str, ...]], ...]
     output_sh: tuple[str, tuple[str, ...]]
+    symbols: tuple[str, ...]
 
     @property
     def forward_keywords(self) -> tuple[KeywordLine, ...]:
@@ -184,6 +199,20 @@ class URPProfile:
     def passes(self) -> tuple[PassProfile, ...]:
         """All passes in emission order."""
         return (self.forward, self.shadow_caster, self.depth_only, self.depth_normals, self.meta)
+
+    def pass_profile(self, pass_name: str) -> PassProfile:
+        """URP's lines for the CustomLit pass ``pass_name`` (``ForwardLit``, ``DepthNormals`` ...)."""
+        for p in self.passes:
+            if p.pass_name == pass_name:
+                return p
+        raise KeyError(f"profile {self.name!r} has no pass {pass_name!r}; passes: "
+                       f"{', '.join(p.pass_name for p in self.passes)}")
+
+    @property
+    def probe_occlusion(self) -> bool:
+        """Whether the vertex SH macro writes APV probe occlusion, so Varyings carries it to the
+        fragment's probe-volume ``SAMPLE_GI`` (URP 17+)."""
+        return "OUT_OCCLUSION" in self.output_sh[1]
 
 
 # ---------------------------------------------------------------------------------------
@@ -296,6 +325,7 @@ _META_INPUT = f"{_URP}/ShaderLibrary/MetaInput.hlsl"
 
 def _forward_pass(keywords: tuple[KeywordLine, ...]) -> PassProfile:
     return PassProfile(
+        pass_name="ForwardLit",
         name="ForwardLit",
         light_mode="UniversalForwardOnly",
         pragmas=_TARGET_2_0,
@@ -310,6 +340,7 @@ def _forward_pass(keywords: tuple[KeywordLine, ...]) -> PassProfile:
 
 def _shadow_caster_pass(lod: KeywordLine) -> PassProfile:
     return PassProfile(
+        pass_name="ShadowCaster",
         name="ShadowCaster",
         light_mode="ShadowCaster",
         pragmas=_TARGET_2_0,
@@ -323,6 +354,7 @@ def _shadow_caster_pass(lod: KeywordLine) -> PassProfile:
 
 def _depth_only_pass(lod: KeywordLine) -> PassProfile:
     return PassProfile(
+        pass_name="DepthOnly",
         name="DepthOnly",
         light_mode="DepthOnly",
         pragmas=_TARGET_2_0,
@@ -336,6 +368,7 @@ def _depth_only_pass(lod: KeywordLine) -> PassProfile:
 
 def _depth_normals_pass(lod: KeywordLine) -> PassProfile:
     return PassProfile(
+        pass_name="DepthNormals",
         name="DepthNormalsOnly",
         light_mode="DepthNormalsOnly",
         pragmas=_TARGET_2_0,
@@ -348,6 +381,7 @@ def _depth_normals_pass(lod: KeywordLine) -> PassProfile:
 
 
 _META_PASS = PassProfile(
+    pass_name="Meta",
     name="Meta",
     light_mode="Meta",
     pragmas=_TARGET_2_0,
@@ -433,6 +467,7 @@ URP14 = URPProfile(
     meta=_META_PASS,
     sample_gi=(*_SAMPLE_GI_LIGHTMAPS, _SAMPLE_GI_SH),
     output_sh=_OUTPUT_SH_14,
+    symbols=("CL_URP14",),
 )
 
 URP17 = URPProfile(
@@ -481,6 +516,7 @@ URP17 = URPProfile(
     meta=_META_PASS,
     sample_gi=(*_SAMPLE_GI_LIGHTMAPS, _SAMPLE_GI_PROBE_VOLUMES, _SAMPLE_GI_SH),
     output_sh=_OUTPUT_SH4,
+    symbols=("CL_URP17",),
 )
 
 URP17_1 = URPProfile(
@@ -531,9 +567,25 @@ URP17_1 = URPProfile(
     meta=_META_PASS,
     sample_gi=(*_SAMPLE_GI_LIGHTMAPS, _SAMPLE_GI_PROBE_VOLUMES, _SAMPLE_GI_SH),
     output_sh=_OUTPUT_SH4,
+    # 17.1 keeps every URP 17.0 call form the library selects with CL_URP17.
+    symbols=("CL_URP171", "CL_URP17"),
 )
 
 PROFILES: dict[str, URPProfile] = {p.name: p for p in (URP14, URP17, URP17_1)}
+#: What ``--profile`` defaults to, and what the preview and the probe compile for.
+DEFAULT_PROFILE = "urp17"
+
+# Keyword values of lines an unlit model does not declare: everything about lights, shadows and
+# baked GI. A profile whose lines bring a new such keyword adds it here.
+LIGHTING_KEYWORDS: frozenset[str] = frozenset({
+    "_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_MAIN_LIGHT_SHADOWS_SCREEN", "_ADDITIONAL_LIGHTS_VERTEX",
+    "_ADDITIONAL_LIGHTS", "EVALUATE_SH_MIXED", "EVALUATE_SH_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS",
+    "_CLUSTER_LIGHT_LOOP", "_ADDITIONAL_LIGHT_SHADOWS", "_REFLECTION_PROBE_BLENDING",
+    "_REFLECTION_PROBE_BOX_PROJECTION", "_REFLECTION_PROBE_ATLAS", "_SHADOWS_SOFT", "_SHADOWS_SOFT_LOW",
+    "_SHADOWS_SOFT_MEDIUM", "_SHADOWS_SOFT_HIGH", "_SCREEN_SPACE_OCCLUSION", "_LIGHT_COOKIES",
+    "LIGHTMAP_SHADOW_MIXING", "SHADOWS_SHADOWMASK", "DIRLIGHTMAP_COMBINED", "LIGHTMAP_ON", "DYNAMICLIGHTMAP_ON",
+    "USE_LEGACY_LIGHTMAPS", "LIGHTMAP_BICUBIC_SAMPLING", "PROBE_VOLUMES_L1", "PROBE_VOLUMES_L2",
+})
 
 
 def get_profile(name: str) -> URPProfile:
@@ -542,6 +594,14 @@ def get_profile(name: str) -> URPProfile:
         return PROFILES[name]
     except KeyError:
         raise KeyError(f"unknown URP profile {name!r}; known: {', '.join(PROFILES)}") from None
+
+
+def profile_symbols(name: str) -> dict[str, bool]:
+    """The compile-time symbols of profile ``name``: its own true, every other profile's false,
+    so the library's version ``#if``s are all decided before printing."""
+    fixed = {sym: False for p in PROFILES.values() for sym in p.symbols}
+    fixed.update({sym: True for sym in get_profile(name).symbols})
+    return fixed
 
 
 def render_line(line: KeywordLine, include_with_pragmas_ok: bool) -> str:

@@ -1,6 +1,9 @@
 """Keywords, passes and variants: which keyword lines each pass declares, how many variants
 they make, what a scene needs, and covering sets to compile when the full product is too big.
 
+URP's own lines come from the profile record (``targets/urp_profiles.py``: its pass map and
+keyword lines); the graph's keywords are added after them.
+
 A *variant* is the set of keywords defined for one compile. The full forward product is in
 the hundreds of thousands; ``pairwise`` picks variants so that every pair of values of any
 two lines appears together at least once (the classic all-pairs covering array), which is
@@ -12,21 +15,7 @@ from __future__ import annotations
 
 from itertools import combinations
 
-from customlit.targets.urp_profiles import KeywordLine, get_profile, variant_count
-
-# Lines an unlit model does not need: everything about lights, shadows and baked GI.
-LIGHTING_KEYWORDS = frozenset({
-    "_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_MAIN_LIGHT_SHADOWS_SCREEN", "_ADDITIONAL_LIGHTS_VERTEX",
-    "_ADDITIONAL_LIGHTS", "EVALUATE_SH_MIXED", "EVALUATE_SH_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS",
-    "_CLUSTER_LIGHT_LOOP", "_ADDITIONAL_LIGHT_SHADOWS", "_REFLECTION_PROBE_BLENDING",
-    "_REFLECTION_PROBE_BOX_PROJECTION", "_REFLECTION_PROBE_ATLAS", "_SHADOWS_SOFT", "_SHADOWS_SOFT_LOW",
-    "_SHADOWS_SOFT_MEDIUM", "_SHADOWS_SOFT_HIGH", "_SCREEN_SPACE_OCCLUSION", "_LIGHT_COOKIES",
-    "LIGHTMAP_SHADOW_MIXING", "SHADOWS_SHADOWMASK", "DIRLIGHTMAP_COMBINED", "LIGHTMAP_ON", "DYNAMICLIGHTMAP_ON",
-    "USE_LEGACY_LIGHTMAPS", "LIGHTMAP_BICUBIC_SAMPLING", "PROBE_VOLUMES_L1", "PROBE_VOLUMES_L2",
-})
-
-_PASS_ATTR = {"ForwardLit": "forward", "ShadowCaster": "shadow_caster", "DepthOnly": "depth_only",
-              "DepthNormals": "depth_normals", "Meta": "meta"}
+from customlit.targets.urp_profiles import LIGHTING_KEYWORDS, PROFILES, KeywordLine, get_profile, variant_count
 
 
 def pipeline_keywords() -> dict[str, list[str]]:
@@ -34,12 +23,10 @@ def pipeline_keywords() -> dict[str, list[str]]:
     profiles' lines, including what fog, instancing and include lines expand to), with the
     profiles that declare it. A graph keyword spelled like one would be declared twice (Unity
     counts both lines: the variant count doubles) and switched by URP, not by the material."""
-    from customlit.targets.urp_profiles import PROFILES
-
     found: dict[str, list[str]] = {}
     for prof in PROFILES.values():
-        for attr in _PASS_ATTR.values():
-            for line in getattr(prof, attr).keywords:
+        for pp in prof.passes:
+            for line in pp.keywords:
                 for v in line.values:
                     if v != "_" and prof.name not in found.setdefault(v, []):
                         found[v].append(prof.name)
@@ -72,8 +59,7 @@ def pass_keyword_lines(cg, pass_name: str, scene_features: set[str] | None = Non
     """Keyword lines of a pass: URP's for the profile (minus lighting lines for unlit models),
     then the graph's. With ``scene_features``, each URP line keeps only the values the scene
     uses, and lines left with only the off value are dropped."""
-    prof = get_profile(cg.profile)
-    lines = list(getattr(prof, _PASS_ATTR[pass_name]).keywords)
+    lines = list(get_profile(cg.profile).pass_profile(pass_name).keywords)
     if not cg.spec.lit:
         lines = [ln for ln in lines if not (set(ln.values) & LIGHTING_KEYWORDS)]
     if scene_features is not None:
@@ -176,8 +162,9 @@ def select(lines: list[KeywordLine], mode: str) -> list[frozenset[str]]:
 
 
 def is_valid(variant: frozenset[str]) -> bool:
-    """Combinations URP never produces and that are not worth compiling."""
-    return not ({"_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP"} <= variant)
+    """Combinations URP never produces and that are not worth compiling: two profiles' Forward+
+    keywords at once (17.1 still reads the old one as a deprecated alias)."""
+    return len({p.cluster_keyword for p in PROFILES.values()} & variant) <= 1
 
 
 # ---- the variant one draw selects ------------------------------------------------------------
@@ -221,6 +208,5 @@ def pass_variant(cg, pass_name: str, global_keywords: set[str] | frozenset[str],
 def profile_keywords(profile: str) -> frozenset[str]:
     """Every keyword any pass of the URP profile declares (to tell a real URP keyword the preview
     does not emulate from a typo)."""
-    prof = get_profile(profile)
-    return frozenset(v for attr in _PASS_ATTR.values() for ln in getattr(prof, attr).keywords
+    return frozenset(v for pp in get_profile(profile).passes for ln in pp.keywords
                      if ln.declares_keywords for v in ln.values if v != "_")
