@@ -20,15 +20,21 @@ import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 MANIFEST = ROOT / "tests" / "fixtures" / "output_hashes.json"
-PROFILES = ("urp14", "urp17", "urp17.1")
 TARGETS = ("urp", "glsl")
+
+
+def _profiles() -> tuple[str, ...]:
+    """Every URP profile record: a new one must add its keys (``--add``) to pass."""
+    from customlit.targets.urp_profiles import PROFILES
+
+    return tuple(PROFILES)
 
 
 def builds() -> list[tuple[str, list[str]]]:
     """(key, CLI arguments after the graph) for every graph × profile × target, and every scene."""
     out: list[tuple[str, list[str]]] = []
     for graph in sorted((ROOT / "graphs").glob("*.yaml")):
-        for profile in PROFILES:
+        for profile in _profiles():
             for target in TARGETS:
                 out.append((f"{graph.stem}/{profile}/{target}",
                             [str(graph), "--profile", profile, "--target", target]))
