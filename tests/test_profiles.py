@@ -5,6 +5,7 @@ there (here a throwaway one, monkeypatched in) works everywhere without other ed
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import pytest
 
@@ -114,3 +115,12 @@ def test_check_compiles_a_new_profile_against_its_stub_version(urp99, run_cli):
     code, out, err = run_cli("check", LIT, "--profile", "urp99", "--variants", "default", "--language", "hlsl")
     assert code == 0, out + err
     assert out.strip().endswith("5 variants compiled, 0 failed")
+
+
+def test_the_stub_version_header_accepts_exactly_the_profiles_versions():
+    """The one file besides the record a new profile needs: the stub's Version.hlsl must accept its
+    ``stub_version`` (and refuse what no profile has), or ``check`` fails for it with #error."""
+    header = (ROOT / "templates" / "urp_stub" / "CustomLitStub" / "Version.hlsl").read_text()
+    guard = next(ln for ln in header.splitlines() if ln.startswith("#if CUSTOMLIT_URP_VERSION !="))
+    accepted = {int(v) for v in re.findall(r"CUSTOMLIT_URP_VERSION != (\d+)", guard)}
+    assert accepted == {p.stub_version for p in up.PROFILES.values()}
