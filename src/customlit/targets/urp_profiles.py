@@ -572,7 +572,7 @@ URP17_1 = URPProfile(
 )
 
 PROFILES: dict[str, URPProfile] = {p.name: p for p in (URP14, URP17, URP17_1)}
-#: What ``--profile`` defaults to, and what the preview and the probe compile for.
+#: What ``--profile`` defaults to (the preview and the probe compile for urp17, whose API the runtime emulates).
 DEFAULT_PROFILE = "urp17"
 
 # Keyword values of lines an unlit model does not declare: everything about lights, shadows and
