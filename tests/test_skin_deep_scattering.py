@@ -20,6 +20,7 @@ import pytest
 from conftest import ROOT
 from customlit.bench import skin_accuracy as sa
 from customlit.reference import skin as ref
+from customlit.targets.urp_profiles import PROFILES
 
 SCENE = str(ROOT / "scenes" / "skin.yaml")
 SKIN = str(ROOT / "graphs" / "skin.yaml")
@@ -204,7 +205,7 @@ def _raw_shadow_reads(spirv_dis: str) -> int:
                if m.group(1) in sampled)
 
 
-@pytest.mark.parametrize("profile", ["urp14", "urp17", "urp17.1"])
+@pytest.mark.parametrize("profile", list(PROFILES))
 def test_forward_spirv_has_no_raw_read_with_the_keyword_off(profile):
     from customlit.check import hlsl_pass_sources, stub_root
     from customlit.graph.loader import load_graph
