@@ -20,3 +20,67 @@ def test_wheel_contains_templates_and_library(tmp_path):
     for must in ("customlit/lang/grammar.lark", "customlit/runtime/preview.hlsl", "customlit/lighting/lit.hlsl",
                  "customlit/lighting/lightloop.hlsl"):
         assert must in names
+
+
+# Packages only the tests and the benchmarks use: none may be needed to import customlit or to build.
+NOT_RUNTIME = ("pytest", "_pytest", "hypothesis", "jsonschema", "matplotlib", "MaterialX")
+
+
+def _readme_commands() -> list[str]:
+    """The command lines of the README's Quick start block."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("## Quick start", 1)[1]
+    block = section.split("```bash\n", 1)[1].split("```", 1)[0]
+    return [line for line in block.splitlines() if line.strip()]
+
+
+def test_ci_runs_the_readme_test_command():
+    commands = _readme_commands()
+    assert len(commands) == 2, commands  # install-and-build, then the tests
+    test_command = commands[1]
+    assert "pytest" in test_command and ".[test]" in test_command
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert test_command in ci, f".ci/run does not run the README's test command {test_command!r}"
+
+
+def test_runtime_dependencies_exclude_test_and_bench_packages():
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+
+    def names(reqs: list[str]) -> set[str]:
+        return {r.split(">")[0].split("=")[0].split("[")[0].strip().lower() for r in reqs}
+
+    runtime = names(project["dependencies"])
+    extras = project["optional-dependencies"]
+    assert not runtime & {n.lower() for n in NOT_RUNTIME}, runtime
+    assert {"pytest", "hypothesis", "jsonschema"} <= names(extras["test"])
+    assert {"matplotlib", "materialx"} <= names(extras["bench"])
+
+
+def test_customlit_imports_and_builds_without_test_or_bench_packages(tmp_path):
+    """Every module imports, and a build runs, with the test and bench packages made unimportable
+    (a finder that refuses them), as on a machine with only the run-time dependencies."""
+    script = f"""
+import importlib, pkgutil, sys
+
+class Refuse:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in {NOT_RUNTIME!r}:
+            raise ImportError('not a run-time dependency: ' + name)
+        return None
+
+for name in list(sys.modules):
+    if name.split('.')[0] in {NOT_RUNTIME!r}:
+        del sys.modules[name]
+sys.meta_path.insert(0, Refuse())
+import customlit
+for info in pkgutil.walk_packages(customlit.__path__, 'customlit.'):
+    if not info.name.endswith('.__main__'):  # that one runs the CLI
+        importlib.import_module(info.name)
+from customlit.cli import main
+sys.exit(main(['build', {str(ROOT / 'graphs' / 'lit.yaml')!r}, '--out', {str(tmp_path / 'out')!r}]))
+"""
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "out" / "Lit.shader").is_file()
