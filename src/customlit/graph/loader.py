@@ -1,8 +1,9 @@
 """Loading a graph file: YAML with positions -> validated :class:`~customlit.graph.schema.Graph`.
 
-This stage checks the structure (known keys, value kinds, property and keyword settings);
-node types, ports and expressions are checked when the IR is built, where their types are
-known. Both raise :class:`CustomLitError` with the position of the offending text.
+This stage checks the structure (known keys, value kinds, property and keyword settings) and
+reads each node's ports and parameters into typed values (``graph/params.py``), so nothing after
+it sees YAML; expressions and references are checked when the IR is built, where their types
+are known. Both raise :class:`CustomLitError` with the position of the offending text.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import Any
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
+from customlit.graph.params import edge_from, read_node, read_number, read_numbers
 from customlit.graph.schema import (
     FORMAT_VERSION,
     KEYWORD_KINDS,
@@ -30,6 +32,7 @@ from customlit.graph.schema import (
 )
 from customlit.graph.yamlpos import YNode, load_yaml, load_yaml_text
 from customlit.limits import MAX_NODES
+from customlit.nodes.library import NODES
 
 IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 TOP_KEYS = ("customlit", "shader", "name", "lighting", "properties", "keywords", "nodes", "inputs", "surface")
@@ -55,20 +58,6 @@ def _ident(name: str, pos: SourcePos, what: str) -> str:
     return name
 
 
-def _number(node: YNode, what: str) -> float:
-    if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
-        raise CustomLitError(f"{what} must be a number, not {node.value!r}", node.pos)
-    return float(node.value)
-
-
-def _numbers(node: YNode, n: int | tuple[int, ...], what: str) -> list[float]:
-    counts = (n,) if isinstance(n, int) else n
-    if not node.is_list() or len(node.value) not in counts:
-        want = " or ".join(str(c) for c in counts)
-        raise CustomLitError(f"{what} must be a list of {want} numbers", node.pos)
-    return [_number(v, what) for v in node.value]
-
-
 def _bool(node: YNode, what: str) -> bool:
     v = node.value
     if isinstance(v, bool):
@@ -92,21 +81,6 @@ def _choice(node: YNode, choices: tuple[str, ...], what: str) -> str:
         hint = did_you_mean(str(v), choices) or f"one of: {', '.join(choices)}"
         raise CustomLitError(f"{what} must be one of {', '.join(choices)}, not {v!r}", node.pos, hint)
     return v
-
-
-def edge_from(node: YNode, what: str) -> Edge:
-    """An edge from a YAML value: expression text, a number, or a list of 1-4 numbers."""
-    v = node.value
-    if isinstance(v, bool):
-        return Edge("true" if v else "false", node.pos, constant=1.0 if v else 0.0)
-    if isinstance(v, (int, float)):
-        return Edge(repr(float(v)), node.pos, constant=float(v))
-    if isinstance(v, str):
-        return Edge(v, node.pos, block=node.block)
-    if node.is_list():
-        values = _numbers(node, (1, 2, 3, 4), what)
-        return Edge("", node.pos, constant=values)
-    raise CustomLitError(f"{what} must be an expression, a number or a list of numbers", node.pos)
 
 
 def _reserved_word(name: str) -> str | None:
@@ -136,9 +110,9 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
     prop = Property(name, ptype, None, kpos, label=label)
     default = m.get("default")
     if ptype in ("float", "range", "int"):
-        prop.default = _number(default, f"default of '{name}'") if default else 0.0
+        prop.default = read_number(default, f"default of '{name}'") if default else 0.0
         if "range" in m:
-            lo, hi = _numbers(m["range"], 2, f"range of '{name}'")
+            lo, hi = read_numbers(m["range"], 2, f"range of '{name}'")
             if lo >= hi:
                 raise CustomLitError(f"range of '{name}' must have min < max", m["range"].pos)
             prop.range = (lo, hi)
@@ -156,7 +130,7 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
                 raise CustomLitError(f"default of int property '{name}' must be a whole number, not {prop.default}",
                                      default.pos)
     elif ptype in ("color", "vector"):
-        prop.default = _numbers(default, 4, f"default of '{name}'") if default else [0.0, 0.0, 0.0, 0.0]
+        prop.default = read_numbers(default, 4, f"default of '{name}'") if default else [0.0, 0.0, 0.0, 0.0]
         if ptype == "color" and default is not None and len(prop.default) != 4:
             raise CustomLitError(f"default of color '{name}' must be [r, g, b, a]", default.pos)
         prop.hdr = _bool(m["hdr"], "hdr") if "hdr" in m else False
@@ -208,9 +182,14 @@ def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
     if "type" not in m:
         raise CustomLitError(f"node '{node_id}' needs a type", node.pos, "e.g. type: SampleTexture2D")
     t = m["type"]
-    n = Node(node_id, _string(t, "node type"), kpos, t.pos, key_pos=dict(node.key_pos))
-    n.params = {key: value for key, value in m.items() if key != "type"}
-    return n
+    type_name = _string(t, "node type")
+    spec = NODES.get(type_name)
+    if spec is None:
+        raise CustomLitError(f"unknown node type '{type_name}'", t.pos,
+                             did_you_mean(type_name, NODES) or "see 'customlit schema' for node types")
+    fields = {key: value for key, value in m.items() if key != "type"}
+    inputs, params = read_node(spec, node_id, fields, node.key_pos, kpos)
+    return Node(node_id, type_name, kpos, t.pos, inputs, params, key_pos=dict(node.key_pos))
 
 
 def _surface(node: YNode) -> Surface:

@@ -10,7 +10,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from customlit.errors import SourcePos
-from customlit.graph.yamlpos import YNode
 
 FORMAT_VERSION = 1
 
@@ -70,12 +69,17 @@ class Edge:
 
 @dataclass
 class Node:
+    """A node as ``graph/params.py`` read it against its ``NodeSpec``: ``inputs`` are the ports
+    the graph connected (unconnected ones take their spec default when built), ``params`` the
+    typed parameters by name (``Edge``, ``Setting``, ``SamplerState``, ``FunctionPort`` tuples,
+    ``Code``), defaults filled in."""
+
     id: str
     type: str
     pos: SourcePos
     type_pos: SourcePos
     inputs: dict[str, Edge] = field(default_factory=dict)
-    params: dict[str, YNode] = field(default_factory=dict)
+    params: dict[str, Any] = field(default_factory=dict)
     key_pos: dict[str, SourcePos] = field(default_factory=dict)  # where each port/param key is
 
 

@@ -12,16 +12,17 @@ import functools
 from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
+from customlit.graph.params import node_edges
 from customlit.graph.schema import Edge, Graph, Node
-from customlit.graph.yamlpos import YNode
 from customlit.ir.specialize import specialize_module
-from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, value_var, walk
+from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
-from customlit.lang.parser import load_library_module, parse_body, parse_expression, string_origin
+from customlit.lang.parser import load_library_module, parse_expression, string_origin
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
+from customlit.nodes.builders import builder_for
 from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Port
 
 FLOAT4 = Ty("float", 4)
@@ -323,58 +324,33 @@ class Builder:
         return v
 
     def build_node(self, node: Node) -> None:
+        """Build one node with its type's implementation (``nodes/builders.py``)."""
         spec = NODES[node.type]
-        outs: dict[str, str] = {}
-        self.node_outputs[node.id] = outs
-        builder = spec.builder
-        if builder == "custom_function":
-            self._custom_function(node)
-            return
-        if builder in ("property", "constant", "expression"):
-            expr = self._value_node(node, builder)
-            v = self.new_value(node.id, expr, expr.ty, node.pos)
-            outs["Out"] = v.name
-            return
-        inputs = self._node_inputs(node, spec)
-        if builder == "sample_texture":
-            self._sample_texture(node, spec, inputs, outs)
-            return
-        if builder is not None:
-            expr = self._param_output(node, spec, inputs)
-            v = self.new_value(node.id, expr, expr.ty, node.pos)
-            outs[spec.default_output] = v.name
-            return
-        single = len(spec.outputs) == 1
-        for out in spec.outputs:
-            expr = self._template(out.expr, out.type, inputs, node)
-            v = self.new_value(node.id if single else f"{node.id}_{out.name}", expr, expr.ty, node.pos)
-            outs[out.name] = v.name
+        self.node_outputs[node.id] = {}
+        builder_for(spec)(self, node, spec)
 
-    def _check_params(self, node: Node, spec: NodeSpec, allowed_inputs: bool = True) -> None:
-        ports = [p.name for p in spec.inputs] if allowed_inputs else []
-        names = ports + [p.name for p in spec.params]
-        for key in node.params:
-            if key not in names:
-                pos = node.key_pos.get(key, node.pos)
-                hint = did_you_mean(key, names) or (f"{spec.name} takes: {', '.join(names)}" if names
-                                                    else f"{spec.name} takes no inputs")
-                raise CustomLitError(f"{spec.name} node '{node.id}' has no port '{key}'", pos, hint)
+    # The interface node implementations use (nodes/registry.py: BuildContext) ------------------
+    def set_output(self, node: Node, port: str, value: Value) -> None:
+        self.node_outputs[node.id][port] = value.name
 
-    def _node_inputs(self, node: Node, spec: NodeSpec) -> dict[str, A.Expr]:
-        from customlit.graph.loader import edge_from
+    def move_to_end(self, values: list[Value]) -> None:
+        for v in values:
+            self.values[v.name] = self.values.pop(v.name)
 
-        self._check_params(node, spec)
+    def typecheck(self, expr: A.Expr) -> A.Expr:
+        checker = Checker(self.program)
+        checker.scopes = [self.scope]
+        return checker.expr(expr)
+
+    def node_inputs(self, node: Node, spec: NodeSpec) -> dict[str, A.Expr]:
         raw: dict[str, A.Expr] = {}
         for port in spec.inputs:
-            if port.name in node.params:
-                edge = edge_from(node.params[port.name], f"input '{port.name}'")
+            edge = node.inputs.get(port.name)
+            if edge is not None:
                 raw[port.name] = self.resolve(self.parse_edge(edge))
                 raw[port.name].pos = raw[port.name].pos or edge.pos
-            elif port.default is not None:
+            else:  # graph/params.py refused a missing port that has no default
                 raw[port.name] = self.resolve(parse_expression(port.default, string_origin(node.type_pos)))
-            else:
-                raise CustomLitError(f"{spec.name} node '{node.id}' is missing input '{port.name}'", node.pos,
-                                     f"add '{port.name}: <value or node.port>'")
         return self._coerce_ports(node, spec.inputs, raw)
 
     def _coerce_ports(self, node: Node, ports: tuple[Port, ...], raw: dict[str, A.Expr]) -> dict[str, A.Expr]:
@@ -390,237 +366,36 @@ class Builder:
                 out[p.name] = self.coerce(e, parse_type_name(p.type), e.pos or node.pos, what)
         return out
 
-    def _template(self, text: str, out_type: str, inputs: dict[str, A.Expr], node: Node) -> A.Expr:
+    def template(self, text: str, inputs: dict[str, A.Expr], node: Node) -> A.Expr:
         expr = parse_expression(text, string_origin(node.type_pos))
         extra = {name: Symbol(e.ty, "port", writable=False) for name, e in inputs.items()}
         typed = self.resolve(expr, extra)
         return _substitute(typed, inputs)
-
-    def _value_node(self, node: Node, kind: str) -> A.Expr:
-        spec = NODES[node.type]
-        self._check_params(node, spec, allowed_inputs=False)
-        key = {"property": "property", "constant": "value", "expression": "expr"}[kind]
-        if key not in node.params:
-            raise CustomLitError(f"{spec.name} node '{node.id}' is missing '{key}'", node.pos)
-        param = node.params[key]
-        if kind == "property":
-            name = param.value
-            if name not in self.graph.properties:
-                raise CustomLitError(f"undefined property '{name}'", param.pos,
-                                     did_you_mean(str(name), self.graph.properties))
-            if self.graph.properties[name].is_texture:
-                raise CustomLitError(f"'{name}' is a texture; sample it with a SampleTexture2D node", param.pos)
-            return self.resolve(A.Var(param.pos, name))
-        from customlit.graph.loader import edge_from
-
-        edge = edge_from(param, key)
-        if kind == "expression" and edge.constant is None and not isinstance(param.value, str):
-            raise CustomLitError("expr must be an expression string", param.pos)
-        return self.resolve(self.parse_edge(edge))
-
-    def _texture_param(self, node: Node) -> str:
-        if "texture" not in node.params:
-            raise CustomLitError(f"SampleTexture2D node '{node.id}' is missing input 'texture'", node.pos,
-                                 "add 'texture: <a texture2d property>'")
-        p = node.params["texture"]
-        name = p.value
-        prop = self.graph.properties.get(name) if isinstance(name, str) else None
-        if prop is None:
-            textures = [k for k, v in self.graph.properties.items() if v.is_texture]
-            raise CustomLitError(f"undefined property '{name}'", p.pos, did_you_mean(str(name), textures))
-        if not prop.is_texture:
-            raise CustomLitError(f"'{name}' is a {prop.type} property, not a texture2d", p.pos)
-        return name
-
-    def _sample_texture(self, node: Node, spec: NodeSpec, inputs: dict[str, A.Expr], outs: dict[str, str]) -> None:
-        tex = self._texture_param(node)
-        sampler = _sampler_state(node.params.get("sampler"))
-        prev = self.samplers.setdefault(tex, sampler)
-        if prev != sampler:
-            raise CustomLitError(f"texture '{tex}' is sampled with two sampler states ({prev} and {sampler})",
-                                 node.params["sampler"].pos if "sampler" in node.params else node.pos,
-                                 "use one sampler state per texture")
-        # An explicit state uses one of Unity's inline sampler names (sampler_linear_clamp, ...).
-        samp = "sampler" + tex if "sampler" not in node.params else f"sampler_{sampler['filter']}_{sampler['wrap']}"
-        self.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), "texture", writable=False))
-        if "sampler" in node.params:
-            self.inline_samplers.add(samp)
-        uv = "uv"
-        if "lod" in node.params:
-            from customlit.graph.loader import edge_from
-
-            lod = self.edge(edge_from(node.params["lod"], "lod"), FLOAT, "lod")
-            text = f"SAMPLE_TEXTURE2D_LOD({tex}, {samp}, uv, lod)"
-            inputs = dict(inputs, lod=lod)
-        else:
-            text = f"SAMPLE_TEXTURE2D({tex}, {samp}, {uv})"
-        kind = node.params["texture_type"].value if "texture_type" in node.params else "default"
-        if kind not in ("default", "normal"):
-            raise CustomLitError(f"texture_type must be default or normal, not {kind!r}",
-                                 node.params["texture_type"].pos, did_you_mean(str(kind), ("default", "normal")))
-        rgba = self._template(text, "float4", inputs, node)
-        v = self.new_value(f"{node.id}", rgba, rgba.ty, node.pos)
-        outs["RGBA"] = v.name
-        if kind == "normal":
-            n = self._template("UnpackNormal(t)", "float3", {"t": value_var(v)}, node)
-            nv = self.new_value(f"{node.id}_normal", n, n.ty, node.pos)
-            outs["RGB"] = nv.name
-        for port, comp in (("RGB", "xyz"), ("R", "x"), ("G", "y"), ("B", "z"), ("A", "w")):
-            if port in outs:
-                continue
-            e = A.Member(node.pos, value_var(v), comp)
-            e.swizzle = True
-            e.ty = Ty("float", 3) if len(comp) == 3 else FLOAT
-            outs[port] = self.new_value(f"{node.id}_{port}", e, e.ty, node.pos).name
-
-    def _param_output(self, node: Node, spec: NodeSpec, inputs: dict[str, A.Expr]) -> A.Expr:
-        b = spec.builder
-        if b == "uv":
-            ch = node.params.get("channel")
-            c = ch.value if ch is not None else 0
-            if c not in (0, 1, 2, 3):
-                raise CustomLitError(f"channel must be 0, 1, 2 or 3, not {c!r}", ch.pos)
-            return self.resolve(A.Var(node.pos, f"uv{c}"))
-        if b.startswith("space:"):
-            what = b.split(":")[1]
-            sp = node.params.get("space")
-            space = sp.value if sp is not None else "world"
-            allowed = spec.params[0].kind.split(":")[1].split("|")
-            if space not in allowed:
-                raise CustomLitError(f"space must be one of {', '.join(allowed)}, not {space!r}",
-                                     sp.pos, did_you_mean(str(space), allowed))
-            suffix = {"object": "OS", "world": "WS", "view": "VS", "tangent": "TS"}[space]
-            return self.resolve(A.Var(node.pos, f"{what}{suffix}"))
-        if b == "swizzle":
-            mp = node.params.get("mask")
-            mask = mp.value if mp is not None else "xyzw"
-            e = A.Member(mp.pos if mp else node.pos, copy.deepcopy(inputs["In"]), str(mask))
-            checker = Checker(self.program)
-            checker.scopes = [self.scope]
-            return checker.expr(e)
-        raise AssertionError(b)  # pragma: no cover
-
-    # CustomFunction -------------------------------------------------------------------------
-    def _custom_function(self, node: Node) -> None:
-        from customlit.graph.loader import edge_from
-
-        spec = NODES["CustomFunction"]
-        self._check_params(node, spec, allowed_inputs=False)
-        for key in ("outputs", "body"):
-            if key not in node.params:
-                raise CustomLitError(f"CustomFunction node '{node.id}' is missing '{key}'", node.pos,
-                                     "e.g. outputs: {Out: float3}" if key == "outputs" else "e.g. body: 'Out = X;'")
-        fname = node.params["name"].value if "name" in node.params else node.id
-        if not isinstance(fname, str) or not fname.isidentifier():
-            raise CustomLitError("name must be an identifier", node.params["name"].pos)
-        params: list[A.Param] = []
-        args: list[A.Expr] = []
-        checker = Checker(self.program)
-        inputs = node.params.get("inputs")
-        if inputs is not None and not inputs.is_map():
-            raise CustomLitError("inputs must map names to values (or to {type, value})", inputs.pos)
-        # Parameters are sorted by name so that the generated code never depends on YAML key order.
-        for pname, pnode in (sorted(inputs.value.items()) if inputs is not None else []):
-            ppos = inputs.key_pos[pname]
-            if not pname.isidentifier():
-                raise CustomLitError(f"input name '{pname}' is not an identifier", ppos)
-            declared: Ty | None = None
-            value_node: YNode = pnode
-            if pnode.is_map():
-                if "type" not in pnode.value or "value" not in pnode.value:
-                    raise CustomLitError(f"input '{pname}' needs 'type' and 'value'", pnode.pos)
-                declared = _type_param(pnode.value["type"])
-                value_node = pnode.value["value"]
-            expr = self.resolve(self.parse_edge(edge_from(value_node, f"input '{pname}'")))
-            ty = declared or expr.ty
-            args.append(checker.coerce(expr, ty, value_node.pos, f"input '{pname}' of '{fname}'"))
-            params.append(A.Param("in", ty, pname, ppos))
-        outputs = node.params["outputs"]
-        if not outputs.is_map() or not outputs.value:
-            raise CustomLitError("outputs must map each output name to its type, e.g. {Out: float3}", outputs.pos)
-        out_vals: list[Value] = []
-        outs = self.node_outputs[node.id]
-        for oname, onode in sorted(outputs.value.items()):
-            if not oname.isidentifier():
-                raise CustomLitError(f"output name '{oname}' is not an identifier", outputs.key_pos[oname])
-            ty = _type_param(onode)
-            params.append(A.Param("out", ty, oname, outputs.key_pos[oname]))
-            ov = self.new_value(f"{node.id}_{oname}" if len(outputs.value) > 1 else node.id, None, ty, node.pos)
-            out_vals.append(ov)
-            outs[oname] = ov.name
-        body_node = node.params["body"]
-        if not isinstance(body_node.value, str):
-            raise CustomLitError("body must be a string (a YAML block: 'body: |')", body_node.pos)
-        stmts = parse_body(body_node.value, string_origin(body_node.pos, body_node.block))
-        func = A.FuncDef(node.pos, Ty("void"), "CF_" + fname, params, A.Block(body_node.pos, stmts))
-        signature = (tuple((p.qual, str(p.type_)) for p in params), body_node.value)
-        if func.name in self.functions:
-            prev, prev_sig = self.functions[func.name]
-            if prev_sig != signature:
-                raise CustomLitError(f"two CustomFunction nodes define '{fname}' differently", node.pos,
-                                     "give one of them another name")
-        else:
-            fc = Checker(self.program)
-            fc.program.functions.setdefault(func.name, []).append(func)
-            fc.check_function(func)
-            for p in params:
-                if p.qual == "out" and not _assigns(stmts, p.name):
-                    raise CustomLitError(f"the body of '{fname}' never assigns output '{p.name}'", body_node.pos,
-                                         f"add '{p.name} = ...;'")
-            self.functions[func.name] = (func, signature)
-        call = A.Call(node.pos, func.name, args + [value_var(v) for v in out_vals])
-        call.target = "function"
-        call.ty = Ty("void")
-        cv = self.new_value(f"{node.id}_call", None, Ty("void"), node.pos)
-        cv.call = call
-        cv.outputs = [v.name for v in out_vals]
-        for v in out_vals:
-            v.owner = cv.name
-        # Out locals must come before the call in evaluation order.
-        for v in out_vals:
-            self.values[v.name] = self.values.pop(v.name)
-        self.values[cv.name] = self.values.pop(cv.name)
 
     # Graph ----------------------------------------------------------------------------------
     def node_order(self) -> list[str]:
         """Topological order (ties broken by id, so YAML key order never matters), with cycle errors."""
         deps: dict[str, list[tuple[str, SourcePos]]] = {}
         for nid in sorted(self.graph.nodes):
-            node = self.graph.nodes[nid]
-            if node.type not in NODES:
-                raise CustomLitError(f"unknown node type '{node.type}'", node.type_pos,
-                                     did_you_mean(node.type, NODES) or "see 'customlit schema' for node types")
+            node = self.graph.nodes[nid]  # its type is known: graph/loader.py read it against its spec
             if nid in BUILTINS:
                 raise CustomLitError(f"node id '{nid}' is a builtin name", node.pos, "give the node another id")
             deps[nid] = sorted(self._references(node), key=lambda r: (r[0], r[1].line, r[1].col))
         return _topological_order(deps)
 
     def _references(self, node: Node) -> list[tuple[str, SourcePos]]:
-        from customlit.graph.loader import edge_from
-
+        """The nodes an edge of ``node`` names (a CustomFunction body cannot name nodes)."""
         refs = []
-
-        def scan(y: YNode, where: str) -> None:
-            if isinstance(y.value, str) and y is not node.params.get("body") and where not in (
-                    "texture", "property", "name", "mask", "space", "texture_type", "sampler"):
-                try:
-                    expr = self.parse_edge(edge_from(y, where), keep=True)
-                except CustomLitError:
-                    return  # reported with its position when the node is built
-                for n in walk(expr):
-                    if isinstance(n, A.Var) and n.name in self.graph.nodes:
-                        refs.append((n.name, n.pos))
-            elif y.is_map():
-                for k, v in y.value.items():
-                    scan(v, k if where in ("inputs",) or not where else where)
-            elif y.is_list():
-                for v in y.value:
-                    scan(v, where)
-
-        for key, value in node.params.items():
-            if key == "outputs":
+        for edge in node_edges(node.inputs, node.params):
+            if edge.constant is not None:
                 continue
-            scan(value, "" if key == "inputs" else key)
+            try:
+                expr = self.parse_edge(edge, keep=True)
+            except CustomLitError:
+                continue  # reported with its position when the node is built
+            for n in walk(expr):
+                if isinstance(n, A.Var) and n.name in self.graph.nodes:
+                    refs.append((n.name, n.pos))
         return refs
 
     def build(self) -> SurfaceIR:
@@ -689,77 +464,6 @@ def _substitute_ports(e: A.Expr, ports: dict[str, A.Expr]) -> A.Expr:
     if isinstance(e, A.Var) and e.kind == "port":
         return copy.deepcopy(ports[e.name])
     return map_children(e, lambda c: _substitute_ports(c, ports))
-
-
-def _assigns(stmts: list[A.Stmt], name: str) -> bool:
-    from customlit.ir.specialize import _stmt_exprs
-
-    for s in stmts:
-        for t in _walk_stmts(s):
-            if isinstance(t, A.Assign):
-                root = t.target
-                while isinstance(root, (A.Member, A.Index)):
-                    root = root.base
-                if isinstance(root, A.Var) and root.name == name:
-                    return True
-        for e in _stmt_exprs(s):
-            for n in walk(e):
-                if isinstance(n, A.Call) and any(isinstance(a, A.Var) and a.name == name for a in n.args):
-                    return True  # passed on as an out argument
-    return False
-
-
-def _walk_stmts(s: A.Stmt):
-    yield s
-    if isinstance(s, A.Block):
-        for t in s.stmts:
-            yield from _walk_stmts(t)
-    elif isinstance(s, A.If):
-        yield from _walk_stmts(s.then)
-        if s.other is not None:
-            yield from _walk_stmts(s.other)
-    elif isinstance(s, A.For):
-        if s.init is not None:
-            yield from _walk_stmts(s.init)
-        if s.step is not None:
-            yield from _walk_stmts(s.step)
-        yield from _walk_stmts(s.body)
-    elif isinstance(s, A.PPIf):
-        for _c, body in s.branches:
-            for t in body:
-                yield from _walk_stmts(t)
-
-
-def _type_param(y: YNode) -> Ty:
-    ty = parse_type_name(str(y.value)) if isinstance(y.value, str) else None
-    if ty is None or not ty.is_numeric:
-        raise CustomLitError(f"'{y.value}' is not a value type", y.pos, "use float, float2, float3, float4, ...")
-    return ty
-
-
-def _sampler_state(y: YNode | None) -> dict:
-    state = {"filter": "linear", "wrap": "repeat"}
-    if y is None:
-        return state
-    if isinstance(y.value, str):
-        parts = y.value.split("_")
-        y_map = {"filter": parts[0], "wrap": parts[1] if len(parts) > 1 else "repeat"}
-        pos = {"filter": y.pos, "wrap": y.pos}
-    elif y.is_map():
-        y_map = {k: v.value for k, v in y.value.items()}
-        pos = {k: v.pos for k, v in y.value.items()}
-        for k in y_map:
-            if k not in ("filter", "wrap"):
-                raise CustomLitError(f"unknown sampler setting '{k}'", y.key_pos[k], "use filter and wrap")
-    else:
-        raise CustomLitError("sampler must be like 'linear_clamp' or {filter: ..., wrap: ...}", y.pos)
-    for key, allowed in (("filter", ("point", "linear", "trilinear")), ("wrap", ("repeat", "clamp", "mirror"))):
-        if key in y_map:
-            if y_map[key] not in allowed:
-                raise CustomLitError(f"sampler {key} must be one of {', '.join(allowed)}, not {y_map[key]!r}",
-                                     pos[key], did_you_mean(str(y_map[key]), allowed))
-            state[key] = y_map[key]
-    return state
 
 
 def _dynamic_type(exprs: list[A.Expr], node: Node) -> Ty:

@@ -4,7 +4,9 @@ Most nodes are a list of typed input ports and outputs whose values are expressi
 shading subset over the port names; the IR builder parses, type-checks and inlines them.
 Ports typed ``T`` are dynamic vectors as in Shader Graph: they take the smallest vector size
 among their connected inputs, and scalars splat. A handful of nodes need parameters that are
-not values (a texture name, a space, a swizzle mask); their outputs are built by a function.
+not values (a texture name, a space, a swizzle mask): ``graph/params.py`` reads those from the
+YAML by their ``Param.kind``, and their outputs are built by a function registered for the node
+type in ``nodes/`` (see ``nodes/registry.py``).
 """
 
 from __future__ import annotations
@@ -58,12 +60,30 @@ class Output:
 
 @dataclass(frozen=True)
 class Param:
-    """A setting that is not a value flowing in: a texture name, a space, a mask."""
+    """A setting that is not a value flowing in: a texture name, a space, a mask.
+
+    ``kind`` says how ``graph/params.py`` reads it, and so what the node's builder receives:
+
+    * ``property:value`` / ``property:texture2d``: a property name (``Setting[str]``; whether the
+      property exists and has that type is checked when the IR is built);
+    * ``choice:a|b|c``: one of the words (``Setting[str]``); ``int:0..3``: a whole number in the
+      range (``Setting[int]``); ``identifier``: a name usable in code (``Setting[str]``);
+      ``swizzle``: a component mask (``Setting[str]``, checked by the type checker);
+    * ``value``: an expression, number or number list (an ``Edge``, like a port's);
+    * ``sampler``: filter and wrap (``SamplerState``); ``code``: shading-subset source (``Code``);
+    * ``function_inputs`` / ``function_outputs``: a CustomFunction's signature (``FunctionPort``s).
+
+    ``missing``: the words of the error when the parameter is absent ("'value'", "input
+    'texture'"), None where it is optional; ``hint`` goes with that error. An optional parameter
+    with a ``default`` is given the default (at the node's position).
+    """
 
     name: str
-    kind: str  # 'property:texture2d', 'choice:a|b|c', 'swizzle', 'int:0..3', 'string', 'any'
+    kind: str
     default: object = None
     doc: str = ""
+    missing: str | None = None
+    hint: str | None = None
 
 
 @dataclass(frozen=True)
@@ -74,8 +94,6 @@ class NodeSpec:
     outputs: tuple[Output, ...] = ()
     params: tuple[Param, ...] = ()
     category: str = "math"
-    # Nodes whose outputs depend on params are built in code (ir/build.py) by this name.
-    builder: str | None = None
     extra: dict = field(default_factory=dict)
 
     @property
@@ -95,16 +113,17 @@ SPACES = "object|world|view|tangent"
 
 NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
     # ---- Values ---------------------------------------------------------------------------
-    NodeSpec("Property", "The value of a material property.", params=(Param("property", "property:value"),),
-             category="input", builder="property"),
-    NodeSpec("Constant", "A constant number or vector.", params=(Param("value", "any"),), category="input",
-             builder="constant"),
+    NodeSpec("Property", "The value of a material property.",
+             params=(Param("property", "property:value", missing="'property'"),), category="input"),
+    NodeSpec("Constant", "A constant number or vector.", params=(Param("value", "value", missing="'value'"),),
+             category="input"),
     NodeSpec("Expression", "Any expression of the shading subset over properties, builtins and nodes.",
-             params=(Param("expr", "string"),), category="input", builder="expression"),
+             params=(Param("expr", "value", missing="'expr'"),), category="input"),
     NodeSpec("CustomFunction", "A function written in HLSL syntax (the shading subset); outputs are out "
              "parameters the body assigns.",
-             params=(Param("name", "string"), Param("inputs", "any"), Param("outputs", "any"),
-                     Param("body", "string")), category="utility", builder="custom_function"),
+             params=(Param("name", "identifier"), Param("inputs", "function_inputs"),
+                     Param("outputs", "function_outputs", missing="'outputs'", hint="e.g. outputs: {Out: float3}"),
+                     Param("body", "code", missing="'body'", hint="e.g. body: 'Out = X;'")), category="utility"),
     # ---- Textures -------------------------------------------------------------------------
     # The unpack setting is 'texture_type', not Shader Graph's 'Type': a node's own 'type:' key
     # names its node type, so a parameter spelled 'type' could never be given.
@@ -113,9 +132,11 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              inputs=(Port("uv", "float2", "uv0"),),
              outputs=(Output("RGBA", "float4", ""), Output("RGB", "float3", ""), Output("R", "float", ""),
                       Output("G", "float", ""), Output("B", "float", ""), Output("A", "float", "")),
-             params=(Param("texture", "property:texture2d"), Param("texture_type", "choice:default|normal", "default"),
-                     Param("sampler", "sampler", None), Param("lod", "any", None)),
-             category="texture", builder="sample_texture"),
+             params=(Param("texture", "property:texture2d", missing="input 'texture'",
+                           hint="add 'texture: <a texture2d property>'"),
+                     Param("texture_type", "choice:default|normal", "default"),
+                     Param("sampler", "sampler", None), Param("lod", "value", None)),
+             category="texture"),
     NodeSpec("UnpackNormal", "A normal map texel (RGB or DXT5nm AG) to a tangent-space normal.",
              (Port("In", "float4"),), (Output("Out", "float3", "UnpackNormal(In)"),), category="normal"),
     NodeSpec("UnpackNormalScale", "UnpackNormal with the XY strength scaled.",
@@ -129,18 +150,15 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              category="normal"),
     # ---- Geometry -------------------------------------------------------------------------
     NodeSpec("UV", "A mesh UV channel.", outputs=(Output("Out", "float2", ""),),
-             params=(Param("channel", "int:0..3", 0),), category="geometry", builder="uv"),
+             params=(Param("channel", "int:0..3", 0),), category="geometry"),
     NodeSpec("Position", "The surface position.", outputs=(Output("Out", "float3", ""),),
-             params=(Param("space", "choice:object|world|view", "world"),), category="geometry",
-             builder="space:position"),
+             params=(Param("space", "choice:object|world|view", "world"),), category="geometry"),
     NodeSpec("Normal", "The vertex normal.", outputs=(Output("Out", "float3", ""),),
-             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry", builder="space:normal"),
+             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry"),
     NodeSpec("Tangent", "The vertex tangent (direction of increasing U).", outputs=(Output("Out", "float3", ""),),
-             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry",
-             builder="space:tangent"),
+             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry"),
     NodeSpec("ViewDirection", "The unit vector towards the camera.", outputs=(Output("Out", "float3", ""),),
-             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry",
-             builder="space:viewDir"),
+             params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry"),
     NodeSpec("VertexColor", "The vertex colour.", outputs=(Output("Out", "float4", "vertexColor"),),
              category="geometry"),
     NodeSpec("Time", "Time in seconds and its sine and cosine.",
@@ -191,7 +209,7 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              (Output("RGBA", "float4", "float4(R, G, B, A)"), Output("RGB", "float3", "float3(R, G, B)"),
               Output("RG", "float2", "float2(R, G)"))),
     NodeSpec("Swizzle", "Reorders components with a mask such as 'zyx' or 'rrr'.", (Port("In", "float4"),),
-             outputs=(Output("Out", "float4", ""),), params=(Param("mask", "swizzle", "xyzw"),), builder="swizzle"),
+             outputs=(Output("Out", "float4", ""),), params=(Param("mask", "swizzle", "xyzw"),)),
 )}
 
 

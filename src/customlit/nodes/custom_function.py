@@ -1,0 +1,103 @@
+"""CustomFunction: a function written in HLSL syntax (the shading subset) whose outputs are the
+out parameters its body assigns. Its signature was read by ``graph/params.py``; here the body is
+parsed and checked, and the node becomes one call statement plus one value per output."""
+
+from __future__ import annotations
+
+from customlit.errors import CustomLitError
+from customlit.graph.schema import Node
+from customlit.ir.values import Value, value_var, walk
+from customlit.lang import ast as A
+from customlit.lang.checker import Checker
+from customlit.lang.parser import parse_body, string_origin
+from customlit.lang.types import Ty
+from customlit.nodes.library import NodeSpec
+from customlit.nodes.registry import BuildContext, node_builder
+
+
+@node_builder("CustomFunction")
+def build_custom_function(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
+    fname = node.params["name"].value if "name" in node.params else node.id
+    params: list[A.Param] = []
+    args: list[A.Expr] = []
+    checker = Checker(ctx.program)
+    # graph/params.py sorted inputs and outputs by name: generated code never depends on YAML key order.
+    for fp in node.params.get("inputs", ()):
+        expr = ctx.edge(fp.value, None, f"input '{fp.name}'")
+        ty = fp.type or expr.ty
+        args.append(checker.coerce(expr, ty, fp.value.pos, f"input '{fp.name}' of '{fname}'"))
+        params.append(A.Param("in", ty, fp.name, fp.pos))
+    outputs = node.params["outputs"]
+    out_vals: list[Value] = []
+    for fp in outputs:
+        params.append(A.Param("out", fp.type, fp.name, fp.pos))
+        ov = ctx.new_value(f"{node.id}_{fp.name}" if len(outputs) > 1 else node.id, None, fp.type, node.pos)
+        out_vals.append(ov)
+        ctx.set_output(node, fp.name, ov)
+    body = node.params["body"]
+    stmts = parse_body(body.text, string_origin(body.pos, body.block))
+    func = A.FuncDef(node.pos, Ty("void"), "CF_" + fname, params, A.Block(body.pos, stmts))
+    signature = (tuple((p.qual, str(p.type_)) for p in params), body.text)
+    if func.name in ctx.functions:
+        prev, prev_sig = ctx.functions[func.name]
+        if prev_sig != signature:
+            raise CustomLitError(f"two CustomFunction nodes define '{fname}' differently", node.pos,
+                                 "give one of them another name")
+    else:
+        fc = Checker(ctx.program)
+        fc.program.functions.setdefault(func.name, []).append(func)
+        fc.check_function(func)
+        for p in params:
+            if p.qual == "out" and not _assigns(stmts, p.name):
+                raise CustomLitError(f"the body of '{fname}' never assigns output '{p.name}'", body.pos,
+                                     f"add '{p.name} = ...;'")
+        ctx.functions[func.name] = (func, signature)
+    call = A.Call(node.pos, func.name, args + [value_var(v) for v in out_vals])
+    call.target = "function"
+    call.ty = Ty("void")
+    cv = ctx.new_value(f"{node.id}_call", None, Ty("void"), node.pos)
+    cv.call = call
+    cv.outputs = [v.name for v in out_vals]
+    for v in out_vals:
+        v.owner = cv.name
+    # Out locals must come before the call in evaluation order.
+    ctx.move_to_end([*out_vals, cv])
+
+
+def _assigns(stmts: list[A.Stmt], name: str) -> bool:
+    from customlit.ir.specialize import _stmt_exprs
+
+    for s in stmts:
+        for t in _walk_stmts(s):
+            if isinstance(t, A.Assign):
+                root = t.target
+                while isinstance(root, (A.Member, A.Index)):
+                    root = root.base
+                if isinstance(root, A.Var) and root.name == name:
+                    return True
+        for e in _stmt_exprs(s):
+            for n in walk(e):
+                if isinstance(n, A.Call) and any(isinstance(a, A.Var) and a.name == name for a in n.args):
+                    return True  # passed on as an out argument
+    return False
+
+
+def _walk_stmts(s: A.Stmt):
+    yield s
+    if isinstance(s, A.Block):
+        for t in s.stmts:
+            yield from _walk_stmts(t)
+    elif isinstance(s, A.If):
+        yield from _walk_stmts(s.then)
+        if s.other is not None:
+            yield from _walk_stmts(s.other)
+    elif isinstance(s, A.For):
+        if s.init is not None:
+            yield from _walk_stmts(s.init)
+        if s.step is not None:
+            yield from _walk_stmts(s.step)
+        yield from _walk_stmts(s.body)
+    elif isinstance(s, A.PPIf):
+        for _c, body in s.branches:
+            for t in body:
+                yield from _walk_stmts(t)

@@ -1,0 +1,21 @@
+"""Nodes declared as data: each output is an expression over the node's ports (``Output.expr``).
+
+Most of the library is built this way; a type gets its own build function (``nodes/registry.py``)
+only when its outputs depend on parameters or it defines code.
+"""
+
+from __future__ import annotations
+
+from customlit.graph.schema import Node
+from customlit.nodes.library import NodeSpec
+from customlit.nodes.registry import BuildContext
+
+
+def build_declarative(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
+    """One value per output; a single output takes the node's id as its name."""
+    inputs = ctx.node_inputs(node, spec)
+    single = len(spec.outputs) == 1
+    for out in spec.outputs:
+        expr = ctx.template(out.expr, inputs, node)
+        v = ctx.new_value(node.id if single else f"{node.id}_{out.name}", expr, expr.ty, node.pos)
+        ctx.set_output(node, out.name, v)
