@@ -14,7 +14,7 @@ from typing import Any
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
-from customlit.graph.params import edge_from, read_node, read_number, read_numbers
+from customlit.graph.params import edge_from, read_node
 from customlit.graph.schema import (
     FORMAT_VERSION,
     KEYWORD_KINDS,
@@ -30,7 +30,19 @@ from customlit.graph.schema import (
     Property,
     Surface,
 )
-from customlit.graph.yamlpos import YNode, load_yaml, load_yaml_text
+from customlit.graph.yamlpos import (
+    YNode,
+    check_keys,
+    expect_map,
+    load_yaml,
+    load_yaml_text,
+    read_boolean,
+    read_choice,
+    read_integer,
+    read_number,
+    read_string,
+    read_vector,
+)
 from customlit.limits import MAX_NODES
 from customlit.nodes.library import NODES
 
@@ -38,49 +50,11 @@ IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 TOP_KEYS = ("customlit", "shader", "name", "lighting", "properties", "keywords", "nodes", "inputs", "surface")
 
 
-def _expect_map(node: YNode, what: str) -> dict[str, YNode]:
-    if not node.is_map():
-        raise CustomLitError(f"{what} must be a mapping (key: value lines)", node.pos)
-    return node.value
-
-
-def _check_keys(node: YNode, allowed: tuple[str, ...] | list[str], what: str) -> None:
-    for key, kpos in node.key_pos.items():
-        if key not in allowed:
-            hint = did_you_mean(key, allowed) or f"allowed keys: {', '.join(allowed)}"
-            raise CustomLitError(f"unknown key '{key}' in {what}", kpos, hint)
-
-
 def _ident(name: str, pos: SourcePos, what: str) -> str:
     if not IDENT.match(name):
         raise CustomLitError(f"{what} '{name}' is not a valid identifier", pos,
                              "use letters, digits and underscores, not starting with a digit")
     return name
-
-
-def _bool(node: YNode, what: str) -> bool:
-    v = node.value
-    if isinstance(v, bool):
-        return v
-    if v in ("on", "off"):
-        return v == "on"
-    raise CustomLitError(f"{what} must be true/false (or on/off), not {v!r}", node.pos)
-
-
-def _string(node: YNode, what: str) -> str:
-    if not isinstance(node.value, str):
-        raise CustomLitError(f"{what} must be a string", node.pos)
-    return node.value
-
-
-def _choice(node: YNode, choices: tuple[str, ...], what: str) -> str:
-    v = node.value
-    if isinstance(v, bool):  # YAML 1.1 reads a bare off/on as false/true
-        v = {False: "off", True: "on"}[v]
-    if not isinstance(v, str) or v not in choices:
-        hint = did_you_mean(str(v), choices) or f"one of: {', '.join(choices)}"
-        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, not {v!r}", node.pos, hint)
-    return v
 
 
 def _reserved_word(name: str) -> str | None:
@@ -99,20 +73,20 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
         # member of the same name, so a property must be spelled the same in every output.
         raise CustomLitError(f"property name '{name}' is a reserved word in {langs}", kpos,
                              f"Unity properties usually start with '_', e.g. '_{name[:1].upper()}{name[1:]}'")
-    m = _expect_map(node, f"property '{name}'")
-    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order",
+    m = expect_map(node, f"property '{name}'")
+    check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order",
                        "file"),
                 f"property '{name}'")
     if "type" not in m:
         raise CustomLitError(f"property '{name}' needs a type", node.pos, f"one of: {', '.join(PROPERTY_TYPES)}")
-    ptype = _choice(m["type"], PROPERTY_TYPES, f"type of property '{name}'")
-    label = _string(m["label"], "label") if "label" in m else name.lstrip("_")
+    ptype = read_choice(m["type"], f"type of property '{name}'", PROPERTY_TYPES)
+    label = read_string(m["label"], "label") if "label" in m else name.lstrip("_")
     prop = Property(name, ptype, None, kpos, label=label)
     default = m.get("default")
     if ptype in ("float", "range", "int"):
         prop.default = read_number(default, f"default of '{name}'") if default else 0.0
         if "range" in m:
-            lo, hi = read_numbers(m["range"], 2, f"range of '{name}'")
+            lo, hi = read_vector(m["range"], f"range of '{name}'", 2)
             if lo >= hi:
                 raise CustomLitError(f"range of '{name}' must have min < max", m["range"].pos)
             prop.range = (lo, hi)
@@ -130,19 +104,19 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
                 raise CustomLitError(f"default of int property '{name}' must be a whole number, not {prop.default}",
                                      default.pos)
     elif ptype in ("color", "vector"):
-        prop.default = read_numbers(default, 4, f"default of '{name}'") if default else [0.0, 0.0, 0.0, 0.0]
+        prop.default = list(read_vector(default, f"default of '{name}'", 4)) if default else [0.0, 0.0, 0.0, 0.0]
         if ptype == "color" and default is not None and len(prop.default) != 4:
             raise CustomLitError(f"default of color '{name}' must be [r, g, b, a]", default.pos)
-        prop.hdr = _bool(m["hdr"], "hdr") if "hdr" in m else False
+        prop.hdr = read_boolean(m["hdr"], "hdr") if "hdr" in m else False
     elif ptype == "texture2d":
-        d = _string(default, f"default of '{name}'") if default else "white"
+        d = read_string(default, f"default of '{name}'") if default else "white"
         if d not in TEXTURE_DEFAULTS:
             raise CustomLitError(f"texture default '{d}' is not one of Unity's", default.pos,
                                  did_you_mean(d, TEXTURE_DEFAULTS) or f"one of: {', '.join(TEXTURE_DEFAULTS)}")
         prop.default = d
-        prop.scale_offset = _bool(m["scale_offset"], "scale_offset") if "scale_offset" in m else False
+        prop.scale_offset = read_boolean(m["scale_offset"], "scale_offset") if "scale_offset" in m else False
         if "file" in m:
-            rel = _string(m["file"], "file")
+            rel = read_string(m["file"], "file")
             full = os.path.join(os.path.dirname(os.path.abspath(m["file"].pos.file)), rel)
             if not os.path.isfile(full):
                 raise CustomLitError(f"texture file '{rel}' does not exist (looked in {os.path.dirname(full)})",
@@ -150,39 +124,37 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
             verify_image(full, m["file"].pos, "texture file")
             prop.file = rel
     elif ptype == "toggle":
-        prop.default = 1.0 if (default is not None and _bool(default, f"default of '{name}'")) else 0.0
+        prop.default = 1.0 if (default is not None and read_boolean(default, f"default of '{name}'")) else 0.0
         if "keyword" in m:
-            prop.keyword = _ident(_string(m["keyword"], "keyword"), m["keyword"].pos, "keyword")
+            prop.keyword = _ident(read_string(m["keyword"], "keyword"), m["keyword"].pos, "keyword")
     if "order" in m:
-        if not isinstance(m["order"].value, int) or isinstance(m["order"].value, bool):
-            raise CustomLitError("order must be an integer (the inspector position)", m["order"].pos)
-        prop.order = m["order"].value
+        prop.order = read_integer(m["order"], "order", hint="the inspector position")
     if "attributes" in m:
         attrs = m["attributes"]
         if not attrs.is_list():
             raise CustomLitError("attributes must be a list of inspector attribute names", attrs.pos)
-        prop.attributes = tuple(_string(a, "attribute") for a in attrs.value)
+        prop.attributes = tuple(read_string(a, "attribute") for a in attrs.value)
     return prop
 
 
 def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
     _ident(name, kpos, "keyword")
-    m = _expect_map(node, f"keyword '{name}'")
-    _check_keys(node, ("kind", "scope", "stage", "default"), f"keyword '{name}'")
-    kind = _choice(m["kind"], KEYWORD_KINDS, "kind") if "kind" in m else "shader_feature"
-    scope = _choice(m["scope"], KEYWORD_SCOPES, "scope") if "scope" in m else "local"
-    stage = _choice(m["stage"], KEYWORD_STAGES, "stage") if "stage" in m else "fragment"
-    default = _bool(m["default"], "default") if "default" in m else False
+    m = expect_map(node, f"keyword '{name}'")
+    check_keys(node, ("kind", "scope", "stage", "default"), f"keyword '{name}'")
+    kind = read_choice(m["kind"], "kind", KEYWORD_KINDS) if "kind" in m else "shader_feature"
+    scope = read_choice(m["scope"], "scope", KEYWORD_SCOPES) if "scope" in m else "local"
+    stage = read_choice(m["stage"], "stage", KEYWORD_STAGES) if "stage" in m else "fragment"
+    default = read_boolean(m["default"], "default") if "default" in m else False
     return Keyword(name, kind, scope, stage, default, kpos)
 
 
 def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
     _ident(node_id, kpos, "node id")
-    m = _expect_map(node, f"node '{node_id}'")
+    m = expect_map(node, f"node '{node_id}'")
     if "type" not in m:
         raise CustomLitError(f"node '{node_id}' needs a type", node.pos, "e.g. type: SampleTexture2D")
     t = m["type"]
-    type_name = _string(t, "node type")
+    type_name = read_string(t, "node type")
     spec = NODES.get(type_name)
     if spec is None:
         raise CustomLitError(f"unknown node type '{type_name}'", t.pos,
@@ -193,42 +165,42 @@ def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
 
 
 def _surface(node: YNode) -> Surface:
-    m = _expect_map(node, "surface")
-    _check_keys(node, ("alpha_clip", "cull", "blend", "zwrite"), "surface")
+    m = expect_map(node, "surface")
+    check_keys(node, ("alpha_clip", "cull", "blend", "zwrite"), "surface")
     s = Surface()
     if "alpha_clip" in m:
-        s.alpha_clip = _bool(m["alpha_clip"], "alpha_clip")
+        s.alpha_clip = read_boolean(m["alpha_clip"], "alpha_clip")
     if "cull" in m:
-        s.cull = _choice(m["cull"], ("back", "front", "off"), "cull")
+        s.cull = read_choice(m["cull"], "cull", ("back", "front", "off"))
     if "blend" in m:
-        s.blend = _choice(m["blend"], ("opaque", "alpha", "additive", "premultiply"), "blend")
+        s.blend = read_choice(m["blend"], "blend", ("opaque", "alpha", "additive", "premultiply"))
     if "zwrite" in m:
-        s.zwrite = _bool(m["zwrite"], "zwrite")
+        s.zwrite = read_boolean(m["zwrite"], "zwrite")
     return s
 
 
 def _lighting(node: YNode) -> Lighting:
     if isinstance(node.value, str):
         return Lighting(node.value, {}, node.pos)
-    m = _expect_map(node, "lighting")
-    _check_keys(node, ("model", "options"), "lighting")
+    m = expect_map(node, "lighting")
+    check_keys(node, ("model", "options"), "lighting")
     if "model" not in m:
         raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
     options: dict[str, Any] = {}
     option_pos: dict[str, SourcePos] = {}
     if "options" in m:
-        om = _expect_map(m["options"], "lighting options")
+        om = expect_map(m["options"], "lighting options")
         for k, v in om.items():
             options[k] = v.plain()
             option_pos[k] = m["options"].key_pos[k]
             option_pos[k + ".value"] = v.pos
-    return Lighting(_string(m["model"], "model"), options, m["model"].pos, option_pos)
+    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos)
 
 
 def _shader_path(node: YNode) -> str:
     """A Unity shader path: '/'-separated, spaces allowed (URP's own is "Universal Render
     Pipeline/Lit"); only what would break the quoted ShaderLab string is refused."""
-    shader = _string(node, "shader")
+    shader = read_string(node, "shader")
     parts = shader.split("/")
     if any(c in shader for c in '"\\\n') or any(not part.strip() for part in parts):
         raise CustomLitError(f"shader path {shader!r} is not a Unity shader path", node.pos,
@@ -247,8 +219,8 @@ def _file_name(shader: str, pos: SourcePos) -> str:
 
 
 def graph_from_tree(root: YNode, path: str) -> Graph:
-    m = _expect_map(root, "a graph file")
-    _check_keys(root, TOP_KEYS, "the graph")
+    m = expect_map(root, "a graph file")
+    check_keys(root, TOP_KEYS, "the graph")
     if "customlit" not in m:
         raise CustomLitError("not a customlit graph: the first key must be 'customlit: 1'", root.pos)
     if m["customlit"].value != FORMAT_VERSION:
@@ -257,7 +229,7 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
     base = os.path.splitext(os.path.basename(path))[0]
     shader = _shader_path(m["shader"]) if "shader" in m else f"CustomLit/{base}"
     if "name" in m:
-        name = _ident(_string(m["name"], "name"), m["name"].pos, "name")
+        name = _ident(read_string(m["name"], "name"), m["name"].pos, "name")
     else:
         name = _file_name(shader, m["shader"].pos if "shader" in m else root.pos)
     if name.upper() in WINDOWS_RESERVED:
@@ -270,12 +242,12 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
 
     properties = {}
     if "properties" in m:
-        pm = _expect_map(m["properties"], "properties")
+        pm = expect_map(m["properties"], "properties")
         for k, v in pm.items():
             properties[k] = _property(k, v, m["properties"].key_pos[k])
     keywords = {}
     if "keywords" in m:
-        km = _expect_map(m["keywords"], "keywords")
+        km = expect_map(m["keywords"], "keywords")
         for k, v in km.items():
             keywords[k] = _keyword(k, v, m["keywords"].key_pos[k])
     for p in properties.values():
@@ -283,7 +255,7 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
             keywords[p.keyword] = Keyword(p.keyword, "shader_feature", "local", "fragment", bool(p.default), p.pos)
     nodes = {}
     if "nodes" in m:
-        nm = _expect_map(m["nodes"], "nodes")
+        nm = expect_map(m["nodes"], "nodes")
         if len(nm) > MAX_NODES:
             raise CustomLitError(f"the graph has {len(nm):,} nodes; customlit compiles at most {MAX_NODES:,}",
                                  root.key_pos["nodes"], "split the material, or move repeated work into a "
@@ -297,7 +269,7 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
     inputs: dict[str, Edge] = {}
     input_pos: dict[str, SourcePos] = {}
     if "inputs" in m:
-        im = _expect_map(m["inputs"], "inputs")
+        im = expect_map(m["inputs"], "inputs")
         for k, v in im.items():
             inputs[k] = edge_from(v, f"input '{k}'")
             input_pos[k] = m["inputs"].key_pos[k]

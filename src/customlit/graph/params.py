@@ -20,7 +20,7 @@ from typing import Any, Generic, TypeVar
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.schema import Edge
-from customlit.graph.yamlpos import YNode
+from customlit.graph.yamlpos import YNode, read_vector
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.library import NodeSpec, Param
 
@@ -78,20 +78,6 @@ ParamValue = Edge | Setting | SamplerState | tuple | Code
 # ---- Values shared with the loader ---------------------------------------------------------
 
 
-def read_number(node: YNode, what: str) -> float:
-    if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
-        raise CustomLitError(f"{what} must be a number, not {node.value!r}", node.pos)
-    return float(node.value)
-
-
-def read_numbers(node: YNode, n: int | tuple[int, ...], what: str) -> list[float]:
-    counts = (n,) if isinstance(n, int) else n
-    if not node.is_list() or len(node.value) not in counts:
-        want = " or ".join(str(c) for c in counts)
-        raise CustomLitError(f"{what} must be a list of {want} numbers", node.pos)
-    return [read_number(v, what) for v in node.value]
-
-
 def edge_from(node: YNode, what: str) -> Edge:
     """An edge from a YAML value: expression text, a number, or a list of 1-4 numbers."""
     v = node.value
@@ -102,7 +88,7 @@ def edge_from(node: YNode, what: str) -> Edge:
     if isinstance(v, str):
         return Edge(v, node.pos, block=node.block)
     if node.is_list():
-        values = read_numbers(node, (1, 2, 3, 4), what)
+        values = list(read_vector(node, what, (1, 2, 3, 4)))
         return Edge("", node.pos, constant=values)
     raise CustomLitError(f"{what} must be an expression, a number or a list of numbers", node.pos)
 

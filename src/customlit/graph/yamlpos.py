@@ -1,4 +1,5 @@
-"""YAML loading that keeps a source position for every key and value.
+"""The YAML reader of graphs and scenes: a tree that keeps a source position for every key and
+value, and the typed readers (numbers, booleans, choices, vectors, mappings) both formats use.
 
 PyYAML's composer already records a mark for every node; we walk the node tree
 ourselves instead of constructing plain dicts, so that any later check can point
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,7 +19,7 @@ from yaml.composer import Composer
 from yaml.constructor import SafeConstructor
 from yaml.resolver import Resolver
 
-from customlit.errors import CustomLitError, SourcePos
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
 
 
 @dataclass
@@ -221,3 +223,196 @@ def read_text(path: str) -> str:
 
 def load_yaml(path: str) -> YNode:
     return load_yaml_text(read_text(path), path)
+
+
+# ---- Typed values -------------------------------------------------------------------------------
+# The one set of readers for graphs and scenes alike: each takes a positioned node and the name of
+# the setting ("camera.fov", "default of '_Color'"), returns a plain Python value, and raises a
+# CustomLitError at the node's position saying what it got and what would be right. The rules are
+# the same everywhere: a number or boolean is never a quoted string, a boolean is YAML's (true/
+# false, on/off, yes/no, unquoted), numbers are finite (refused above, while parsing).
+
+
+def describe(node: YNode) -> str:
+    """What a value is, for 'got ...' in an error."""
+    v = node.value
+    if isinstance(v, dict):
+        return "a mapping"
+    if isinstance(v, list):
+        return f"a list of {len(v)}"
+    if v is None:
+        return "nothing (null)"
+    if isinstance(v, bool):
+        return "true (YAML reads on/yes/true as true)" if v else "false (YAML reads off/no/false as false)"
+    if isinstance(v, (int, float)):
+        return f"the number {v}"
+    return f"the string '{v}'"
+
+
+def expect_map(node: YNode, what: str) -> dict[str, YNode]:
+    if not node.is_map():
+        raise CustomLitError(f"{what} must be a mapping of keys, got {describe(node)}", node.pos,
+                             "write it as 'key: value' lines or {key: value, ...}")
+    return node.value
+
+
+def check_keys(node: YNode, allowed: Iterable[str], what: str, elsewhere: dict[str, str] | None = None) -> None:
+    """Refuse keys ``what`` does not take. ``elsewhere`` maps keys valid in a sibling form
+    (another light type, fog mode, ...) to an explanation, so the error says why rather than guessing."""
+    allowed = list(allowed)
+    for key in node.value:
+        if key in allowed:
+            continue
+        pos = node.key_pos.get(key, node.pos)
+        if elsewhere and key in elsewhere:
+            raise CustomLitError(f"'{key}' {elsewhere[key]}", pos, f"{what} accepts: {', '.join(allowed)}")
+        hint = did_you_mean(key, allowed) or f"{what} accepts: {', '.join(allowed)}"
+        raise CustomLitError(f"unknown key '{key}' in {what}", pos, hint)
+
+
+def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
+    parts = []
+    if lo is not None:
+        parts.append(f"{'>' if lo_open else '>='} {lo:g}")
+    if hi is not None:
+        parts.append(f"{'<' if hi_open else '<='} {hi:g}")
+    return " and ".join(parts)
+
+
+def read_number(node: YNode, what: str, lo: float | None = None, hi: float | None = None, lo_open: bool = False,
+                hi_open: bool = False, unit: str = "") -> float:
+    v = node.value
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or node.quoted:
+        raise CustomLitError(f"{what} must be a number, got {describe(node)}", node.pos)
+    x = float(v)
+    if not math.isfinite(x):  # unreachable from YAML text (refused while parsing), kept for built trees
+        raise CustomLitError(f"{what} must be a finite number, got {v}", node.pos)
+    too_low = lo is not None and (x <= lo if lo_open else x < lo)
+    too_high = hi is not None and (x >= hi if hi_open else x > hi)
+    if too_low or too_high:
+        raise CustomLitError(f"{what} is out of range: {v:g}{unit}", node.pos,
+                             f"it must be {_range_text(lo, hi, lo_open, hi_open)}{unit}")
+    return x
+
+
+def read_integer(node: YNode, what: str, lo: int | None = None, hi: int | None = None,
+                 choices: tuple[int, ...] | None = None, power_of_two: bool = False, hint: str | None = None) -> int:
+    v = node.value
+    if isinstance(v, bool) or not isinstance(v, int) or node.quoted:
+        if isinstance(v, float) and not node.quoted and v.is_integer():
+            v = int(v)
+        else:
+            raise CustomLitError(f"{what} must be an integer (a whole number), got {describe(node)}", node.pos, hint)
+    if choices is not None and v not in choices:
+        raise CustomLitError(f"{what} must be one of {', '.join(map(str, choices))}, got {v}", node.pos)
+    if (lo is not None and v < lo) or (hi is not None and v > hi):
+        raise CustomLitError(f"{what} is out of range: {v}", node.pos,
+                             f"it must be {_range_text(lo, hi, False, False)}")
+    if power_of_two and v & (v - 1):
+        lower = 1 << (v.bit_length() - 1)
+        raise CustomLitError(f"{what} must be a power of two, got {v}", node.pos, f"try {lower} or {lower * 2}")
+    return int(v)
+
+
+def read_boolean(node: YNode, what: str) -> bool:
+    if not isinstance(node.value, bool) or node.quoted:
+        raise CustomLitError(f"{what} must be true/false (or on/off), got {describe(node)}", node.pos)
+    return node.value
+
+
+def read_string(node: YNode, what: str) -> str:
+    if not isinstance(node.value, str):
+        raise CustomLitError(f"{what} must be a string, got {describe(node)}", node.pos)
+    return node.value
+
+
+def read_choice(node: YNode, what: str, choices: Sequence[str]) -> str:
+    """One of ``choices``. YAML 1.1 reads a bare off/on as false/true: they stand for the words
+    'off'/'on' where those are choices."""
+    v = node.value
+    if isinstance(v, bool) and not node.quoted:
+        word = "on" if v else "off"
+        if word in choices:
+            return word
+        others = [c for c in choices if c != "off"]
+        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {describe(node)}", node.pos,
+                             f"say which: {' or '.join(others)}" if "off" in choices else None)
+    if not isinstance(v, str) or v not in choices:
+        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {describe(node)}", node.pos,
+                             did_you_mean(v, choices) if isinstance(v, str) else None)
+    return v
+
+
+def read_vector(node: YNode, what: str, n: int | tuple[int, ...], lo: float | None = None, hi: float | None = None,
+                nonzero: bool = False, unit: str = "") -> tuple[float, ...]:
+    """A list of ``n`` numbers (or of any count in ``n``)."""
+    counts = (n,) if isinstance(n, int) else n
+    want = " or ".join(str(c) for c in counts) if len(counts) < 3 else \
+        ", ".join(str(c) for c in counts[:-1]) + f" or {counts[-1]}"
+    if len(counts) == 1:
+        k = counts[0]
+        names = ["x", "y", "z", "w"][:k] if k <= 4 else [f"v{i}" for i in range(k)]
+        want += " numbers [" + ", ".join(names) + "]"
+    else:
+        want += " numbers"
+    if not node.is_list():
+        raise CustomLitError(f"{what} must be a list of {want}, got {describe(node)}", node.pos)
+    items = node.value
+    if len(items) not in counts:
+        raise CustomLitError(f"{what} must have {want}, got {len(items)}", node.pos, f"write a list of {want}")
+    out = tuple(read_number(item, f"{what}[{i}]", lo=lo, hi=hi, unit=unit) for i, item in enumerate(items))
+    if nonzero and math.sqrt(sum(c * c for c in out)) < 1e-6:
+        raise CustomLitError(f"{what} must not be the zero vector", node.pos, "give a direction, e.g. [0, -1, 0]")
+    return out
+
+
+class MapReader:
+    """One YAML mapping of a section: typed getters with positioned errors that return the default
+    when the key is absent, and a check that every key present is one the section knows."""
+
+    def __init__(self, node: YNode, what: str, at: SourcePos | None = None) -> None:
+        expect_map(node, what)
+        self.node = node
+        self.what = what
+        self.at = at or node.pos
+
+    def keys(self) -> list[str]:
+        return list(self.node.value)
+
+    def has(self, key: str) -> bool:
+        return key in self.node.value
+
+    def get(self, key: str) -> YNode | None:
+        return self.node.value.get(key)
+
+    def key_pos(self, key: str) -> SourcePos:
+        return self.node.key_pos.get(key, self.node.pos)
+
+    def check_keys(self, allowed: Iterable[str], elsewhere: dict[str, str] | None = None) -> None:
+        check_keys(self.node, allowed, self.what, elsewhere)
+
+    def require(self, key: str, example: str) -> YNode:
+        node = self.get(key)
+        if node is None:
+            raise CustomLitError(f"{self.what} is missing '{key}'", self.at, f"add {key}: {example}")
+        return node
+
+    def number(self, key: str, default: float, **limits: Any) -> float:
+        node = self.get(key)
+        return default if node is None else read_number(node, f"{self.what}.{key}", **limits)
+
+    def integer(self, key: str, default: int, **limits: Any) -> int:
+        node = self.get(key)
+        return default if node is None else read_integer(node, f"{self.what}.{key}", **limits)
+
+    def boolean(self, key: str, default: bool) -> bool:
+        node = self.get(key)
+        return default if node is None else read_boolean(node, f"{self.what}.{key}")
+
+    def choice(self, key: str, default: str, choices: Sequence[str]) -> str:
+        node = self.get(key)
+        return default if node is None else read_choice(node, f"{self.what}.{key}", choices)
+
+    def vector(self, key: str, default: Any, n: int, **limits: Any) -> Any:
+        node = self.get(key)
+        return default if node is None else read_vector(node, f"{self.what}.{key}", n, **limits)

@@ -42,7 +42,7 @@ match). Every other light, including further directional lights, is an additiona
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -51,7 +51,18 @@ import numpy as np
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import verify_image
-from customlit.graph.yamlpos import YNode, load_yaml
+from customlit.graph.yamlpos import (
+    MapReader,
+    YNode,
+    describe,
+    load_yaml,
+    read_boolean,
+    read_choice,
+    read_integer,
+    read_number,
+    read_string,
+    read_vector,
+)
 from customlit.render import environment as env
 from customlit.render import meshes
 from customlit.render.transforms import look_at, perspective
@@ -377,184 +388,8 @@ class Scene:
 
 
 # --------------------------------------------------------------------------------------------------
-# Validation helpers
+# Validation helpers (the typed readers are graph/yamlpos.py's, shared with graphs)
 # --------------------------------------------------------------------------------------------------
-
-
-def _describe(node: YNode) -> str:
-    v = node.value
-    if isinstance(v, dict):
-        return "a mapping"
-    if isinstance(v, list):
-        return f"a list of {len(v)}"
-    if v is None:
-        return "nothing (null)"
-    if isinstance(v, bool):
-        return "true (YAML reads on/yes/true as true)" if v else "false (YAML reads off/no/false as false)"
-    if isinstance(v, (int, float)):
-        return f"the number {v}"
-    return f"the string '{v}'"
-
-
-class _Reader:
-    """Reads one YAML mapping of the scene: typed getters with positioned errors, and a check
-    that every key present is one the section knows (with a did-you-mean)."""
-
-    def __init__(self, node: YNode, what: str, at: SourcePos | None = None) -> None:
-        if not node.is_map():
-            raise CustomLitError(f"{what} must be a mapping of keys, got {_describe(node)}", node.pos,
-                                 "write it as 'key: value' lines or {key: value, ...}")
-        self.node = node
-        self.what = what
-        self.at = at or node.pos
-
-    def keys(self) -> list[str]:
-        return list(self.node.value)
-
-    def has(self, key: str) -> bool:
-        return key in self.node.value
-
-    def get(self, key: str) -> YNode | None:
-        return self.node.value.get(key)
-
-    def key_pos(self, key: str) -> SourcePos:
-        return self.node.key_pos.get(key, self.node.pos)
-
-    def check_keys(self, allowed: Iterable[str], elsewhere: dict[str, str] | None = None) -> None:
-        """Reject unknown keys. ``elsewhere`` maps keys valid in a sibling form (another light
-        type, fog mode, ...) to an explanation, so the error says why rather than guessing."""
-        allowed = list(allowed)
-        for key in self.node.value:
-            if key in allowed:
-                continue
-            pos = self.key_pos(key)
-            if elsewhere and key in elsewhere:
-                raise CustomLitError(f"'{key}' {elsewhere[key]}", pos,
-                                     f"{self.what} accepts: {', '.join(allowed)}")
-            hint = did_you_mean(key, allowed) or f"{self.what} accepts: {', '.join(allowed)}"
-            raise CustomLitError(f"unknown key '{key}' in {self.what}", pos, hint)
-
-    def require(self, key: str, example: str) -> YNode:
-        node = self.get(key)
-        if node is None:
-            raise CustomLitError(f"{self.what} is missing '{key}'", self.at, f"add {key}: {example}")
-        return node
-
-    # Typed getters: return the default when the key is absent -----------------------------------
-    def number(self, key: str, default: float, **limits: Any) -> float:
-        node = self.get(key)
-        return default if node is None else _number(node, f"{self.what}.{key}", **limits)
-
-    def integer(self, key: str, default: int, **limits: Any) -> int:
-        node = self.get(key)
-        return default if node is None else _integer(node, f"{self.what}.{key}", **limits)
-
-    def boolean(self, key: str, default: bool) -> bool:
-        node = self.get(key)
-        return default if node is None else _boolean(node, f"{self.what}.{key}")
-
-    def choice(self, key: str, default: str, choices: tuple[str, ...]) -> str:
-        node = self.get(key)
-        return default if node is None else _choice(node, f"{self.what}.{key}", choices)
-
-    def vector(self, key: str, default: Any, n: int, **limits: Any) -> Any:
-        node = self.get(key)
-        return default if node is None else _vector(node, f"{self.what}.{key}", n, **limits)
-
-    def color(self, key: str, default: _VEC3) -> _VEC3:
-        node = self.get(key)
-        return default if node is None else _color(node, f"{self.what}.{key}")
-
-
-def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
-    parts = []
-    if lo is not None:
-        parts.append(f"{'>' if lo_open else '>='} {lo:g}")
-    if hi is not None:
-        parts.append(f"{'<' if hi_open else '<='} {hi:g}")
-    return " and ".join(parts)
-
-
-def _number(node: YNode, what: str, lo: float | None = None, hi: float | None = None, lo_open: bool = False,
-            hi_open: bool = False, unit: str = "") -> float:
-    v = node.value
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or node.quoted:
-        raise CustomLitError(f"{what} must be a number, got {_describe(node)}", node.pos)
-    x = float(v)
-    if not math.isfinite(x):
-        raise CustomLitError(f"{what} must be a finite number, got {v}", node.pos)
-    too_low = lo is not None and (x <= lo if lo_open else x < lo)
-    too_high = hi is not None and (x >= hi if hi_open else x > hi)
-    bad = too_low or too_high
-    if bad:
-        raise CustomLitError(f"{what} is out of range: {v:g}{unit}", node.pos,
-                             f"it must be {_range_text(lo, hi, lo_open, hi_open)}{unit}")
-    return x
-
-
-def _integer(node: YNode, what: str, lo: int | None = None, hi: int | None = None,
-             choices: tuple[int, ...] | None = None, power_of_two: bool = False) -> int:
-    v = node.value
-    if isinstance(v, bool) or not isinstance(v, int) or node.quoted:
-        if isinstance(v, float) and not node.quoted and v.is_integer():
-            v = int(v)
-        else:
-            raise CustomLitError(f"{what} must be a whole number, got {_describe(node)}", node.pos)
-    if choices is not None and v not in choices:
-        raise CustomLitError(f"{what} must be one of {', '.join(map(str, choices))}, got {v}", node.pos)
-    if (lo is not None and v < lo) or (hi is not None and v > hi):
-        raise CustomLitError(f"{what} is out of range: {v}", node.pos,
-                             f"it must be {_range_text(lo, hi, False, False)}")
-    if power_of_two and v & (v - 1):
-        lower = 1 << (v.bit_length() - 1)
-        raise CustomLitError(f"{what} must be a power of two, got {v}", node.pos,
-                             f"try {lower} or {lower * 2}")
-    return int(v)
-
-
-def _boolean(node: YNode, what: str) -> bool:
-    if not isinstance(node.value, bool) or node.quoted:
-        raise CustomLitError(f"{what} must be true or false, got {_describe(node)}", node.pos)
-    return node.value
-
-
-def _string(node: YNode, what: str) -> str:
-    if not isinstance(node.value, str):
-        raise CustomLitError(f"{what} must be a string, got {_describe(node)}", node.pos)
-    return node.value
-
-
-def _choice(node: YNode, what: str, choices: tuple[str, ...]) -> str:
-    v = node.value
-    if isinstance(v, bool) and not node.quoted:
-        # YAML 1.1 reads off/no/false as False and on/yes/true as True.
-        if not v and "off" in choices:
-            return "off"
-        others = [c for c in choices if c != "off"]
-        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {_describe(node)}", node.pos,
-                             f"say which: {' or '.join(others)}" if "off" in choices else None)
-    if not isinstance(v, str):
-        raise CustomLitError(f"{what} must be one of {', '.join(choices)}, got {_describe(node)}", node.pos)
-    if v not in choices:
-        hint = did_you_mean(v, choices) or f"expected one of: {', '.join(choices)}"
-        raise CustomLitError(f"unknown {what.rsplit('.', 1)[-1]} '{v}' for {what}", node.pos, hint)
-    return v
-
-
-def _vector(node: YNode, what: str, n: int, lo: float | None = None, hi: float | None = None,
-            nonzero: bool = False, unit: str = "") -> tuple[float, ...]:
-    names = ["x", "y", "z", "w"][:n] if n <= 4 else [f"v{i}" for i in range(n)]
-    shape = "[" + ", ".join(names) + "]"
-    if not node.is_list():
-        raise CustomLitError(f"{what} must be a list of {n} numbers {shape}, got {_describe(node)}", node.pos)
-    items = node.value
-    if len(items) != n:
-        raise CustomLitError(f"{what} must have {n} numbers {shape}, got {len(items)}", node.pos)
-    out = tuple(_number(item, f"{what}[{i}]", lo=lo, hi=hi, unit=unit) for i, item in enumerate(items))
-    if nonzero and math.sqrt(sum(c * c for c in out)) < 1e-6:
-        raise CustomLitError(f"{what} must not be the zero vector", node.pos,
-                             "give a direction, e.g. [0, -1, 0]")
-    return out
 
 
 def _color(node: YNode, what: str) -> _VEC3:
@@ -564,8 +399,16 @@ def _color(node: YNode, what: str) -> _VEC3:
     if node.is_list() and len(node.value) != 3:
         raise CustomLitError(f"{what} must have 3 numbers [r, g, b], got {len(node.value)}", node.pos)
     if not node.is_list():
-        raise CustomLitError(f"{what} must be a colour [r, g, b], got {_describe(node)}", node.pos)
-    return tuple(_number(item, f"{what}[{i}]", lo=0.0) for i, item in enumerate(node.value))  # type: ignore[return-value]
+        raise CustomLitError(f"{what} must be a colour [r, g, b], got {describe(node)}", node.pos)
+    return tuple(read_number(item, f"{what}[{i}]", lo=0.0) for i, item in enumerate(node.value))  # type: ignore[return-value]
+
+
+class _Reader(MapReader):
+    """A scene section: the shared typed getters plus scene colours (linear RGB, no alpha)."""
+
+    def color(self, key: str, default: _VEC3) -> _VEC3:
+        node = self.get(key)
+        return default if node is None else _color(node, f"{self.what}.{key}")
 
 
 def _unit(v: tuple[float, ...]) -> _VEC3:
@@ -587,7 +430,7 @@ def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> Sc
     if ground:
         type_name = r.choice("type", "plane", tuple(meshes.MESHES)) if r.has("type") else "plane"
     else:
-        type_name = _choice(r.require("type", "sphere"), f"{what}.type", tuple(meshes.MESHES))
+        type_name = read_choice(r.require("type", "sphere"), f"{what}.type", tuple(meshes.MESHES))
     params_spec = meshes.mesh_params(type_name)
     reserved = _OBJECT_KEYS + (("albedo",) if ground else ())
     r.check_keys(reserved + tuple(params_spec), {"albedo": "is only for the ground"} if not ground else None)
@@ -598,11 +441,11 @@ def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> Sc
             continue
         pwhat = f"{what}.{key}"
         if isinstance(default, bool):
-            params[key] = _boolean(pnode, pwhat)
+            params[key] = read_boolean(pnode, pwhat)
         elif isinstance(default, int):
-            params[key] = _integer(pnode, pwhat)
+            params[key] = read_integer(pnode, pwhat)
         else:
-            params[key] = _number(pnode, pwhat)
+            params[key] = read_number(pnode, pwhat)
         if not isinstance(default, bool) and not rng.contains(params[key]):
             raise CustomLitError(f"{pwhat} is out of range: {params[key]:g}", pnode.pos,
                                  f"a {type_name} {key} must be {rng.describe()}")
@@ -612,15 +455,15 @@ def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> Sc
     scale: tuple[float, ...] = (1.0, 1.0, 1.0)
     if snode is not None:
         if snode.is_list():
-            scale = _vector(snode, f"{what}.scale", 3)
+            scale = read_vector(snode, f"{what}.scale", 3)
             for i, c in enumerate(scale):
                 if abs(c) < 1e-9:
                     raise CustomLitError(f"{what}.scale[{i}] must not be 0", snode.value[i].pos,
                                          "a zero scale flattens the mesh; use a small positive value")
         else:
-            s = _number(snode, f"{what}.scale", lo=0.0, lo_open=True)
+            s = read_number(snode, f"{what}.scale", lo=0.0, lo_open=True)
             scale = (s, s, s)
-    name = _string(r.get("name"), f"{what}.name") if r.has("name") else ""  # type: ignore[arg-type]
+    name = read_string(r.get("name"), f"{what}.name") if r.has("name") else ""  # type: ignore[arg-type]
     albedo = r.color("albedo", (0.5, 0.5, 0.5)) if ground else (0.5, 0.5, 0.5)
     anode = r.get("albedo")
     if ground and anode is not None:
@@ -639,7 +482,7 @@ def _objects(node: YNode, at: SourcePos) -> list[SceneObject]:
         return [_object(item, f"mesh[{i}]", ground=False, at=item.pos) for i, item in enumerate(node.value)]
     if node.is_map():
         return [_object(node, "mesh", ground=False, at=at)]
-    raise CustomLitError(f"mesh must be a mapping {{type: ...}} or a list of them, got {_describe(node)}",
+    raise CustomLitError(f"mesh must be a mapping {{type: ...}} or a list of them, got {describe(node)}",
                          node.pos, f"mesh types: {', '.join(meshes.MESHES)}")
 
 
@@ -703,7 +546,7 @@ def _shadow(node: YNode, what: str, light_type: str, is_main: bool) -> ShadowSet
 
 def _light(node: YNode, what: str, is_first_directional: bool) -> Light:
     r = _Reader(node, what)
-    type_name = _choice(r.require("type", "directional"), f"{what}.type", LIGHT_TYPES)
+    type_name = read_choice(r.require("type", "directional"), f"{what}.type", LIGHT_TYPES)
     allowed = _LIGHT_KEYS[type_name]
     elsewhere = {}
     for keys in _LIGHT_KEYS.values():
@@ -717,16 +560,16 @@ def _light(node: YNode, what: str, is_first_directional: bool) -> Light:
     intensity = r.number("intensity", 1.0, lo=0.0)
     direction = None
     if type_name in ("directional", "spot"):
-        direction = _unit(_vector(r.require("direction", "[0, -1, 0]"), f"{what}.direction", 3, nonzero=True))
+        direction = _unit(read_vector(r.require("direction", "[0, -1, 0]"), f"{what}.direction", 3, nonzero=True))
     position = None
     if type_name in ("point", "spot"):
-        position = _vector(r.require("position", "[0, 2, 0]"), f"{what}.position", 3)
+        position = read_vector(r.require("position", "[0, 2, 0]"), f"{what}.position", 3)
     light_range = r.number("range", 10.0, lo=0.0, lo_open=True)
     spot_angle = r.number("spot_angle", 30.0, lo=1.0, hi=179.0, unit=" degrees")
     inner = default_inner_spot_angle(spot_angle)
     inode = r.get("inner_spot_angle")
     if inode is not None:
-        inner = _number(inode, f"{what}.inner_spot_angle", lo=0.0, unit=" degrees")
+        inner = read_number(inode, f"{what}.inner_spot_angle", lo=0.0, unit=" degrees")
         if inner > spot_angle:
             raise CustomLitError(
                 f"{what}.inner_spot_angle ({inner:g}) is wider than spot_angle ({spot_angle:g})", inode.pos,
@@ -745,7 +588,7 @@ def _lights(node: YNode) -> list[Light]:
     if node.value is None:
         return []
     if not node.is_list():
-        raise CustomLitError(f"lights must be a list, got {_describe(node)}", node.pos,
+        raise CustomLitError(f"lights must be a list, got {describe(node)}", node.pos,
                              "write each light as '- {type: directional, ...}'")
     out: list[Light] = []
     seen_directional = False
@@ -788,15 +631,15 @@ def _ambient(node: YNode, at: SourcePos) -> Ambient:
             raise CustomLitError(f"unknown ambient.sh source '{sh.value}'", sh.pos, hint)
         return Ambient("environment", intensity=intensity)
     if not sh.is_list() or len(sh.value) != 9:
-        got = f"{len(sh.value)} entries" if sh.is_list() else _describe(sh)
+        got = f"{len(sh.value)} entries" if sh.is_list() else describe(sh)
         raise CustomLitError(f"ambient.sh must be 'environment' or 9 [r, g, b] coefficients, got {got}",
                              sh.pos)
-    coeffs = tuple(_vector(c, f"ambient.sh[{i}]", 3) for i, c in enumerate(sh.value))
+    coeffs = tuple(read_vector(c, f"ambient.sh[{i}]", 3) for i, c in enumerate(sh.value))
     return Ambient("coefficients", coefficients=coeffs, intensity=intensity)  # type: ignore[arg-type]
 
 
 def _resolve_file(node: YNode, what: str, base: Path, exts: tuple[str, ...]) -> Path:
-    text = _string(node, what)
+    text = read_string(node, what)
     p = (base / text).resolve() if not Path(text).is_absolute() else Path(text)
     if p.suffix.lower() not in exts:
         raise CustomLitError(f"{what} '{text}' has an unsupported extension", node.pos,
@@ -823,7 +666,7 @@ def _environment(node: YNode, at: SourcePos, base: Path, main: Light | None) -> 
     sun_dir = d.sun_direction if main is None or main.direction is None else main.direction
     sun_col = d.sun_color if main is None else main.color
     if r.has("sun_direction"):
-        sun_dir = _unit(_vector(r.get("sun_direction"), "environment.sun_direction", 3, nonzero=True))  # type: ignore[arg-type]
+        sun_dir = _unit(read_vector(r.get("sun_direction"), "environment.sun_direction", 3, nonzero=True))  # type: ignore[arg-type]
     return Environment(
         "procedural",
         sky_top=r.color("sky_top", d.sky_top),
@@ -905,7 +748,7 @@ def load_scene(path: str | Path) -> Scene:
 def scene_from_yaml(root: YNode, path: str) -> Scene:
     """Validate an already-parsed scene (``load_yaml`` / ``load_yaml_text``)."""
     if not root.is_map():
-        raise CustomLitError(f"a scene must be a mapping of keys, got {_describe(root)}", root.pos,
+        raise CustomLitError(f"a scene must be a mapping of keys, got {describe(root)}", root.pos,
                              "start the file with 'customlit_scene: 1'")
     r = _Reader(root, "the scene")
     version = root.get("customlit_scene")
@@ -913,7 +756,7 @@ def scene_from_yaml(root: YNode, path: str) -> Scene:
         raise CustomLitError("not a customlit scene: 'customlit_scene' is missing", root.pos,
                              f"start the file with 'customlit_scene: {SCENE_VERSION}'")
     r.check_keys(_TOP_KEYS)
-    v = _integer(version, "customlit_scene")
+    v = read_integer(version, "customlit_scene")
     if v != SCENE_VERSION:
         raise CustomLitError(f"unsupported scene format version {v}", version.pos,
                              f"this customlit reads version {SCENE_VERSION}")
