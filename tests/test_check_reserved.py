@@ -7,6 +7,7 @@ import re
 
 from customlit.errors import SourcePos
 from customlit.lang import ast as A
+from customlit.lang.tree import replace
 
 RESERVED = """\
 customlit: 1
@@ -57,9 +58,11 @@ def _sabotaged(monkeypatch, write):
 
     def broken(graph, profile="urp17"):
         cg = real(graph, profile)
-        for ps in cg.passes.values():
-            for f in ps.custom_functions:
-                f.body.stmts.insert(1, A.Raw(where, "this is not code;"))
+        for ps in cg.passes.values():  # the compiled trees are frozen: put in rebuilt copies
+            ps.custom_functions[:] = [
+                replace(f, body=replace(f.body, stmts=(f.body.stmts[0], A.Raw(where, "this is not code;"),
+                                                       *f.body.stmts[1:])))
+                for f in ps.custom_functions]
         return cg
 
     monkeypatch.setattr(compile_mod, "compile_graph", broken)
