@@ -3,8 +3,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
 import pytest
 
+from conftest import ROOT
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph_text
 from customlit.lighting.features import FEATURES, FeatureSpec, feature_properties, toggle_property_name
@@ -57,3 +61,33 @@ def test_every_models_feature_keywords_are_feature_specs():
             assert isinstance(FEATURES[kw], FeatureSpec), (spec.name, kw)
     assert toggle_property_name("_MICRO_SHADOW") == FEATURES["_MICRO_SHADOW"].property == "_MicroShadow"
     assert [p.name for p in feature_properties()] == [p.name for f in FEATURES.values() for p in f.properties]
+
+
+def test_a_new_model_is_one_spec_in_the_registry(monkeypatch, run_cli, write, tmp_path):
+    """docs/extending.md's claim: a model is its subset modules plus one ModelSpec; nothing in ir/,
+    targets/, render/ or the CLI names models. A copy of lit under another name (monkeypatched
+    into MODELS) builds, probes and is listed with no other edit."""
+    import customlit
+
+    spec = dataclasses.replace(MODELS["lit"], name="lit_copy", title="LitCopy", doc="URP Lit, registered twice.")
+    monkeypatch.setitem(MODELS, spec.name, spec)
+    text = (ROOT / "graphs" / "lit.yaml").read_text().replace("lighting: {model: lit}", "lighting: {model: lit_copy}")
+    assert "model: lit_copy" in text
+    copy, orig = write("copy/Lit.yaml", text), write("orig/Lit.yaml", (ROOT / "graphs" / "lit.yaml").read_text())
+    for graph, out in ((copy, tmp_path / "out_copy"), (orig, tmp_path / "out_orig")):
+        code, _, err = run_cli("build", graph, "--out", out)
+        assert code == 0, err
+    include = (tmp_path / "out_copy" / "LitCopyLighting.hlsl").read_text()
+    assert include.splitlines()[0].startswith("// LitCopyLighting.hlsl: the 'lit_copy' lighting model")
+    body = include.split("#define CUSTOMLIT_LITCOPYLIGHTING_HLSL\n", 1)[1]
+    assert body.replace("CUSTOMLIT_LITCOPYLIGHTING_HLSL", "CUSTOMLIT_LITLIGHTING_HLSL") == \
+        (tmp_path / "out_orig" / "LitLighting.hlsl").read_text().split("#define CUSTOMLIT_LITLIGHTING_HLSL\n", 1)[1]
+    assert '#include "LitCopyLighting.hlsl"' in (tmp_path / "out_copy" / "Lit.shader").read_text()
+    code, out, _ = run_cli("schema")
+    assert code == 0 and "  lit_copy: URP Lit, registered twice." in out
+    rng = np.random.default_rng(5)
+    n = 256
+    samples = {k: v / np.linalg.norm(v, axis=1, keepdims=True) for k, v in
+               (("N", rng.normal(size=(n, 3))), ("V", rng.normal(size=(n, 3))), ("L", rng.normal(size=(n, 3))))}
+    samples.update(light_color=np.ones((n, 3)), Smoothness=rng.uniform(0, 1, n))
+    np.testing.assert_array_equal(customlit.probe(str(copy), samples), customlit.probe(str(orig), samples))
