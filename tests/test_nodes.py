@@ -42,6 +42,14 @@ def test_every_parameterised_node_type_has_a_build_function():
     assert set(registry.registered()) <= set(NODES)
 
 
+def test_every_param_kind_has_a_reader():
+    from customlit.graph.params import READERS
+
+    for spec in NODES.values():
+        for p in spec.params:
+            assert p.kind.split(":", 1)[0] in READERS, (spec.name, p.name, p.kind)
+
+
 def test_registering_a_type_twice_is_refused():
     with pytest.raises(ValueError, match="already has a build function"):
         registry.node_builder("SampleTexture2D")(lambda ctx, node, spec: None)
