@@ -72,7 +72,8 @@ class Code:
     block: bool = False
 
 
-ParamValue = Edge | Setting | SamplerState | tuple | Code
+#: What ``Node.params`` holds, by the parameter's kind.
+ParamValue = Edge | Setting | SamplerState | tuple[FunctionPort, ...] | Code
 
 
 # ---- Values shared with the loader ---------------------------------------------------------

@@ -7,9 +7,12 @@ later stages (node typing, expression checking, cycles) can still point at the u
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from customlit.errors import SourcePos
+
+if TYPE_CHECKING:
+    from customlit.graph.params import ParamValue
 
 FORMAT_VERSION = 1
 
@@ -79,7 +82,7 @@ class Node:
     pos: SourcePos
     type_pos: SourcePos
     inputs: dict[str, Edge] = field(default_factory=dict)
-    params: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, ParamValue] = field(default_factory=dict)
     key_pos: dict[str, SourcePos] = field(default_factory=dict)  # where each port/param key is
 
 
