@@ -44,8 +44,9 @@ class BuildContext(Protocol):
 
     #: The graph being built (its ``properties`` are what a parameter may name).
     graph: Graph
-    #: The checked library plus the graph's declarations; ``program.globals`` takes new globals
-    #: (an inline sampler state), ``program.functions`` new functions.
+    #: The graph's overlay over the shared, frozen library (``Program.overlay``): ``globals`` takes
+    #: new globals (an inline sampler state), ``functions`` new names, by assignment of a new
+    #: overload list (``fns[name] = [*fns.get(name, ()), f]``); what the library shares is never edited.
     program: Program
     #: Texture property -> its sampler state (``{"filter", "wrap"}``), one per texture.
     samplers: dict[str, dict[str, str]]
