@@ -1,9 +1,18 @@
-"""Benchmark: customlit build wall time (a fresh process, as a user runs it) and per-graph
-code generation in-process, warm (library parse/check cached, as in `watch` or tests).
+"""Benchmark: code generation speed, cold and warm, beside MaterialX's GLSL generator.
 
     python bench/codegen.py [--repeat N]
 
-Prints a Markdown table; numbers are medians of N runs on this machine.
+* cold: ``customlit build graphs/lit.yaml`` in a fresh process, as a user runs it: once with an
+  empty compiler cache (``CUSTOMLIT_CACHE_DIR``, the first build on a machine) and then warm-cache
+  (every later build). Wall time and the child's CPU time.
+* warm: in one process, each sample graph compiled and emitted (URP ``.shader`` + include, and
+  GLSL for all passes), and MaterialX generating one ``standard_surface`` GLSL variant, measured
+  interleaved so both see the same machine. The ratio is customlit's time over MaterialX's.
+
+Times are per run, as the minimum and median of N. The CPU time of this process is reported
+beside wall time because the project's machines are shared (a preempted run inflates wall time,
+not CPU time); ratios are taken on CPU time. MaterialX is a bench-only extra
+(``pip install -e '.[bench]'``); without it the MaterialX column is left out, with a note.
 """
 
 from __future__ import annotations
@@ -11,52 +20,133 @@ from __future__ import annotations
 import argparse
 import glob
 import os
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--repeat", type=int, default=5)
-    args = ap.parse_args()
-    graphs = sorted(glob.glob(os.path.join(ROOT, "graphs", "*.yaml")))
+def _child_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
-    walls = []
-    for _ in range(args.repeat):
-        with tempfile.TemporaryDirectory() as out:
-            t = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "customlit", "build", *graphs, "--out", out], check=True,
-                           capture_output=True)
-            walls.append(time.perf_counter() - t)
 
+def cold_build(graphs: list[str], repeat: int) -> list[tuple[str, float, float]]:
+    """(label, median wall s, median CPU s) of fresh-process builds, empty cache then warm cache."""
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # a user's install has its bytecode compiled
+    rows = []
+    with tempfile.TemporaryDirectory() as cache:
+        env["CUSTOMLIT_CACHE_DIR"] = cache
+        cmd = [sys.executable, "-m", "customlit", "build", *graphs]
+        for label, runs in (("empty compiler cache (first build on a machine)", 1), ("warm compiler cache", repeat)):
+            walls, cpus = [], []
+            for _ in range(runs):
+                with tempfile.TemporaryDirectory() as out:
+                    c, t = _child_cpu(), time.perf_counter()
+                    subprocess.run([*cmd, "--out", out], check=True, capture_output=True, env=env)
+                    walls.append(time.perf_counter() - t)
+                    cpus.append(_child_cpu() - c)
+            rows.append((label, statistics.median(walls), statistics.median(cpus)))
+    return rows
+
+
+def materialx_generator() -> Callable[[], object] | None:
+    """A function generating one standard_surface GLSL variant, or None without MaterialX."""
+    try:
+        import MaterialX as mx
+        from MaterialX import PyMaterialXGenGlsl as mx_glsl
+        from MaterialX import PyMaterialXGenShader as mx_gen
+    except ImportError:
+        return None
+    search = mx.getDefaultDataSearchPath()
+    stdlib = mx.createDocument()
+    mx.loadLibraries(mx.getDefaultDataLibraryFolders(), search, stdlib)
+    doc = mx.createDocument()
+    doc.importLibrary(stdlib)
+    shader = doc.addNode("standard_surface", "SR_default", "surfaceshader")
+    shader.setInputValue("base_color", mx.Color3(0.8, 0.8, 0.8))
+    material = doc.addMaterialNode("M_default", shader)
+    valid, message = doc.validate()
+    if not valid:
+        raise RuntimeError(f"the standard_surface document does not validate: {message}")
+    generator = mx_glsl.GlslShaderGenerator.create()
+    context = mx_gen.GenContext(generator)
+    context.registerSourceCodeSearchPath(search)
+
+    def generate():
+        return generator.generate("M_default", material, context).getSourceCode("pixel")
+
+    return generate
+
+
+def timed(fn: Callable[[], object], clock: Callable[[], float]) -> float:
+    t = clock()
+    fn()
+    return clock() - t
+
+
+def warm(graphs: list[str], repeat: int) -> None:
     from customlit.graph.loader import load_graph
     from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 
-    for g in graphs:  # warm the caches
-        urp_output(compile_graph(load_graph(g)))
-    print(f"| step | median of {args.repeat} |")
-    print("|---|---|")
-    print(f"| `customlit build` all {len(graphs)} graphs (fresh process) | {statistics.median(walls) * 1000:.0f} ms |")
+    mx_generate = materialx_generator()
+    loaded = {g: load_graph(g) for g in graphs}
+    for g in graphs:  # fill the per-process caches (library parse and check), as watch or tests do
+        urp_output(compile_graph(loaded[g]))
+        glsl_programs(compile_graph(loaded[g]))
+    if mx_generate is not None:
+        mx_generate()
+
+    def stats(samples: list[float]) -> str:
+        return f"{min(samples) * 1000:.2f} / {statistics.median(samples) * 1000:.2f}"
+
+    steps: dict[str, Callable[[], object]] = {}
     for g in graphs:
-        urp_t, glsl_t = [], []
-        for _ in range(args.repeat):
-            t = time.perf_counter()
-            cg = compile_graph(load_graph(g))
-            urp_output(cg)
-            urp_t.append(time.perf_counter() - t)
-            t = time.perf_counter()
-            glsl_programs(compile_graph(load_graph(g)))
-            glsl_t.append(time.perf_counter() - t)
         name = os.path.basename(g)
-        print(f"| {name}: graph -> .shader + include (warm) | {statistics.median(urp_t) * 1000:.0f} ms |")
-        print(f"| {name}: graph -> GLSL, all passes (warm) | {statistics.median(glsl_t) * 1000:.0f} ms |")
+        steps[f"{name}: graph → .shader + include"] = lambda g=g: urp_output(compile_graph(loaded[g]))
+        steps[f"{name}: load + graph → .shader + include"] = lambda g=g: urp_output(compile_graph(load_graph(g)))
+        steps[f"{name}: graph → GLSL, all passes"] = lambda g=g: glsl_programs(compile_graph(loaded[g]))
+    if mx_generate is not None:
+        steps["MaterialX 1.39: standard_surface → GLSL (one variant)"] = mx_generate
+    cpu: dict[str, list[float]] = {k: [] for k in steps}
+    wall: dict[str, list[float]] = {k: [] for k in steps}
+    for _ in range(repeat):  # interleaved: every step sees the same moments of a shared machine
+        for k, fn in steps.items():
+            cpu[k].append(timed(fn, time.process_time))
+            wall[k].append(timed(fn, time.perf_counter))
+    mx_key = next((k for k in steps if k.startswith("MaterialX")), None)
+    mx_cpu = min(cpu[mx_key]) if mx_key else None
+    print(f"| warm, in one process (min / median of {repeat}) | CPU ms | wall ms | × MaterialX (CPU, min) |")
+    print("|---|---|---|---|")
+    for k in steps:
+        ratio = f"{min(cpu[k]) / mx_cpu:.1f}" if mx_cpu else "—"
+        print(f"| {k} | {stats(cpu[k])} | {stats(wall[k])} | {ratio} |")
+    if mx_generate is None:
+        print("\n(MaterialX is not installed: `pip install -e '.[bench]'` adds the MaterialX row and the ratios.)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=30, help="warm runs per step (cold: a fifth, at least 3)")
+    args = ap.parse_args()
+    graphs = sorted(glob.glob(os.path.join(ROOT, "graphs", "*.yaml")))
+    lit = os.path.join(ROOT, "graphs", "lit.yaml")
+    cold_repeat = max(3, args.repeat // 5)
+    print(f"| cold `customlit build` (fresh process, median of {cold_repeat}) | wall | CPU |")
+    print("|---|---|---|")
+    for what, paths in (("lit.yaml", [lit]), (f"all {len(graphs)} graphs", graphs)):
+        for label, w, c in cold_build(paths, cold_repeat):
+            print(f"| {what}, {label} | {w:.2f} s | {c:.2f} s |")
+    print()
+    warm(graphs, args.repeat)
 
 
 if __name__ == "__main__":

@@ -114,3 +114,27 @@ def test_copy_on_write_shares_what_did_not_change():
     assert key(parser.parse_expression("a * (b + 1.5)", parser.file_origin("<t>"))) != key(e)
     assert key(parser.parse_expression("-0.0", parser.file_origin("<t>"))) != \
         key(parser.parse_expression("0.0", parser.file_origin("<t>")))
+
+
+def test_a_new_node_type_is_walked_rebuilt_frozen_and_keyed_from_its_fields():
+    """Nothing lists node types by hand: a type the traversal has never seen works everywhere."""
+    from dataclasses import dataclass
+
+    from customlit.lang.tree import children, walk
+
+    @dataclass(eq=False)
+    class Clamp01(A.Expr):  # what a new expression type would look like in lang/ast.py
+        operand: A.Expr
+        inclusive: bool = True
+
+    x = parser.parse_expression("a + 1.0", parser.file_origin("<t>"))
+    node = Clamp01(None, x)
+    assert children(node) == [x]
+    assert [type(n).__name__ for n in walk(node)] == ["Clamp01", "Binary", "Var", "FloatLit"]
+    renamed = map_children(node, lambda c: replace(c, op="-"))
+    assert isinstance(renamed, Clamp01) and renamed.operand.op == "-" and node.operand.op == "+"
+    frozen = freeze(Clamp01(None, clone(x)))
+    with pytest.raises(A.FrozenNodeError):
+        frozen.inclusive = False
+    assert key(frozen) == key(node) != key(Clamp01(None, clone(x), inclusive=False))
+    assert pickle.loads(pickle.dumps(frozen)).operand.op == "+"

@@ -350,16 +350,28 @@ THAWED: dict[type, type] = {}
 FROZEN_OF: dict[type, type] = {}
 
 
-def _make_twins() -> None:
-    for cls in list(globals().values()):
-        if not (isinstance(cls, type) and hasattr(cls, "__dataclass_fields__") and cls.__module__ == __name__):
-            continue
+def frozen_twin(cls: type) -> type:
+    """The frozen twin of a tree class, made on first use: a node type added later (in this module
+    or beside it) is frozen like the others without being registered anywhere."""
+    twin = FROZEN_OF.get(cls)
+    if twin is None:
         twin = type(cls.__name__, (cls,), {"__setattr__": _refuse, "__delattr__": _refuse, "__getstate__": _state,
                                            "__module__": __name__, "__qualname__": f"FROZEN.{cls.__name__}",
                                            "__doc__": cls.__doc__})
         setattr(FROZEN, cls.__name__, twin)
         THAWED[twin] = cls
         FROZEN_OF[cls] = twin
+    return twin
 
 
-_make_twins()
+def is_tree_class(cls: type) -> bool:
+    """A class whose instances are parts of a tree: this module's dataclasses and any subclass of
+    :class:`Node` (not the value types they hold, such as ``Ty`` and ``SourcePos``)."""
+    return hasattr(cls, "__dataclass_fields__") and (cls.__module__ == __name__ or issubclass(cls, Node)) \
+        and cls not in THAWED
+
+
+for _cls in list(globals().values()):
+    if isinstance(_cls, type) and is_tree_class(_cls):
+        frozen_twin(_cls)
+del _cls

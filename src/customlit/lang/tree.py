@@ -203,7 +203,7 @@ def clone(value: N, place: Callable[[int, int], object] | None = None) -> N:
         return [clone(v, place) for v in value]  # type: ignore[return-value]  # freeze made the lists tuples
     cls = type(value)
     cls = A.THAWED.get(cls, cls)
-    if cls not in _FROZEN_OF:
+    if cls not in _FROZEN_OF and not isinstance(value, A.Node):
         return value
     new = cls.__new__(cls)
     d = new.__dict__
@@ -212,7 +212,7 @@ def clone(value: N, place: Callable[[int, int], object] | None = None) -> N:
         if k in _CACHES:
             continue
         t = type(v)
-        if t is list or t is tuple or t in _FROZEN_OF or t in thawed:
+        if t is list or t is tuple or t in _FROZEN_OF or t in thawed or isinstance(v, A.Node):
             d[k] = clone(v, place)
         elif k == "pos" and place is not None and v is not None:
             d[k] = place(v.line, v.col)
@@ -231,13 +231,16 @@ def freeze(value: N) -> N:
     so freezing a graph's trees, which share the library's, costs only the graph's own nodes."""
     if isinstance(value, (list, tuple)):
         return tuple([freeze(v) for v in value])  # type: ignore[return-value]
-    twin = _FROZEN_OF.get(type(value))
+    cls = type(value)
+    twin = _FROZEN_OF.get(cls)
     if twin is None:
-        return value  # frozen already, or not a tree class (Ty, SourcePos, str ...)
+        if cls in A.THAWED or not A.is_tree_class(cls):
+            return value  # frozen already, or not a tree class (Ty, SourcePos, str ...)
+        twin = A.frozen_twin(cls)
     d = value.__dict__
     for k, v in d.items():
         t = type(v)
-        if t is list or t is tuple or t in _FROZEN_OF:
+        if t is list or t is tuple or t in _FROZEN_OF or isinstance(v, A.Node):
             d[k] = freeze(v)
     value.__class__ = twin
     return value
@@ -248,7 +251,7 @@ def _key_of(value: object) -> object:
         return repr(value)  # 0.0 and -0.0 print differently, so they are different constants
     if isinstance(value, (list, tuple)):
         return tuple(_key_of(v) for v in value)
-    if type(value) in A.FROZEN_OF or type(value) in A.THAWED:
+    if type(value) in A.FROZEN_OF or type(value) in A.THAWED or isinstance(value, A.Node):
         return key(value)  # type: ignore[arg-type]
     return value
 
