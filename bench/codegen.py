@@ -79,7 +79,7 @@ def materialx_generator() -> Callable[[], object] | None:
     context = mx_gen.GenContext(generator)
     context.registerSourceCodeSearchPath(search)
 
-    def generate():
+    def generate(keep=(stdlib, doc)):  # the elements live only while their documents do
         return generator.generate("M_default", material, context).getSourceCode("pixel")
 
     return generate
@@ -136,10 +136,14 @@ def warm(graphs: list[str], repeat: int) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=30, help="warm runs per step (cold: a fifth, at least 3)")
+    ap.add_argument("--warm-only", action="store_true", help="skip the fresh-process builds")
     args = ap.parse_args()
     graphs = sorted(glob.glob(os.path.join(ROOT, "graphs", "*.yaml")))
     lit = os.path.join(ROOT, "graphs", "lit.yaml")
     cold_repeat = max(3, args.repeat // 5)
+    if args.warm_only:
+        warm(graphs, args.repeat)
+        return
     print(f"| cold `customlit build` (fresh process, median of {cold_repeat}) | wall | CPU |")
     print("|---|---|---|")
     for what, paths in (("lit.yaml", [lit]), (f"all {len(graphs)} graphs", graphs)):
