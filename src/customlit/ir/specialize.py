@@ -12,7 +12,7 @@ reachable from a target's entry points calls.
 from __future__ import annotations
 
 from customlit.lang import ast as A
-from customlit.lang.tree import children, find_all, map_fields, replace, same_items
+from customlit.lang.tree import children, find_all, is_frozen, map_fields, replace, same_items
 
 
 def _partial(c: A.PPCond, fixed: dict[str, bool]) -> bool | A.PPCond:
@@ -126,9 +126,16 @@ def _stmt_exprs(s: A.Stmt):
 
 
 def called_functions(f: A.FuncDef) -> set[str]:
-    if f.body is None:
-        return set()
-    return {n.name for n in find_all(f.body, A.Call) if n.target == "function"}
+    """Names the function calls. Kept on a frozen function (the shared library's), so pruning
+    the library for a target does not walk every body again."""
+    d = f.__dict__
+    hit = d.get("_calls")
+    if hit is None:
+        hit = frozenset() if f.body is None else \
+            frozenset(n.name for n in find_all(f.body, A.Call) if n.target == "function")
+        if is_frozen(f):
+            d["_calls"] = hit
+    return set(hit)
 
 
 def _functions(items: list):

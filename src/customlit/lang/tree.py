@@ -189,7 +189,7 @@ def transform(node: A.Node, fn: Callable[[A.Node], A.Node]) -> A.Node:
     return fn(map_children(node, lambda c: transform(c, fn)))
 
 
-_CACHES = ("_key", "_folded", "_vars")
+_CACHES = ("_key", "_folded", "_vars", "_calls", "_printed", "_function_names")
 
 
 def clone(value: N, place: Callable[[int, int], object] | None = None) -> N:

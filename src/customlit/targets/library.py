@@ -14,8 +14,9 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from customlit.emit.printer import Dialect, Printer
-from customlit.ir.specialize import prune_items, reachable_functions
+from customlit.ir.specialize import _functions, prune_items, reachable_functions
 from customlit.lang import ast as A
+from customlit.lang.tree import is_frozen
 
 # Library modules each target does not print. URP: what URP itself provides in Unity (the
 # runtime) or the .shader's material block declares (feature properties, model data textures).
@@ -49,13 +50,37 @@ def print_library(modules: Sequence[A.Module], roots: Iterable[str], dialect: Di
     with the structs, globals and declarations around them, printed in ``dialect``. The modules
     are already specialised for the profile and options (``ir/build.py`` ``library_modules``)."""
     keep = reachable_functions(list(modules), set(roots))
-    p = Printer(dialect)
+    helpers: set[str] = set()
     sections = []
     for m in modules:
-        body = p.items(prune_items(m.items, keep))
+        body, used = _printed_module(m, keep, dialect)
+        helpers |= used
         if body:
-            sections.append((m.name, tuple(body)))
+            sections.append((m.name, body))
+    p = Printer(dialect)
+    p.used_helpers = helpers
     return LibraryText(tuple(p.helper_text()), tuple(sections))
+
+
+def _printed_module(m: A.Module, keep: set[str], dialect: Dialect) -> tuple[tuple[str, ...], frozenset[str]]:
+    """One module pruned to ``keep`` and printed, with the helpers it used. A frozen (shared
+    library) module keeps its text per dialect and kept-function set: every graph of a model,
+    and every pass and stage of a GLSL build, prints the same library modules."""
+    frozen = is_frozen(m)
+    if frozen:
+        names = m.__dict__.get("_function_names")
+        if names is None:
+            names = m.__dict__["_function_names"] = frozenset(f.name for f in _functions(m.items))
+        memo_key = (type(dialect).__name__, frozenset(keep & names))
+        memo = m.__dict__.setdefault("_printed", {})
+        hit = memo.get(memo_key)
+        if hit is not None:
+            return hit
+    p = Printer(dialect)
+    out = (tuple(p.items(prune_items(m.items, keep))), frozenset(p.used_helpers))
+    if frozen:
+        memo[memo_key] = out
+    return out
 
 
 def target_modules(library: dict[str, A.Module], target: str) -> list[A.Module]:
