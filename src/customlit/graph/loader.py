@@ -232,9 +232,16 @@ def _lighting(node: YNode) -> Lighting:
     if isinstance(node.value, str):
         return Lighting(node.value, {}, node.pos)
     m = _expect_map(node, "lighting")
-    _check_keys(node, ("model", "options"), "lighting")
+    custom_keys = ("ports", "setup", "light", "indirect")  # model: custom's own (lighting/custom.py)
+    _check_keys(node, ("model", "options") + custom_keys, "lighting")
     if "model" not in m:
         raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
+    custom = {k: m[k] for k in custom_keys if k in m}
+    if custom and m["model"].value != "custom":
+        first = next(k for k in custom_keys if k in m)
+        raise CustomLitError(f"'{first}' belongs to lighting: {{model: custom}}, not to model "
+                             f"'{m['model'].value}'", node.key_pos[first],
+                             "remove it, or write model: custom to supply the lighting functions")
     options: dict[str, Any] = {}
     option_pos: dict[str, SourcePos] = {}
     if "options" in m:
@@ -243,7 +250,7 @@ def _lighting(node: YNode) -> Lighting:
             options[k] = v.plain()
             option_pos[k] = m["options"].key_pos[k]
             option_pos[k + ".value"] = v.pos
-    return Lighting(_string(m["model"], "model"), options, m["model"].pos, option_pos)
+    return Lighting(_string(m["model"], "model"), options, m["model"].pos, option_pos, custom, node.pos)
 
 
 def _shader_path(node: YNode) -> str:

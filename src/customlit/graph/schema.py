@@ -85,6 +85,9 @@ class Lighting:
     options: dict[str, Any]
     pos: SourcePos
     option_pos: dict[str, SourcePos] = field(default_factory=dict)
+    #: model: custom's sections (ports, setup, light, indirect) as YAML, read by lighting/custom.py.
+    custom: dict[str, YNode] = field(default_factory=dict)
+    block_pos: SourcePos | None = None  # where the lighting mapping starts
 
 
 # ShaderLab's (source, destination) Blend factors of each ``surface.blend``: the one table the

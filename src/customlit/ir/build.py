@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import copy
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.schema import Edge, Graph, Node
@@ -20,6 +20,7 @@ from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_body, parse_expression, string_origin
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
+from customlit.lighting.custom import CustomLighting, add_custom_modules, custom_spec, parse_custom
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
 from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Port
@@ -32,6 +33,8 @@ PROFILE_SYMBOLS = {"urp14": "CL_URP14", "urp17": "CL_URP17", "urp17.1": "CL_URP1
 class ResolvedModel:
     spec: ModelSpec
     options: dict[str, object]
+    #: model: custom: the graph's lighting functions (lighting/custom.py); None for built-in models.
+    custom: CustomLighting | None = field(default=None, compare=False)
 
     def fixed_symbols(self, profile: str) -> dict[str, bool]:
         fixed = {sym: False for sym in set(PROFILE_SYMBOLS.values())}
@@ -97,13 +100,16 @@ def resolve_model(graph: Graph) -> ResolvedModel:
                              did_you_mean(lit.model, MODELS) or f"models: {', '.join(sorted(MODELS))}")
     options: dict[str, object] = {}
     known = {o.name: o for o in spec.options}
-    for name, raw in lit.options.items():
+    for name, raw in ({} if spec.name == "custom" else lit.options).items():
         if name not in known:
             hint = did_you_mean(name, known) or (
                 f"'{spec.name}' options: {', '.join(known)}" if known else f"'{spec.name}' has no options")
             raise CustomLitError(f"unknown option '{name}' for lighting model '{spec.name}'",
                                  lit.option_pos.get(name, lit.pos), hint)
         options[name] = _option_value(known[name], raw, lit.option_pos.get(name + ".value", lit.pos))
+    if spec.name == "custom":
+        custom = parse_custom(graph)
+        return ResolvedModel(custom_spec(graph, custom), {}, custom)
     for o in spec.options:
         options.setdefault(o.name, o.default)
     return ResolvedModel(spec, {o.name: options[o.name] for o in spec.options})  # spec order, not YAML's
@@ -164,8 +170,7 @@ def library_modules(model: ResolvedModel, profile: str) -> dict[str, A.Module]:
 
 
 @functools.lru_cache(maxsize=16)
-def _checked_library(model_name: str, options_key: tuple, profile: str) -> tuple[Program, dict[str, A.Module]]:
-    spec = MODELS[model_name]
+def _checked_library(spec: ModelSpec, options_key: tuple, profile: str) -> tuple[Program, dict[str, A.Module]]:
     model = ResolvedModel(spec, dict(options_key))
     checker = Checker()
     mods = library_modules(model, profile)
@@ -177,7 +182,7 @@ def _checked_library(model_name: str, options_key: tuple, profile: str) -> tuple
 def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[str, A.Module]]:
     """The type-checked library for a model, cached: a build checks it once per model/profile."""
     key = tuple(sorted(model.options.items()))
-    program, mods = _checked_library(model.spec.name, key, profile)
+    program, mods = _checked_library(model.spec, key, profile)
     return copy.deepcopy(program), copy.deepcopy(mods)
 
 
@@ -203,6 +208,8 @@ class Builder:
         program, self.library = checked_library(self.model, profile)
         self.program = program
         self._declare_properties()
+        if self.model.custom is not None:  # the graph's lighting functions may read its properties
+            add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
         self.values: dict[str, Value] = {}
         self.node_outputs: dict[str, dict[str, str]] = {}
         self.builtins_used: set[str] = set()
@@ -646,8 +653,9 @@ class Builder:
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
+        from customlit.lighting.custom import custom_names
 
-        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}))
+        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}, custom_names(self.library)))
         return ir
 
 

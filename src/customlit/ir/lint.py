@@ -16,7 +16,9 @@ from customlit.lang import ast as A
 from customlit.lighting.models import ModelSpec
 
 
-def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[str]) -> list[CustomLitWarning]:
+def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[str],
+         model_names: set[str] = frozenset()) -> list[CustomLitWarning]:
+    """``model_names``: what the model's own code reads (a custom model's functions read properties)."""
     out: list[CustomLitWarning] = []
     live = live_values(ir.values, ir.ports)
     used_nodes = {v.pos for v in ir.values.values() if v.name in live}
@@ -24,7 +26,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
         if node.pos not in used_nodes:
             out.append(CustomLitWarning(f"node '{nid}' is not used by any input of the lighting model", node.pos,
                                         "connect it or delete it"))
-    names: set[str] = set()
+    names: set[str] = set(model_names)
     trees = list(ir.ports.values())
     trees += [v.expr for v in ir.values.values() if v.name in live and v.expr is not None]
     trees += [v.call for v in ir.values.values() if v.name in live and v.call is not None]

@@ -205,6 +205,16 @@ MODELS: dict[str, ModelSpec] = {
                          "roughness (customlit.lighting.cloth_dfg)"),
         ),
     ),
+    # The graph supplies the lighting (lighting/custom.py builds each graph's spec from this one:
+    # the shared ports plus those the graph declares, and the model module from its functions).
+    "custom": ModelSpec(
+        name="custom",
+        title="Custom",
+        doc="Lighting written in the graph: a per-light function, an indirect function and an optional "
+            "per-pixel setup, in the shading subset, wrapped in the shared light loop (the variants of lit).",
+        ports=COMMON_PORTS + SURFACE_PORTS,
+        modules=("common.hlsl",),  # + the graph's model module and lightloop.hlsl, once its properties are known
+    ),
     "unlit": ModelSpec(
         name="unlit",
         title="Unlit",

@@ -293,6 +293,8 @@ class Renderer:
                     unit += 1
                 if p.name + "_ST" in prog:
                     prog[p.name + "_ST"].value = (1.0, 1.0, 0.0, 0.0)
+                if p.name + "_TexelSize" in prog:  # as Unity sets it: (1/w, 1/h, w, h)
+                    prog[p.name + "_TexelSize"].value = texel_size(self.texture_for(cg, p.name))
                 continue
             if p.name not in prog:
                 continue
@@ -770,6 +772,11 @@ def procedural_lightmap(res: int, sh: dict[str, tuple]) -> tuple[np.ndarray, np.
     mask = np.ones((res, res, 4))
     mask[..., 0] = np.where((uu - 0.5) ** 2 + (vv - 0.5) ** 2 < 0.2 ** 2, 0.0, 1.0)
     return light, mask
+
+
+def texel_size(tex) -> tuple[float, float, float, float]:
+    """Unity's ``NAME_TexelSize`` of a texture: (1/width, 1/height, width, height)."""
+    return (1.0 / tex.width, 1.0 / tex.height, float(tex.width), float(tex.height))
 
 
 def load_texture(ctx, path: str, prop) -> object:

@@ -135,6 +135,7 @@ def _program_source(graph_key: str, indirect: bool, keywords: frozenset[str],
     for m in mods:
         parts.extend(p.items(prune_items(m.items, keep)))
     uniforms = [f"uniform {GLSL().type_name(_ty(t))} {name};" for t, name in cg.uniforms()]
+    uniforms += [f"uniform sampler2D {t};" for t in cg.textures()]  # a custom model's code samples them
     defines = [f"#define {k}" for k in sorted(keywords)]
     src = "\n".join(["#version 330 core", *defines, template_text("glsl/urp_defines.glsl"), *uniforms,
                      *p.helper_text(), *parts, body])
@@ -260,6 +261,7 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
                 prog[name].value = unit
         # Units: the data textures, then the model's own textures, then the indirect cubemap.
         next_unit = bind_model_textures(ctx, prog, cg, len(textures))
+        next_unit = _bind_graph_textures(ctx, prog, cg, next_unit)
         _set_uniforms(ctx, prog, cg, indirect, sh, env_color, uniforms or {}, next_unit)
         fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
         fbo.use()
@@ -297,6 +299,44 @@ def _port_defaults(cg: CompiledGraph) -> dict[str, list[float]]:
 
 
 _PROGRAMS: dict[tuple[int, str], object] = {}
+_GRAPH_TEXTURES: dict[tuple, object] = {}
+
+
+def _bind_graph_textures(ctx, prog, cg: CompiledGraph, first_unit: int) -> int:
+    """Bind the graph's texture properties that the model's own code samples (a custom model's
+    ramp), from the file the graph names or Unity's default colour, with the graph's filter and
+    wrap but no mipmaps: neighbouring probe texels are unrelated samples, so the derivatives that
+    would pick a mip level mean nothing. Returns the next unit."""
+    import os
+
+    from customlit.render.preview import UNITY_TEXTURE_DEFAULTS, load_texture, texel_size
+
+    unit = first_unit
+    for name in cg.textures():
+        if name not in prog and name + "_TexelSize" not in prog:
+            continue
+        prop = cg.graph.properties[name]
+        state = cg.builder.samplers.get(name, {"filter": "linear", "wrap": "repeat"})
+        path = os.path.join(os.path.dirname(cg.graph.path), prop.file) if prop.file else None
+        key = (id(ctx), path, prop.default, tuple(prop.attributes), state["filter"], state["wrap"])
+        if key not in _GRAPH_TEXTURES:
+            if path is not None:
+                tex = load_texture(ctx, path, prop)
+            else:
+                tex = ctx.texture((1, 1), 4, np.asarray(UNITY_TEXTURE_DEFAULTS[prop.default], dtype="f4").tobytes(),
+                                  dtype="f4")
+            mode = ctx.NEAREST if state["filter"] == "point" else ctx.LINEAR
+            tex.filter = (mode, mode)
+            tex.repeat_x = tex.repeat_y = state["wrap"] != "clamp"
+            _GRAPH_TEXTURES[key] = tex
+        tex = _GRAPH_TEXTURES[key]
+        if name in prog:
+            tex.use(unit)
+            prog[name].value = unit
+            unit += 1
+        if name + "_TexelSize" in prog:
+            prog[name + "_TexelSize"].value = texel_size(tex)
+    return unit
 
 
 def _program(ctx, src: str):

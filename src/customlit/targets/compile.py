@@ -104,8 +104,9 @@ class CompiledGraph:
     def referenced_names(self) -> set[str]:
         from customlit.ir.specialize import _stmt_exprs
         from customlit.ir.values import walk
+        from customlit.lighting.custom import custom_names
 
-        names: set[str] = set()
+        names: set[str] = custom_names(self.library)  # a custom model's functions read properties too
         for ps in self.passes.values():
             for f in [ps.function, *ps.custom_functions]:
                 for e in _stmt_exprs(f.body):

@@ -1,0 +1,435 @@
+"""``lighting: {model: custom}``: a lighting model whose per-pixel setup, per-light and indirect
+functions are written in the graph, in the shading subset, and wrapped in the shared light loop.
+
+A built-in model is a library module defining ``CL_ModelData``, ``CL_ModelSetup``,
+``CL_ModelDirect`` and ``CL_ModelIndirect`` (``lightloop.hlsl``'s header). A custom model gets
+the same four, generated: each calls the graph's function with the ports and inputs its body
+reads. ``lightloop.hlsl`` is used unchanged, so a custom model has every shadow, light-layer,
+Forward+, SSAO and micro-shadow path, and exactly the keyword lines of ``lit``.
+
+The graph sees its functions as plain functions with named parameters:
+
+* the surface: every master port by name, the shared ones (``BaseColor``, ``Alpha``, ...,
+  :data:`~customlit.lighting.models.COMMON_PORTS` and ``SURFACE_PORTS``) and those ``ports:``
+  declares; ``BaseColor`` arrives premultiplied by ``Alpha`` under ``blend: premultiply``, as
+  every built-in model scales its diffuse albedo;
+* the setup function's outputs (in ``light`` and ``indirect``);
+* the inputs of :data:`INPUTS` for that function (``light``, ``N``, ``V``, ...).
+
+Only the names a body reads become parameters, so the generated include stays readable and
+the signature never depends on YAML key order.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass
+
+from customlit.errors import CustomLitError, SourcePos
+from customlit.graph.schema import Graph, Lighting
+from customlit.graph.yamlpos import YNode
+from customlit.lang import ast as A
+from customlit.lang.types import Ty, parse_type_name
+from customlit.lighting.models import COMMON_PORTS, MODELS, SURFACE_PORTS, PortSpec
+
+SECTIONS = ("ports", "setup", "light", "indirect")
+SHARED_PORTS = COMMON_PORTS + SURFACE_PORTS
+
+#: What each function may read beside the ports (and, for light and indirect, the setup outputs):
+#: name -> (type, the expression the generated wrapper passes, what it is).
+INPUTS: dict[str, dict[str, tuple[str, str, str]]] = {
+    "setup": {
+        "N": ("half3", "inputData.normalWS", "world-space unit normal (normal map applied)"),
+        "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
+        "positionWS": ("float3", "inputData.positionWS", "world-space position"),
+        "screenUV": ("float2", "inputData.normalizedScreenSpaceUV", "normalised screen-space UV"),
+        "tangentToWorld": ("half3x3", "inputData.tangentToWorld", "rows: tangent, bitangent, normal"),
+    },
+    "light": {
+        "light": ("Light", "light", "URP's Light: direction (to the light), color, distanceAttenuation, "
+                                     "shadowAttenuation; SSAO and the micro shadow are already in color "
+                                     "and shadowAttenuation"),
+        "N": ("half3", "inputData.normalWS", "world-space unit normal"),
+        "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
+        "positionWS": ("float3", "inputData.positionWS", "world-space position"),
+        "tangentToWorld": ("half3x3", "inputData.tangentToWorld", "rows: tangent, bitangent, normal"),
+    },
+    "indirect": {
+        "bakedGI": ("half3", "inputData.bakedGI", "baked diffuse irradiance: lightmap, probes or SH at N"),
+        "occlusion": ("half", "occlusion", "ambient occlusion for indirect light: Occlusion x SSAO"),
+        "N": ("half3", "inputData.normalWS", "world-space unit normal"),
+        "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
+        "positionWS": ("float3", "inputData.positionWS", "world-space position"),
+        "screenUV": ("float2", "inputData.normalizedScreenSpaceUV",
+                     "normalised screen-space UV (GlossyEnvironmentReflection's last argument)"),
+        "tangentToWorld": ("half3x3", "inputData.tangentToWorld", "rows: tangent, bitangent, normal"),
+    },
+}
+#: What each function returns; the generated wrapper's name.
+RETURNS = {"setup": "void", "light": "half3", "indirect": "half3"}
+FUNCTION_NAMES = {"setup": "CL_CustomSetup", "light": "CL_CustomLight", "indirect": "CL_CustomIndirect"}
+_PORT_BASES = ("float", "half")
+
+
+@dataclass(frozen=True)
+class CustomBody:
+    """One of the graph's functions: its body text where it sits in the YAML."""
+
+    kind: str  # setup | light | indirect
+    text: str
+    pos: SourcePos  # where the text starts
+    block: bool  # a YAML block scalar (positions inside it keep their columns)
+    key_pos: SourcePos  # the section's key, for errors about the whole function
+    outputs: tuple[tuple[str, Ty, SourcePos], ...] = ()  # setup only
+
+
+@dataclass(frozen=True)
+class CustomLighting:
+    """The lighting functions a ``model: custom`` graph supplies, with the ports it declares."""
+
+    ports: tuple[PortSpec, ...]  # declared by the graph, after the shared ones
+    port_pos: tuple[tuple[str, SourcePos], ...]
+    setup: CustomBody | None
+    light: CustomBody
+    indirect: CustomBody
+    pos: SourcePos
+
+    def bodies(self) -> list[CustomBody]:
+        return [b for b in (self.setup, self.light, self.indirect) if b is not None]
+
+    @property
+    def outputs(self) -> tuple[tuple[str, Ty, SourcePos], ...]:
+        return self.setup.outputs if self.setup is not None else ()
+
+
+def custom_spec(graph: Graph, custom: CustomLighting):
+    """The graph's own :class:`ModelSpec`: the shared ports and the declared ones. Its title names
+    the include after the graph (``CustomToonLighting.hlsl``), since each custom graph has its own."""
+    return dataclasses.replace(MODELS["custom"], title=f"Custom{graph.name}", ports=SHARED_PORTS + custom.ports)
+
+
+# ---- Reading the YAML ----------------------------------------------------------------------
+
+
+def _value_type(y: YNode, what: str) -> Ty:
+    ty = parse_type_name(y.value) if isinstance(y.value, str) else None
+    if ty is None or ty.base not in _PORT_BASES or ty.is_matrix:
+        raise CustomLitError(f"{what} has type {y.value!r}, not a float or half scalar or vector", y.pos,
+                             "use float, float2, float3, float4 (or half, half2, ...)")
+    return ty
+
+
+def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> None:
+    """Refuse a port or output name that another meaning already has in the functions' scope."""
+    from customlit.graph.loader import IDENT, _reserved_word
+    from customlit.lang.builtins import INTRINSICS
+    from customlit.nodes.library import BUILTINS
+
+    if not IDENT.match(name):
+        raise CustomLitError(f"{what} '{name}' is not an identifier", pos,
+                             "use letters, digits and underscores, not starting with a digit")
+    shared = {p.name: p for p in SHARED_PORTS}
+    if name in shared:
+        p = shared[name]
+        raise CustomLitError(f"{what} '{name}' is a port every lit model has ({p.type}, default {p.default})", pos,
+                             f"do not declare it: connect it under inputs:, and read it as {name} in the functions")
+    if name in taken:
+        raise CustomLitError(f"{what} '{name}' is already {taken[name]}", pos, "give it another name")
+    every_input = {k for inputs in INPUTS.values() for k in inputs}
+    if name in every_input:
+        raise CustomLitError(f"{what} '{name}' is the name of a lighting function input", pos,
+                             f"the inputs are {', '.join(sorted(every_input))}; give it another name")
+    if name in BUILTINS:
+        raise CustomLitError(f"{what} '{name}' is a builtin name of graph expressions", pos,
+                             "give it another name (connect the builtin to it under inputs:)")
+    if name in INTRINSICS or parse_type_name(name) is not None or name.startswith("CL_"):
+        raise CustomLitError(f"{what} '{name}' is a type, an intrinsic or a library name", pos,
+                             "give it another name")
+    if (langs := _reserved_word(name)) is not None:
+        raise CustomLitError(f"{what} '{name}' is a reserved word in {langs}", pos, "give it another name")
+
+
+def _default_text(y: YNode, ty: Ty, name: str) -> str:
+    """A port default as subset text, checked to be a constant of the port's type."""
+    from customlit.lang.checker import Checker
+    from customlit.lang.parser import parse_expression, string_origin
+
+    v = y.value
+    if isinstance(v, bool):
+        raise CustomLitError(f"the default of port '{name}' must be a number or an expression, not {v!r}", y.pos)
+    if isinstance(v, (int, float)):
+        return repr(float(v))
+    if y.is_list():
+        items = [c.value for c in v]
+        if not items or any(isinstance(c, bool) or not isinstance(c, (int, float)) for c in items):
+            raise CustomLitError(f"the default of port '{name}' must be a list of numbers", y.pos)
+        if len(items) != max(ty.rows, 1):
+            raise CustomLitError(f"the default of port '{name}' has {len(items)} numbers, its type {ty} "
+                                 f"takes {max(ty.rows, 1)}", y.pos)
+        text = ", ".join(repr(float(c)) for c in items)
+        return text if ty.rows == 0 else f"{ty}({text})"
+    if not isinstance(v, str):
+        raise CustomLitError(f"the default of port '{name}' must be a number, a list or an expression", y.pos)
+    checker = Checker()
+    checker.scopes = [{}]
+    e = checker.expr(parse_expression(v, string_origin(y.pos, y.block)))
+    checker.coerce(e, ty, y.pos, f"the default of port '{name}'")
+    return v
+
+
+def _ports(y: YNode, taken: dict[str, str]) -> tuple[tuple[PortSpec, ...], tuple[tuple[str, SourcePos], ...]]:
+    from customlit.graph.loader import _check_keys
+
+    if not y.is_map():
+        raise CustomLitError("ports must map each port name to {type, default}", y.pos,
+                             'e.g. ports: {Glossiness: {type: float, default: 32.0}}')
+    ports, where = [], []
+    for name, py in y.value.items():
+        kpos = y.key_pos[name]
+        _reserved(name, kpos, "port", taken)
+        if isinstance(py.value, str):  # `Glossiness: float`: the type alone, default zero
+            py = YNode({"type": py}, py.pos, {"type": py.pos})
+        if not py.is_map():
+            raise CustomLitError(f"port '{name}' must be {{type, default}} (or just a type)", py.pos,
+                                 "e.g. {type: float, default: 32.0}")
+        _check_keys(py, ("type", "default", "range", "doc"), f"port '{name}'")
+        if "type" not in py.value:
+            raise CustomLitError(f"port '{name}' needs a type", py.pos, "e.g. type: float3")
+        ty = _value_type(py.value["type"], f"port '{name}'")
+        default = _default_text(py.value["default"], ty, name) if "default" in py.value else (
+            "0.0" if ty.rows == 0 else f"{ty}({', '.join(['0.0'] * ty.rows)})")
+        rng = None
+        if "range" in py.value:
+            r = py.value["range"]
+            if ty.rows != 0 or not r.is_list() or len(r.value) != 2 or any(
+                    isinstance(c.value, bool) or not isinstance(c.value, (int, float)) for c in r.value):
+                raise CustomLitError(f"range of port '{name}' must be [low, high] on a scalar port", r.pos)
+            rng = (float(r.value[0].value), float(r.value[1].value))
+        doc = py.value["doc"].value if "doc" in py.value else "declared by the graph"
+        if not isinstance(doc, str):
+            raise CustomLitError(f"doc of port '{name}' must be a string", py.value["doc"].pos)
+        ports.append(PortSpec(name, ty, default, doc, rng))
+        where.append((name, kpos))
+        taken[name] = "a port"
+    return tuple(ports), tuple(where)
+
+
+def _body(kind: str, y: YNode, key_pos: SourcePos, taken: dict[str, str]) -> CustomBody:
+    from customlit.graph.loader import _check_keys
+
+    example = {"setup": "setup: {outputs: {NoV: float}, body: 'NoV = saturate(dot(N, V));'}",
+               "light": "light: {body: 'return BaseColor * light.color * saturate(dot(N, light.direction));'}",
+               "indirect": "indirect: {body: 'return bakedGI * BaseColor * occlusion;'}"}[kind]
+    if isinstance(y.value, str) and kind != "setup":
+        return CustomBody(kind, y.value, y.pos, y.block, key_pos)
+    if not y.is_map():
+        raise CustomLitError(f"{kind} must be a mapping with a body", y.pos, example)
+    _check_keys(y, ("outputs", "body") if kind == "setup" else ("body",), f"the {kind} function")
+    if "body" not in y.value:
+        raise CustomLitError(f"the {kind} function needs a body", y.pos, example)
+    b = y.value["body"]
+    if not isinstance(b.value, str):
+        raise CustomLitError("body must be a string (a YAML block: 'body: |')", b.pos)
+    outputs: list[tuple[str, Ty, SourcePos]] = []
+    if kind == "setup":
+        o = y.value.get("outputs")
+        if o is None or not o.is_map() or not o.value:
+            raise CustomLitError("the setup function needs outputs: {name: type, ...}", (o or y).pos,
+                                 "e.g. outputs: {NoV: float, rim: float}; without outputs, leave setup out")
+        for name, ty_node in o.value.items():
+            _reserved(name, o.key_pos[name], "setup output", taken)
+            outputs.append((name, _value_type(ty_node, f"setup output '{name}'"), o.key_pos[name]))
+            taken[name] = "a setup output"
+        outputs.sort(key=lambda t: t[0])  # never YAML key order
+    return CustomBody(kind, b.value, b.pos, b.block, key_pos, tuple(outputs))
+
+
+def parse_custom(graph: Graph) -> CustomLighting:
+    """Read ``model: custom``'s sections (structure, names, types, defaults); the bodies are
+    parsed and type-checked when the library is built (:func:`custom_modules`)."""
+    lit: Lighting = graph.lighting
+    pos = lit.block_pos or lit.pos
+    if lit.options:
+        name = next(iter(lit.options))
+        raise CustomLitError(f"lighting model 'custom' has no options (got '{name}')", lit.option_pos.get(name, pos),
+                             "the functions are the model: write ports, setup, light and indirect")
+    sections = lit.custom
+    for need in ("light", "indirect"):
+        if need not in sections:
+            raise CustomLitError(f"lighting: {{model: custom}} needs a '{need}' function", pos,
+                                 "see 'Custom lighting' in docs/format.md")
+    taken: dict[str, str] = {p: "a graph property" for p in graph.properties}
+    ports, where = _ports(sections["ports"], taken) if "ports" in sections else ((), ())
+    key = {k: _section_key(graph, k) or pos for k in sections}
+    setup = _body("setup", sections["setup"], key["setup"], taken) if "setup" in sections else None
+    return CustomLighting(ports, where, setup, _body("light", sections["light"], key["light"], taken),
+                          _body("indirect", sections["indirect"], key["indirect"], taken), pos)
+
+
+def _section_key(graph: Graph, name: str) -> SourcePos | None:
+    node = graph.lighting.custom.get(name)
+    return node.pos if node is not None else None
+
+
+# ---- The model module --------------------------------------------------------------------
+
+
+def _params(kind: str, custom: CustomLighting, spec) -> list[tuple[str, str, str]]:
+    """Every name the function may read: (type, name, the wrapper's argument), in signature order."""
+    out = [(str(p.type), p.name, "s.BaseColor * CL_PremultiplyDiffuse(s.Alpha)" if p.name == "BaseColor"
+            else f"s.{p.name}") for p in spec.ports]
+    if kind != "setup":
+        out += [(str(ty), name, f"m.{name}") for name, ty, _pos in custom.outputs]
+    out += [(ty, name, arg) for name, (ty, arg, _doc) in INPUTS[kind].items()]
+    return out
+
+
+def _signature(kind: str, params: list[tuple[str, str, str]], outputs) -> str:
+    parts = [f"{ty} {name}" for ty, name, _arg in params]
+    parts += [f"out {ty} {name}" for name, ty, _pos in outputs]
+    return f"{RETURNS[kind]} {FUNCTION_NAMES[kind]}({', '.join(parts)})"
+
+
+def _stub(kind: str) -> str:
+    return "{ }" if kind == "setup" else "{ return half3(0.0, 0.0, 0.0); }"
+
+
+def _parse_body(body: CustomBody) -> list[A.Stmt]:
+    from customlit.lang.parser import parse_body, string_origin
+
+    return parse_body(body.text, string_origin(body.pos, body.block))
+
+
+def _function(body: CustomBody, params, outputs, stmts: list[A.Stmt]) -> A.FuncDef:
+    """The graph's function: a signature parsed from generated text, with the graph's statements
+    (which keep their YAML positions) as its body."""
+    from customlit.lang.parser import parse_module
+
+    mod = parse_module(_signature(body.kind, params, outputs) + " " + _stub(body.kind) + "\n", "<custom lighting>")
+    f = mod.items[0]
+    for p in f.params:
+        p.pos = body.key_pos
+    f.pos = body.key_pos
+    f.body = A.Block(body.pos, stmts)
+    return f
+
+
+def _names_read(stmts: list[A.Stmt]) -> set[str]:
+    from customlit.ir.specialize import _stmt_exprs
+    from customlit.ir.values import walk
+
+    names: set[str] = set()
+    for s in stmts:
+        for e in _stmt_exprs(s):
+            names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
+    return names
+
+
+def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
+    """Type-check a body against every name it could read; returns its statements, unchecked, for
+    the function that keeps only the names it does read."""
+    from customlit.ir.build import _assigns
+    from customlit.lang.checker import Checker, _returns
+
+    stmts = _parse_body(body)
+    names = {name for _ty, name, _arg in params} | {name for name, _ty, _pos in outputs}
+    for s in stmts:  # GLSL refuses a local that redeclares a parameter in the function's own scope
+        if isinstance(s, A.Decl):
+            for n in s.names:
+                if n in names:
+                    raise CustomLitError(f"'{n}' is an input of the {body.kind} function", s.pos,
+                                         "give the local another name")
+    if RETURNS[body.kind] != "void" and not _returns(stmts):
+        raise CustomLitError(f"the {body.kind} function must return a half3 on every path", body.pos,
+                             "end its body with 'return ...;'")
+    full = _function(body, params, outputs, copy.deepcopy(stmts))
+    checker = Checker(copy.deepcopy(program))
+    checker.program.functions.setdefault(full.name, []).append(full)
+    checker.check_function(full)
+    for name, _ty, _pos in outputs:
+        if not _assigns(stmts, name):
+            raise CustomLitError(f"the setup body never assigns output '{name}'", body.pos, f"add '{name} = ...;'")
+    return stmts
+
+
+def custom_module(custom: CustomLighting, spec, program) -> A.Module:
+    """``CL_ModelData`` and the model interface the light loop calls, wrapping the graph's
+    functions; checked against ``program`` (the library and the graph's properties)."""
+    from customlit.lang.checker import Checker
+    from customlit.lang.parser import parse_module
+
+    for name, pos in custom.port_pos + tuple((n, p) for n, _t, p in custom.outputs):
+        if name in program.globals or name in program.functions or name in program.structs:
+            raise CustomLitError(f"'{name}' is already a name of the URP library", pos, "give it another name")
+    fields = [f"    {ty} {name};" for name, ty, _pos in custom.outputs] or \
+        ["    half unused;  // GLSL has no empty structs"]
+    setup_call = ["    m.unused = 0.0;"]
+    functions: list[A.FuncDef] = []
+    calls: dict[str, str] = {}
+    for body in custom.bodies():
+        params = _params(body.kind, custom, spec)
+        outputs = custom.outputs if body.kind == "setup" else ()
+        stmts = _check_body(body, params, outputs, program)
+        read = _names_read(stmts)
+        kept = [p for p in params if p[1] in read]
+        functions.append(_function(body, kept, outputs, stmts))
+        args = [arg for _ty, _name, arg in kept] + [f"m.{name}" for name, _ty, _pos in outputs]
+        calls[body.kind] = f"{FUNCTION_NAMES[body.kind]}({', '.join(args)})"
+    if custom.setup is not None:
+        setup_call = [f"    {calls['setup']};"]
+    text = "\n".join([
+        "struct CL_ModelData", "{", *fields, "};", "",
+        "CL_ModelData CL_ModelSetup(CustomLitSurface s, InputData inputData)", "{", "    CL_ModelData m;",
+        *setup_call, "    return m;", "}", "",
+        "half3 CL_ModelDirect(CL_ModelData m, CustomLitSurface s, Light light, InputData inputData)", "{",
+        f"    return {calls['light']};", "}", "",
+        "half3 CL_ModelIndirect(CL_ModelData m, CustomLitSurface s, InputData inputData, half occlusion)", "{",
+        f"    return {calls['indirect']};", "}", ""])
+    wrappers = parse_module(text, "<custom lighting>")
+    # The struct first, then the graph's functions, then the interface that calls them.
+    module = A.Module("custom lighting (graph)", [wrappers.items[0], *functions, *wrappers.items[1:]])
+    Checker(program).add_module(module)
+    return module
+
+
+def add_custom_modules(model, program, library: dict[str, A.Module], fixed: dict[str, bool]) -> None:
+    """Append the graph's model module and the light loop to a library checked up to common.hlsl."""
+    from customlit.ir.specialize import specialize_module
+    from customlit.lang.checker import Checker
+    from customlit.lang.parser import load_library_module
+
+    library["custom"] = custom_module(model.custom, model.spec, program)
+    loop = specialize_module(load_library_module("customlit.lighting", "lightloop.hlsl"), fixed)
+    Checker(program).add_module(loop)
+    library["lightloop.hlsl"] = loop
+
+
+def custom_names(library: dict[str, A.Module]) -> set[str]:
+    """Every name the custom model's functions read (its properties and their _TexelSize)."""
+    from customlit.ir.specialize import _stmt_exprs
+    from customlit.ir.values import walk
+
+    mod = library.get("custom")
+    names: set[str] = set()
+    for item in mod.items if mod is not None else []:
+        if isinstance(item, A.FuncDef) and item.body is not None:
+            for e in _stmt_exprs(item.body):
+                names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
+    return names
+
+
+def describe() -> str:
+    """The functions' documented inputs, for ``customlit schema``."""
+    lines = []
+    for kind, inputs in INPUTS.items():
+        ret = RETURNS[kind]
+        lines.append(f"    {kind}: {ret} {FUNCTION_NAMES[kind]}(ports..., "
+                     + ("" if kind == "setup" else "setup outputs..., ")
+                     + ", ".join(f"{ty} {name}" for name, (ty, _a, _d) in inputs.items())
+                     + (", out outputs..." if kind == "setup" else "") + ")")
+    return "\n".join(lines)
+
+
+__all__ = ["CustomLighting", "CustomBody", "parse_custom", "custom_spec", "custom_module", "add_custom_modules",
+           "custom_names", "INPUTS"]
