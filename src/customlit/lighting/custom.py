@@ -116,7 +116,7 @@ def _value_type(y: YNode, what: str) -> Ty:
     ty = parse_type_name(y.value) if isinstance(y.value, str) else None
     if ty is None or ty.base not in _PORT_BASES or ty.is_matrix:
         raise CustomLitError(f"{what} has type {y.value!r}, not a float or half scalar or vector", y.pos,
-                             "use float, float2, float3, float4 (or half, half2, ...)")
+                             "use float, float2, float3 or float4 (half works too)")
     return ty
 
 
@@ -142,7 +142,7 @@ def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> No
                              f"the inputs are {', '.join(sorted(every_input))}; give it another name")
     if name in BUILTINS:
         raise CustomLitError(f"{what} '{name}' is a builtin name of graph expressions", pos,
-                             "give it another name (connect the builtin to it under inputs:)")
+                             "give it another name; to read the builtin, connect it to a port under inputs:")
     if name in INTRINSICS or parse_type_name(name) is not None or name.startswith("CL_"):
         raise CustomLitError(f"{what} '{name}' is a type, an intrinsic or a library name", pos,
                              "give it another name")
@@ -173,7 +173,13 @@ def _default_text(y: YNode, ty: Ty, name: str) -> str:
         raise CustomLitError(f"the default of port '{name}' must be a number, a list or an expression", y.pos)
     checker = Checker()
     checker.scopes = [{}]
-    e = checker.expr(parse_expression(v, string_origin(y.pos, y.block)))
+    try:
+        e = checker.expr(parse_expression(v, string_origin(y.pos, y.block)))
+    except CustomLitError as exc:
+        if exc.message.startswith("undefined name") and exc.hint is None:
+            raise CustomLitError(exc.message, exc.pos, "a port default is a constant, e.g. 8.0 or "
+                                 "float3(1.0, 1.0, 1.0); connect properties under inputs:") from None
+        raise
     checker.coerce(e, ty, y.pos, f"the default of port '{name}'")
     return v
 
@@ -346,11 +352,26 @@ def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
     full = _function(body, params, outputs, copy.deepcopy(stmts))
     checker = Checker(copy.deepcopy(program))
     checker.program.functions.setdefault(full.name, []).append(full)
-    checker.check_function(full)
+    try:
+        checker.check_function(full)
+    except CustomLitError as exc:
+        raise _with_hint(exc, body.kind) from None
     for name, _ty, _pos in outputs:
         if not _assigns(stmts, name):
             raise CustomLitError(f"the setup body never assigns output '{name}'", body.pos, f"add '{name} = ...;'")
     return stmts
+
+
+def _with_hint(exc: CustomLitError, kind: str) -> CustomLitError:
+    """Say why a graph builtin (uv0, time...) is unknown in a lighting function: the functions run
+    in the light loop, after the surface, and see only what their ports pass them."""
+    from customlit.nodes.library import BUILTINS
+
+    name = exc.message[len("undefined name '"):-1] if exc.message.startswith("undefined name '") else None
+    if name in BUILTINS and exc.hint is None:
+        return CustomLitError(exc.message, exc.pos, f"the {kind} function sees the ports, not the graph's builtins: "
+                              f"declare a port under ports:, connect {name} to it under inputs:, read the port")
+    return exc
 
 
 def custom_module(custom: CustomLighting, spec, program) -> A.Module:
