@@ -19,7 +19,9 @@ lighting:
   light:                                   # for each light: its radiance, attenuation applied
     body: |
       half NoL = dot(N, light.direction);
-      half shadow = light.shadowAttenuation;
+      // Shadows fade in over N.L in [0, 0.25]: at the terminator the ramp shades already, and a
+      // shadow map's self-shadowing there would flicker between bands (acne a cosine hides).
+      half shadow = lerp(1.0, light.shadowAttenuation, saturate(NoL * 4.0));
       // The ramp over half-Lambert, darkened in shadow; read on the texel centres, mip 0.
       half x = saturate(NoL * 0.5 + 0.5) * shadow;
       float halfTexel = 0.5 * _RampTex_TexelSize.x;

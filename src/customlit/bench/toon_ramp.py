@@ -19,7 +19,7 @@ import numpy as np
 WIDTH = 64
 HEIGHT = 4
 #: (start of the band in u, linear RGB): a cool shadow, a lilac half-tone, a warm lit side.
-BANDS = ((0.0, (0.20, 0.22, 0.36)), (0.42, (0.52, 0.48, 0.62)), (0.58, (1.0, 0.96, 0.90)))
+BANDS = ((0.0, (0.20, 0.22, 0.36)), (0.54, (0.52, 0.48, 0.62)), (0.68, (1.0, 0.96, 0.90)))
 
 
 def ramp_linear() -> np.ndarray:

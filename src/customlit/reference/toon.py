@@ -3,6 +3,7 @@ README's *Custom lighting* section and the graph's comments), not generated from
 
 Per light (URP units, like every model here: radiance for the light's colour, no 1/pi)::
 
+    shadow   = lerp(1, shadowAttenuation, saturate(4 N.L))        # faded in over N.L in [0, 1/4]
     x        = saturate(N.L / 2 + 1/2) * shadow
     ramp     = bilinear(ramp texels, u = lerp(1/(2W), 1 - 1/(2W), x))     # texel centres, clamped
     spec     = saturate(N.H)^glossiness * saturate(N.L) * shadow,  H = (L + V) / |L + V|
@@ -67,7 +68,7 @@ def toon_direct(N: ArrayLike, V: ArrayLike, L: ArrayLike, light_color: ArrayLike
     N, V, L = as_f64(N), as_f64(V), as_f64(L)
     n = N.shape[0]
     nol = dot(N, L)
-    sh = np.broadcast_to(as_f64(shadow), (n,))
+    sh = 1.0 + (np.broadcast_to(as_f64(shadow), (n,)) - 1.0) * saturate(4.0 * nol)
     half_lambert = saturate(nol * 0.5 + 0.5)
     ramp_rgb = sample_ramp(ramp, half_lambert * sh)
     H = safe_normalize(L + V)
