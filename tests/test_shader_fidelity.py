@@ -86,8 +86,14 @@ def test_int_property_is_an_int_in_the_cbuffer(run_cli, write, tmp_path):
     assert code == 0, err
 
 
+# model: custom needs its functions; the smallest: Lambert and SH ambient.
+_CUSTOM = ("{model: custom, light: 'return BaseColor * light.color * saturate(dot(N, light.direction));', "
+           "indirect: 'return BaseColor * bakedGI * occlusion;'}")
+
+
 def _graph(model: str, blend: str, extra: str = "") -> str:
-    return (f"customlit: 1\nshader: CustomLit/Blend_{model}_{blend}\nlighting: {{model: {model}}}\n"
+    lighting = _CUSTOM if model == "custom" else f"{{model: {model}}}"
+    return (f"customlit: 1\nshader: CustomLit/Blend_{model}_{blend}\nlighting: {lighting}\n"
             f"surface: {{blend: {blend}, zwrite: false}}\n{extra}")
 
 

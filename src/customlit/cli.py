@@ -146,6 +146,10 @@ def cmd_schema(args) -> int:
         for o in m.options:
             default = "+".join(o.default) if isinstance(o.default, tuple) else o.default
             print(f"    option {o.name}: {' | '.join(o.values)} (default {default}) {o.doc}")
+        if m.name == "custom":  # the graph's functions and what they see (lighting/custom.py)
+            from customlit.lighting.custom import describe
+
+            print(describe())
     print("\nNodes:")
     for n in NODES.values():
         ins = ", ".join(f"{p.name}: {p.type}" + ("" if p.default is None else f" = {p.default}") for p in n.inputs)

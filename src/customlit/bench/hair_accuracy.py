@@ -162,6 +162,10 @@ def spirv_counts(cg: CompiledGraph, indirect: bool = False) -> SpirvCounts:
         with open(src, "w", encoding="utf-8") as f:
             # The model's data textures, as the .shader declares them before the include.
             textures = "".join(f"TEXTURE2D({t.name});\nSAMPLER(sampler{t.name});\n" for t, _d in cg.model_textures())
+            # A custom model's functions read the graph's own textures and material properties.
+            textures += "".join(f"TEXTURE2D({t});\nSAMPLER(sampler{t});\n" for t in cg.textures())
+            uniforms = "".join(f"    {ty} {name};\n" for ty, name in cg.uniforms())
+            textures += f"CBUFFER_START(UnityPerMaterial)\n{uniforms}CBUFFER_END\n" if uniforms else ""
             f.write(_ENTRY.format(include=inc, textures=textures, port_fields="\n".join(fields),
                                   port_assigns="\n".join(assigns)))
         spv, opt = os.path.join(tmp, "out.spv"), os.path.join(tmp, "opt.spv")

@@ -1,0 +1,56 @@
+"""What ``graphs/toon.yaml`` (a custom model) costs over ``lit``: SPIR-V instructions after
+``spirv-opt -O`` of the setup and one light, and with the indirect term
+(``hair_accuracy.spirv_counts``: HLSL through glslang against the URP stub, the include as Unity
+gets it), per URP profile, with the variant counts ``customlit variants`` reports.
+
+    python bench/toon.py
+"""
+
+from __future__ import annotations
+
+import os
+
+from customlit.bench.hair_accuracy import ROOT, spirv_counts
+
+PROFILES = ("urp14", "urp17", "urp17.1")
+
+
+def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+
+    out: dict[str, dict[str, int]] = {}
+    for name in ("toon", "lit"):
+        cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", f"{name}.yaml")), profile)
+        direct, full = spirv_counts(cg), spirv_counts(cg, indirect=True)
+        out[name] = {"direct": direct.total, "indirect": full.total, "sqrt": full.sqrt, "trig": full.trig,
+                     "pow": full.ext.get("Pow", 0)}
+    return out
+
+
+def variant_counts(profile: str) -> dict[str, int]:
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import PASSES, compile_graph
+    from customlit.targets.urp_profiles import variant_count
+    from customlit.variants import pass_keyword_lines
+
+    cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", "toon.yaml")), profile)
+    return {spec.name: variant_count(pass_keyword_lines(cg, spec.name)) for spec in PASSES}
+
+
+def main() -> None:
+    print("| profile | setup + light: toon / lit (x lit) | with indirect: toon / lit (x lit) | pow (toon) |")
+    print("|---|---|---|---|")
+    for profile in PROFILES:
+        m = measure(profile)
+        t, lit = m["toon"], m["lit"]
+        print(f"| {profile} | {t['direct']} / {lit['direct']} ({t['direct'] / lit['direct']:.2f}) | "
+              f"{t['indirect']} / {lit['indirect']} ({t['indirect'] / lit['indirect']:.2f}) | {t['pow']} |")
+    print()
+    for profile in PROFILES:
+        counts = variant_counts(profile)
+        print(f"{profile}: " + ", ".join(f"{k} {v:,}" for k, v in counts.items()))
+
+
+if __name__ == "__main__":
+    main()
