@@ -139,9 +139,9 @@ def test_custom_include_wraps_the_graph_functions_in_the_light_loop(tmp_path, ru
     shader = (tmp_path / "Toon.shader").read_text()
     assert '#include "CustomToonLighting.hlsl"' in shader
     assert (tmp_path / "Textures" / "toon_ramp.png").read_bytes() == (ROOT / "textures" / "toon_ramp.png").read_bytes()
-    # Only the names a body reads are parameters, in port order then inputs.
-    assert "half3 CL_CustomLight(float3 BaseColor, float3 SpecularColor, float Glossiness, float SpecularBands, " \
-           "float3 RimColor, float rimMask, Light light, half3 N, half3 V)" in inc
+    # Only the names a body reads are parameters: shared ports, declared ports by name, setup outputs, inputs.
+    assert "half3 CL_CustomLight(float3 BaseColor, float Glossiness, float3 RimColor, float SpecularBands, " \
+           "float3 SpecularColor, float rimMask, Light light, half3 N, half3 V)" in inc
     assert "void CL_CustomSetup(float RimPower, half3 N, half3 V, out float rimMask)" in inc
     assert "half3 CL_CustomIndirect(float3 BaseColor, half3 bakedGI, half occlusion)" in inc
     for needle in ("GetMainLight(inputData.shadowCoord, inputData.positionWS, shadowMask)", "LIGHT_LOOP_BEGIN",
@@ -275,6 +275,24 @@ def test_bad_custom_lighting_is_a_positioned_error(name, old, new, line, col, ms
     if hint is not None:
         assert hint in err, err
     assert not out.exists()
+
+
+def test_yaml_key_order_does_not_change_the_output(write):
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+    from customlit.targets.urp import urp_output
+
+    text = (ROOT / "graphs" / "toon.yaml").read_text()
+    lines = text.splitlines(keepends=True)
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("    SpecularColor:"))
+    swapped = lines[:start] + lines[start:start + 5][::-1] + lines[start + 5:]
+    assert swapped != lines and sorted(swapped) == sorted(lines)
+    a = write("textures/toon_ramp.png", "")  # the graph names ../textures/toon_ramp.png
+    a.write_bytes((ROOT / "textures" / "toon_ramp.png").read_bytes())
+    g = write("graphs/toon.yaml", "".join(swapped))
+    one = urp_output(compile_graph(load_graph(TOON)))
+    two = urp_output(compile_graph(load_graph(str(g))))
+    assert one.include == two.include and one.shader.replace("toon.yaml", "") == two.shader.replace("toon.yaml", "")
 
 
 def test_the_base_of_the_error_cases_builds(write, run_cli, tmp_path):

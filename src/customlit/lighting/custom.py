@@ -10,7 +10,7 @@ Forward+, SSAO and micro-shadow path, and exactly the keyword lines of ``lit``.
 The graph sees its functions as plain functions with named parameters:
 
 * the surface: every master port by name, the shared ones (``BaseColor``, ``Alpha``, ...,
-  :data:`~customlit.lighting.models.COMMON_PORTS` and ``SURFACE_PORTS``) and those ``ports:``
+  :func:`shared_ports`) and those ``ports:``
   declares; ``BaseColor`` arrives premultiplied by ``Alpha`` under ``blend: premultiply``, as
   every built-in model scales its diffuse albedo;
 * the setup function's outputs (in ``light`` and ``indirect``);
@@ -31,10 +31,15 @@ from customlit.graph.schema import Graph, Lighting
 from customlit.graph.yamlpos import YNode
 from customlit.lang import ast as A
 from customlit.lang.types import Ty, parse_type_name
-from customlit.lighting.models import COMMON_PORTS, MODELS, SURFACE_PORTS, PortSpec
+from customlit.lighting.models import MODELS, PortSpec
 
 SECTIONS = ("ports", "setup", "light", "indirect")
-SHARED_PORTS = COMMON_PORTS + SURFACE_PORTS
+
+
+def shared_ports() -> tuple[PortSpec, ...]:
+    """The ports every custom model has: the registry's ``custom`` entry's (the shared ones of every
+    lit model), so a port added to every model there reaches custom models too."""
+    return MODELS["custom"].ports
 
 #: What each function may read beside the ports (and, for light and indirect, the setup outputs):
 #: name -> (type, the expression the generated wrapper passes, what it is).
@@ -106,7 +111,7 @@ class CustomLighting:
 def custom_spec(graph: Graph, custom: CustomLighting):
     """The graph's own :class:`ModelSpec`: the shared ports and the declared ones. Its title names
     the include after the graph (``CustomToonLighting.hlsl``), since each custom graph has its own."""
-    return dataclasses.replace(MODELS["custom"], title=f"Custom{graph.name}", ports=SHARED_PORTS + custom.ports)
+    return dataclasses.replace(MODELS["custom"], title=f"Custom{graph.name}", ports=shared_ports() + custom.ports)
 
 
 # ---- Reading the YAML ----------------------------------------------------------------------
@@ -129,7 +134,7 @@ def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> No
     if not IDENT.match(name):
         raise CustomLitError(f"{what} '{name}' is not an identifier", pos,
                              "use letters, digits and underscores, not starting with a digit")
-    shared = {p.name: p for p in SHARED_PORTS}
+    shared = {p.name: p for p in shared_ports()}
     if name in shared:
         p = shared[name]
         raise CustomLitError(f"{what} '{name}' is a port every lit model has ({p.type}, default {p.default})", pos,
@@ -218,7 +223,8 @@ def _ports(y: YNode, taken: dict[str, str]) -> tuple[tuple[PortSpec, ...], tuple
         ports.append(PortSpec(name, ty, default, doc, rng))
         where.append((name, kpos))
         taken[name] = "a port"
-    return tuple(ports), tuple(where)
+    # By name, as CustomFunction parameters: the generated code never depends on YAML key order.
+    return tuple(sorted(ports, key=lambda p: p.name)), tuple(sorted(where))
 
 
 def _body(kind: str, y: YNode, key_pos: SourcePos, taken: dict[str, str]) -> CustomBody:
