@@ -299,3 +299,19 @@ def test_the_base_of_the_error_cases_builds(write, run_cli, tmp_path):
     g = write("good.yaml", BASE)
     code, _out, err = run_cli("build", g, "--out", tmp_path / "out")
     assert code == 0, err
+
+
+def test_probe_cli_evaluates_a_custom_model(run_cli, tmp_path):
+    s = random_samples(500, seed=9)
+    np.savez(tmp_path / "in.npz", **s)
+    code, _out, err = run_cli("probe", TOON, "--inputs", tmp_path / "in.npz", "--out", tmp_path / "out.npy")
+    assert code == 0, err
+    assert_matches(np.load(tmp_path / "out.npy"), reference(s))
+
+
+def test_toon_compiles_in_both_languages(run_cli):
+    """The default variant of every pass through glslang (GLSL and HLSL against the URP stub) and
+    the GL driver; `check --variants pairwise` over every profile is the slow, complete form."""
+    code, out, err = run_cli("check", TOON, "--variants", "default")
+    assert code == 0, out + err
+    assert "0 failed" in out
