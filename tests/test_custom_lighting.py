@@ -122,7 +122,7 @@ def test_ramp_png_is_reproducible():
 def test_custom_model_has_the_keyword_lines_of_lit(profile):
     from customlit.graph.loader import load_graph
     from customlit.targets.compile import PASSES, compile_graph
-    from customlit.variants import pass_keyword_lines
+    from customlit.targets.variants import pass_keyword_lines
 
     toon = compile_graph(load_graph(TOON), profile)
     lit = compile_graph(load_graph(LIT), profile)

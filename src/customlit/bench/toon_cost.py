@@ -32,7 +32,7 @@ def variant_counts(profile: str) -> dict[str, int]:
     from customlit.graph.loader import load_graph
     from customlit.targets.compile import PASSES, compile_graph
     from customlit.targets.urp_profiles import variant_count
-    from customlit.variants import pass_keyword_lines
+    from customlit.targets.variants import pass_keyword_lines
 
     cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", "toon.yaml")), profile)
     return {spec.name: variant_count(pass_keyword_lines(cg, spec.name)) for spec in PASSES}

@@ -190,7 +190,7 @@ def _default_text(y: YNode, ty: Ty, name: str) -> str:
 
 
 def _ports(y: YNode, taken: dict[str, str]) -> tuple[tuple[PortSpec, ...], tuple[tuple[str, SourcePos], ...]]:
-    from customlit.graph.loader import _check_keys
+    from customlit.graph.yamlpos import check_keys as _check_keys
 
     if not y.is_map():
         raise CustomLitError("ports must map each port name to {type, default}", y.pos,
@@ -228,7 +228,7 @@ def _ports(y: YNode, taken: dict[str, str]) -> tuple[tuple[PortSpec, ...], tuple
 
 
 def _body(kind: str, y: YNode, key_pos: SourcePos, taken: dict[str, str]) -> CustomBody:
-    from customlit.graph.loader import _check_keys
+    from customlit.graph.yamlpos import check_keys as _check_keys
 
     example = {"setup": "setup: {outputs: {NoV: float}, body: 'NoV = saturate(dot(N, V));'}",
                "light": "light: {body: 'return BaseColor * light.color * saturate(dot(N, light.direction));'}",
@@ -341,8 +341,8 @@ def _names_read(stmts: list[A.Stmt]) -> set[str]:
 def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
     """Type-check a body against every name it could read; returns its statements, unchecked, for
     the function that keeps only the names it does read."""
-    from customlit.ir.build import _assigns
     from customlit.lang.checker import Checker, _returns
+    from customlit.nodes.custom_function import _assigns
 
     stmts = _parse_body(body)
     names = {name for _ty, name, _arg in params} | {name for name, _ty, _pos in outputs}
@@ -356,8 +356,9 @@ def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
         raise CustomLitError(f"the {body.kind} function must return a half3 on every path", body.pos,
                              "end its body with 'return ...;'")
     full = _function(body, params, outputs, copy.deepcopy(stmts))
-    checker = Checker(copy.deepcopy(program))
-    checker.program.functions.setdefault(full.name, []).append(full)
+    checker = Checker(program.overlay())  # a scratch overlay: this signature is not the one kept
+    fns = checker.program.functions
+    fns[full.name] = [*fns.get(full.name, ()), full]
     try:
         checker.check_function(full)
     except CustomLitError as exc:
@@ -434,16 +435,12 @@ def add_custom_modules(model, program, library: dict[str, A.Module], fixed: dict
 
 def custom_names(library: dict[str, A.Module]) -> set[str]:
     """Every name the custom model's functions read (its properties and their _TexelSize)."""
-    from customlit.ir.specialize import _stmt_exprs
-    from customlit.ir.values import walk
+    from customlit.lang.tree import var_refs
 
     mod = library.get("custom")
-    names: set[str] = set()
-    for item in mod.items if mod is not None else []:
-        if isinstance(item, A.FuncDef) and item.body is not None:
-            for e in _stmt_exprs(item.body):
-                names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
-    return names
+    if mod is None:
+        return set()
+    return {name for item in mod.items if isinstance(item, A.FuncDef) for name, _kind in var_refs(item)}
 
 
 def describe() -> str:
