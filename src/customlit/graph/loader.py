@@ -179,11 +179,12 @@ def _surface(node: YNode) -> Surface:
     return s
 
 
-def _lighting(node: YNode) -> Lighting:
+def _lighting(node: YNode) -> tuple[Lighting, dict[str, YNode]]:
+    """The lighting block, and model: custom's sections (read once the properties are known)."""
     if isinstance(node.value, str):
-        return Lighting(node.value, {}, node.pos)
+        return Lighting(node.value, {}, node.pos), {}
     m = expect_map(node, "lighting")
-    custom_keys = ("ports", "setup", "light", "indirect")  # model: custom's own (lighting/custom.py)
+    custom_keys = ("ports", "setup", "light", "indirect")  # model: custom's own (graph/custom_lighting.py)
     check_keys(node, ("model", "options") + custom_keys, "lighting")
     if "model" not in m:
         raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
@@ -201,7 +202,7 @@ def _lighting(node: YNode) -> Lighting:
             options[k] = v.plain()
             option_pos[k] = m["options"].key_pos[k]
             option_pos[k + ".value"] = v.pos
-    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos, custom, node.pos)
+    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos), custom
 
 
 def _shader_path(node: YNode) -> str:
@@ -245,13 +246,17 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
                              "choose another one with name:")
     if "lighting" not in m:
         raise CustomLitError("the graph needs a lighting model", root.pos, "e.g. lighting: {model: lit}")
-    lighting = _lighting(m["lighting"])
+    lighting, custom_sections = _lighting(m["lighting"])
 
     properties = {}
     if "properties" in m:
         pm = expect_map(m["properties"], "properties")
         for k, v in pm.items():
             properties[k] = _property(k, v, m["properties"].key_pos[k])
+    if lighting.model == "custom":
+        from customlit.graph.custom_lighting import read_custom_lighting
+
+        lighting.custom = read_custom_lighting(custom_sections, lighting, m["lighting"].pos, set(properties))
     keywords = {}
     if "keywords" in m:
         km = expect_map(m["keywords"], "keywords")

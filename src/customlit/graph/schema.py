@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 from customlit.errors import SourcePos
 
 if TYPE_CHECKING:
-    from customlit.graph.yamlpos import YNode
+    from customlit.lighting.custom import CustomLighting
 
 FORMAT_VERSION = 1
 
@@ -92,9 +92,8 @@ class Lighting:
     options: dict[str, Any]
     pos: SourcePos
     option_pos: dict[str, SourcePos] = field(default_factory=dict)
-    #: model: custom's sections (ports, setup, light, indirect) as YAML, read by lighting/custom.py.
-    custom: dict[str, YNode] = field(default_factory=dict)
-    block_pos: SourcePos | None = None  # where the lighting mapping starts
+    #: model: custom: its ports and functions, read by graph/custom_lighting.py (None otherwise).
+    custom: CustomLighting | None = None
 
 
 # ShaderLab's (source, destination) Blend factors of each ``surface.blend``: the one table the

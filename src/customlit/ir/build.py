@@ -7,6 +7,7 @@ the master inputs the lighting model takes. Errors point into the YAML file.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
@@ -21,7 +22,7 @@ from customlit.lang.tree import clone, freeze
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
 from customlit.lighting.custom import add_custom_modules
 from customlit.lighting.features import feature_properties
-from customlit.lighting.models import ModelSpec
+from customlit.lighting.models import MODELS, ModelSpec
 from customlit.lighting.resolve import ResolvedModel, resolve_model
 from customlit.nodes.builders import builder_for
 from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Port
@@ -86,7 +87,12 @@ def library_modules(model: ResolvedModel, profile: str) -> dict[str, A.Module]:
 
 
 @functools.lru_cache(maxsize=16)
-def _checked_library(spec: ModelSpec, options_key: tuple, profile: str) -> tuple[Program, dict[str, A.Module]]:
+def _checked_library(model_name: str, options_key: tuple, profile: str,
+                     extra_ports: tuple = ()) -> tuple[Program, dict[str, A.Module]]:
+    """``extra_ports``: the ports a custom model's graph declares (its surface struct has them)."""
+    spec = MODELS[model_name]
+    if extra_ports:
+        spec = dataclasses.replace(spec, ports=spec.ports + extra_ports)
     model = ResolvedModel(spec, dict(options_key))
     checker = Checker()
     mods = library_modules(model, profile)
@@ -100,7 +106,8 @@ def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[s
     """The type-checked library for a model, cached and shared: a build checks it once per
     model/profile, and every graph gets an overlay of the frozen program for its own names."""
     key = tuple(sorted(model.options.items()))
-    program, mods = _checked_library(model.spec, key, profile)
+    extra = model.custom.ports if model.custom is not None else ()
+    program, mods = _checked_library(model.spec.name, key, profile, extra)
     return program.overlay(), dict(mods)
 
 

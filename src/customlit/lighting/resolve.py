@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.schema import Graph
-from customlit.lighting.custom import CustomLighting, custom_spec, parse_custom
+from customlit.lighting.custom import CustomLighting, custom_of, custom_spec
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
 from customlit.targets.urp_profiles import profile_symbols
 
@@ -91,7 +91,7 @@ def resolve_model(graph: Graph) -> ResolvedModel:
         raise CustomLitError(f"unknown lighting model '{lit.model}'", lit.pos,
                              did_you_mean(lit.model, MODELS) or f"models: {', '.join(sorted(MODELS))}")
     if spec.name == "custom":  # its own ports and functions, from the graph (it has no options)
-        custom = parse_custom(graph)
+        custom = custom_of(graph)
         return ResolvedModel(custom_spec(graph, custom), {}, custom)
     options: dict[str, object] = {}
     known = {o.name: o for o in spec.options}
