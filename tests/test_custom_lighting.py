@@ -255,6 +255,7 @@ ERRORS = [
      "has no options", None),
     ("sections_on_lit", "  model: custom\n", "  model: lit\n", 5, 3, "belongs to lighting: {model: custom}", None),
     ("unknown_section", "  setup:\n", "  setpu:\n", 7, 3, "unknown key 'setpu'", "setup"),
+    ("input_of_another_function", "* NoL * NoV;", "* NoL * bakedGI;", 14, 46, "bakedGI", "input of the indirect"),
     ("texture_misused", "* NoL * NoV;", "* NoL * _Ramp;", 14, 46, "Texture2D", None),
 ]
 

@@ -214,6 +214,10 @@ def _with_hint(exc: CustomLitError, kind: str) -> CustomLitError:
     if name in BUILTINS and exc.hint is None:
         return CustomLitError(exc.message, exc.pos, f"the {kind} function sees the ports, not the graph's builtins: "
                               f"declare a port under ports:, connect {name} to it under inputs:, read the port")
+    others = [k for k, inputs in INPUTS.items() if k != kind and name in inputs]
+    if others and name not in INPUTS[kind] and exc.hint is None:
+        return CustomLitError(exc.message, exc.pos, f"'{name}' is an input of the {' and '.join(others)} function; "
+                              f"the {kind} function's inputs are {', '.join(INPUTS[kind])}")
     return exc
 
 
