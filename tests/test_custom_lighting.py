@@ -316,3 +316,58 @@ def test_toon_compiles_in_both_languages(run_cli):
     code, out, err = run_cli("check", TOON, "--variants", "default")
     assert code == 0, out + err
     assert "0 failed" in out
+
+
+# ---- through the real light loop: the preview -------------------------------------------------
+
+SHADOW_SCENE = """\
+customlit_scene: 1
+mesh:
+  - {type: sphere, radius: 0.5, translate: [0, 1.0, 0]}
+  - {type: plane, size: 4, subdivisions: 4}
+ground: {type: plane, size: 1, translate: [0, -60, 0], albedo: [0, 0, 0]}  # out of view
+camera: {position: [0, 3.2, 3.2], target: [0, 0.3, 0], fov: 40}
+lights:
+  - {type: directional, intensity: 1.0, direction: [0.1, -1.0, 0.05], shadows: hard,
+     shadow: {resolution: 1024, depth_bits: 24, bias: [1.0, 1.0], distance: 8}}
+  - {type: point, color: [1, 1, 1], intensity: 1.0, position: [1.5, 0.4, 1.5], range: 3, shadows: off}
+ambient: {color: [0, 0, 0]}
+tonemap: none
+background: [0, 0, 0]
+"""
+
+# Writes each light's terms into its own channel: red the main light's shadow (only the main light
+# is directional here), green the point light's distance attenuation.
+PROBE_LIGHTS = """\
+customlit: 1
+shader: Test/LightTerms
+lighting:
+  model: custom
+  light: |
+    half directional = step(0.99, light.distanceAttenuation) * step(light.distanceAttenuation, 1.01);
+    return half3(directional * light.shadowAttenuation, (1.0 - directional) * light.distanceAttenuation, 0.0);
+  indirect: {body: "return half3(0.0, 0.0, 0.0);"}
+inputs: {}
+"""
+
+
+def test_the_light_loop_hands_shadows_and_additional_lights_to_the_custom_functions(write):
+    from customlit.graph.loader import load_graph
+    from customlit.render.preview import Renderer, scene_keywords
+    from customlit.render.scene import load_scene
+    from customlit.targets.compile import compile_graph
+
+    scene = load_scene(str(write("shadow.yaml", SHADOW_SCENE)))
+    cg = compile_graph(load_graph(str(write("terms.yaml", PROBE_LIGHTS))))
+    r = Renderer(scene, (160, 160))
+    kws = scene_keywords(scene)
+    assert {"_MAIN_LIGHT_SHADOWS", "_ADDITIONAL_LIGHTS"} <= kws
+    off = r.render(cg, kws - {"_MAIN_LIGHT_SHADOWS", "_ADDITIONAL_LIGHTS"}).hdr
+    ours = np.abs(off[..., 0] - 1.0) < 1e-6  # without the shadow variant every pixel of the graph reads 1
+    assert ours.mean() > 0.3
+    assert np.abs(off[..., 1][ours]).max() == 0.0  # no additional-light variant: no point light
+    on = r.render(cg, kws).hdr
+    shadow = on[..., 0][ours]
+    # The sphere's shadow on the plane: some pixels fully shadowed, most fully lit.
+    assert (shadow < 0.02).mean() > 0.02 and (shadow > 0.98).mean() > 0.5
+    assert (on[..., 1][ours] > 0.05).mean() > 0.02  # the point light reaches the plane through LIGHT_LOOP
