@@ -371,3 +371,27 @@ def test_the_light_loop_hands_shadows_and_additional_lights_to_the_custom_functi
     # The sphere's shadow on the plane: some pixels fully shadowed, most fully lit.
     assert (shadow < 0.02).mean() > 0.02 and (shadow > 0.98).mean() > 0.5
     assert (on[..., 1][ours] > 0.05).mean() > 0.02  # the point light reaches the plane through LIGHT_LOOP
+
+
+def test_a_compiler_error_in_a_lighting_function_points_at_its_yaml_line():
+    """``check`` maps a GLSL compiler message on a line of the graph's light function back to the
+    body statement it was printed from (the function sits in the program's library text)."""
+    from customlit.check import graph_position
+    from customlit.emit.glsl import GLSL
+    from customlit.graph.loader import load_graph
+    from customlit.lighting.custom import graph_functions
+    from customlit.targets.compile import compile_graph
+    from customlit.targets.glsl import glsl_programs
+
+    cg = compile_graph(load_graph(TOON))
+    frag = glsl_programs(cg, only="ForwardLit")["ForwardLit"].fragment
+    lines = frag.splitlines()
+    row = next(i for i, ln in enumerate(lines) if "banded = " in ln) + 1  # 1-based, as compilers count
+    ps = cg.passes["ForwardLit"]
+    functions = [*ps.custom_functions, ps.function, *graph_functions(cg.library)]
+    assert {f.name for f in graph_functions(cg.library)} == {"CL_CustomSetup", "CL_CustomLight", "CL_CustomIndirect"}
+    pos, text = graph_position(f"ERROR: 0:{row}: 'frac' : sabotaged", frag, "0", functions, GLSL())
+    yaml_row = next(i for i, ln in enumerate((ROOT / "graphs" / "toon.yaml").read_text().splitlines())
+                    if "half banded = " in ln) + 1
+    assert pos is not None and pos.file == TOON and pos.line == yaml_row, pos
+    assert text == "'frac' : sabotaged"

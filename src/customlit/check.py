@@ -184,8 +184,10 @@ def check_graph(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         to_link: dict[Unit, tuple[str, str]] = {}
 
         def graph_functions(pass_name: str) -> list[A.FuncDef]:
+            from customlit.lighting.custom import graph_functions as custom_lighting
+
             ps = cg.passes[pass_name]
-            return [*ps.custom_functions, ps.function]
+            return [*ps.custom_functions, ps.function, *custom_lighting(cg.library)]
 
         def failure(unit: Unit, stage: str, err: str, source: str) -> Failure:
             dialect = HLSL() if unit.language == "hlsl" else GLSL()

@@ -283,6 +283,14 @@ def custom_names(library: dict[str, A.Module]) -> set[str]:
     return {name for item in mod.items if isinstance(item, A.FuncDef) for name, _kind in var_refs(item)}
 
 
+def graph_functions(library: dict[str, A.Module]) -> list[A.FuncDef]:
+    """The functions a custom model's graph wrote (their statements keep YAML positions), for
+    ``check`` to point a compiler error at the body line it came from."""
+    mod = library.get("custom")
+    return [f for f in (mod.items if mod is not None else ()) if isinstance(f, A.FuncDef)
+            and f.name in FUNCTION_NAMES.values()]
+
+
 def describe() -> str:
     """The functions' documented inputs, for ``customlit schema``."""
     lines = []
