@@ -61,7 +61,8 @@ INPUTS: dict[str, dict[str, tuple[str, str, str]]] = {
     },
     "indirect": {
         "bakedGI": ("half3", "inputData.bakedGI", "baked diffuse irradiance: lightmap, probes or SH at N"),
-        "occlusion": ("half", "occlusion", "ambient occlusion for indirect light: Occlusion x SSAO"),
+        "occlusion": ("half", "occlusion",
+                      "ambient occlusion for indirect light: Occlusion, or min(Occlusion, SSAO) under SSAO"),
         "N": ("half3", "inputData.normalWS", "world-space unit normal"),
         "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
         "positionWS": ("float3", "inputData.positionWS", "world-space position"),
