@@ -10,9 +10,8 @@ Forward+, SSAO and micro-shadow path, and exactly the keyword lines of ``lit``.
 The graph sees its functions as plain functions with named parameters:
 
 * the surface: every master port by name, the shared ones (``BaseColor``, ``Alpha``, ...,
-  :func:`shared_ports`) and those ``ports:``
-  declares; ``BaseColor`` arrives premultiplied by ``Alpha`` under ``blend: premultiply``, as
-  every built-in model scales its diffuse albedo;
+  :func:`shared_ports`) and those ``ports:`` declares; ``BaseColor`` arrives premultiplied by
+  ``Alpha`` under ``blend: premultiply``, as every built-in model scales its diffuse albedo;
 * the setup function's outputs (in ``light`` and ``indirect``);
 * the inputs of :data:`INPUTS` for that function (``light``, ``N``, ``V``, ...).
 
@@ -32,13 +31,12 @@ from customlit.lang import ast as A
 from customlit.lang.types import Ty
 from customlit.lighting.models import MODELS, PortSpec
 
-SECTIONS = ("ports", "setup", "light", "indirect")
-
 
 def shared_ports() -> tuple[PortSpec, ...]:
     """The ports every custom model has: the registry's ``custom`` entry's (the shared ones of every
     lit model), so a port added to every model there reaches custom models too."""
     return MODELS["custom"].ports
+
 
 #: What each function may read beside the ports (and, for light and indirect, the setup outputs):
 #: name -> (type, the expression the generated wrapper passes, what it is).
