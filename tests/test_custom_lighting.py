@@ -395,3 +395,20 @@ def test_a_compiler_error_in_a_lighting_function_points_at_its_yaml_line():
                     if "half banded = " in ln) + 1
     assert pos is not None and pos.file == TOON and pos.line == yaml_row, pos
     assert text == "'frac' : sabotaged"
+
+
+def test_preview_sets_texel_size_of_graph_textures_as_unity_does():
+    """Unity fills NAME_TexelSize = (1/w, 1/h, w, h) for a texture property; the toon's light
+    function reads it to stay on the ramp's texel centres, so the preview must set it too."""
+    from customlit.bench.toon_ramp import HEIGHT, WIDTH
+    from customlit.graph.loader import load_graph
+    from customlit.render.preview import Renderer, scene_keywords
+    from customlit.render.scene import load_scene
+    from customlit.targets.compile import compile_graph
+
+    scene = load_scene(str(ROOT / "scenes" / "sphere.yaml"))
+    cg = compile_graph(load_graph(TOON))
+    r = Renderer(scene, (32, 32))
+    prog = r.program(cg, "ForwardLit", frozenset(scene_keywords(scene)))
+    r.material_uniforms(prog, cg, 0)
+    assert prog["_RampTex_TexelSize"].value == pytest.approx((1 / WIDTH, 1 / HEIGHT, WIDTH, HEIGHT))
