@@ -13,6 +13,7 @@ from customlit.errors import SourcePos
 
 if TYPE_CHECKING:
     from customlit.graph.params import ParamValue
+    from customlit.lighting.custom import CustomLighting
 
 FORMAT_VERSION = 1
 
@@ -92,6 +93,8 @@ class Lighting:
     options: dict[str, Any]
     pos: SourcePos
     option_pos: dict[str, SourcePos] = field(default_factory=dict)
+    #: model: custom: its ports and functions, read by graph/custom_lighting.py (None otherwise).
+    custom: CustomLighting | None = None
 
 
 # ShaderLab's (source, destination) Blend factors of each ``surface.blend``: the one table the

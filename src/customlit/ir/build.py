@@ -7,6 +7,7 @@ the master inputs the lighting model takes. Errors point into the YAML file.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
@@ -19,6 +20,7 @@ from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_expression, string_origin
 from customlit.lang.tree import clone, freeze
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
+from customlit.lighting.custom import add_custom_modules
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec
 from customlit.lighting.resolve import ResolvedModel, resolve_model
@@ -85,8 +87,12 @@ def library_modules(model: ResolvedModel, profile: str) -> dict[str, A.Module]:
 
 
 @functools.lru_cache(maxsize=16)
-def _checked_library(model_name: str, options_key: tuple, profile: str) -> tuple[Program, dict[str, A.Module]]:
+def _checked_library(model_name: str, options_key: tuple, profile: str,
+                     extra_ports: tuple = ()) -> tuple[Program, dict[str, A.Module]]:
+    """``extra_ports``: the ports a custom model's graph declares (its surface struct has them)."""
     spec = MODELS[model_name]
+    if extra_ports:
+        spec = dataclasses.replace(spec, ports=spec.ports + extra_ports)
     model = ResolvedModel(spec, dict(options_key))
     checker = Checker()
     mods = library_modules(model, profile)
@@ -100,7 +106,8 @@ def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[s
     """The type-checked library for a model, cached and shared: a build checks it once per
     model/profile, and every graph gets an overlay of the frozen program for its own names."""
     key = tuple(sorted(model.options.items()))
-    program, mods = _checked_library(model.spec.name, key, profile)
+    extra = model.custom.ports if model.custom is not None else ()
+    program, mods = _checked_library(model.spec.name, key, profile, extra)
     return program.overlay(), dict(mods)
 
 
@@ -149,6 +156,8 @@ class Builder:
         program, self.library = checked_library(self.model, profile)
         self.program = program
         self._declare_properties()
+        if self.model.custom is not None:  # the graph's lighting functions may read its properties
+            add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
         self.values: dict[str, Value] = {}
         self.node_outputs: dict[str, dict[str, str]] = {}
         self.builtins_used: set[str] = set()
@@ -369,8 +378,9 @@ class Builder:
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
+        from customlit.lighting.custom import custom_names
 
-        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}))
+        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}, custom_names(self.library)))
         return ir
 
 

@@ -103,12 +103,15 @@ class CompiledGraph:
         return out
 
     def referenced_names(self) -> set[str]:
-        """Every name the passes' surface functions read. Computed once: the passes are frozen
+        """Every name the passes' surface functions read, and a custom model's functions (they read
+        the graph's properties too). Computed once: the passes are frozen
         when compile_graph returns, and each pass body asks (through :meth:`uniforms`)."""
         cached = self.__dict__.get("_referenced_names")
         if cached is None or cached[0] != len(self.passes):
+            from customlit.lighting.custom import custom_names
+
             names = {name for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)
-                     for name, _kind in var_refs(f)}
+                     for name, _kind in var_refs(f)} | custom_names(self.library)
             cached = (len(self.passes), frozenset(names))
             self.__dict__["_referenced_names"] = cached
         return set(cached[1])
