@@ -38,6 +38,9 @@ def test_output_does_not_depend_on_yaml_key_order(run_cli, tmp_path):
         for prop in rest.get("properties", {}).values():  # shipped files stay where they are
             if isinstance(prop, dict) and "file" in prop:
                 prop["file"] = str((graph.parent / prop["file"]).resolve())
+        for node in rest.get("nodes", {}).values():  # so do sub-graph files (tests/test_subgraph.py
+            if isinstance(node, dict) and node.get("type") == "SubGraph":  # shuffles those too)
+                node["graph"] = str((graph.parent / node["graph"]).resolve())
         shuffled.write_text(yaml.safe_dump({"customlit": 1, **rest}, sort_keys=False))
         for target in ("urp", "glsl"):
             a = _build(run_cli, graph, tmp_path / f"orig_{graph.stem}_{target}", "--target", target)

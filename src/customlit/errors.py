@@ -34,19 +34,24 @@ class CustomLitError(ValueError):
     The one exception type customlit raises for bad input, from the CLI and the Python API alike
     (graphs, scenes, probe samples, options). It is a ``ValueError``, so code that caught the
     ``ValueError`` the probe raised before keeps working. ``pos`` is None where there is no file
-    (arrays passed to the Python API); the message then names the argument."""
+    (arrays passed to the Python API); the message then names the argument. ``notes`` are
+    (text, position) lines printed after the error, as compilers print ``note:`` lines: an error
+    inside a sub-graph file gets one naming the node that uses it."""
 
     def __init__(self, message: str, pos: SourcePos | None = None, hint: str | None = None):
         super().__init__(message)
         self.message = message
         self.pos = pos
         self.hint = hint
+        self.notes: list[tuple[str, SourcePos | None]] = []
 
     def format(self) -> str:
         where = f"{self.pos}: " if self.pos else ""
         text = f"{where}error: {self.message}"
         if self.hint:
             text += f" ({self.hint})"
+        for note, pos in self.notes:
+            text += f"\n{pos}: note: {note}" if pos else f"\nnote: {note}"
         return text
 
     def __str__(self) -> str:

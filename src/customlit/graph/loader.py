@@ -269,6 +269,9 @@ def _file_name(shader: str, pos: SourcePos) -> str:
 
 def graph_from_tree(root: YNode, path: str) -> Graph:
     m = _expect_map(root, "a graph file")
+    if "subgraph" in m and "lighting" not in m:
+        raise CustomLitError("this is a sub-graph file, not a material graph", root.key_pos["subgraph"],
+                             "use it from a graph's node: {type: SubGraph, graph: path/to/it.yaml}")
     _check_keys(root, TOP_KEYS, "the graph")
     if "customlit" not in m:
         raise CustomLitError("not a customlit graph: the first key must be 'customlit: 1'", root.pos)

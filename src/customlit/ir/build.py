@@ -282,14 +282,17 @@ class Builder:
         return out
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
+        from customlit.ir.subgraph import check_output_name, default_output
+
         if isinstance(e, A.Member) and isinstance(e.base, A.Var) and e.base.name in self.node_outputs:
             ports = self.node_outputs[e.base.name]
             if e.name in ports:
                 return A.Var(e.pos, ports[e.name])
+            check_output_name(self.graph.nodes[e.base.name], e.name, ports, e.pos)
         if isinstance(e, A.Var) and e.name in self.node_outputs:
             node = self.graph.nodes[e.name]
             spec = NODES[node.type]
-            return A.Var(e.pos, self.node_outputs[e.name][spec.default_output])
+            return A.Var(e.pos, default_output(node, self.node_outputs[e.name], spec.default_output, e.pos))
         return map_children(e, self._rewrite_refs)
 
     def edge(self, edge: Edge, want: Ty | None, what: str) -> A.Expr:
@@ -327,6 +330,11 @@ class Builder:
         outs: dict[str, str] = {}
         self.node_outputs[node.id] = outs
         builder = spec.builder
+        if builder == "subgraph":  # the sub-graph file's nodes, built into this IR (ir/subgraph.py)
+            from customlit.ir.subgraph import expand_subgraph
+
+            expand_subgraph(self, node, outs)
+            return
         if builder == "custom_function":
             self._custom_function(node)
             return
@@ -602,7 +610,7 @@ class Builder:
 
         def scan(y: YNode, where: str) -> None:
             if isinstance(y.value, str) and y is not node.params.get("body") and where not in (
-                    "texture", "property", "name", "mask", "space", "texture_type", "sampler"):
+                    "texture", "property", "name", "mask", "space", "texture_type", "sampler", "graph"):
                 try:
                     expr = self.parse_edge(edge_from(y, where), keep=True)
                 except CustomLitError:

@@ -61,7 +61,7 @@ class Param:
     """A setting that is not a value flowing in: a texture name, a space, a mask."""
 
     name: str
-    kind: str  # 'property:texture2d', 'choice:a|b|c', 'swizzle', 'int:0..3', 'string', 'any'
+    kind: str  # 'property:texture2d', 'choice:a|b|c', 'swizzle', 'int:0..3', 'string', 'path', 'any'
     default: object = None
     doc: str = ""
 
@@ -105,6 +105,10 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              "parameters the body assigns.",
              params=(Param("name", "string"), Param("inputs", "any"), Param("outputs", "any"),
                      Param("body", "string")), category="utility", builder="custom_function"),
+    NodeSpec("SubGraph", "A piece of node graph kept in its own file (graph: a path relative to this file): the "
+             "sub-graph's declared inputs are this node's input ports, its outputs this node's outputs.",
+             params=(Param("graph", "path", None, "the sub-graph file, relative to the file that uses it"),),
+             category="utility", builder="subgraph"),
     # ---- Textures -------------------------------------------------------------------------
     # The unpack setting is 'texture_type', not Shader Graph's 'Type': a node's own 'type:' key
     # names its node type, so a parameter spelled 'type' could never be given.

@@ -1,0 +1,214 @@
+"""Expanding a SubGraph node: its file's nodes are built into the using graph's IR.
+
+The expansion happens in the IR builder, not by rewriting YAML, so that every expression of the
+sub-graph keeps the position of its own file: an error there names the sub-graph's
+``file:line:col`` and gets a note naming the using node (one note per level of nesting). The
+sub-graph's nodes are built by a :class:`SubGraphBuilder`, which shares the using builder's IR
+(values, functions, samplers, warnings) but has its own names: the sub-graph's inputs, node ids
+and builtins, plus the using graph's properties. Its values are named ``<node>_<id>`` so the
+generated code reads back to the graph, and the order they are made in depends only on sorted
+names, never on YAML key order.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import re
+
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.graph.loader import edge_from
+from customlit.graph.schema import Node
+from customlit.graph.subgraph import MAX_SUBGRAPH_DEPTH, SubGraph, load_subgraph, resolve_subgraph_path
+from customlit.ir.build import Builder
+from customlit.ir.values import Value
+from customlit.lang import ast as A
+from customlit.lang.types import Ty, parse_type_name
+from customlit.limits import MAX_NODES
+from customlit.nodes.library import BUILTINS
+
+_SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
+
+
+@dataclasses.dataclass
+class _Expansion:
+    """What every level of one graph's expansion shares: the files read (each read once per
+    build) and the node count, which bounds a graph whose sub-graphs use each other many times."""
+
+    files: dict[str, SubGraph]
+    nodes: int
+    sizes: dict[str, int] = dataclasses.field(default_factory=dict)  # expanded node count per file
+
+
+class SubGraphBuilder(Builder):
+    """Builds one use of a sub-graph into its parent builder's IR (see the module docstring)."""
+
+    def __init__(self, parent: Builder, sub: SubGraph, prefix: str, chain: tuple[tuple[str, str], ...]):
+        # Share the parent's state (the IR under construction, the checked library, the warnings)
+        # by reference; replace only what names mean inside the sub-graph.
+        self.__dict__.update(parent.__dict__)
+        self.graph = dataclasses.replace(parent.graph, path=sub.path, nodes=sub.nodes)
+        self.node_outputs = {}
+        self.scope = {name: sym for name, sym in parent.scope.items() if name in BUILTINS}
+        self._parsed = {}
+        self.prefix = prefix
+        self.input_values: dict[str, str] = {}  # sub-graph input name -> value name
+        self.subgraph_chain = chain
+
+    def new_value(self, preferred: str, expr: A.Expr | None, ty: Ty, pos: SourcePos | None) -> Value:
+        return super().new_value(f"{self.prefix}_{preferred}", expr, ty, pos)
+
+    def _rewrite_refs(self, e: A.Expr) -> A.Expr:
+        if isinstance(e, A.Var) and e.name in self.input_values:
+            return A.Var(e.pos, self.input_values[e.name])
+        return super()._rewrite_refs(e)
+
+
+def check_output_name(node: Node, name: str, outputs: dict[str, str], pos: SourcePos | None) -> None:
+    """``use.Foo`` where ``use`` is a SubGraph node: an output it lacks is named as such (other
+    nodes let the checker call it a bad swizzle, which it may be)."""
+    if node.type == "SubGraph" and name not in outputs and not _SWIZZLE.fullmatch(name):
+        raise CustomLitError(f"SubGraph node '{node.id}' has no output '{name}'", pos or node.pos,
+                             did_you_mean(name, outputs) or f"its outputs: {', '.join(sorted(outputs))}")
+
+
+def default_output(node: Node, outputs: dict[str, str], preferred: str, pos: SourcePos | None) -> str:
+    """The value a bare reference to a node means: its ``preferred`` output, or its only one."""
+    if preferred in outputs:
+        return outputs[preferred]
+    if len(outputs) == 1:
+        return next(iter(outputs.values()))
+    raise CustomLitError(f"node '{node.id}' has no output '{preferred}'; name the one you mean", pos or node.pos,
+                         ", ".join(f"{node.id}.{o}" for o in sorted(outputs)) or "it has no outputs")
+
+
+def _chain(b: Builder) -> tuple[tuple[str, str], ...]:
+    chain = getattr(b, "subgraph_chain", None)
+    return chain if chain is not None else ((b.graph.path, os.path.realpath(b.graph.path)),)
+
+
+def _expansion(b: Builder) -> _Expansion:
+    state = b.__dict__.get("subgraph_expansion")
+    if state is None:  # the root graph: created before any SubGraphBuilder copies its state
+        state = b.__dict__["subgraph_expansion"] = _Expansion({}, len(b.graph.nodes))
+    return state
+
+
+def _load(b: Builder, node: Node) -> tuple[SubGraph, tuple[tuple[str, str], ...]]:
+    if "graph" not in node.params:
+        raise CustomLitError(f"SubGraph node '{node.id}' is missing 'graph'", node.pos,
+                             "add 'graph: path/to/subgraph.yaml' (relative to this file)")
+    gpos = node.params["graph"].pos
+    display, real = resolve_subgraph_path(node.params["graph"])
+    chain = _chain(b)
+    if any(real == r for _d, r in chain):
+        files = [d for d, _r in chain[[r for _d, r in chain].index(real):]] + [display]
+        raise CustomLitError(f"sub-graph cycle: {' -> '.join(files)}", gpos,
+                             "a sub-graph cannot use itself, directly or through other sub-graphs")
+    if len(chain) > MAX_SUBGRAPH_DEPTH:
+        raise CustomLitError(f"sub-graphs nested more than {MAX_SUBGRAPH_DEPTH} deep", gpos,
+                             "flatten some of the sub-graphs into their users")
+    state = _expansion(b)
+    try:
+        sub = _read(state, display)
+    except CustomLitError as exc:
+        exc.notes.append((f"the sub-graph file of node '{node.id}'", node.pos))
+        raise
+    if not isinstance(b, SubGraphBuilder):  # the size counts every level below, once
+        state.nodes += _expanded_size(state, sub, [real])
+        if state.nodes > MAX_NODES:
+            raise CustomLitError(f"with its sub-graphs expanded the graph has more than {MAX_NODES:,} nodes", gpos,
+                                 "a sub-graph used many times inside sub-graphs used many times multiplies; "
+                                 "share the work in a CustomFunction")
+    return sub, chain + ((display, real),)
+
+
+def _read(state: _Expansion, display: str) -> SubGraph:
+    sub = state.files.get(display)
+    if sub is None:
+        sub = state.files[display] = load_subgraph(display)
+    return sub
+
+
+def _expanded_size(state: _Expansion, sub: SubGraph, stack: list[str]) -> int:
+    """Nodes ``sub`` expands to, counted before building any of it, so that a few small files
+    that use each other ten times a level cannot make the build run for minutes. Files that
+    cannot be read, cycles and over-deep nesting count nothing here: building reports them,
+    with their positions."""
+    total = len(sub.nodes)
+    for n in sub.nodes.values():
+        if n.type != "SubGraph" or "graph" not in n.params or len(stack) > MAX_SUBGRAPH_DEPTH:
+            continue
+        try:
+            display, real = resolve_subgraph_path(n.params["graph"])
+            inner = _read(state, display)
+        except CustomLitError:
+            continue
+        if real in stack:
+            continue
+        if display not in state.sizes:
+            state.sizes[display] = _expanded_size(state, inner, stack + [real])
+        total += state.sizes[display]
+        if total > MAX_NODES:
+            break
+    return total
+
+
+def expand_subgraph(b: Builder, node: Node, outs: dict[str, str]) -> None:
+    """Build the SubGraph ``node`` into ``b``: its inputs, the sub-graph's nodes, its outputs
+    (recorded in ``outs``, the node's output map)."""
+    sub, chain = _load(b, node)
+    for key in sorted(node.params):
+        if key != "graph" and key not in sub.inputs:
+            names = sorted(sub.inputs)
+            hint = did_you_mean(key, names) or (f"its inputs: {', '.join(names)}" if names else "it has no inputs")
+            raise CustomLitError(f"sub-graph '{sub.name}' ({sub.path}) has no input '{key}'",
+                                 node.key_pos.get(key, node.pos), hint)
+    given: dict[str, A.Expr] = {}
+    for name in sorted(sub.inputs):
+        decl = sub.inputs[name]
+        ty = parse_type_name(decl.type)
+        if name in node.params:
+            edge = edge_from(node.params[name], f"input '{name}'")
+            given[name] = b.edge(edge, ty, f"input '{name}' of node '{node.id}'")
+        elif decl.default is None:
+            raise CustomLitError(f"SubGraph node '{node.id}' is missing input '{name}'", node.pos,
+                                 f"add '{name}: <value or node.port>' (sub-graph '{sub.name}' declares it at "
+                                 f"{decl.pos} with no default)")
+    prefix = f"{b.prefix}_{node.id}" if isinstance(b, SubGraphBuilder) else node.id
+    child = SubGraphBuilder(b, sub, prefix, chain)
+    first_warning = len(b.warnings)
+    try:
+        _build_inside(child, sub, given)
+        for name in sorted(sub.outputs):
+            out = sub.outputs[name]
+            ty = parse_type_name(out.type)
+            expr = child.edge(out.value, ty, f"output '{name}' of sub-graph '{sub.name}'")
+            v = b.new_value(node.id if len(sub.outputs) == 1 else f"{node.id}_{name}", expr, ty, node.pos)
+            outs[name] = v.name
+    except CustomLitError as exc:  # positioned in the sub-graph's file (or deeper, with its own notes)
+        exc.notes.append((f"in sub-graph '{sub.name}' used by node '{node.id}'", node.pos))
+        raise
+    # Warnings about the sub-graph's text (a truncated vector, say) name the use they came from.
+    for i in range(first_warning, len(b.warnings)):
+        w = b.warnings[i]
+        if w.pos is not None and w.pos.file == sub.path:
+            note = f"in sub-graph '{sub.name}' used by node '{node.id}' at {node.pos}"
+            b.warnings[i] = dataclasses.replace(w, hint=f"{w.hint}; {note}" if w.hint else note)
+
+
+def _build_inside(child: SubGraphBuilder, sub: SubGraph, given: dict[str, A.Expr]) -> None:
+    # Defaults first, before any input name is bound: a default names builtins and properties
+    # only, so no default depends on the order inputs are declared in.
+    values: dict[str, A.Expr] = dict(given)
+    for name in sorted(sub.inputs):
+        decl = sub.inputs[name]
+        if name not in values:
+            assert decl.default is not None
+            values[name] = child.edge(decl.default, parse_type_name(decl.type), f"default of input '{name}'")
+    for name in sorted(values):
+        expr = values[name]
+        child.input_values[name] = child.new_value(name, expr, expr.ty, sub.inputs[name].pos).name
+    for nid in child.node_order():
+        child.build_node(sub.nodes[nid])
+

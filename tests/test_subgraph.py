@@ -1,0 +1,302 @@
+"""SubGraph nodes: building, determinism, and errors that point into the sub-graph's own file
+and name the node that uses it (one note per level), cycles between files, missing files,
+unknown ports and type mismatches. Every error case runs through the CLI: exit 2, no
+traceback, nothing written."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+import yaml
+
+from conftest import ROOT
+
+SAMPLE = ROOT / "graphs" / "detail_rim.yaml"
+ERROR = re.compile(r"^(.*):(\d+):(\d+): error: (.*)$")
+NOTE = re.compile(r"^(.*):(\d+):(\d+): note: (.*)$")
+
+RIM = """\
+customlit: 1
+subgraph: Rim
+inputs:
+  Color: {type: float3}
+  Power: {type: float, default: 4.0}
+nodes:
+  fresnel: {type: Fresnel, Power: Power}
+outputs:
+  Out:  {type: float3, value: "Color * fresnel"}
+  Mask: {type: float, value: fresnel}
+"""
+USER = """\
+customlit: 1
+shader: CustomLit/User
+lighting: {model: lit}
+properties:
+  _RimColor: {type: color, default: [1, 0.5, 0.2, 1]}
+nodes:
+  rim: {type: SubGraph, graph: sub/rim.yaml, Color: _RimColor.rgb}
+inputs:
+  Emission: rim.Out
+  Smoothness: rim.Mask
+"""
+
+
+def _build(run_cli, graph, out, *extra):
+    code, _, err = run_cli("build", graph, "--out", out, *extra)
+    assert code == 0, err
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
+
+
+def _fails(run_cli, graph, tmp_path):
+    """Build ``graph``; returns the (file, line, col, message) of the error and its notes."""
+    out = tmp_path / "out"
+    code, _, err = run_cli("build", graph, "--out", out)
+    assert code == 2, err
+    assert "Traceback" not in err
+    assert not out.exists()
+    lines = err.strip().splitlines()
+    m = ERROR.match(lines[0])
+    assert m, err
+    notes = [NOTE.match(ln) for ln in lines[1:]]
+    assert all(notes), err
+    error = (m.group(1), int(m.group(2)), int(m.group(3)), m.group(4))
+    return error, [(n.group(1), int(n.group(2)), int(n.group(3)), n.group(4)) for n in notes]
+
+
+@pytest.fixture
+def pair(write):
+    """Write the using graph and its sub-graph (each possibly edited); return the graph's path."""
+
+    def _pair(user: str = USER, rim: str = RIM):
+        write("sub/rim.yaml", rim)
+        return write("user.yaml", user)
+
+    return _pair
+
+
+# ---- Building ---------------------------------------------------------------------------------
+
+
+def test_sample_builds_both_targets_and_uses_every_subgraph(run_cli, tmp_path):
+    files = _build(run_cli, SAMPLE, tmp_path / "urp")
+    shader = files["DetailRim.shader"].decode()
+    # Values of each use are named <node>_<id>; the nested BlendNormals use <node>_<use>_<id>.
+    for name in ("detail_texel", "detail_blend_unit", "rim_fresnel", "rim_Out"):
+        assert re.search(rf"\b{name}\b", shader), name
+    glsl = _build(run_cli, SAMPLE, tmp_path / "glsl", "--target", "glsl")
+    frag = glsl["DetailRim.ForwardLit.frag"].decode()
+    assert "detail_blend_unit" in frag and "rim_fresnel" in frag
+
+
+def test_subgraph_computes_what_the_inlined_nodes_compute(run_cli, pair, write, tmp_path):
+    """The same nodes written in the graph itself give the same shader, but for value names."""
+    inline = write("inline.yaml", USER.replace(
+        "  rim: {type: SubGraph, graph: sub/rim.yaml, Color: _RimColor.rgb}\n",
+        "  rim_Color: {type: Expression, expr: _RimColor.rgb}\n"
+        "  rim_fresnel: {type: Fresnel, Power: 4.0}\n"
+        "  rim_Out: {type: Expression, expr: rim_Color * rim_fresnel}\n").replace("rim.Out", "rim_Out")
+        .replace("rim.Mask", "rim_fresnel").replace("CustomLit/User", "CustomLit/Inline"))
+    a = _build(run_cli, pair(), tmp_path / "a")["User.shader"].decode()
+    b = _build(run_cli, inline, tmp_path / "b")["Inline.shader"].decode()
+    strip = lambda s: re.sub(r"\brim_Power\b|\brim_Mask\b", "X", s.replace("User", "N").replace("Inline", "N"))  # noqa: E731
+    body = lambda s: s[s.index("CustomLitSurface surface"):s.index("return surface")]  # noqa: E731
+    assert re.sub(r"\s+", " ", body(strip(a))).replace("user.yaml", "") == \
+        re.sub(r"\s+", " ", body(strip(b))).replace("inline.yaml", "")
+
+
+def _reverse_keys(obj):
+    if isinstance(obj, dict):
+        return {k: _reverse_keys(obj[k]) for k in reversed(list(obj))}
+    if isinstance(obj, list):
+        return [_reverse_keys(v) for v in obj]
+    return obj
+
+
+def test_output_does_not_depend_on_key_order_in_graph_or_subgraphs(run_cli, tmp_path):
+    """The sample and all three of its sub-graph files, every mapping reversed: the same bytes."""
+    shuffled = tmp_path / "shuffled"
+    for src in [SAMPLE, *sorted((ROOT / "graphs" / "subgraphs").glob("*.yaml"))]:
+        data = yaml.safe_load(src.read_text())
+        rest = _reverse_keys({k: v for k, v in data.items() if k != "customlit"})
+        dst = shuffled / src.relative_to(ROOT / "graphs")
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        dst.write_text(yaml.safe_dump({"customlit": 1, **rest}, sort_keys=False))
+    for target in ("urp", "glsl"):
+        a = _build(run_cli, SAMPLE, tmp_path / f"a_{target}", "--target", target)
+        again = _build(run_cli, SAMPLE, tmp_path / f"again_{target}", "--target", target)
+        b = _build(run_cli, shuffled / SAMPLE.name, tmp_path / f"b_{target}", "--target", target)
+        assert a == again == b
+
+
+def test_two_uses_of_one_subgraph_get_their_own_values(run_cli, pair, tmp_path):
+    graph = pair(USER.replace("  rim: {", "  rim2: {type: SubGraph, graph: sub/rim.yaml, Color: [0, 0, 1], "
+                                         "Power: 2.0}\n  rim: {")
+                 .replace("Emission: rim.Out", "Emission: rim.Out + rim2.Out"))
+    shader = _build(run_cli, graph, tmp_path / "o")["User.shader"].decode()
+    assert "rim_fresnel" in shader and "rim2_fresnel" in shader
+
+
+def test_bare_reference_means_out_or_the_only_output(run_cli, pair, tmp_path):
+    _build(run_cli, pair(USER.replace("Emission: rim.Out", "Emission: rim")), tmp_path / "a")
+    only = RIM.replace("  Out:  {type: float3, value: \"Color * fresnel\"}\n", "")
+    _build(run_cli, pair(USER.replace("Emission: rim.Out", "Occlusion: rim"), only), tmp_path / "b")
+
+
+def test_custom_function_without_out_is_referenced_by_its_only_output(run_cli, write, tmp_path):
+    """Was a KeyError traceback: a bare reference to a node whose one output is not 'Out'."""
+    graph = write("cf.yaml", "customlit: 1\nshader: CustomLit/Cf\nlighting: {model: lit}\nnodes:\n"
+                  "  cf: {type: CustomFunction, inputs: {X: 0.5}, outputs: {Mask: float}, body: 'Mask = X;'}\n"
+                  "inputs:\n  Smoothness: cf\n")
+    _build(run_cli, graph, tmp_path / "o")
+
+
+# ---- Errors -----------------------------------------------------------------------------------
+
+
+def test_error_inside_subgraph_points_at_its_file_and_names_the_user(run_cli, pair, tmp_path):
+    graph = pair(rim=RIM.replace("value: fresnel}", "value: fresnell}"))
+    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 10, 30)
+    assert "undefined name 'fresnell'" in msg
+    assert notes == [(str(graph), 7, 3, "in sub-graph 'Rim' used by node 'rim'")]
+
+
+def test_error_in_nested_subgraph_names_every_use(run_cli, pair, write, tmp_path):
+    write("sub/outer.yaml", "customlit: 1\nsubgraph: Outer\ninputs:\n  C: {type: float3}\nnodes:\n"
+          "  inner: {type: SubGraph, graph: rim.yaml, Color: C}\noutputs:\n  Out: {type: float3, value: inner}\n")
+    graph = pair(USER.replace("graph: sub/rim.yaml, Color:", "graph: sub/outer.yaml, C:")
+                 .replace("  Smoothness: rim.Mask\n", ""),
+                 RIM.replace("{type: Fresnel, Power: Power}", "{type: Fresnel, Power: Power, Sharpness: 2}"))
+    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 7, 42)
+    assert "Fresnel node 'fresnel' has no port 'Sharpness'" in msg
+    assert notes == [(str(tmp_path / "sub" / "outer.yaml"), 6, 3, "in sub-graph 'Rim' used by node 'inner'"),
+                     (str(graph), 7, 3, "in sub-graph 'Outer' used by node 'rim'")]
+
+
+def test_cycle_between_subgraph_files_names_the_chain(run_cli, pair, write, tmp_path):
+    write("sub/other.yaml", "customlit: 1\nsubgraph: Other\nnodes:\n  back: {type: SubGraph, graph: rim.yaml, "
+          "Color: [1, 1, 1]}\noutputs:\n  Out: {type: float, value: back.Mask}\n")
+    graph = pair(rim=RIM.replace("nodes:\n", "nodes:\n  loop: {type: SubGraph, graph: other.yaml}\n")
+                 .replace("\"Color * fresnel\"", "\"Color * fresnel * loop\""))
+    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(tmp_path / "sub" / "other.yaml"), 4, 33)
+    sub = tmp_path / "sub"
+    assert msg.startswith(f"sub-graph cycle: {sub / 'rim.yaml'} -> {sub / 'other.yaml'} -> {sub / 'rim.yaml'}")
+    assert [n[:3] for n in notes] == [(str(sub / "rim.yaml"), 7, 3), (str(graph), 7, 3)]
+
+
+def test_subgraph_using_itself_is_a_cycle(run_cli, pair, tmp_path):
+    graph = pair(rim=RIM.replace("nodes:\n", "nodes:\n  me: {type: SubGraph, graph: ./rim.yaml, Color: Color}\n")
+                 .replace("\"Color * fresnel\"", "\"me.Out\""))
+    (file, line, col, msg), _ = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 7, 31)
+    assert "sub-graph cycle" in msg and msg.count("rim.yaml") == 2
+
+
+def test_graph_using_its_own_file_as_a_subgraph_is_a_cycle(run_cli, write, tmp_path):
+    graph = write("self.yaml", USER.replace("graph: sub/rim.yaml", "graph: self.yaml"))
+    (file, line, col, msg), _ = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(graph), 7, 32)
+    assert "sub-graph cycle" in msg
+
+
+def test_missing_subgraph_file_is_an_error_at_the_graph_value(run_cli, pair, tmp_path):
+    graph = pair(USER.replace("sub/rim.yaml", "sub/rims.yaml"))
+    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(graph), 7, 32)
+    assert "sub-graph file 'sub/rims.yaml' does not exist" in msg and not notes
+
+
+@pytest.mark.parametrize(("user", "rim", "where", "words"), [
+    # (edit of the using graph, edit of the sub-graph, (file, line, col) of the error, message words)
+    (("Color: _RimColor.rgb}", "Colour: _RimColor.rgb}"), None, ("user", 7, 46),
+     ["sub-graph 'Rim'", "has no input 'Colour'", "did you mean 'Color'?"]),
+    (("rim.Mask", "rim.Mask2"), None, ("user", 10, 19), ["no output 'Mask2'", "did you mean 'Mask'?"]),
+    (("rim.Out", "rim.Glow"), None, ("user", 9, 17), ["no output 'Glow'", "its outputs: Mask, Out"]),
+    ((", Color: _RimColor.rgb}", "}"), None, ("user", 7, 3), ["missing input 'Color'", "no default"]),
+    (("Color: _RimColor.rgb}", "Color: tangentToWorld}"), None, ("user", 7, 53),
+     ["input 'Color' of node 'rim'", "float3x3"]),
+    ((", graph: sub/rim.yaml", ""), None, ("user", 7, 3), ["missing 'graph'"]),
+    (("graph: sub/rim.yaml", "graph: 3"), None, ("user", 7, 32), ["graph must be the path of a sub-graph file"]),
+    (("graph: sub/rim.yaml", "graph: sub"), None, ("user", 7, 32), ["is a folder"]),
+    (("graph: sub/rim.yaml", "graph: user.yaml"), None, ("user", 7, 32), ["sub-graph cycle"]),
+    (None, ("value: fresnel}", "value: tangentToWorld}"), ("rim", 10, 30), ["output 'Mask'", "float3x3"]),
+    (None, ("{type: float, default: 4.0}", "{type: float, default: _Missing}"), ("rim", 5, 33),
+     ["undefined name '_Missing'"]),
+    (None, ("{type: float, default: 4.0}", "{type: float, default: Color.x}"), ("rim", 5, 33),
+     ["undefined name 'Color'"]),
+    (None, ("{type: float, default: 4.0}", "{type: flaot}"), ("rim", 5, 17),
+     ["type of input 'Power'", "did you mean 'float'?"]),
+    (None, ("{type: float, default: 4.0}", "{type: float, defualt: 4.0}"), ("rim", 5, 24),
+     ["unknown key 'defualt'", "did you mean 'default'?"]),
+    (None, ("  Power:", "  uv0:"), ("rim", 5, 3), ["'uv0' is a builtin name"]),
+    (None, ("  fresnel:", "  Color:"), ("rim", 7, 3), ["node id 'Color' is already an input"]),
+    (None, ("subgraph: Rim\n", ""), ("rim", 1, 1), ["not a sub-graph file"]),
+    (None, ("Mask: {type: float, value: fresnel}", "Mask: {type: float}"), ("rim", 10, 9), ["needs a value"]),
+    (None, ("Power: Power}", "Power: _RimColr.x}"), ("rim", 7, 35), ["undefined name '_RimColr'"]),
+    (None, ("{type: Fresnel, Power: Power}", "{type: Fresnell}"), ("rim", 7, 19), ["unknown node type 'Fresnell'"]),
+])
+def test_bad_use_or_bad_subgraph(run_cli, pair, tmp_path, user, rim, where, words):
+    graph = pair(USER.replace(*user) if user else USER, RIM.replace(*rim) if rim else RIM)
+    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
+    want = str(graph) if where[0] == "user" else str(tmp_path / "sub" / "rim.yaml")
+    assert (file, line, col) == (want, *where[1:]), msg
+    text = msg + " ".join(n[3] for n in notes)
+    for w in words:
+        assert w in text, msg
+    # Errors in the sub-graph's text name the use; errors in the using graph need no note.
+    assert bool(notes) == (where[0] == "rim"), notes
+
+
+def test_subgraph_reads_the_using_graphs_properties(run_cli, pair, tmp_path):
+    rim = RIM.replace("Power: {type: float, default: 4.0}", "Power: {type: float, default: _RimPower}")
+    graph = pair(USER.replace("properties:\n", "properties:\n  _RimPower: {type: float, default: 3.0}\n"), rim)
+    shader = _build(run_cli, graph, tmp_path / "o")["User.shader"].decode()
+    assert re.search(r"pow\(.*_RimPower\)", shader)
+    # The same sub-graph in a graph without the property: an error in the sub-graph, naming the use.
+    (file, line, col, msg), notes = _fails(run_cli, pair(USER, rim), tmp_path / "again")
+    assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 5, 33)
+    assert msg.startswith("undefined name '_RimPower'")
+    assert notes[0][3] == "in sub-graph 'Rim' used by node 'rim'"
+
+
+def test_warning_inside_subgraph_names_the_use(run_cli, pair, tmp_path):
+    graph = pair(rim=RIM.replace("value: fresnel}", "value: \"Color * fresnel\"}"))
+    code, _, err = run_cli("build", graph, "--out", tmp_path / "o")
+    assert code == 0, err
+    warning = next(ln for ln in err.splitlines() if "warning" in ln)
+    assert warning.startswith(f"{tmp_path / 'sub' / 'rim.yaml'}:10:31: warning: output 'Mask' of sub-graph 'Rim' "
+                              "takes a float; the float3 value is truncated to .x")
+    assert f"used by node 'rim' at {graph}:7:3" in warning
+
+
+def test_building_a_subgraph_file_directly_says_what_it_is(run_cli, tmp_path, write):
+    sub = write("rim.yaml", RIM)
+    (file, line, col, msg), _ = _fails(run_cli, sub, tmp_path)
+    assert (line, col) == (2, 1) and "sub-graph file, not a material graph" in msg
+
+
+def test_expansion_is_bounded_before_it_is_built(run_cli, write, tmp_path):
+    """Four files each using the next ten times expand to 11,110 nodes: refused up front."""
+    write("d3.yaml", "customlit: 1\nsubgraph: D3\nnodes:\n" + "".join(
+        f"  n{i}: {{type: Constant, value: {i}.0}}\n" for i in range(10))
+        + "outputs:\n  Out: {type: float, value: n0}\n")
+    for level in (2, 1, 0):
+        write(f"d{level}.yaml", f"customlit: 1\nsubgraph: D{level}\nnodes:\n" + "".join(
+            f"  u{i}: {{type: SubGraph, graph: d{level + 1}.yaml}}\n" for i in range(10))
+            + "outputs:\n  Out: {type: float, value: u0}\n")
+    graph = write("g.yaml", USER.replace("graph: sub/rim.yaml, Color: _RimColor.rgb", "graph: d0.yaml")
+                  .replace("  Emission: rim.Out\n", "").replace("rim.Mask", "rim"))
+    (file, line, col, msg), _ = _fails(run_cli, graph, tmp_path)
+    assert (file, line, col) == (str(graph), 7, 32)
+    assert "more than 10,000 nodes" in msg
+
+
+def test_check_compiles_the_sample_in_both_languages(run_cli):
+    """One profile here (the default, pairwise); tests/test_check.py runs every bundled graph."""
+    code, out, err = run_cli("check", SAMPLE, "--variants", "default")
+    assert code == 0, out + err
+    m = re.search(r"(\d+) variants compiled, 0 failed", out)
+    assert m and int(m.group(1)) >= 10, out
