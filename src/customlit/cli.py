@@ -138,6 +138,12 @@ def cmd_schema(args) -> int:
     from customlit.lighting.models import MODELS
     from customlit.nodes.library import BUILTINS, NODES
 
+    if args.json:  # the JSON Schema editors validate graphs with (graph/json_schema.py)
+        from customlit.graph.json_schema import json_schema_text
+
+        sys.stdout.write(json_schema_text())
+        return 0
+
     print("Lighting models:")
     for m in MODELS.values():
         print(f"  {m.name}: {m.doc}")
@@ -225,7 +231,9 @@ def parser() -> argparse.ArgumentParser:
     v.add_argument("--scene")
     v.set_defaults(func=cmd_variants)
 
-    s = sub.add_parser("schema", help="list lighting models, nodes and builtin names")
+    s = sub.add_parser("schema", help="list lighting models, nodes and builtin names (--json: a JSON Schema)")
+    s.add_argument("--json", action="store_true",
+                   help="print a JSON Schema of graph and sub-graph files, for editors (the YAML language server)")
     s.set_defaults(func=cmd_schema)
 
     p = sub.add_parser("preview", help="render a graph under a scene to an image (PNG, JPEG, ...: by extension)")

@@ -14,11 +14,17 @@ from typing import Any
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
 from customlit.graph.schema import (
+    BLEND_MODES,
+    CULL_MODES,
     FORMAT_VERSION,
+    KEYWORD_KEYS,
     KEYWORD_KINDS,
     KEYWORD_SCOPES,
     KEYWORD_STAGES,
+    LIGHTING_KEYS,
+    PROPERTY_KEYS,
     PROPERTY_TYPES,
+    SURFACE_KEYS,
     TEXTURE_DEFAULTS,
     Edge,
     Graph,
@@ -126,9 +132,7 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
         raise CustomLitError(f"property name '{name}' is a reserved word in {langs}", kpos,
                              f"Unity properties usually start with '_', e.g. '_{name[:1].upper()}{name[1:]}'")
     m = _expect_map(node, f"property '{name}'")
-    _check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order",
-                       "file"),
-                f"property '{name}'")
+    _check_keys(node, PROPERTY_KEYS, f"property '{name}'")
     if "type" not in m:
         raise CustomLitError(f"property '{name}' needs a type", node.pos, f"one of: {', '.join(PROPERTY_TYPES)}")
     ptype = _choice(m["type"], PROPERTY_TYPES, f"type of property '{name}'")
@@ -194,7 +198,7 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
 def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
     _ident(name, kpos, "keyword")
     m = _expect_map(node, f"keyword '{name}'")
-    _check_keys(node, ("kind", "scope", "stage", "default"), f"keyword '{name}'")
+    _check_keys(node, KEYWORD_KEYS, f"keyword '{name}'")
     kind = _choice(m["kind"], KEYWORD_KINDS, "kind") if "kind" in m else "shader_feature"
     scope = _choice(m["scope"], KEYWORD_SCOPES, "scope") if "scope" in m else "local"
     stage = _choice(m["stage"], KEYWORD_STAGES, "stage") if "stage" in m else "fragment"
@@ -215,14 +219,14 @@ def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
 
 def _surface(node: YNode) -> Surface:
     m = _expect_map(node, "surface")
-    _check_keys(node, ("alpha_clip", "cull", "blend", "zwrite"), "surface")
+    _check_keys(node, SURFACE_KEYS, "surface")
     s = Surface()
     if "alpha_clip" in m:
         s.alpha_clip = _bool(m["alpha_clip"], "alpha_clip")
     if "cull" in m:
-        s.cull = _choice(m["cull"], ("back", "front", "off"), "cull")
+        s.cull = _choice(m["cull"], CULL_MODES, "cull")
     if "blend" in m:
-        s.blend = _choice(m["blend"], ("opaque", "alpha", "additive", "premultiply"), "blend")
+        s.blend = _choice(m["blend"], BLEND_MODES, "blend")
     if "zwrite" in m:
         s.zwrite = _bool(m["zwrite"], "zwrite")
     return s
@@ -232,7 +236,7 @@ def _lighting(node: YNode) -> Lighting:
     if isinstance(node.value, str):
         return Lighting(node.value, {}, node.pos)
     m = _expect_map(node, "lighting")
-    _check_keys(node, ("model", "options"), "lighting")
+    _check_keys(node, LIGHTING_KEYS, "lighting")
     if "model" not in m:
         raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
     options: dict[str, Any] = {}

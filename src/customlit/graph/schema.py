@@ -20,6 +20,15 @@ PROPERTY_TYPES = ("float", "range", "color", "vector", "texture2d", "toggle", "i
 KEYWORD_KINDS = ("shader_feature", "multi_compile")
 KEYWORD_SCOPES = ("local", "global")
 KEYWORD_STAGES = ("all", "vertex", "fragment")
+# The keys each part of a graph may have: the loader's checks and the JSON Schema
+# (graph/json_schema.py) both read them, so an editor's completion is what customlit accepts.
+PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file")
+KEYWORD_KEYS = ("kind", "scope", "stage", "default")
+LIGHTING_KEYS = ("model", "options")
+SURFACE_KEYS = ("alpha_clip", "cull", "blend", "zwrite")
+CULL_MODES = ("back", "front", "off")
+SAMPLER_FILTERS = ("point", "linear", "trilinear")
+SAMPLER_WRAPS = ("repeat", "clamp", "mirror")
 
 
 @dataclass
@@ -95,6 +104,7 @@ BLEND_FACTORS = {
     "additive": ("One", "One"),
     "premultiply": ("One", "OneMinusSrcAlpha"),
 }
+BLEND_MODES = tuple(BLEND_FACTORS)
 
 
 @dataclass

@@ -12,7 +12,7 @@ import functools
 from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
-from customlit.graph.schema import Edge, Graph, Node
+from customlit.graph.schema import SAMPLER_FILTERS, SAMPLER_WRAPS, Edge, Graph, Node
 from customlit.graph.yamlpos import YNode
 from customlit.ir.specialize import specialize_module
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, value_var, walk
@@ -761,7 +761,7 @@ def _sampler_state(y: YNode | None) -> dict:
                 raise CustomLitError(f"unknown sampler setting '{k}'", y.key_pos[k], "use filter and wrap")
     else:
         raise CustomLitError("sampler must be like 'linear_clamp' or {filter: ..., wrap: ...}", y.pos)
-    for key, allowed in (("filter", ("point", "linear", "trilinear")), ("wrap", ("repeat", "clamp", "mirror"))):
+    for key, allowed in (("filter", SAMPLER_FILTERS), ("wrap", SAMPLER_WRAPS)):
         if key in y_map:
             if y_map[key] not in allowed:
                 raise CustomLitError(f"sampler {key} must be one of {', '.join(allowed)}, not {y_map[key]!r}",
