@@ -158,7 +158,7 @@ def test_error_inside_subgraph_points_at_its_file_and_names_the_user(run_cli, pa
     graph = pair(rim=RIM.replace("value: fresnel}", "value: fresnell}"))
     (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
     assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 10, 30)
-    assert "undefined name 'fresnell'" in msg
+    assert msg == "undefined name 'fresnell' (did you mean 'fresnel'?)"  # its id, not its value's name
     assert notes == [(str(graph), 7, 3, "in sub-graph 'Rim' used by node 'rim'")]
 
 
@@ -300,3 +300,66 @@ def test_check_compiles_the_sample_in_both_languages(run_cli):
     assert code == 0, out + err
     m = re.search(r"(\d+) variants compiled, 0 failed", out)
     assert m and int(m.group(1)) >= 10, out
+
+
+def test_watch_rerenders_when_a_subgraph_file_is_saved(run_cli, pair, tmp_path, monkeypatch):
+    import threading
+    import time
+
+    import customlit.render.preview as preview
+    from customlit.errors import CustomLitError
+
+    graph = pair()
+    sub = tmp_path / "sub" / "rim.yaml"
+    out = tmp_path / "w.png"
+    failed = threading.Event()
+    compile_graph = preview.compile_graph
+
+    def compile_and_tell(*args):
+        try:
+            return compile_graph(*args)
+        except CustomLitError:
+            failed.set()
+            raise
+
+    monkeypatch.setattr(preview, "compile_graph", compile_and_tell)
+
+    def edit():
+        # After the first render: break the sub-graph, and once that build has failed, fix it; the
+        # graph itself never changes.
+        deadline = time.time() + 60
+        while not out.exists() and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.3)
+        sub.write_text(RIM.replace("value: fresnel}", "value: fresnell}"))
+        failed.wait(60)
+        time.sleep(0.3)
+        sub.write_text(RIM.replace("default: 4.0", "default: 2.0"))
+
+    t = threading.Thread(target=edit)
+    t.start()
+    code, stdout, _ = run_cli("watch", graph, "--scene", ROOT / "scenes" / "sphere.yaml", "--out", out,
+                              "--size", 32, 32, "--interval", "0.05", "--renders", 3)
+    t.join()
+    assert code == 0
+    lines = stdout.strip().splitlines()
+    assert lines[0].startswith(f"rendered {out}")
+    assert lines[1].startswith(f"{sub}:10:30: error: undefined name 'fresnell'"), stdout
+    assert lines[2] == f"{graph}:7:3: note: in sub-graph 'Rim' used by node 'rim'"
+    assert lines[3].startswith(f"rendered {out}")
+
+
+def test_unused_input_and_node_of_a_subgraph_warn_once_however_often_it_is_used(run_cli, pair, tmp_path):
+    rim = RIM.replace("  Power: {type: float, default: 4.0}\n", "  Power: {type: float, default: 4.0}\n"
+                      "  Spare: {type: float, default: 0.0}\n").replace(
+        "nodes:\n", "nodes:\n  idle: {type: OneMinus, In: Power}\n")
+    graph = pair(USER.replace("  rim: {", "  rim2: {type: SubGraph, graph: sub/rim.yaml, Color: [0, 0, 1]}\n  rim: {")
+                 .replace("Emission: rim.Out", "Emission: rim.Out + rim2.Out"), rim)
+    code, _, err = run_cli("build", graph, "--out", tmp_path / "o")
+    assert code == 0, err
+    warnings = [ln for ln in err.splitlines() if "warning:" in ln]
+    sub = tmp_path / "sub" / "rim.yaml"
+    assert len(warnings) == 2, warnings
+    assert warnings[0].startswith(f"{sub}:6:3: warning: input 'Spare' of sub-graph 'Rim' is not read")
+    assert warnings[1].startswith(f"{sub}:8:3: warning: node 'idle' of sub-graph 'Rim' is not used")
+    assert "used by node 'rim' at" in warnings[0]

@@ -16,11 +16,12 @@ import dataclasses
 import os
 import re
 
-from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.loader import edge_from
 from customlit.graph.schema import Node
 from customlit.graph.subgraph import MAX_SUBGRAPH_DEPTH, SubGraph, load_subgraph, resolve_subgraph_path
 from customlit.ir.build import Builder
+from customlit.ir.passes import live_values
 from customlit.ir.values import Value
 from customlit.lang import ast as A
 from customlit.lang.types import Ty, parse_type_name
@@ -28,6 +29,7 @@ from customlit.limits import MAX_NODES
 from customlit.nodes.library import BUILTINS
 
 _SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
+_UNDEFINED = re.compile(r"undefined name '(\w+)'")
 
 
 @dataclasses.dataclass
@@ -38,6 +40,7 @@ class _Expansion:
     files: dict[str, SubGraph]
     nodes: int
     sizes: dict[str, int] = dataclasses.field(default_factory=dict)  # expanded node count per file
+    linted: set[str] = dataclasses.field(default_factory=set)  # files whose unused parts were reported
 
 
 class SubGraphBuilder(Builder):
@@ -57,6 +60,18 @@ class SubGraphBuilder(Builder):
 
     def new_value(self, preferred: str, expr: A.Expr | None, ty: Ty, pos: SourcePos | None) -> Value:
         return super().new_value(f"{self.prefix}_{preferred}", expr, ty, pos)
+
+    def resolve(self, expr: A.Expr, extra=None) -> A.Expr:
+        try:
+            return super().resolve(expr, extra)
+        except CustomLitError as exc:
+            # The checker suggests from the names in scope, which here are the values' prefixed
+            # names ('rim_fresnel'); suggest what the sub-graph's text may write instead.
+            m = _UNDEFINED.fullmatch(exc.message)
+            if m and exc.hint and exc.hint.startswith("did you mean"):
+                names = set(self.input_values) | set(self.graph.nodes) | set(BUILTINS) | set(self.graph.properties)
+                exc.hint = did_you_mean(m.group(1), names)
+            raise
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
         if isinstance(e, A.Var) and e.name in self.input_values:
@@ -80,6 +95,12 @@ def default_output(node: Node, outputs: dict[str, str], preferred: str, pos: Sou
         return next(iter(outputs.values()))
     raise CustomLitError(f"node '{node.id}' has no output '{preferred}'; name the one you mean", pos or node.pos,
                          ", ".join(f"{node.id}.{o}" for o in sorted(outputs)) or "it has no outputs")
+
+
+def subgraph_files(b: Builder) -> list[str]:
+    """Every sub-graph file the build read, as its errors name it (what ``watch`` also watches)."""
+    state = b.__dict__.get("subgraph_expansion")
+    return sorted(state.files) if state is not None else []
 
 
 def _chain(b: Builder) -> tuple[tuple[str, str], ...]:
@@ -178,23 +199,45 @@ def expand_subgraph(b: Builder, node: Node, outs: dict[str, str]) -> None:
     prefix = f"{b.prefix}_{node.id}" if isinstance(b, SubGraphBuilder) else node.id
     child = SubGraphBuilder(b, sub, prefix, chain)
     first_warning = len(b.warnings)
+    results: dict[str, A.Expr] = {}
     try:
         _build_inside(child, sub, given)
         for name in sorted(sub.outputs):
             out = sub.outputs[name]
             ty = parse_type_name(out.type)
-            expr = child.edge(out.value, ty, f"output '{name}' of sub-graph '{sub.name}'")
-            v = b.new_value(node.id if len(sub.outputs) == 1 else f"{node.id}_{name}", expr, ty, node.pos)
-            outs[name] = v.name
+            results[name] = child.edge(out.value, ty, f"output '{name}' of sub-graph '{sub.name}'")
     except CustomLitError as exc:  # positioned in the sub-graph's file (or deeper, with its own notes)
         exc.notes.append((f"in sub-graph '{sub.name}' used by node '{node.id}'", node.pos))
         raise
+    _lint(b, sub, child, results)
+    for name, expr in results.items():
+        v = b.new_value(node.id if len(sub.outputs) == 1 else f"{node.id}_{name}", expr, expr.ty, node.pos)
+        outs[name] = v.name
     # Warnings about the sub-graph's text (a truncated vector, say) name the use they came from.
     for i in range(first_warning, len(b.warnings)):
         w = b.warnings[i]
         if w.pos is not None and w.pos.file == sub.path:
             note = f"in sub-graph '{sub.name}' used by node '{node.id}' at {node.pos}"
             b.warnings[i] = dataclasses.replace(w, hint=f"{w.hint}; {note}" if w.hint else note)
+
+
+def _lint(b: Builder, sub: SubGraph, child: SubGraphBuilder, results: dict[str, A.Expr]) -> None:
+    """Warn, once per file, about inputs and nodes of the sub-graph that none of its outputs read
+    (the graph's own unused nodes are ir/lint.py's; a sub-graph is judged by its outputs)."""
+    state = _expansion(b)
+    if sub.path in state.linted:
+        return
+    state.linted.add(sub.path)
+    live = live_values(b.values, results)
+    used = {b.values[n].pos for n in live}
+    for name, decl in sorted(sub.inputs.items()):
+        if decl.pos not in used:
+            b.warnings.append(CustomLitWarning(f"input '{name}' of sub-graph '{sub.name}' is not read by any of its "
+                                               "outputs", decl.pos, "use it or delete it"))
+    for nid, n in sorted(sub.nodes.items()):
+        if n.pos not in used:
+            b.warnings.append(CustomLitWarning(f"node '{nid}' of sub-graph '{sub.name}' is not used by any of its "
+                                               "outputs", n.pos, "connect it or delete it"))
 
 
 def _build_inside(child: SubGraphBuilder, sub: SubGraph, given: dict[str, A.Expr]) -> None:

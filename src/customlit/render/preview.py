@@ -26,6 +26,7 @@ import numpy as np
 
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
+from customlit.ir.subgraph import subgraph_files
 from customlit.lighting.features import feature_properties
 from customlit.render import environment as envmod
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
@@ -843,8 +844,13 @@ def watch_command(args) -> int:
 
     from customlit.render.tonemap import to_png
 
-    def stamp() -> tuple[float, float]:
-        return tuple(os.stat(p).st_mtime_ns if os.path.exists(p) else 0 for p in (args.graph, args.scene))
+    # The sub-graph files the graph uses are watched too: those of the last good build, plus the
+    # files a failed build's error and notes name (so fixing a broken sub-graph re-renders).
+    watched: list[str] = []
+
+    def stamp() -> tuple[float, ...]:
+        return tuple(os.stat(p).st_mtime_ns if os.path.exists(p) else 0
+                     for p in (args.graph, args.scene, *watched))
 
     overrides = parse_variant_args(args.variant)
     check_output_image(args.out)
@@ -853,19 +859,24 @@ def watch_command(args) -> int:
         while args.renders is None or renders < args.renders:
             now = stamp()
             if now != last:
-                last = now
+                last, before = now, list(watched)
                 t0 = time.perf_counter()
                 try:
                     if renderer is None or now[1] != scene_stamp:
                         renderer = Renderer(load_scene(args.scene), tuple(args.size))
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")
+                    watched[:] = subgraph_files(cg.builder)
                     check_variant_names(overrides, [cg])
                     frame = renderer.render(cg, scene_keywords(renderer.scene, overrides), overrides)
                     to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
                     print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
                 except CustomLitError as exc:
                     print(exc.format(), flush=True)
+                    named = [pos.file for pos in [exc.pos, *(p for _n, p in exc.notes)] if pos is not None]
+                    watched[:] = sorted(set(watched) | {f for f in named if f not in (args.graph, args.scene)})
+                if watched != before:  # the build named other files:
+                    last = now[:2] + stamp()[2:]  # their present state is the state rendered
                 renders += 1
             else:
                 time.sleep(args.interval)
