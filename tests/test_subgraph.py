@@ -171,7 +171,8 @@ def test_error_in_nested_subgraph_names_every_use(run_cli, pair, write, tmp_path
     (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
     assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 7, 42)
     assert "Fresnel node 'fresnel' has no port 'Sharpness'" in msg
-    assert notes == [(str(tmp_path / "sub" / "outer.yaml"), 6, 3, "in sub-graph 'Rim' used by node 'inner'"),
+    # The bad port is refused as the file is read, so that note names the file as the user wrote it.
+    assert notes == [(str(tmp_path / "sub" / "outer.yaml"), 6, 3, "in sub-graph file 'rim.yaml' used by node 'inner'"),
                      (str(graph), 7, 3, "in sub-graph 'Outer' used by node 'rim'")]
 
 
@@ -219,7 +220,7 @@ def test_missing_subgraph_file_is_an_error_at_the_graph_value(run_cli, pair, tmp
     (("Color: _RimColor.rgb}", "Color: tangentToWorld}"), None, ("user", 7, 53),
      ["input 'Color' of node 'rim'", "float3x3"]),
     ((", graph: sub/rim.yaml", ""), None, ("user", 7, 3), ["missing 'graph'"]),
-    (("graph: sub/rim.yaml", "graph: 3"), None, ("user", 7, 32), ["graph must be the path of a sub-graph file"]),
+    (("graph: sub/rim.yaml", "graph: 3"), None, ("user", 7, 32), ["graph must be a file path"]),
     (("graph: sub/rim.yaml", "graph: sub"), None, ("user", 7, 32), ["is a folder"]),
     (("graph: sub/rim.yaml", "graph: user.yaml"), None, ("user", 7, 32), ["sub-graph cycle"]),
     (None, ("value: fresnel}", "value: tangentToWorld}"), ("rim", 10, 30), ["output 'Mask'", "float3x3"]),

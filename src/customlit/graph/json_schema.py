@@ -105,7 +105,7 @@ def _param(p: Param) -> Schema:
         out = {"type": "string", "pattern": IDENT, "description": f"the name of a {arg or 'value'} property"}
     elif kind == "swizzle":
         out = {"type": "string", "pattern": "^([xyzw]{1,4}|[rgba]{1,4})$"}
-    elif kind in ("string", "code", "path"):
+    elif kind in ("code", "path"):
         out = {"type": "string"}
     elif kind == "identifier":
         out = {"type": "string", "pattern": IDENT}
@@ -119,8 +119,6 @@ def _param(p: Param) -> Schema:
                                                         "properties": {"type": _value_type(), "value": _ref("edge")}}]})
     elif kind == "function_outputs":
         out = _function_ports(_value_type())
-    elif kind == "any":
-        out = {}
     else:
         raise ValueError(f"node parameter kind {p.kind!r} has no JSON Schema (graph/json_schema.py: _param)")
     doc = p.doc or out.get("description", "")
@@ -146,12 +144,9 @@ def _node(spec: NodeSpec) -> Schema:
     out: Schema = {"type": "object", "description": spec.doc + (f" Outputs: {outs}." if outs else ""),
                    "properties": props}
     required = [p.name for p in spec.inputs if p.default is None]
-    required += [p.name for p in spec.params if getattr(p, "missing", None) is not None]
-    if spec.name == "SubGraph":  # its input ports are the sub-graph file's declared inputs
-        out["additionalProperties"] = _ref("edge")
-        required.append("graph")
-    else:
-        out["additionalProperties"] = False
+    required += [p.name for p in spec.params if p.missing is not None]
+    # A SubGraph's input ports are declared by the file it names: any other key is a port.
+    out["additionalProperties"] = _ref("edge") if spec.extra.get("declared_ports") else False
     if required:
         out["required"] = sorted(required)
     return out

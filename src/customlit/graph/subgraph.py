@@ -17,9 +17,10 @@ import os
 from dataclasses import dataclass, field
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
-from customlit.graph.loader import _check_keys, _expect_map, _ident, _node, _string, edge_from
+from customlit.graph.loader import _ident, _node
+from customlit.graph.params import Setting, edge_from
 from customlit.graph.schema import FORMAT_VERSION, Edge, Node
-from customlit.graph.yamlpos import YNode, load_yaml
+from customlit.graph.yamlpos import YNode, check_keys, expect_map, load_yaml, read_string
 from customlit.limits import MAX_NODES
 from customlit.nodes.library import BUILTINS
 
@@ -84,18 +85,18 @@ def _type(node: YNode, what: str) -> str:
 
 
 def _doc(m: dict[str, YNode]) -> str:
-    return _string(m["doc"], "doc") if "doc" in m else ""
+    return read_string(m["doc"], "doc") if "doc" in m else ""
 
 
 def _inputs(node: YNode) -> dict[str, SubGraphInput]:
     out: dict[str, SubGraphInput] = {}
-    for name, value in _expect_map(node, "inputs").items():
+    for name, value in expect_map(node, "inputs").items():
         kpos = node.key_pos[name]
         _ident(name, kpos, "sub-graph input name")
         if name in BUILTINS:
             raise CustomLitError(f"sub-graph input '{name}' is a builtin name", kpos, "give the input another name")
-        m = _expect_map(value, f"input '{name}'")
-        _check_keys(value, INPUT_KEYS, f"input '{name}'")
+        m = expect_map(value, f"input '{name}'")
+        check_keys(value, INPUT_KEYS, f"input '{name}'")
         if "type" not in m:
             raise CustomLitError(f"sub-graph input '{name}' needs a type", value.pos,
                                  f"one of: {', '.join(SUBGRAPH_TYPES)}")
@@ -106,11 +107,11 @@ def _inputs(node: YNode) -> dict[str, SubGraphInput]:
 
 def _outputs(node: YNode) -> dict[str, SubGraphOutput]:
     out: dict[str, SubGraphOutput] = {}
-    for name, value in _expect_map(node, "outputs").items():
+    for name, value in expect_map(node, "outputs").items():
         kpos = node.key_pos[name]
         _ident(name, kpos, "sub-graph output name")
-        m = _expect_map(value, f"output '{name}'")
-        _check_keys(value, OUTPUT_KEYS, f"output '{name}'")
+        m = expect_map(value, f"output '{name}'")
+        check_keys(value, OUTPUT_KEYS, f"output '{name}'")
         for key in ("type", "value"):
             if key not in m:
                 raise CustomLitError(f"sub-graph output '{name}' needs a {key}", value.pos,
@@ -121,23 +122,23 @@ def _outputs(node: YNode) -> dict[str, SubGraphOutput]:
 
 
 def subgraph_from_tree(root: YNode, path: str) -> SubGraph:
-    m = _expect_map(root, "a sub-graph file")
-    _check_keys(root, SUBGRAPH_KEYS, "the sub-graph")
+    m = expect_map(root, "a sub-graph file")
+    check_keys(root, SUBGRAPH_KEYS, "the sub-graph")
     if "customlit" not in m:
         raise CustomLitError("not a customlit sub-graph: it needs 'customlit: 1'", root.pos)
     if m["customlit"].value != FORMAT_VERSION:
         raise CustomLitError(f"unsupported format version {m['customlit'].value!r}", m["customlit"].pos,
                              f"this customlit reads version {FORMAT_VERSION}")
-    name = _ident(_string(m["subgraph"], "subgraph"), m["subgraph"].pos, "sub-graph name")
+    name = _ident(read_string(m["subgraph"], "subgraph"), m["subgraph"].pos, "sub-graph name")
     inputs = _inputs(m["inputs"]) if "inputs" in m else {}
-    if "outputs" not in m or not _expect_map(m["outputs"], "outputs"):
+    if "outputs" not in m or not expect_map(m["outputs"], "outputs"):
         where = m["outputs"].pos if "outputs" in m else root.pos
         raise CustomLitError(f"sub-graph '{name}' declares no outputs", where,
                              "add outputs: {Out: {type: float3, value: ...}}")
     outputs = _outputs(m["outputs"])
     nodes: dict[str, Node] = {}
     if "nodes" in m:
-        nm = _expect_map(m["nodes"], "nodes")
+        nm = expect_map(m["nodes"], "nodes")
         if len(nm) > MAX_NODES:
             raise CustomLitError(f"the sub-graph has {len(nm):,} nodes; customlit compiles at most {MAX_NODES:,}",
                                  root.key_pos["nodes"])
@@ -150,7 +151,7 @@ def subgraph_from_tree(root: YNode, path: str) -> SubGraph:
     return SubGraph(path, name, root.pos, inputs, outputs, nodes, _doc(m))
 
 
-def resolve_subgraph_path(graph_param: YNode) -> tuple[str, str]:
+def resolve_subgraph_path(graph_param: Setting[str]) -> tuple[str, str]:
     """The file a ``graph:`` value names, relative to the file it is written in, as
     (the path its errors will name, its real path, which identifies it in cycle checks); a
     positioned error at the value if it is not a string or names no file."""

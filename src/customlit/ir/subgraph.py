@@ -17,7 +17,6 @@ import os
 import re
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
-from customlit.graph.loader import edge_from
 from customlit.graph.schema import Node
 from customlit.graph.subgraph import MAX_SUBGRAPH_DEPTH, SubGraph, load_subgraph, resolve_subgraph_path
 from customlit.ir.build import Builder
@@ -116,9 +115,6 @@ def _expansion(b: Builder) -> _Expansion:
 
 
 def _load(b: Builder, node: Node) -> tuple[SubGraph, tuple[tuple[str, str], ...]]:
-    if "graph" not in node.params:
-        raise CustomLitError(f"SubGraph node '{node.id}' is missing 'graph'", node.pos,
-                             "add 'graph: path/to/subgraph.yaml' (relative to this file)")
     gpos = node.params["graph"].pos
     display, real = resolve_subgraph_path(node.params["graph"])
     chain = _chain(b)
@@ -133,7 +129,7 @@ def _load(b: Builder, node: Node) -> tuple[SubGraph, tuple[tuple[str, str], ...]
     try:
         sub = _read(state, display)
     except CustomLitError as exc:
-        exc.notes.append((f"the sub-graph file of node '{node.id}'", node.pos))
+        exc.notes.append((f"in sub-graph file '{node.params['graph'].value}' used by node '{node.id}'", node.pos))
         raise
     if not isinstance(b, SubGraphBuilder):  # the size counts every level below, once
         state.nodes += _expanded_size(state, sub, [real])
@@ -158,7 +154,7 @@ def _expanded_size(state: _Expansion, sub: SubGraph, stack: list[str]) -> int:
     with their positions."""
     total = len(sub.nodes)
     for n in sub.nodes.values():
-        if n.type != "SubGraph" or "graph" not in n.params or len(stack) > MAX_SUBGRAPH_DEPTH:
+        if n.type != "SubGraph" or len(stack) > MAX_SUBGRAPH_DEPTH:
             continue
         try:
             display, real = resolve_subgraph_path(n.params["graph"])
@@ -175,12 +171,11 @@ def _expanded_size(state: _Expansion, sub: SubGraph, stack: list[str]) -> int:
     return total
 
 
-def expand_subgraph(b: Builder, node: Node, outs: dict[str, str]) -> None:
-    """Build the SubGraph ``node`` into ``b``: its inputs, the sub-graph's nodes, its outputs
-    (recorded in ``outs``, the node's output map)."""
+def expand_subgraph(b: Builder, node: Node) -> None:
+    """Build the SubGraph ``node`` into ``b``: its inputs, the sub-graph's nodes, its outputs."""
     sub, chain = _load(b, node)
-    for key in sorted(node.params):
-        if key != "graph" and key not in sub.inputs:
+    for key in sorted(node.inputs):
+        if key not in sub.inputs:
             names = sorted(sub.inputs)
             hint = did_you_mean(key, names) or (f"its inputs: {', '.join(names)}" if names else "it has no inputs")
             raise CustomLitError(f"sub-graph '{sub.name}' ({sub.path}) has no input '{key}'",
@@ -189,9 +184,8 @@ def expand_subgraph(b: Builder, node: Node, outs: dict[str, str]) -> None:
     for name in sorted(sub.inputs):
         decl = sub.inputs[name]
         ty = parse_type_name(decl.type)
-        if name in node.params:
-            edge = edge_from(node.params[name], f"input '{name}'")
-            given[name] = b.edge(edge, ty, f"input '{name}' of node '{node.id}'")
+        if name in node.inputs:
+            given[name] = b.edge(node.inputs[name], ty, f"input '{name}' of node '{node.id}'")
         elif decl.default is None:
             raise CustomLitError(f"SubGraph node '{node.id}' is missing input '{name}'", node.pos,
                                  f"add '{name}: <value or node.port>' (sub-graph '{sub.name}' declares it at "
@@ -211,8 +205,8 @@ def expand_subgraph(b: Builder, node: Node, outs: dict[str, str]) -> None:
         raise
     _lint(b, sub, child, results)
     for name, expr in results.items():
-        v = b.new_value(node.id if len(sub.outputs) == 1 else f"{node.id}_{name}", expr, expr.ty, node.pos)
-        outs[name] = v.name
+        b.set_output(node, name, b.new_value(node.id if len(sub.outputs) == 1 else f"{node.id}_{name}", expr,
+                                             expr.ty, node.pos))
     # Warnings about the sub-graph's text (a truncated vector, say) name the use they came from.
     for i in range(first_warning, len(b.warnings)):
         w = b.warnings[i]

@@ -8,6 +8,7 @@ lighting library is re-read for every graph in a build.
 from __future__ import annotations
 
 import functools
+import io
 import re
 from collections.abc import Callable
 from importlib import resources
@@ -42,9 +43,22 @@ def string_origin(start: SourcePos, block: bool = False) -> Origin:
 
 @functools.lru_cache(maxsize=1)
 def _lark() -> Lark:
+    """The LALR parser, its tables loaded from the disk cache when a previous process built them
+    (building them is most of a cold start; see ``lang/diskcache.py``)."""
+    from customlit.lang.diskcache import cached
+
     grammar = resources.files("customlit.lang").joinpath("grammar.lark").read_text(encoding="utf-8")
-    return Lark(grammar, start=["module", "expr_only", "body_only"], parser="lalr", propagate_positions=True,
-                maybe_placeholders=True)
+
+    def build() -> Lark:
+        return Lark(grammar, start=["module", "expr_only", "body_only"], parser="lalr", propagate_positions=True,
+                    maybe_placeholders=True)
+
+    def dump(parser: Lark) -> bytes:
+        buf = io.BytesIO()
+        parser.save(buf)
+        return buf.getvalue()
+
+    return cached("grammar", grammar, build, dump, lambda data: Lark.load(io.BytesIO(data)))
 
 
 _TOKEN_WORDS = {
@@ -368,8 +382,34 @@ class _ToAst(Transformer):
         return A.BoolLit(self._tpos(items[0]), str(items[0]) == "true")
 
 
+@functools.lru_cache(maxsize=4096)
+def _syntax_tree(text: str, start: str) -> Tree:
+    """lark's parse of a text, by content: a build parses the same port defaults, node templates
+    and builtins for every graph and pass, and lark's LALR loop is most of a parse's cost. The
+    tree holds no positions of ours, so one parse serves every place the text appears (the
+    transform below attaches each place's positions); lark's Transformer never edits it."""
+    return _lark().parse(text, start=start)
+
+
+_RELATIVE = file_origin("<relative>")
+
+
+@functools.lru_cache(maxsize=4096)
+def _relative_ast(text: str, start: str):
+    """The frozen AST of a short text with positions relative to the text itself, by content: a
+    build parses the same port defaults, node templates and edges (``uv0``, ``_BaseColor.rgb``)
+    for every graph and pass; :func:`_parse` copies it to where each occurrence is."""
+    from customlit.lang.tree import freeze
+
+    return freeze(_ToAst(_RELATIVE).transform(_syntax_tree(text, start)))
+
+
 def _parse(text: str, start: str, origin: Origin, what: str):
     try:
+        if start != "module":  # library modules are parsed once and cached whole (_parse_cached)
+            from customlit.lang.tree import clone
+
+            return clone(_relative_ast(text, start), origin)
         tree = _lark().parse(text, start=start)
     except UnexpectedInput as exc:
         raise _error(exc, origin, what, text) from None
@@ -407,12 +447,18 @@ def library_source(package: str, name: str) -> tuple[str, str]:
 
 @functools.lru_cache(maxsize=64)
 def _parse_cached(text: str, file: str) -> A.Module:
-    return parse_module(text, file)
+    """A shipped module's frozen parse: once per process, and once per machine through the disk
+    cache (lark's parse of the whole lighting library took a cold build most of a second)."""
+    from customlit.lang.diskcache import cached
+    from customlit.lang.tree import freeze
+
+    return cached("module", file + "\0" + text, lambda: freeze(parse_module(text, file)))
 
 
 def load_library_module(package: str, name: str) -> A.Module:
-    """Parse a shipped library module once per process. The checker annotates a fresh copy."""
-    import copy
+    """Parse a shipped library module once per process (the parse is frozen and shared), and
+    hand out a fresh copy, which the checker annotates in place."""
+    from customlit.lang.tree import clone
 
     path, text = library_source(package, name)
-    return copy.deepcopy(_parse_cached(text, path))
+    return clone(_parse_cached(text, path))
