@@ -5,10 +5,13 @@ traceback, nothing written."""
 
 from __future__ import annotations
 
+import pathlib
 import re
 
 import pytest
 import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from conftest import ROOT
 
@@ -364,3 +367,41 @@ def test_unused_input_and_node_of_a_subgraph_warn_once_however_often_it_is_used(
     assert warnings[0].startswith(f"{sub}:6:3: warning: input 'Spare' of sub-graph 'Rim' is not read")
     assert warnings[1].startswith(f"{sub}:8:3: warning: node 'idle' of sub-graph 'Rim' is not used")
     assert "used by node 'rim' at" in warnings[0]
+
+
+MUTANTS = ["1e308", ".nan", "~", "[1, 2, 3, 4, 5]", "{a: 1}", "'Color.xyzw'", "rim.yaml", "../sub", "'\"'",
+           "float3x3", "SubGraph", "{type: SubGraph, graph: rim.yaml}", "Out", "-", "\"fresnel +\""]
+
+
+@settings(max_examples=40, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_mutated_subgraph_file_builds_or_gives_a_positioned_error(data):
+    """Lines of the sub-graph deleted, duplicated, or given odd values: a build or a CustomLitError
+    with a position, never another exception."""
+    import tempfile
+
+    from customlit.errors import CustomLitError
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+
+    lines = RIM.splitlines()
+    for _ in range(data.draw(st.integers(1, 3))):
+        i = data.draw(st.integers(0, len(lines) - 1))
+        kind = data.draw(st.sampled_from(["delete", "duplicate", "value", "indent"]))
+        if kind == "delete" and len(lines) > 1:
+            del lines[i]
+        elif kind == "duplicate":
+            lines.insert(i, lines[i])
+        elif kind == "value" and ":" in lines[i]:
+            lines[i] = lines[i][: lines[i].index(":") + 1] + " " + data.draw(st.sampled_from(MUTANTS))
+        elif kind == "indent":
+            lines[i] = "  " + lines[i]
+    with tempfile.TemporaryDirectory() as tmp:
+        (pathlib.Path(tmp) / "sub").mkdir()
+        (pathlib.Path(tmp) / "sub" / "rim.yaml").write_text("\n".join(lines) + "\n")
+        (pathlib.Path(tmp) / "user.yaml").write_text(USER)
+        try:
+            compile_graph(load_graph(str(pathlib.Path(tmp) / "user.yaml")))
+        except CustomLitError as exc:
+            assert exc.pos is not None, exc
