@@ -140,10 +140,29 @@ def _load(b: Builder, node: Node) -> tuple[SubGraph, tuple[tuple[str, str], ...]
     return sub, chain + ((display, real),)
 
 
+#: Sub-graph files read, by (path, mtime, size): a watch loop or a build of several graphs reads
+#: each file once (parsing YAML with positions is most of a small sub-graph's build time). A
+#: SubGraph is never changed once read.
+_FILES: dict[tuple[str, int, int], SubGraph] = {}
+_MAX_FILES = 64
+
+
 def _read(state: _Expansion, display: str) -> SubGraph:
     sub = state.files.get(display)
     if sub is None:
-        sub = state.files[display] = load_subgraph(display)
+        try:
+            st = os.stat(display)
+            key: tuple[str, int, int] | None = (display, st.st_mtime_ns, st.st_size)
+        except OSError:
+            key = None  # load_subgraph reports it
+        sub = _FILES.get(key) if key is not None else None
+        if sub is None:
+            sub = load_subgraph(display)
+            if key is not None:
+                if len(_FILES) >= _MAX_FILES:
+                    _FILES.pop(next(iter(_FILES)))
+                _FILES[key] = sub
+        state.files[display] = sub
     return sub
 
 
