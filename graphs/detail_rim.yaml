@@ -20,6 +20,7 @@ nodes:
   detail:
     type: SubGraph
     graph: subgraphs/detail_normal.yaml
+    Map: _DetailNormalMap
     Base: normal
     UV: "uv0 + _DetailNormalMap_ST.zw"
     Tiling: _DetailNormalMap_ST.xy

@@ -137,6 +137,10 @@ INVALID_SUBGRAPHS = [
     ("builtin_input_name", SUB.replace("  X:", "  uv0:"), "'uv0' should not be valid"),
     ("output_without_value", SUB.replace(", value: X}", "}"), "'value' is a required property"),
     ("no_outputs", SUB[: SUB.index("outputs:")], "'outputs' is a required property"),
+    ("texture_input_with_default", SUB.replace("{type: float}", "{type: texture2d, default: white}"),
+     "should not be valid"),
+    ("texture_output", SUB.replace("{type: float, value: X}", "{type: texture2d, value: X}"),
+     "'texture2d' is not one of"),
     ("unknown_key", SUB + "properties: {}\n", "'properties' was unexpected"),
     ("unknown_node_type", SUB + "nodes:\n  n: {type: Nope}\n", "'Nope' is not one of"),
 ]

@@ -405,3 +405,65 @@ def test_mutated_subgraph_file_builds_or_gives_a_positioned_error(data):
             compile_graph(load_graph(str(pathlib.Path(tmp) / "user.yaml")))
         except CustomLitError as exc:
             assert exc.pos is not None, exc
+
+
+TILE = """\
+customlit: 1
+subgraph: Tile
+inputs:
+  Map: {type: texture2d}
+  Scale: {type: float, default: 2.0}
+nodes:
+  texel: {type: SampleTexture2D, texture: Map, uv: "uv0 * Scale"}
+outputs:
+  Out: {type: float3, value: texel.rgb}
+"""
+TEXTURED = """\
+customlit: 1
+shader: CustomLit/Textured
+lighting: {model: lit}
+properties:
+  _Albedo: {type: texture2d, default: white}
+  _Gain: {type: float, default: 1.0}
+nodes:
+  tile: {type: SubGraph, graph: sub/tile.yaml, Map: _Albedo}
+inputs:
+  BaseColor: tile
+"""
+
+
+def test_texture_input_samples_the_property_the_use_names(run_cli, write, tmp_path):
+    write("sub/tile.yaml", TILE)
+    shader = _build(run_cli, write("t.yaml", TEXTURED), tmp_path / "o")["Textured.shader"].decode()
+    assert "tile_texel = SAMPLE_TEXTURE2D(_Albedo, sampler_Albedo, uv0 * float2(2.0, 2.0));" in shader
+
+
+def test_texture_input_passes_through_a_nested_subgraph(run_cli, write, tmp_path):
+    write("sub/tile.yaml", TILE)
+    write("sub/outer.yaml", "customlit: 1\nsubgraph: Outer\ninputs:\n  Tex: {type: texture2d}\nnodes:\n"
+          "  inner: {type: SubGraph, graph: tile.yaml, Map: Tex}\noutputs:\n  Out: {type: float3, value: inner}\n")
+    graph = write("t.yaml", TEXTURED.replace("graph: sub/tile.yaml, Map:", "graph: sub/outer.yaml, Tex:"))
+    shader = _build(run_cli, graph, tmp_path / "o")["Textured.shader"].decode()
+    assert re.search(r"SAMPLE_TEXTURE2D\(_Albedo, sampler_Albedo, ", shader)
+
+
+@pytest.mark.parametrize(("user", "tile", "where", "words"), [
+    (("Map: _Albedo", "Map: _Gain"), None, ("user", 8, 53), ["input 'Map' of sub-graph 'Tile' is a texture",
+                                                          "'_Gain' is a float property", "_Albedo"]),
+    (("Map: _Albedo", "Map: \"_Albedo.rgb\""), None, ("user", 8, 54), ["'_Albedo.rgb' is not a texture property"]),
+    (("Map: _Albedo", "Map: _Albdo"), None, ("user", 8, 53), ["did you mean '_Albedo'?"]),
+    ((", Map: _Albedo", ""), None, ("user", 8, 3), ["missing input 'Map'"]),
+    (None, ("Map: {type: texture2d}", "Map: {type: texture2d, default: white}"), ("tile", 4, 26),
+     ["texture input 'Map' takes no default"]),
+    (None, ("Out: {type: float3", "Out: {type: texture2d"), ("tile", 9, 15),
+     ["type of output 'Out' must be one of float, float2, float3, float4"]),
+    (None, ("texture: Map,", "texture: Mapp,"), ("tile", 7, 43), ["undefined property 'Mapp'"]),
+])
+def test_bad_texture_input(run_cli, write, tmp_path, user, tile, where, words):
+    write("sub/tile.yaml", TILE.replace(*tile) if tile else TILE)
+    graph = write("t.yaml", TEXTURED.replace(*user) if user else TEXTURED)
+    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
+    want = str(graph) if where[0] == "user" else str(tmp_path / "sub" / "tile.yaml")
+    assert (file, line, col) == (want, *where[1:]), msg
+    for w in words:
+        assert w in msg, msg

@@ -34,7 +34,7 @@ from customlit.graph.schema import (
     SURFACE_KEYS,
     TEXTURE_DEFAULTS,
 )
-from customlit.graph.subgraph import INPUT_KEYS, OUTPUT_KEYS, SUBGRAPH_KEYS, SUBGRAPH_TYPES
+from customlit.graph.subgraph import INPUT_KEYS, OUTPUT_KEYS, SUBGRAPH_KEYS, SUBGRAPH_TYPES, TEXTURE_TYPE, VALUE_TYPES
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
 from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Param
 
@@ -282,12 +282,13 @@ def _graph() -> Schema:
 
 
 def _subgraph() -> Schema:
-    ty = {"enum": list(SUBGRAPH_TYPES)}
     doc = {"type": "string"}
     inp: Schema = {k: {} for k in INPUT_KEYS}
-    inp.update({"type": ty, "default": _ref("edge"), "doc": doc})
+    inp.update({"type": {"enum": list(SUBGRAPH_TYPES)}, "default": _ref("edge"), "doc": doc})
     out: Schema = {k: {} for k in OUTPUT_KEYS}
-    out.update({"type": ty, "value": _ref("edge"), "doc": doc})
+    out.update({"type": {"enum": list(VALUE_TYPES)}, "value": _ref("edge"), "doc": doc})
+    no_default = {"if": {"properties": {"type": {"const": TEXTURE_TYPE}}, "required": ["type"]},
+                  "then": {"not": {"required": ["default"]}}}
     props: Schema = {k: {} for k in SUBGRAPH_KEYS}
     props.update({
         "customlit": {"const": FORMAT_VERSION},
@@ -295,7 +296,7 @@ def _subgraph() -> Schema:
         "doc": doc,
         "inputs": {"type": "object", "propertyNames": {"pattern": IDENT, "not": {"enum": sorted(BUILTINS)}},
                    "additionalProperties": {"type": "object", "required": ["type"], "additionalProperties": False,
-                                            "properties": inp}},
+                                            "properties": inp, "allOf": [no_default]}},
         "outputs": {"type": "object", "minProperties": 1, "propertyNames": {"pattern": IDENT},
                     "additionalProperties": {"type": "object", "required": ["type", "value"],
                                              "additionalProperties": False, "properties": out}},

@@ -5,10 +5,10 @@ inputs are the node's input ports and its outputs the node's outputs (``rim.Out`
 reads and validates the file; ``ir/subgraph.py`` expands a use of it into the using graph's IR.
 
 A sub-graph declares no properties of its own: its expressions may name the *using* graph's
-properties (a texture it samples, a colour), builtins, its own inputs and its own node ids.
-A sub-graph that reads a property the using graph lacks is an error at the sub-graph's text,
-with a note naming the using node. Inputs are what varies per use; properties are what the
-material exposes, and they belong to the material.
+properties, builtins, its own inputs and its own node ids. A sub-graph that reads a property the
+using graph lacks is an error at the sub-graph's text, with a note naming the using node. Inputs
+are what varies per use (a ``texture2d`` input names one of the user's texture properties);
+properties are what the material exposes, and they belong to the material.
 """
 
 from __future__ import annotations
@@ -24,9 +24,13 @@ from customlit.graph.yamlpos import YNode, check_keys, expect_map, load_yaml, re
 from customlit.limits import MAX_NODES
 from customlit.nodes.library import BUILTINS
 
-#: The value types a sub-graph input or output may declare (fixed types, as Shader Graph's
-#: sub-graph ports are; a dynamic ``T`` would make the outputs' types depend on each use).
-SUBGRAPH_TYPES = ("float", "float2", "float3", "float4")
+#: The value types a sub-graph output (and input) may declare: fixed types, as Shader Graph's
+#: sub-graph ports are (a dynamic ``T`` would make the outputs' types depend on each use).
+VALUE_TYPES = ("float", "float2", "float3", "float4")
+#: An input of this type is a texture: the using node names one of its graph's texture
+#: properties, and the sub-graph's SampleTexture2D nodes name the input as their ``texture``.
+TEXTURE_TYPE = "texture2d"
+SUBGRAPH_TYPES = VALUE_TYPES + (TEXTURE_TYPE,)
 #: The keys a sub-graph file may have; ``subgraph:`` (its name) is what marks it as one.
 SUBGRAPH_KEYS = ("customlit", "subgraph", "doc", "inputs", "outputs", "nodes")
 INPUT_KEYS = ("type", "default", "doc")
@@ -76,11 +80,11 @@ def is_subgraph_tree(root: YNode) -> bool:
     return root.is_map() and "subgraph" in root.value
 
 
-def _type(node: YNode, what: str) -> str:
+def _type(node: YNode, what: str, types: tuple[str, ...]) -> str:
     value = node.value
-    if not isinstance(value, str) or value not in SUBGRAPH_TYPES:
-        raise CustomLitError(f"{what} must be one of {', '.join(SUBGRAPH_TYPES)}, not {value!r}", node.pos,
-                             did_you_mean(str(value), SUBGRAPH_TYPES))
+    if not isinstance(value, str) or value not in types:
+        raise CustomLitError(f"{what} must be one of {', '.join(types)}, not {value!r}", node.pos,
+                             did_you_mean(str(value), types))
     return value
 
 
@@ -100,8 +104,12 @@ def _inputs(node: YNode) -> dict[str, SubGraphInput]:
         if "type" not in m:
             raise CustomLitError(f"sub-graph input '{name}' needs a type", value.pos,
                                  f"one of: {', '.join(SUBGRAPH_TYPES)}")
+        ty = _type(m["type"], f"type of input '{name}'", SUBGRAPH_TYPES)
+        if ty == TEXTURE_TYPE and "default" in m:
+            raise CustomLitError(f"texture input '{name}' takes no default", value.key_pos["default"],
+                                 "the using node names one of its texture properties")
         default = edge_from(m["default"], f"default of input '{name}'") if "default" in m else None
-        out[name] = SubGraphInput(name, _type(m["type"], f"type of input '{name}'"), default, kpos, _doc(m))
+        out[name] = SubGraphInput(name, ty, default, kpos, _doc(m))
     return out
 
 
@@ -116,7 +124,7 @@ def _outputs(node: YNode) -> dict[str, SubGraphOutput]:
             if key not in m:
                 raise CustomLitError(f"sub-graph output '{name}' needs a {key}", value.pos,
                                      "e.g. Out: {type: float3, value: mix.Out}")
-        ty = _type(m["type"], f"type of output '{name}'")
+        ty = _type(m["type"], f"type of output '{name}'", VALUE_TYPES)
         out[name] = SubGraphOutput(name, ty, edge_from(m["value"], f"value of output '{name}'"), kpos, _doc(m))
     return out
 

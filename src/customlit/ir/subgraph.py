@@ -17,15 +17,17 @@ import os
 import re
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
+from customlit.graph.params import Setting
 from customlit.graph.schema import Node
-from customlit.graph.subgraph import MAX_SUBGRAPH_DEPTH, SubGraph, load_subgraph, resolve_subgraph_path
+from customlit.graph.subgraph import MAX_SUBGRAPH_DEPTH, TEXTURE_TYPE, SubGraph, load_subgraph, resolve_subgraph_path
 from customlit.ir.build import Builder
 from customlit.ir.passes import live_values
 from customlit.ir.values import Value
 from customlit.lang import ast as A
+from customlit.lang.checker import Symbol
 from customlit.lang.types import Ty, parse_type_name
 from customlit.limits import MAX_NODES
-from customlit.nodes.library import BUILTINS
+from customlit.nodes.library import BUILTINS, NODES
 
 _SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
 _UNDEFINED = re.compile(r"undefined name '(\w+)'")
@@ -45,11 +47,14 @@ class _Expansion:
 class SubGraphBuilder(Builder):
     """Builds one use of a sub-graph into its parent builder's IR (see the module docstring)."""
 
-    def __init__(self, parent: Builder, sub: SubGraph, prefix: str, chain: tuple[tuple[str, str], ...]):
+    def __init__(self, parent: Builder, sub: SubGraph, prefix: str, chain: tuple[tuple[str, str], ...],
+                 textures: dict[str, str]):
         # Share the parent's state (the IR under construction, the checked library, the warnings)
         # by reference; replace only what names mean inside the sub-graph.
         self.__dict__.update(parent.__dict__)
-        self.graph = dataclasses.replace(parent.graph, path=sub.path, nodes=sub.nodes)
+        self.texture_inputs = textures  # texture input name -> the using graph's texture property
+        nodes = {nid: _bind_textures(n, textures) for nid, n in sub.nodes.items()}
+        self.graph = dataclasses.replace(parent.graph, path=sub.path, nodes=nodes)
         self.node_outputs = {}
         self.scope = {name: sym for name, sym in parent.scope.items() if name in BUILTINS}
         self._parsed = {}
@@ -60,7 +65,7 @@ class SubGraphBuilder(Builder):
     def new_value(self, preferred: str, expr: A.Expr | None, ty: Ty, pos: SourcePos | None) -> Value:
         return super().new_value(f"{self.prefix}_{preferred}", expr, ty, pos)
 
-    def resolve(self, expr: A.Expr, extra=None) -> A.Expr:
+    def resolve(self, expr: A.Expr, extra: dict[str, Symbol] | None = None) -> A.Expr:
         try:
             return super().resolve(expr, extra)
         except CustomLitError as exc:
@@ -76,6 +81,36 @@ class SubGraphBuilder(Builder):
         if isinstance(e, A.Var) and e.name in self.input_values:
             return A.Var(e.pos, self.input_values[e.name])
         return super()._rewrite_refs(e)
+
+
+def _texture_params(node: Node) -> list[str]:
+    return [p.name for p in NODES[node.type].params if p.kind == "property:texture2d"]
+
+
+def _bind_textures(node: Node, textures: dict[str, str]) -> Node:
+    """``node`` with each texture parameter that names a texture input naming the property the
+    use connected instead (at the parameter's own position, so errors still point into the file)."""
+    bound = {name: Setting(textures[node.params[name].value], node.params[name].pos)
+             for name in _texture_params(node) if node.params[name].value in textures}
+    return dataclasses.replace(node, params={**node.params, **bound}) if bound else node
+
+
+def _texture_argument(b: Builder, node: Node, name: str, sub: SubGraph) -> str:
+    """The texture property a use connects to the sub-graph's texture input ``name``: a texture
+    property of the using graph, or a texture input of the sub-graph the use is in."""
+    edge = node.inputs[name]
+    text = edge.text.strip() if edge.constant is None else ""
+    outer = b.texture_inputs if isinstance(b, SubGraphBuilder) else {}
+    if text in outer:
+        return outer[text]
+    prop = b.graph.properties.get(text)
+    if prop is None or not prop.is_texture:
+        textures = sorted([k for k, v in b.graph.properties.items() if v.is_texture] + list(outer))
+        what = f"'{text}' is a {prop.type} property" if prop else f"'{edge.text}' is not a texture property"
+        raise CustomLitError(f"input '{name}' of sub-graph '{sub.name}' is a texture: {what}", edge.pos,
+                             did_you_mean(text, textures) or (f"name one of: {', '.join(textures)}" if textures
+                                                              else "declare a texture2d property"))
+    return text
 
 
 def check_output_name(node: Node, name: str, outputs: dict[str, str], pos: SourcePos | None) -> None:
@@ -200,17 +235,19 @@ def expand_subgraph(b: Builder, node: Node) -> None:
             raise CustomLitError(f"sub-graph '{sub.name}' ({sub.path}) has no input '{key}'",
                                  node.key_pos.get(key, node.pos), hint)
     given: dict[str, A.Expr] = {}
+    textures: dict[str, str] = {}
     for name in sorted(sub.inputs):
         decl = sub.inputs[name]
-        ty = parse_type_name(decl.type)
-        if name in node.inputs:
-            given[name] = b.edge(node.inputs[name], ty, f"input '{name}' of node '{node.id}'")
+        if decl.type == TEXTURE_TYPE and name in node.inputs:
+            textures[name] = _texture_argument(b, node, name, sub)
+        elif name in node.inputs:
+            given[name] = b.edge(node.inputs[name], parse_type_name(decl.type), f"input '{name}' of node '{node.id}'")
         elif decl.default is None:
             raise CustomLitError(f"SubGraph node '{node.id}' is missing input '{name}'", node.pos,
                                  f"add '{name}: <value or node.port>' (sub-graph '{sub.name}' declares it at "
                                  f"{decl.pos} with no default)")
     prefix = f"{b.prefix}_{node.id}" if isinstance(b, SubGraphBuilder) else node.id
-    child = SubGraphBuilder(b, sub, prefix, chain)
+    child = SubGraphBuilder(b, sub, prefix, chain, textures)
     first_warning = len(b.warnings)
     results: dict[str, A.Expr] = {}
     try:
@@ -222,7 +259,7 @@ def expand_subgraph(b: Builder, node: Node) -> None:
     except CustomLitError as exc:  # positioned in the sub-graph's file (or deeper, with its own notes)
         exc.notes.append((f"in sub-graph '{sub.name}' used by node '{node.id}'", node.pos))
         raise
-    _lint(b, sub, child, results)
+    _lint(b, sub, results)
     for name, expr in results.items():
         b.set_output(node, name, b.new_value(node.id if len(sub.outputs) == 1 else f"{node.id}_{name}", expr,
                                              expr.ty, node.pos))
@@ -234,7 +271,7 @@ def expand_subgraph(b: Builder, node: Node) -> None:
             b.warnings[i] = dataclasses.replace(w, hint=f"{w.hint}; {note}" if w.hint else note)
 
 
-def _lint(b: Builder, sub: SubGraph, child: SubGraphBuilder, results: dict[str, A.Expr]) -> None:
+def _lint(b: Builder, sub: SubGraph, results: dict[str, A.Expr]) -> None:
     """Warn, once per file, about inputs and nodes of the sub-graph that none of its outputs read
     (the graph's own unused nodes are ir/lint.py's; a sub-graph is judged by its outputs)."""
     state = _expansion(b)
@@ -243,6 +280,9 @@ def _lint(b: Builder, sub: SubGraph, child: SubGraphBuilder, results: dict[str, 
     state.linted.add(sub.path)
     live = live_values(b.values, results)
     used = {b.values[n].pos for n in live}
+    # A texture input has no value: it is used where a live node samples it.
+    sampled = {n.params[p].value for n in sub.nodes.values() if n.pos in used for p in _texture_params(n)}
+    used |= {decl.pos for name, decl in sub.inputs.items() if name in sampled}
     for name, decl in sorted(sub.inputs.items()):
         if decl.pos not in used:
             b.warnings.append(CustomLitWarning(f"input '{name}' of sub-graph '{sub.name}' is not read by any of its "
@@ -259,12 +299,12 @@ def _build_inside(child: SubGraphBuilder, sub: SubGraph, given: dict[str, A.Expr
     values: dict[str, A.Expr] = dict(given)
     for name in sorted(sub.inputs):
         decl = sub.inputs[name]
-        if name not in values:
+        if name not in values and decl.type != TEXTURE_TYPE:
             assert decl.default is not None
             values[name] = child.edge(decl.default, parse_type_name(decl.type), f"default of input '{name}'")
     for name in sorted(values):
         expr = values[name]
         child.input_values[name] = child.new_value(name, expr, expr.ty, sub.inputs[name].pos).name
     for nid in child.node_order():
-        child.build_node(sub.nodes[nid])
+        child.build_node(child.graph.nodes[nid])
 
