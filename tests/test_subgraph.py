@@ -122,6 +122,9 @@ def test_output_does_not_depend_on_key_order_in_graph_or_subgraphs(run_cli, tmp_
     for src in [SAMPLE, *sorted((ROOT / "graphs" / "subgraphs").glob("*.yaml"))]:
         data = yaml.safe_load(src.read_text())
         rest = _reverse_keys({k: v for k, v in data.items() if k != "customlit"})
+        for prop in rest.get("properties", {}).values():  # shipped files stay where they are
+            if "file" in prop:
+                prop["file"] = str((src.parent / prop["file"]).resolve())
         dst = shuffled / src.relative_to(ROOT / "graphs")
         dst.parent.mkdir(parents=True, exist_ok=True)
         dst.write_text(yaml.safe_dump({"customlit": 1, **rest}, sort_keys=False))

@@ -8,7 +8,7 @@ inputs:
   Map:      {type: texture2d, doc: "the detail normal map (a texture property of the using graph)"}
   Base:     {type: float3, default: [0, 0, 1], doc: "the base tangent-space normal"}
   UV:       {type: float2, default: uv0, doc: "texture coordinates of the detail map, before tiling"}
-  Tiling:   {type: float2, default: [4, 4]}
+  Tiling:   {type: float2, default: [3, 3]}
   Strength: {type: float, default: 1.0, doc: "detail slope scale (0: none)"}
 nodes:
   texel:  {type: SampleTexture2D, texture: Map, uv: "UV * Tiling"}
