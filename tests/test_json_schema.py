@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from conftest import GRAPHS, ROOT
-from customlit.graph.json_schema import PROPERTY_DEFAULTS, json_schema, json_schema_text
+from customlit.graph.json_schema import PROPERTY_DEFAULTS, REST_KINDS, json_schema, json_schema_text
 from customlit.graph.schema import PROPERTY_TYPES
 from customlit.lighting.models import MODELS
 from customlit.nodes.library import NODES, NodeSpec, Output, Param, Port
@@ -63,7 +63,8 @@ def test_node_types_models_options_and_ports_come_from_the_registries():
     assert chooser["properties"]["type"]["enum"] == sorted(NODES)
     for name, spec in NODES.items():
         props = defs[f"node.{name}"]["properties"]
-        assert set(props) == {"type"} | {p.name for p in spec.inputs} | {p.name for p in spec.params}, name
+        params = {p.name for p in spec.params if p.kind not in REST_KINDS}
+        assert set(props) == {"type"} | {p.name for p in spec.inputs} | params, name
     model_enum = defs["lighting"]["anyOf"][0]["enum"]
     assert model_enum == sorted(MODELS)
     for name, m in MODELS.items():

@@ -134,19 +134,26 @@ def _port_doc(port) -> str:
     return " ".join(x for x in (f"{port.type}, {default}.", port.doc) if x)
 
 
+#: Parameter kinds that are no key of their own but every key that is no other port or parameter
+#: (a Keyword node's On/Off or enum entries): they make a node's other keys edges.
+REST_KINDS = ("keyword_inputs",)
+
+
 def _node(spec: NodeSpec) -> Schema:
     props: Schema = {"type": {"const": spec.name, "description": spec.doc}}
     for port in spec.inputs:
         props[port.name] = _ref("edge", _port_doc(port))
+    rest = any(p.kind in REST_KINDS for p in spec.params)
     for p in spec.params:
-        props[p.name] = _param(p)
+        if p.kind not in REST_KINDS:
+            props[p.name] = _param(p)
     outs = ", ".join(f"{o.name}: {o.type}" for o in spec.outputs)
     out: Schema = {"type": "object", "description": spec.doc + (f" Outputs: {outs}." if outs else ""),
                    "properties": props}
     required = [p.name for p in spec.inputs if p.default is None]
     required += [p.name for p in spec.params if p.missing is not None]
     # A SubGraph's input ports are declared by the file it names: any other key is a port.
-    out["additionalProperties"] = _ref("edge") if spec.extra.get("declared_ports") else False
+    out["additionalProperties"] = _ref("edge") if rest or spec.extra.get("declared_ports") else False
     if required:
         out["required"] = sorted(required)
     return out
