@@ -23,6 +23,17 @@ PROPERTY_TYPES = ("float", "range", "color", "vector", "texture2d", "toggle", "i
 KEYWORD_KINDS = ("shader_feature", "multi_compile")
 KEYWORD_SCOPES = ("local", "global")
 KEYWORD_STAGES = ("all", "vertex", "fragment")
+# The keys each part of a graph may have: the loader's checks and the JSON Schema
+# (graph/json_schema.py) both read them, so an editor's completion is what customlit accepts.
+PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file")
+KEYWORD_KEYS = ("kind", "scope", "stage", "default")
+# model: custom's own sections (graph/custom_lighting.py reads them).
+CUSTOM_LIGHTING_KEYS = ("ports", "setup", "light", "indirect")
+LIGHTING_KEYS = ("model", "options", *CUSTOM_LIGHTING_KEYS)
+SURFACE_KEYS = ("alpha_clip", "cull", "blend", "zwrite")
+CULL_MODES = ("back", "front", "off")
+SAMPLER_FILTERS = ("point", "linear", "trilinear")
+SAMPLER_WRAPS = ("repeat", "clamp", "mirror")
 
 
 @dataclass
@@ -105,6 +116,7 @@ BLEND_FACTORS = {
     "additive": ("One", "One"),
     "premultiply": ("One", "OneMinusSrcAlpha"),
 }
+BLEND_MODES = tuple(BLEND_FACTORS)
 
 
 @dataclass

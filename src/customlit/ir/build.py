@@ -240,14 +240,17 @@ class Builder:
         return out
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
+        from customlit.ir.subgraph import check_output_name, default_output
+
         if isinstance(e, A.Member) and isinstance(e.base, A.Var) and e.base.name in self.node_outputs:
             ports = self.node_outputs[e.base.name]
             if e.name in ports:
                 return A.Var(e.pos, ports[e.name])
+            check_output_name(self.graph.nodes[e.base.name], e.name, ports, e.pos)
         if isinstance(e, A.Var) and e.name in self.node_outputs:
             node = self.graph.nodes[e.name]
             spec = NODES[node.type]
-            return A.Var(e.pos, self.node_outputs[e.name][spec.default_output])
+            return A.Var(e.pos, default_output(node, self.node_outputs[e.name], spec.default_output, e.pos))
         return map_children(e, self._rewrite_refs)
 
     def edge(self, edge: Edge, want: Ty | None, what: str) -> A.Expr:

@@ -124,6 +124,11 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              params=(Param("name", "identifier"), Param("inputs", "function_inputs"),
                      Param("outputs", "function_outputs", missing="'outputs'", hint="e.g. outputs: {Out: float3}"),
                      Param("body", "code", missing="'body'", hint="e.g. body: 'Out = X;'")), category="utility"),
+    NodeSpec("SubGraph", "A piece of node graph kept in its own file: the sub-graph's declared inputs are this "
+             "node's input ports, its outputs this node's outputs.",
+             params=(Param("graph", "path", doc="the sub-graph file, relative to the file that uses it",
+                           missing="'graph'", hint="add 'graph: path/to/subgraph.yaml' (relative to this file)"),),
+             category="utility", extra={"declared_ports": True}),
     # ---- Textures -------------------------------------------------------------------------
     # The unpack setting is 'texture_type', not Shader Graph's 'Type': a node's own 'type:' key
     # names its node type, so a parameter spelled 'type' could never be given.
