@@ -49,22 +49,38 @@ def pipeline_keywords() -> dict[str, list[str]]:
 def check_graph_keywords(graph) -> None:
     """Refuse graph keywords that are URP's own (see :func:`pipeline_keywords`)."""
     from customlit.errors import CustomLitError
+    from customlit.graph.keywords import check_keyword_names
 
     urp = pipeline_keywords()
     for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
-        if kw.name in urp:
-            raise CustomLitError(f"keyword '{kw.name}' is one of URP's own (declared by {', '.join(urp[kw.name])})",
-                                 kw.pos, "URP declares and sets it already; give the graph's keyword another name")
+        for name in kw.unity_keywords:
+            if name in urp:
+                raise CustomLitError(f"keyword '{name}' is one of URP's own (declared by {', '.join(urp[name])})",
+                                     kw.pos, "URP declares and sets it already; give the graph's keyword another name")
+    check_keyword_names(graph)
 
 
 def material_lines(cg, pass_name: str) -> list[KeywordLine]:
-    """The graph's own keywords as pragma lines (library feature keywords: forward only)."""
+    """The graph's own keywords as pragma lines, in the passes that read them: a library feature
+    keyword in the forward pass, a graph keyword where the pass's code tests it (a Keyword node or
+    a CustomFunction's ``#if``). A pass that never tests a keyword compiles the same code with
+    it on or off, so declaring it there would only multiply identical variants.
+
+    A boolean is ``_ KW`` (``shader_feature`` writes the ``_`` implicitly); an enum lists its
+    ``KW_ENTRY`` keywords without ``_``: one of them is always on (the first, when the material
+    sets none), as Unity does for a KeywordEnum."""
+    ps = cg.passes.get(pass_name)
+    read = ps.keywords if ps is not None else frozenset()
     lines = []
     for kw in sorted(cg.graph.keywords.values(), key=lambda k: k.name):
-        if kw.name in cg.spec.feature_keywords and pass_name != "ForwardLit":
+        feature = kw.name in cg.spec.feature_keywords and pass_name == "ForwardLit"
+        if not feature and not (set(kw.unity_keywords) & read):
             continue
         stage = None if kw.stage == "all" else kw.stage
-        lines.append(KeywordLine(kw.directive, ("_", kw.name), stage, implicit_off=kw.kind == "shader_feature"))
+        if kw.is_enum:
+            lines.append(KeywordLine(kw.directive, kw.unity_keywords, stage))
+        else:
+            lines.append(KeywordLine(kw.directive, ("_", kw.name), stage, implicit_off=kw.kind == "shader_feature"))
     return lines
 
 
@@ -183,12 +199,21 @@ def is_valid(variant: frozenset[str]) -> bool:
 # ---- the variant one draw selects ------------------------------------------------------------
 
 def material_keywords_on(cg, overrides: dict[str, bool] | None = None) -> frozenset[str]:
-    """The graph's own keywords that are on for a new material: each keyword's ``default``,
-    unless ``overrides`` (``--variant NAME=on|off``) says otherwise."""
-    on = {kw.name for kw in cg.graph.keywords.values() if kw.default}
+    """The graph's own keywords that are on for a new material: each keyword's ``default`` (an
+    enum's default entry), unless ``overrides`` (``--variant NAME=on|off``, an enum's
+    ``NAME_ENTRY=on``) says otherwise."""
+    on: set[str] = set()
+    owner: dict[str, object] = {}
+    for kw in cg.graph.keywords.values():
+        on |= kw.default_keywords
+        owner.update((k, kw) for k in kw.unity_keywords)
     for name, value in (overrides or {}).items():
-        if name in cg.graph.keywords:
-            (on.add if value else on.discard)(name)
+        kw = owner.get(name)
+        if kw is None:
+            continue
+        if value and kw.is_enum:  # an enum has one entry on: choosing one turns the others off
+            on -= set(kw.unity_keywords)
+        (on.add if value else on.discard)(name)
     return frozenset(on)
 
 

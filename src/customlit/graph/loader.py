@@ -194,10 +194,15 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
 def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
     _ident(name, kpos, "keyword")
     m = _expect_map(node, f"keyword '{name}'")
-    _check_keys(node, ("kind", "scope", "stage", "default"), f"keyword '{name}'")
+    _check_keys(node, ("kind", "scope", "stage", "default", "entries"), f"keyword '{name}'")
     kind = _choice(m["kind"], KEYWORD_KINDS, "kind") if "kind" in m else "shader_feature"
     scope = _choice(m["scope"], KEYWORD_SCOPES, "scope") if "scope" in m else "local"
     stage = _choice(m["stage"], KEYWORD_STAGES, "stage") if "stage" in m else "fragment"
+    if "entries" in m:
+        from customlit.graph.keywords import enum_entries
+
+        entries, entry_pos, default_entry = enum_entries(name, m["entries"], m.get("default"))
+        return Keyword(name, kind, scope, stage, False, kpos, entries, default_entry, entry_pos)
     default = _bool(m["default"], "default") if "default" in m else False
     return Keyword(name, kind, scope, stage, default, kpos)
 
@@ -300,6 +305,9 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
         for k, v in km.items():
             keywords[k] = _keyword(k, v, m["keywords"].key_pos[k])
     for p in properties.values():
+        if p.keyword and p.keyword in keywords and keywords[p.keyword].is_enum:
+            raise CustomLitError(f"toggle '{p.name}' switches '{p.keyword}', an enum keyword", p.pos,
+                                 "an enum keyword gets its own [KeywordEnum] property; delete the toggle's keyword")
         if p.keyword and p.keyword not in keywords:
             keywords[p.keyword] = Keyword(p.keyword, "shader_feature", "local", "fragment", bool(p.default), p.pos)
     nodes = {}

@@ -44,12 +44,40 @@ class Property:
 
 @dataclass
 class Keyword:
+    """A material keyword: boolean (``name`` on or off) or, with ``entries``, an enum of which
+    exactly one Unity keyword ``NAME_ENTRY`` is on (Unity's KeywordEnum, Shader Graph's enum
+    keyword). ``default`` is the boolean's; ``default_entry`` the enum's."""
+
     name: str
     kind: str  # shader_feature | multi_compile
     scope: str  # local | global
     stage: str  # all | vertex | fragment
     default: bool
     pos: SourcePos
+    entries: tuple[str, ...] = ()  # enum entries as the graph spells them (node input names)
+    default_entry: str | None = None
+    entry_pos: tuple[SourcePos, ...] = ()
+
+    @property
+    def is_enum(self) -> bool:
+        return bool(self.entries)
+
+    def entry_keyword(self, entry: str) -> str:
+        """Unity's keyword for an enum entry: the name and the entry upper-cased, as KeywordEnum
+        makes them from the property name and the entry's display name."""
+        return f"{self.name}_{entry.upper()}"
+
+    @property
+    def unity_keywords(self) -> tuple[str, ...]:
+        """The keywords this declares, in pragma order."""
+        return tuple(self.entry_keyword(e) for e in self.entries) if self.entries else (self.name,)
+
+    @property
+    def default_keywords(self) -> frozenset[str]:
+        """The keywords a new material has on."""
+        if self.entries:
+            return frozenset({self.entry_keyword(self.default_entry or self.entries[0])})
+        return frozenset({self.name}) if self.default else frozenset()
 
     @property
     def directive(self) -> str:

@@ -121,7 +121,9 @@ def _convert(node: yaml.Node, file: str, loader: _Loader, lines: list[str]) -> Y
             key = loader.construct_object(key_node, deep=True)
             if not isinstance(key, (str, int, float, bool)):
                 raise CustomLitError("mapping keys must be plain scalars", kpos)
-            key = str(key)
+            # YAML 1.1 reads a bare On/Off/Yes/No key as a boolean; a key is a name, so keep its
+            # spelling (a Keyword node's On: and Off: inputs).
+            key = key_node.value if isinstance(key, bool) else str(key)
             if key in out:
                 hint = "each id and key may appear once per mapping"
                 if key == "type" and loader.construct_object(value_node, deep=True) in ("normal", "default"):

@@ -330,6 +330,11 @@ class Builder:
         if builder == "custom_function":
             self._custom_function(node)
             return
+        if builder == "keyword":
+            from customlit.nodes.keyword import build_keyword
+
+            build_keyword(self, node, outs)
+            return
         if builder in ("property", "constant", "expression"):
             expr = self._value_node(node, builder)
             v = self.new_value(node.id, expr, expr.ty, node.pos)
@@ -602,7 +607,7 @@ class Builder:
 
         def scan(y: YNode, where: str) -> None:
             if isinstance(y.value, str) and y is not node.params.get("body") and where not in (
-                    "texture", "property", "name", "mask", "space", "texture_type", "sampler"):
+                    "texture", "property", "name", "mask", "space", "texture_type", "sampler", "keyword"):
                 try:
                     expr = self.parse_edge(edge_from(y, where), keep=True)
                 except CustomLitError:

@@ -26,8 +26,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
                                         "connect it or delete it"))
     names: set[str] = set()
     trees = list(ir.ports.values())
-    trees += [v.expr for v in ir.values.values() if v.name in live and v.expr is not None]
-    trees += [v.call for v in ir.values.values() if v.name in live and v.call is not None]
+    trees += [t for v in ir.values.values() if v.name in live for t in v.trees()]
     for t in trees:
         names |= {n.name for n in walk(t) if isinstance(n, A.Var)}
     for name, prop in sorted(graph.properties.items()):
@@ -36,12 +35,16 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
         if not ({name, name + "_ST", name + "_TexelSize"} & names):
             out.append(CustomLitWarning(f"property '{name}' is not read by anything the shader computes", prop.pos,
                                         "use it in an input or delete it"))
+    keyword_nodes = {str(n.params["keyword"].value) for n in graph.nodes.values()
+                     if n.type == "Keyword" and "keyword" in n.params}
     for kw_name, kw in sorted(graph.keywords.items()):
         if kw_name in spec.feature_keywords:
             continue
-        if not any(kw_name in _pp_symbols(f.body) for f in ir.functions):
+        if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in ir.functions) and \
+                kw_name not in keyword_nodes:
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
-                                        f"test it with #if defined({kw_name}) in a CustomFunction body, or delete it"))
+                                        f"branch on it with a Keyword node or #if defined({kw.unity_keywords[0]}) "
+                                        "in a CustomFunction body, or delete it"))
     for port in spec.ports:
         if port.range is None or port.name not in graph.inputs:
             continue
@@ -54,7 +57,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
     return out
 
 
-def _pp_symbols(stmt: A.Stmt) -> set[str]:
+def pp_symbols(stmt: A.Stmt) -> set[str]:
     """Symbols an ``#if`` anywhere in ``stmt`` tests."""
     found: set[str] = set()
     todo = [stmt]

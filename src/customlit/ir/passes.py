@@ -145,6 +145,8 @@ def live_values(values: dict[str, Value], ports: dict[str, A.Expr]) -> set[str]:
             todo.extend(v.outputs)
         if v.expr is not None:
             todo.extend(value_refs(v.expr))
+        for _c, e in v.select or ():
+            todo.extend(value_refs(e))
     return live
 
 
@@ -153,6 +155,17 @@ def _reachable(ir: SurfaceIR, ports: dict[str, A.Expr]) -> SurfaceIR:
     live = live_values(ir.values, ports)
     values = {n: v for n, v in ir.values.items() if n in live}
     return SurfaceIR(values, dict(ports), ir.port_types, ir.builtins, ir.functions, ir.samplers)
+
+
+def _fold_select(v: Value, subst: dict[str, A.Expr]) -> bool:
+    """Fold a Keyword value's branches; when they all came out the same, make it a plain value
+    (``expr``) and return True, so the keyword is not tested (nor declared) where it changes nothing."""
+    v.select = [(c, fold(_replace_refs(e, subst))) for c, e in v.select]
+    first = v.select[0][1]
+    if all(_key(e) == _key(first) for _c, e in v.select[1:]):
+        v.expr, v.select = first, None
+        return True
+    return False
 
 
 def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
@@ -167,6 +180,9 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     seen: dict[str, str] = {}
     kept: dict[str, Value] = {}
     for name, v in ir.values.items():
+        if v.select is not None and not _fold_select(v, subst):
+            kept[name] = v  # never merged with another value: its branches differ per variant
+            continue
         if v.call is not None:
             v.call = _replace_refs(v.call, subst)
             v.call.args = [fold(a) for a in v.call.args]
@@ -192,8 +208,7 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     live = live_values(kept, ports)
     values = {n: v for n, v in kept.items() if n in live}
     used_builtins = set()
-    for e in list(ports.values()) + [v.expr for v in values.values() if v.expr is not None] + \
-            [v.call for v in values.values() if v.call is not None]:
+    for e in list(ports.values()) + [t for v in values.values() for t in v.trees()]:
         used_builtins |= {n.name for n in walk(e) if isinstance(n, A.Var) and n.kind == "builtin"}
     builtins = [b for b in BUILTINS if b in used_builtins]
     called = {v.call.name for v in values.values() if v.call is not None}
@@ -207,6 +222,7 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
 def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.Expr]) -> A.FuncDef:
     """``CustomLitSurface CL_Surface(CustomLitFragment IN)``: builtins, values, then each port.
     Ports the pass does not read get the model's default (a constant the compiler drops)."""
+    from customlit.ir.branches import value_statements
     from customlit.lang.parser import parse_expression
     from customlit.lang.types import parse_type_name
 
@@ -215,13 +231,7 @@ def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.
         ty_name, text, _doc = BUILTINS[b]
         expr = parse_expression(text, lambda line, col: None)
         stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [expr]))
-    for v in ir.values.values():
-        if v.call is not None:
-            stmts.append(A.ExprStmt(v.pos, v.call))
-        elif v.expr is None:
-            stmts.append(A.Decl(v.pos, v.ty, [v.name], [None]))
-        else:
-            stmts.append(A.Decl(v.pos, v.ty, [v.name], [v.expr]))
+    stmts.extend(value_statements(ir.values, ir.ports))
     surf = A.Var(None, "surface")
     stmts.append(A.Decl(None, Ty("struct", name="CustomLitSurface"), ["surface"], [None]))
     for port in all_ports:

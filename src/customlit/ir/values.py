@@ -25,6 +25,18 @@ class Value:
     call: A.Call | None = None
     outputs: list[str] = field(default_factory=list)  # for call values: the out locals, in order
     owner: str | None = None  # for out locals: the call value that assigns them
+    # A Keyword node: (preprocessor condition, expression) per branch, the last one's condition
+    # None (#else). Lowered to #if blocks (ir/branches.py); ``expr`` is then None.
+    select: list[tuple[A.PPCond | None, A.Expr]] | None = None
+
+    def trees(self) -> list[A.Expr]:
+        """Every expression the value evaluates (its references to other values are in these)."""
+        out: list[A.Expr] = [] if self.expr is None else [self.expr]
+        if self.call is not None:
+            out.append(self.call)
+        if self.select is not None:
+            out.extend(e for _c, e in self.select)
+        return out
 
 
 @dataclass

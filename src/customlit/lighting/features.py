@@ -79,13 +79,14 @@ def material_toggles(graph) -> list[Toggle]:
     """The ``[Toggle(KW)]`` properties the shader must add: one per keyword a material switches
     (every ``shader_feature``, and local ``multi_compile``s; a global ``multi_compile`` is a
     script's to set) that no graph toggle property already switches. The default is the
-    keyword's, so a new material starts as the preview shows it."""
+    keyword's, so a new material starts as the preview shows it. Enum keywords get a
+    ``[KeywordEnum]`` instead (graph/keywords.py)."""
     from customlit.errors import CustomLitError
 
     switched = {p.keyword for p in graph.properties.values() if p.type == "toggle" and p.keyword}
     out = []
     for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
-        if kw.name in switched or (kw.kind == "multi_compile" and kw.scope == "global"):
+        if kw.is_enum or kw.name in switched or (kw.kind == "multi_compile" and kw.scope == "global"):
             continue
         name = toggle_property_name(kw.name)
         if name in graph.properties:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 
+from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, ResolvedModel, build_ir
 from customlit.ir.passes import optimize, surface_function
@@ -51,6 +52,9 @@ class PassSurface:
     builtins: list[str]
     uses_normal_ts: bool
     ir: SurfaceIR
+    # Graph keywords the pass's own code tests (Keyword nodes, CustomFunction #ifs): the ones
+    # it declares (variants.material_lines).
+    keywords: frozenset[str] = frozenset()
 
 
 @dataclass
@@ -152,6 +156,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
 
     check_graph_keywords(graph)
     material_toggles(graph)  # refuses a keyword whose switch's name is taken, before any work
+    material_enums(graph)
     builder, ir = build_ir(graph, profile)
     model = builder.model
     cg = CompiledGraph(graph, model, profile, builder, builder.library)
@@ -166,8 +171,16 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         func = surface_function(pir, all_ports, defaults)
         Checker(builder.program).check_function(func)
         normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
-        cg.passes[spec.name] = PassSurface(spec, func, copy.deepcopy(pir.functions), pir.builtins, normal_ts, pir)
+        cg.passes[spec.name] = PassSurface(spec, func, copy.deepcopy(pir.functions), pir.builtins, normal_ts, pir,
+                                           tested_keywords([func, *pir.functions]))
     return cg
+
+
+def tested_keywords(functions: list[A.FuncDef]) -> frozenset[str]:
+    """Every name an ``#if`` in these functions tests."""
+    from customlit.ir.lint import pp_symbols
+
+    return frozenset().union(*(pp_symbols(f.body) for f in functions if f.body is not None))
 
 
 def flips_back_faces(cg: CompiledGraph, spec: PassSpec) -> bool:

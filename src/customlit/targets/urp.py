@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
+from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Property
 from customlit.ir.specialize import prune_items, reachable_functions
 from customlit.lang import ast as A
@@ -117,6 +118,7 @@ def _properties(cg: CompiledGraph) -> list[str]:
     lines = [property_line(p, p.name in normal_maps) for p in props]
     for t in material_toggles(cg.graph):
         lines.append(f'[Toggle({t.keyword})] {t.property}("{t.label}", Float) = {1 if t.default else 0}')
+    lines += [e.shaderlab() for e in material_enums(cg.graph)]
     for kw in cg.features:
         for prop in FEATURES[kw].properties:
             if prop.name not in cg.graph.properties:

@@ -1,0 +1,91 @@
+"""The Keyword node: a value that differs per material keyword, as Shader Graph's Keyword node.
+
+``{type: Keyword, keyword: _DETAIL, On: ..., Off: ...}`` for a boolean keyword, and one input
+per entry (``LOW: ..., MED: ..., HIGH: ...``) for an enum keyword. The node becomes one IR value
+with a branch per keyword value (``Value.select``); lowering prints it as ``#if defined(KW)`` /
+``#elif`` / ``#else`` (ir/branches.py), so each variant computes only its own branch and a pass
+that never reads the node neither tests nor declares the keyword.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from customlit.errors import CustomLitError, did_you_mean
+from customlit.graph.schema import Keyword, Node
+from customlit.lang import ast as A
+from customlit.lang.types import FLOAT, Ty
+
+if TYPE_CHECKING:
+    from customlit.ir.build import Builder
+
+BOOLEAN_INPUTS = ("On", "Off")
+
+
+def _keyword(b: Builder, node: Node) -> Keyword:
+    param = node.params.get("keyword")
+    if param is None:
+        raise CustomLitError(f"Keyword node '{node.id}' is missing 'keyword'", node.pos,
+                             "e.g. keyword: _DETAIL, declared under keywords:")
+    name = param.value
+    if not isinstance(name, str) or not name.isidentifier():
+        raise CustomLitError(f"keyword of node '{node.id}' must be a keyword name, not {name!r}", param.pos,
+                             "e.g. keyword: _DETAIL")
+    keywords = b.graph.keywords
+    if name in keywords:
+        return keywords[name]
+    from customlit.variants import pipeline_keywords
+
+    owner = next((kw for kw in keywords.values() if name in kw.unity_keywords), None)
+    if owner is not None:
+        raise CustomLitError(f"'{name}' is one entry of the enum keyword '{owner.name}'", param.pos,
+                             f"use keyword: {owner.name} with one input per entry ({', '.join(owner.entries)})")
+    if name in pipeline_keywords():
+        raise CustomLitError(f"'{name}' is one of URP's own keywords; a Keyword node branches on the graph's "
+                             "keywords", param.pos, "declare a keyword of your own under keywords:")
+    hint = did_you_mean(name, keywords)
+    if hint:
+        raise CustomLitError(f"unknown keyword '{name}'", param.pos, hint)
+    raise CustomLitError(f"keyword '{name}' has no entry under keywords:", param.pos,
+                         f"declare it, e.g. keywords: {{{name}: {{kind: shader_feature, default: off}}}} "
+                         f"(or an enum: {{{name}: {{entries: [LOW, HIGH]}}}})")
+
+
+def build_keyword(b: Builder, node: Node, outs: dict[str, str]) -> None:
+    from customlit.graph.loader import edge_from
+    from customlit.ir.build import _dynamic_type
+
+    kw = _keyword(b, node)
+    ports = kw.entries if kw.is_enum else BOOLEAN_INPUTS
+    what = f"entries of {kw.name}" if kw.is_enum else "a boolean keyword's inputs"
+    for key in node.params:
+        if key != "keyword" and key not in ports:
+            pos = node.key_pos.get(key, node.pos)
+            near = did_you_mean(key, ports)
+            raise CustomLitError(f"Keyword node '{node.id}' has no input '{key}'", pos,
+                                 f"{near}; {what}: {', '.join(ports)}" if near else f"{what}: {', '.join(ports)}")
+    raw: list[A.Expr] = []
+    for port in ports:
+        if port not in node.params:
+            each = f"one per entry of {kw.name}" if kw.is_enum else "On and Off"
+            raise CustomLitError(f"Keyword node '{node.id}' is missing input '{port}' ({each})", node.pos,
+                                 f"add '{port}: <value or node.port>'")
+        edge = edge_from(node.params[port], f"input '{port}'")
+        e = b.resolve(b.parse_edge(edge))
+        e.pos = e.pos or edge.pos
+        if not (e.ty.is_scalar or e.ty.is_vector):
+            raise CustomLitError(f"input '{port}' of Keyword node '{node.id}' is a {e.ty}; a Keyword node "
+                                 "selects between scalars or vectors", node.params[port].pos)
+        raw.append(e)
+    # Shader Graph's dynamic vector: the narrowest input sets the type; a wider one is truncated,
+    # with the builder's warning, and a scalar splats.
+    ty: Ty = _dynamic_type(raw, node) if raw else FLOAT
+    exprs = [b.coerce(e, ty, node.params[port].pos, f"input '{port}' of Keyword node '{node.id}'")
+             for port, e in zip(ports, raw, strict=True)]
+    if kw.is_enum:
+        conds: list[A.PPCond | None] = [A.PPDefined(kw.entry_keyword(e)) for e in kw.entries[:-1]] + [None]
+    else:
+        conds = [A.PPDefined(kw.name), None]
+    v = b.new_value(node.id, None, ty, node.pos)
+    v.select = list(zip(conds, exprs, strict=True))
+    outs["Out"] = v.name
