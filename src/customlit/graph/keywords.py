@@ -111,6 +111,7 @@ def check_keyword_names(graph) -> None:
         for unity in kw.unity_keywords:
             if unity in owner and owner[unity] != kw.name:
                 other = graph.keywords[owner[unity]]
-                raise CustomLitError(f"keyword '{unity}' of '{kw.name}' is also declared by '{other.name}' "
-                                     f"(at {other.pos})", kw.pos, "rename one of them")
+                raise CustomLitError(f"keywords '{other.name}' (at {other.pos}) and '{kw.name}' both declare the "
+                                     f"Unity keyword '{unity}'", kw.pos,
+                                     "rename one of them (an enum's keywords are NAME_ENTRY)")
             owner[unity] = kw.name

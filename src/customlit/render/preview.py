@@ -135,12 +135,17 @@ def check_variant_names(overrides: dict[str, bool], graphs: list[CompiledGraph])
     from customlit.errors import did_you_mean
     from customlit.variants import profile_keywords
 
-    own = {k for g in graphs for k in g.graph.keywords}
+    own = {k for g in graphs for kw in g.graph.keywords.values() for k in kw.unity_keywords}
+    enums = {kw.name: kw for g in graphs for kw in g.graph.keywords.values() if kw.is_enum}
     possible = sorted(SUPPORTED | own)
     urp = set().union(*(profile_keywords(g.profile) for g in graphs)) if graphs else set()
     for name in overrides:
         if name in SUPPORTED or name in own:
             continue
+        if name in enums:
+            entries = " ".join(f"{k}=on" for k in enums[name].unity_keywords)
+            raise CustomLitError(f"--variant {name}: '{name}' is an enum keyword; choose one of its entries",
+                                 SourcePos("<command line>", 1, 1), entries)
         if name in urp:
             message = f"the preview does not emulate URP's keyword {name}"
         else:
