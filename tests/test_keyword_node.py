@@ -375,3 +375,28 @@ def test_unused_keyword_warning_knows_keyword_nodes():
     msgs = [w.message for w in cg.warnings]
     assert not any("'_DETAIL' has no effect" in m for m in msgs)
     assert any("'_TINT' has no effect" in m for m in msgs)
+
+
+def test_cse_merges_a_value_two_branches_compute_and_hoists_it():
+    """Two nodes computing the same expression, one in each branch, are one value: computed once,
+    before the #if (each variant computes it once either way)."""
+    text = HEAD + """\
+  a1: {type: Expression, expr: "sin(uv0.x * 7.0)"}
+  a2: {type: Expression, expr: "sin(uv0.x * 7.0)"}
+  b1: {type: Expression, expr: "cos(uv0.y * 5.0)"}
+  k: {type: Keyword, keyword: _DETAIL, On: "a1 * 2.0 + b1", Off: "a2 * 3.0"}
+inputs:
+  BaseColor: k
+"""
+    surface = _surface(_pass_text(urp_output(compile_graph(load_graph_text(text, "kw.yaml"))).shader, "ForwardLit"))
+    assert surface.count("sin(uv0.x * 7.0)") == 1
+    assert surface.index("sin(uv0.x * 7.0)") < surface.index("#if defined(_DETAIL)")
+    on = surface[surface.index("#if defined(_DETAIL)"):surface.index("#else")]
+    assert "cos(uv0.y * 5.0)" in on  # only On reads b1
+
+
+def test_vertex_only_keyword_read_by_the_surface_warns():
+    text = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
+        "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, Off: 0.0}\ninputs:\n  BaseColor: k\n"
+    cg = compile_graph(load_graph_text(text, "kw.yaml"))
+    assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (8, 31) for w in cg.warnings)

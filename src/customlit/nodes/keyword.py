@@ -86,6 +86,13 @@ def build_keyword(b: Builder, node: Node, outs: dict[str, str]) -> None:
         conds: list[A.PPCond | None] = [A.PPDefined(kw.entry_keyword(e)) for e in kw.entries[:-1]] + [None]
     else:
         conds = [A.PPDefined(kw.name), None]
+    if kw.stage == "vertex":
+        from customlit.errors import CustomLitWarning
+
+        b.warnings.append(CustomLitWarning(
+            f"keyword '{kw.name}' is declared for the vertex stage only, but Keyword node '{node.id}' is "
+            "evaluated in the fragment stage, where it is never defined", node.params["keyword"].pos,
+            f"use stage: fragment or all in the keywords: entry of {kw.name}"))
     v = b.new_value(node.id, None, ty, node.pos)
     v.select = list(zip(conds, exprs, strict=True))
     outs["Out"] = v.name

@@ -108,7 +108,8 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
     NodeSpec("Keyword", "Selects one input per material keyword value, compiled to #if blocks: On and Off "
              "for a boolean keyword, one input per entry (named as in its entries:) for an enum. Inputs are "
              "dynamic vectors. The keyword needs an entry under keywords:.",
-             params=(Param("keyword", "keyword"),), category="utility", builder="keyword"),
+             outputs=(Output("Out", "T", ""),), params=(Param("keyword", "keyword"),), category="utility",
+             builder="keyword"),
     # ---- Textures -------------------------------------------------------------------------
     # The unpack setting is 'texture_type', not Shader Graph's 'Type': a node's own 'type:' key
     # names its node type, so a parameter spelled 'type' could never be given.
