@@ -161,6 +161,22 @@ def test_check_pairwise_both_languages_every_profile(run_cli, profile):
     assert code == 0 and ", 0 failed" in out, out + err
 
 
+@pytest.mark.parametrize("profile", ("urp14", "urp17", "urp17.1"))
+def test_check_keywords_compiles_every_keyword_variant(run_cli, cg, profile):
+    """--variants keywords: the full product of the graph's keyword values in each pass (the URP
+    lines off): 6 in ForwardLit and Meta, 2 in DepthNormals, 1 in the others, both languages."""
+    from customlit.check import plan
+
+    units = plan(cg, "keywords")
+    per_pass = {spec.name: {u.keywords for u in units if u.pass_name == spec.name} for spec in PASSES}
+    assert per_pass["ForwardLit"] == per_pass["Meta"] == {frozenset(c) for c in itertools.product(
+        ("_DETAIL",), TINTS)} | {frozenset({t}) for t in TINTS}
+    assert per_pass["DepthNormals"] == {frozenset(), frozenset({"_DETAIL"})}
+    assert per_pass["ShadowCaster"] == per_pass["DepthOnly"] == {frozenset()}
+    code, out, err = run_cli("check", KEYWORD, "--variants", "keywords", "--profile", profile)
+    assert code == 0 and "32 variants compiled, 0 failed" in out, out + err
+
+
 def test_glsl_programs_compile_each_branch(cg):
     """The preview's GLSL for each keyword value defines exactly that keyword and keeps the code."""
     progs = {kw: glsl_programs(cg, {"ForwardLit": {"_DETAIL", kw}}, only="ForwardLit")["ForwardLit"]

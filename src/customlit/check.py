@@ -30,7 +30,7 @@ from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.targets.urp_profiles import get_profile
 from customlit.tools import tool
-from customlit.variants import is_valid, pass_keyword_lines, select
+from customlit.variants import graph_keyword_product, is_valid, pass_keyword_lines, select
 
 
 @dataclass(frozen=True)
@@ -155,7 +155,8 @@ def plan(cg: CompiledGraph, mode: str) -> list[Unit]:
     units = []
     for spec in PASSES:
         lines = pass_keyword_lines(cg, spec.name)
-        for kws in select(lines, mode):
+        variants = graph_keyword_product(cg, spec.name) if mode == "keywords" else select(lines, mode)
+        for kws in variants:
             if is_valid(kws):
                 for lang in ("glsl", "hlsl"):
                     units.append(Unit(lang, spec.name, kws))

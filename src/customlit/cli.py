@@ -213,7 +213,8 @@ def parser() -> argparse.ArgumentParser:
 
     c = sub.add_parser("check", help="compile variants with glslang (GLSL and HLSL) and the GL driver")
     c.add_argument("graphs", nargs="+", metavar="GRAPH")
-    c.add_argument("--variants", choices=("default", "each", "pairwise", "all"), default="pairwise")
+    c.add_argument("--variants", choices=("default", "each", "pairwise", "all", "keywords"),
+                   default="pairwise", help="keywords: every combination of the graph's own keyword values")
     c.add_argument("--profile", choices=PROFILES, default="urp17")
     c.add_argument("--language", choices=("both", "glsl", "hlsl"), default="both")
     c.add_argument("--werror", action="store_true", help="treat warnings as errors")

@@ -179,6 +179,16 @@ def full_product(lines: list[KeywordLine], limit: int = 4096) -> list[frozenset[
     return [_variant(list(c)) for c in product(*_choices(lines))]
 
 
+def graph_keyword_product(cg, pass_name: str) -> list[frozenset[str]]:
+    """``check --variants keywords``: every combination of the values of the graph's own keyword
+    lines in the pass (URP's lines off: the default variant), so each Keyword node branch and
+    each combination of branches compiles, at a cost of the graph lines' product alone. Pairwise
+    covers every pair too, but not three keywords' triples."""
+    from itertools import product
+
+    return [_variant(list(c)) for c in product(*_choices(material_lines(cg, pass_name)))]
+
+
 def select(lines: list[KeywordLine], mode: str) -> list[frozenset[str]]:
     if mode == "default":
         return default_variant(lines)
