@@ -416,3 +416,37 @@ def test_vertex_only_keyword_read_by_the_surface_warns():
         "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, Off: 0.0}\ninputs:\n  BaseColor: k\n"
     cg = compile_graph(load_graph_text(text, "kw.yaml"))
     assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (8, 31) for w in cg.warnings)
+
+
+NESTED = """\
+customlit: 1
+shader: Test/Nest
+lighting: {model: lit}
+properties:
+  _Tex: {type: texture2d, default: white}
+keywords:
+  _OUTER: {default: on}
+  _INNER: {entries: [A, B, C], default: B}
+nodes:
+  tex: {type: SampleTexture2D, texture: _Tex}
+  inner: {type: Keyword, keyword: _INNER, A: tex.rgb, B: "tex.rgb * 0.5", C: 0.25}
+  outer: {type: Keyword, keyword: _OUTER, On: inner, Off: [0.1, 0.2, 0.3]}
+inputs:
+  BaseColor: outer
+"""
+
+
+def test_nested_keyword_nodes_nest_their_blocks(write, run_cli):
+    """A Keyword node read only by another's branch is a block inside that branch; the texture its
+    entries A and B share is sampled once, inside _OUTER's On branch, never when _OUTER is off."""
+    g = write("nest.yaml", NESTED)
+    meta = _surface(_pass_text(urp_output(compile_graph(load_graph(str(g)))).shader, "Meta"))
+    lines = [ln.strip() for ln in meta.splitlines() if ln.strip()]
+    start = lines.index("#if defined(_OUTER)")
+    assert lines[start + 1].startswith("float4 tex = SAMPLE_TEXTURE2D(")
+    assert lines[start + 2:start + 4] == ["float3 inner;", "#if defined(_INNER_A)"]
+    assert lines.index("#elif defined(_INNER_B)") < lines.index("outer = inner;") < \
+        lines.index("outer = float3(0.10000000149011612, 0.20000000298023224, 0.30000001192092896);")
+    assert meta.count("SAMPLE_TEXTURE2D") == 1
+    code, out, err = run_cli("check", g, "--variants", "keywords", "--language", "glsl")
+    assert code == 0 and "15 variants compiled, 0 failed" in out, out + err
