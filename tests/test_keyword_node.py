@@ -161,10 +161,10 @@ def test_check_pairwise_both_languages_every_profile(run_cli, profile):
     assert code == 0 and ", 0 failed" in out, out + err
 
 
-@pytest.mark.parametrize("profile", ("urp14", "urp17", "urp17.1"))
-def test_check_keywords_compiles_every_keyword_variant(run_cli, cg, profile):
+def test_check_keywords_compiles_every_keyword_variant(run_cli, cg):
     """--variants keywords: the full product of the graph's keyword values in each pass (the URP
-    lines off): 6 in ForwardLit and Meta, 2 in DepthNormals, 1 in the others, both languages."""
+    lines off): 6 in ForwardLit and Meta, 2 in DepthNormals, 1 in the others, both languages.
+    (The pairwise test above compiles these combinations under every profile.)"""
     from customlit.check import plan
 
     units = plan(cg, "keywords")
@@ -173,7 +173,7 @@ def test_check_keywords_compiles_every_keyword_variant(run_cli, cg, profile):
         ("_DETAIL",), TINTS)} | {frozenset({t}) for t in TINTS}
     assert per_pass["DepthNormals"] == {frozenset(), frozenset({"_DETAIL"})}
     assert per_pass["ShadowCaster"] == per_pass["DepthOnly"] == {frozenset()}
-    code, out, err = run_cli("check", KEYWORD, "--variants", "keywords", "--profile", profile)
+    code, out, err = run_cli("check", KEYWORD, "--variants", "keywords")
     assert code == 0 and "32 variants compiled, 0 failed" in out, out + err
 
 
