@@ -154,9 +154,10 @@ def test_check_each_compiles_every_keyword_value(run_cli):
     assert re.search(r"(\d+) variants compiled, 0 failed", out)
 
 
-@pytest.mark.parametrize("profile", ("urp14", "urp17", "urp17.1"))
+@pytest.mark.parametrize("profile", ("urp14", "urp17.1"))
 def test_check_pairwise_both_languages_every_profile(run_cli, profile):
-    """The issue's bar for a new sample graph: pairwise in both languages and every URP profile."""
+    """The issue's bar for a new sample graph: pairwise in both languages and every URP profile
+    (urp17: test_check.py's pairwise run over every sample graph)."""
     code, out, err = run_cli("check", KEYWORD, "--variants", "pairwise", "--profile", profile)
     assert code == 0 and ", 0 failed" in out, out + err
 
