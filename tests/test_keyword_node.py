@@ -451,3 +451,14 @@ def test_nested_keyword_nodes_nest_their_blocks(write, run_cli):
     assert meta.count("SAMPLE_TEXTURE2D") == 1
     code, out, err = run_cli("check", g, "--variants", "keywords", "--language", "glsl")
     assert code == 0 and "15 variants compiled, 0 failed" in out, out + err
+
+
+def test_yaml_boolean_spellings_of_on_and_off_are_the_inputs():
+    """YAML 1.1 reads a bare On:/Off: key as a boolean, and a tool that round-trips the file
+    writes it back as true:/false:; both spellings name the inputs (given twice is an error)."""
+    text = HEAD + "  k: {type: Keyword, keyword: _DETAIL, true: 1.0, false: 0.0}\ninputs:\n  BaseColor: k\n"
+    cg = compile_graph(load_graph_text(text, "kw.yaml"))
+    assert "#if defined(_DETAIL)" in urp_output(cg).shader
+    err = _error(HEAD + "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, true: 0.5, Off: 0.0}\ninputs:\n"
+                 "  BaseColor: k\n")
+    assert "gives input 'On' twice ('On' and 'true')" in err.message and (err.pos.line, err.pos.col) == (8, 49)

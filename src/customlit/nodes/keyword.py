@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.schema import Keyword, Node
+from customlit.graph.yamlpos import YNode
 from customlit.lang import ast as A
 from customlit.lang.types import FLOAT, Ty
 
@@ -20,6 +21,14 @@ if TYPE_CHECKING:
     from customlit.ir.build import Builder
 
 BOOLEAN_INPUTS = ("On", "Off")
+# YAML 1.1 spellings of a boolean key: a tool that round-trips the file writes On: back as true:.
+_ON_KEYS = ("on", "true", "yes", "y")
+_OFF_KEYS = ("off", "false", "no", "n")
+
+
+def _boolean_port(key: str) -> str:
+    low = key.lower()
+    return "On" if low in _ON_KEYS else "Off" if low in _OFF_KEYS else key
 
 
 def _keyword(b: Builder, node: Node) -> Keyword:
@@ -58,29 +67,38 @@ def build_keyword(b: Builder, node: Node, outs: dict[str, str]) -> None:
     kw = _keyword(b, node)
     ports = kw.entries if kw.is_enum else BOOLEAN_INPUTS
     what = f"entries of {kw.name}" if kw.is_enum else "a boolean keyword's inputs"
-    for key in node.params:
-        if key != "keyword" and key not in ports:
-            pos = node.key_pos.get(key, node.pos)
+    given: dict[str, tuple[str, YNode]] = {}  # port -> (the key as written, its value)
+    for key, value in node.params.items():
+        if key == "keyword":
+            continue
+        port = key if kw.is_enum else _boolean_port(key)
+        pos = node.key_pos.get(key, node.pos)
+        if port not in ports:
             near = did_you_mean(key, ports)
             raise CustomLitError(f"Keyword node '{node.id}' has no input '{key}'", pos,
                                  f"{near}; {what}: {', '.join(ports)}" if near else f"{what}: {', '.join(ports)}")
+        if port in given:
+            raise CustomLitError(f"Keyword node '{node.id}' gives input '{port}' twice ('{given[port][0]}' and "
+                                 f"'{key}')", pos, "keep one of them")
+        given[port] = (key, value)
     raw: list[A.Expr] = []
     for port in ports:
-        if port not in node.params:
+        if port not in given:
             each = f"one per entry of {kw.name}" if kw.is_enum else "On and Off"
             raise CustomLitError(f"Keyword node '{node.id}' is missing input '{port}' ({each})", node.pos,
                                  f"add '{port}: <value or node.port>'")
-        edge = edge_from(node.params[port], f"input '{port}'")
+        value = given[port][1]
+        edge = edge_from(value, f"input '{port}'")
         e = b.resolve(b.parse_edge(edge))
         e.pos = e.pos or edge.pos
         if not (e.ty.is_scalar or e.ty.is_vector):
             raise CustomLitError(f"input '{port}' of Keyword node '{node.id}' is a {e.ty}; a Keyword node "
-                                 "selects between scalars or vectors", node.params[port].pos)
+                                 "selects between scalars or vectors", value.pos)
         raw.append(e)
     # Shader Graph's dynamic vector: the narrowest input sets the type; a wider one is truncated,
     # with the builder's warning, and a scalar splats.
     ty: Ty = _dynamic_type(raw, node) if raw else FLOAT
-    exprs = [b.coerce(e, ty, node.params[port].pos, f"input '{port}' of Keyword node '{node.id}'")
+    exprs = [b.coerce(e, ty, given[port][1].pos, f"input '{port}' of Keyword node '{node.id}'")
              for port, e in zip(ports, raw, strict=True)]
     if kw.is_enum:
         conds: list[A.PPCond | None] = [A.PPDefined(kw.entry_keyword(e)) for e in kw.entries[:-1]] + [None]
