@@ -18,7 +18,7 @@ from customlit.targets.compile import PASSES, compile_graph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.targets.urp_profiles import variant_count
-from customlit.variants import material_keywords_on, pass_keyword_lines, pass_variant, select
+from customlit.targets.variants import material_keywords_on, pass_keyword_lines, pass_variant, select
 
 KEYWORD = ROOT / "graphs" / "keyword.yaml"
 LIT = ROOT / "graphs" / "lit.yaml"
