@@ -313,6 +313,7 @@ def _error(text: str) -> CustomLitError:
     ("  k: {type: Keyword, keyword: _TINT_COOL, WARM: 1.0}", 8, 31, "one entry of the enum keyword '_TINT'",
      "keyword: _TINT"),
     ("  k: {type: Keyword, On: 1.0, Off: 0.0}", 8, 3, "missing 'keyword'", "keyword: _DETAIL"),
+    ("  k: {type: Keyword, keyword: 3, On: 1.0, Off: 0.0}", 8, 31, "keyword must be an identifier", "keyword"),
     ("  k: {type: Keyword, keyword: _TINT, WARM: 1.0, COOL: 0.5}", 8, 3, "missing input 'MONO'",
      "MONO: <value"),
     ("  k: {type: Keyword, keyword: _DETAIL, On: 1.0}", 8, 3, "missing input 'Off'", "Off:"),
