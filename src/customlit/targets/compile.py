@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, build_ir
 from customlit.ir.passes import optimize, surface_function
@@ -52,6 +53,9 @@ class PassSurface:
     builtins: list[str]
     uses_normal_ts: bool
     ir: SurfaceIR
+    # Graph keywords the pass's own code tests (Keyword nodes, CustomFunction #ifs): the ones
+    # it declares (variants.material_lines).
+    keywords: frozenset[str] = frozenset()
 
 
 @dataclass
@@ -156,6 +160,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
 
     check_graph_keywords(graph)
     material_toggles(graph)  # refuses a keyword whose switch's name is taken, before any work
+    material_enums(graph)
     builder, ir = build_ir(graph, profile)
     model = builder.model
     cg = CompiledGraph(graph, model, profile, builder, builder.library)
@@ -172,8 +177,15 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
         # Checked, so frozen: the targets, the probe and the benchmarks share these trees.
         cg.passes[spec.name] = PassSurface(spec, freeze(func), list(pir.functions), pir.builtins, normal_ts,
-                                           pir.freeze())
+                                           pir.freeze(), tested_keywords([func, *pir.functions]))
     return cg
+
+
+def tested_keywords(functions: list[A.FuncDef]) -> frozenset[str]:
+    """Every name an ``#if`` in these functions tests."""
+    from customlit.ir.lint import pp_symbols
+
+    return frozenset().union(*(pp_symbols(f.body) for f in functions if f.body is not None))
 
 
 def flips_back_faces(cg: CompiledGraph, spec: PassSpec) -> bool:
