@@ -192,6 +192,19 @@ def _image_side(text: str) -> int:
     return value
 
 
+def _seconds(text: str) -> float:
+    """A ``--time``: finite, non-negative seconds (URP's ``_Time.y`` counts up from 0)."""
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not math.isfinite(value) or value < 0.0:
+        raise argparse.ArgumentTypeError(f"{text} must be a finite number of seconds >= 0")
+    return value
+
+
 def cmd_lut(args) -> int:
     from customlit.lighting.skin_lut import lut_command
 
@@ -234,6 +247,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="FILE.png", help="the extension picks the format (png, jpg, ...)")
     p.add_argument("--size", nargs=2, type=_image_side, default=(512, 512), metavar=("W", "H"))
     p.add_argument("--variant", action="append", default=[], metavar="KW=on|off")
+    p.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
+                   help="the time graphs read (_Time.y); default: the scene's time, else 0")
     p.add_argument("--sheet", nargs="*", metavar="GRAPH", help="a contact sheet of these graphs (default: graphs/)")
     p.set_defaults(func=cmd_preview)
 
@@ -243,6 +258,8 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--out", required=True, metavar="FILE.png")
     w.add_argument("--size", nargs=2, type=_image_side, default=(512, 512), metavar=("W", "H"))
     w.add_argument("--variant", action="append", default=[], metavar="KW=on|off")
+    w.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
+                   help="the time graphs read (_Time.y); default: the scene's time, else 0")
     w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")
     w.add_argument("--renders", type=int, default=None, help=argparse.SUPPRESS)  # for tests: stop after N
     w.set_defaults(func=cmd_watch)

@@ -214,6 +214,7 @@ class Builder:
         # expression made building quadratic in the node count).
         self._parsed: dict[tuple, A.Expr] = {}
         self.warnings: list[CustomLitWarning] = []
+        self.vertex_ports: dict[str, A.Expr] = {}  # connected VertexOffset/VertexNormal (ir/stages.py)
         self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), "builtin", writable=False)
                                          for name, (t, _e, _d) in BUILTINS.items()}
 
@@ -632,8 +633,8 @@ class Builder:
         port_types: dict[str, Ty] = {}
         spec = self.model.spec
         for name in g.inputs:
-            if spec.port(name) is None:
-                names = [p.name for p in spec.ports]
+            if spec.port(name) is None and spec.vertex_port(name) is None:
+                names = [p.name for p in spec.ports + spec.vertex_ports]
                 raise CustomLitError(f"lighting model '{spec.name}' has no input '{name}'", g.input_pos[name],
                                      did_you_mean(name, names) or f"its inputs: {', '.join(names)}")
         for p in spec.ports:
@@ -642,12 +643,16 @@ class Builder:
                 ports[p.name] = self.edge(g.inputs[p.name], p.type, f"input '{p.name}'")
             else:
                 ports[p.name] = self.port_default(p, ports, port_types)
+        from customlit.ir.stages import vertex_port_exprs
+
+        self.vertex_ports = vertex_port_exprs(self, g)  # compiled by ir/stages.py
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
 
-        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}))
+        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
+        self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()}))
         return ir
 
 

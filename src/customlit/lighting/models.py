@@ -101,6 +101,16 @@ class ModelSpec:
     def port(self, name: str) -> PortSpec | None:
         return next((p for p in self.ports if p.name == name), None)
 
+    @property
+    def vertex_ports(self) -> tuple[PortSpec, ...]:
+        """The vertex-stage ports every model takes (:data:`VERTEX_PORTS`). They are not fields of
+        ``CustomLitSurface``: the vertex stage computes them (``ir/stages.py``), so a model never
+        declares them and a graph that leaves them unconnected compiles exactly as without them."""
+        return VERTEX_PORTS
+
+    def vertex_port(self, name: str) -> PortSpec | None:
+        return next((p for p in self.vertex_ports if p.name == name), None)
+
 
 COMMON_PORTS = (
     PortSpec("BaseColor", FLOAT3, "float3(0.5, 0.5, 0.5)", "albedo, linear RGB"),
@@ -111,6 +121,14 @@ SURFACE_PORTS = (
     PortSpec("NormalTS", FLOAT3, "float3(0.0, 0.0, 1.0)", "tangent-space normal"),
     PortSpec("Occlusion", FLOAT, "1.0", "ambient occlusion; also drives the micro shadow", (0.0, 1.0)),
     PortSpec("Emission", FLOAT3, "float3(0.0, 0.0, 0.0)", "emitted radiance, added after lighting"),
+)
+
+# Evaluated in the vertex stage of every pass (ir/stages.py), before the pass's own vertex work.
+# VertexNormal's default is the mesh normal itself: an unconnected port emits nothing.
+VERTEX_PORTS = (
+    PortSpec("VertexOffset", FLOAT3, "float3(0.0, 0.0, 0.0)",
+             "object-space offset added to the vertex position in every pass (shadows and depth follow it)"),
+    PortSpec("VertexNormal", FLOAT3, "normalOS", "object-space vertex normal; by default the mesh normal"),
 )
 
 MODELS: dict[str, ModelSpec] = {

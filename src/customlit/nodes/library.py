@@ -36,6 +36,8 @@ BUILTINS: dict[str, tuple[str, str, str]] = {
                   "object-space view direction"),
     "viewDirTS": ("float3", "normalize(mul(CL_TangentToWorld(IN), GetWorldSpaceNormalizeViewDir(IN.positionWS)))",
                   "tangent-space view direction"),
+    "screenPosition": ("float2", "GetNormalizedScreenSpaceUV(IN.positionCS)",
+                       "normalized screen position, (0, 0) bottom left to (1, 1) (fragment stage only)"),
     "vertexColor": ("float4", "IN.color", "vertex colour"),
     "time": ("float", "_Time.y", "seconds since start"),
 }

@@ -172,6 +172,7 @@ class Renderer:
         self.lightmap, self.shadowmask = self._lightmaps()
         self.white = self._texture1(UNITY_TEXTURE_DEFAULTS["white"])
         self._textures: dict[tuple, object] = {}
+        self.time = float(scene.time)  # seconds: _Time = (t/20, t, 2t, 3t), as URP sets it
 
     # ---- resources -------------------------------------------------------------------------
     def _texture1(self, rgba) -> object:
@@ -319,7 +320,8 @@ class Renderer:
         set_("_ScreenParams", (float(w), float(h), 1.0 + 1.0 / w, 1.0 + 1.0 / h))
         cam = self.scene.camera
         set_("_ProjectionParams", (1.0, float(cam.near), float(cam.far), 1.0 / float(cam.far)))
-        set_("_Time", (0.0, 0.0, 0.0, 0.0))
+        t = self.time
+        set_("_Time", (t / 20.0, t, 2.0 * t, 3.0 * t))
         set_("unity_LightmapST", (1.0, 1.0, 0.0, 0.0))
         set_("unity_DynamicLightmapST", (1.0, 1.0, 0.0, 0.0))
         set_("_MeshRenderingLayer", 1)
@@ -572,14 +574,15 @@ class Renderer:
         """Per pixel: a runtime quantity (``main_shadow``, ``additional_attenuation`` (distance
         attenuation, shadow, N.L of additional light ``index``), ``sh``, ``baked_gi``,
         ``shadowmask``, ``normal``, ``tangent``) and the world position, both (h, w, 4) float32, row 0 on top."""
-        from customlit.targets.glsl import print_stage
+        from customlit.targets.glsl import print_stage, vertex_context
         from customlit.targets.templates import environment
 
         ctx = self.ctx
         main_sm = self.main_shadow(cg, keywords)
         atlas = self.additional_shadows(cg, keywords)
         env = environment()
-        ctxvars = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": False, "has_emission": True}
+        ctxvars = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": False, "has_emission": True,
+                   **vertex_context(cg)}
         vbody = env.get_template("glsl/forward.vert.j2").render(**ctxvars)
         fbody = env.get_template("glsl/debug.frag.j2").render(channel=channel, index=index, **ctxvars)
         defines = sorted(keywords)
@@ -797,6 +800,12 @@ def render_graph(graph_path: str, scene_path: str, size=(512, 512), overrides=No
     return r.render(cg, scene_keywords(scene, overrides), overrides)
 
 
+def _set_time(renderer: Renderer, args) -> None:
+    """``--time SECONDS`` replaces the scene's ``time:``."""
+    if getattr(args, "time", None) is not None:
+        renderer.time = float(args.time)
+
+
 def preview_command(args) -> int:
     import glob
     import time
@@ -815,6 +824,7 @@ def preview_command(args) -> int:
         compiled = [compile_graph(load_graph(g), "urp17") for g in graphs]
         check_variant_names(overrides, compiled)
         renderer = Renderer(scene, tuple(args.size))
+        _set_time(renderer, args)
         images, labels = [], []
         for g, cg in zip(graphs, compiled, strict=True):
             frame = renderer.render(cg, scene_keywords(scene, overrides), overrides)
@@ -828,6 +838,7 @@ def preview_command(args) -> int:
     cg = compile_graph(load_graph(args.graph), "urp17")
     check_variant_names(overrides, [cg])
     renderer = Renderer(scene, tuple(args.size))
+    _set_time(renderer, args)
     frame = renderer.render(cg, scene_keywords(scene, overrides), overrides)
     to_png(frame.hdr, args.out, tonemap=scene.tonemap, exposure=scene.exposure)
     kws = " ".join(sorted(frame.keywords)) or "no keywords"
@@ -858,6 +869,7 @@ def watch_command(args) -> int:
                 try:
                     if renderer is None or now[1] != scene_stamp:
                         renderer = Renderer(load_scene(args.scene), tuple(args.size))
+                        _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")
                     check_variant_names(overrides, [cg])

@@ -305,6 +305,9 @@ class Scene:
     tonemap: str = "aces"
     exposure: float = 1.0
     background: _VEC3 | str = "environment"
+    #: Seconds since start, as URP's ``_Time.y``: what a graph's ``time`` reads in the preview
+    #: (wind, scrolling); ``customlit preview --time`` overrides it.
+    time: float = 0.0
 
     @property
     def name(self) -> str:
@@ -578,7 +581,7 @@ def _unit(v: tuple[float, ...]) -> _VEC3:
 # --------------------------------------------------------------------------------------------------
 
 _TOP_KEYS = ("customlit_scene", "mesh", "ground", "camera", "lights", "ambient", "environment", "lightmap",
-             "fog", "tonemap", "exposure", "background")
+             "fog", "tonemap", "exposure", "background", "time")
 _OBJECT_KEYS = ("type", "name", "translate", "rotate", "scale")
 
 
@@ -938,8 +941,9 @@ def scene_from_yaml(root: YNode, path: str) -> Scene:
     exposure = r.number("exposure", 1.0, lo=0.0, lo_open=True)
     bnode = r.get("background")
     background = _background(bnode) if bnode is not None else "environment"
+    time = r.number("time", 0.0, lo=0.0, unit=" seconds")
     return Scene(path, objects, ground, camera, lights, ambient, environment, lightmap, fog, tonemap,
-                 exposure, background)
+                 exposure, background, time)
 
 
 def bundled_scenes(folder: str | Path | None = None) -> list[Path]:

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, ResolvedModel, build_ir
 from customlit.ir.passes import optimize, surface_function
+from customlit.ir.stages import VertexStage, compile_vertex_stage
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
@@ -62,6 +63,7 @@ class CompiledGraph:
     library: dict[str, A.Module]  # specialised and checked, in dependency order
     passes: dict[str, PassSurface] = field(default_factory=dict)
     features: list[str] = field(default_factory=list)  # feature keywords the graph declares
+    vertex: VertexStage | None = None  # VertexOffset/VertexNormal, when the graph connects one
 
     @property
     def warnings(self):
@@ -106,8 +108,11 @@ class CompiledGraph:
         from customlit.ir.values import walk
 
         names: set[str] = set()
-        for ps in self.passes.values():
-            for f in [ps.function, *ps.custom_functions]:
+        stages = [[ps.function, *ps.custom_functions] for ps in self.passes.values()]
+        if self.vertex is not None:
+            stages.append([self.vertex.function, *self.vertex.custom_functions])
+        for functions in stages:
+            for f in functions:
                 for e in _stmt_exprs(f.body):
                     names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
         return names
@@ -167,7 +172,17 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         Checker(builder.program).check_function(func)
         normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
         cg.passes[spec.name] = PassSurface(spec, func, copy.deepcopy(pir.functions), pir.builtins, normal_ts, pir)
+    cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
     return cg
+
+
+def vertex_functions(cg: CompiledGraph, pass_name: str) -> list[A.FuncDef]:
+    """The vertex stage's CustomFunctions the pass's surface does not define already, then
+    ``CL_VertexSurface``; nothing for a graph without vertex ports."""
+    if cg.vertex is None:
+        return []
+    have = {f.name for f in cg.passes[pass_name].custom_functions}
+    return [f for f in cg.vertex.custom_functions if f.name not in have] + [cg.vertex.function]
 
 
 def flips_back_faces(cg: CompiledGraph, spec: PassSpec) -> bool:

@@ -13,7 +13,7 @@ from customlit.emit.printer import Printer
 from customlit.ir.specialize import prune_items, reachable_functions
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
-from customlit.targets.compile import PASSES, CompiledGraph, flips_back_faces
+from customlit.targets.compile import PASSES, CompiledGraph, flips_back_faces, vertex_functions
 from customlit.targets.templates import environment, template_text
 
 _IDENT = re.compile(r"\b([A-Za-z_][A-Za-z0-9_]*)\s*\(")
@@ -49,7 +49,7 @@ def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str
 
 def _library_text(cg: CompiledGraph, pass_name: str, body: str) -> str:
     ps = cg.passes[pass_name]
-    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function])
+    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, pass_name)])
     modules = _library_modules(cg) + [surface_mod]
     roots = set(_IDENT.findall(body))
     keep = reachable_functions(modules, roots)
@@ -74,6 +74,12 @@ def _ty(name: str):
     return parse_type_name(name)
 
 
+def vertex_context(cg: CompiledGraph) -> dict[str, object]:
+    """The vertex-stage template variables (``templates/glsl/_vertex_common.j2``): whether the
+    graph has one and the attributes ``CL_VertexSurface`` takes after position, normal, tangent."""
+    return {"vertex_stage": cg.vertex is not None, "vertex_args": cg.vertex.glsl_args() if cg.vertex else []}
+
+
 @deep_recursion
 def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None,
                   only: str | None = None) -> dict[str, GLSLProgram]:
@@ -90,7 +96,8 @@ def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None
         if spec.name == "ForwardLit" and cg.graph.surface.blend == "premultiply":
             defines.append("CL_ALPHA_PREMULTIPLY")  # as the URP pass: colour x alpha for Blend One OneMinusSrcAlpha
         ctx = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": ps.uses_normal_ts,
-               "has_emission": cg.spec.port("Emission") is not None, "two_sided": flips_back_faces(cg, spec)}
+               "has_emission": cg.spec.port("Emission") is not None, "two_sided": flips_back_faces(cg, spec),
+               **vertex_context(cg)}
         vbody = env.get_template(f"glsl/{spec.template}.vert.j2").render(**ctx)
         fbody = env.get_template(f"glsl/{spec.template}.frag.j2").render(**ctx)
         src = os.path.basename(cg.graph.path)

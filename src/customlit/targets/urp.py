@@ -21,6 +21,7 @@ from customlit.targets.compile import (
     PassSpec,
     builtin_fields,
     flips_back_faces,
+    vertex_functions,
 )
 from customlit.targets.templates import environment
 from customlit.targets.unity_meta import normal_unpacked_textures
@@ -168,6 +169,9 @@ def _surface_text(cg: CompiledGraph, pass_name: str) -> str:
         lines.extend(p.item(f))
         lines.append("")
     lines.extend(p.item(ps.function))
+    for f in vertex_functions(cg, pass_name):  # the vertex stage (ir/stages.py), when connected
+        lines.append("")
+        lines.extend(p.item(f))
     return "\n".join(lines)
 
 
@@ -192,6 +196,7 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
     body = env.get_template(f"urp/{spec.template}.j2").render(
         fields=fields, uv_fields=uv_fields, alpha_clip=cg.graph.surface.alpha_clip, normal_ts=ps.uses_normal_ts,
         two_sided=flips_back_faces(cg, spec),
+        vertex_stage=cg.vertex is not None, vertex_args=cg.vertex.urp_args() if cg.vertex else [],
         output_sh=_output_sh(cg), probe_occlusion=cg.profile != "urp14", has_emission=cg.spec.port("Emission")
         is not None,
         meta_position="UnityMetaVertexPosition(input.positionOS.xyz, input.texcoord1.xy, input.texcoord2.xy)")

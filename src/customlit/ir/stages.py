@@ -1,0 +1,256 @@
+"""The vertex stage: the master ports ``VertexOffset`` and ``VertexNormal``, computed per vertex.
+
+Every pass (ForwardLit, ShadowCaster, DepthOnly, DepthNormals, Meta) calls one generated
+function, ``CL_VertexSurface``, before its own vertex work, so shadows, depth and normals follow
+the moved surface. The function is pruned to the values the connected vertex ports reach; a value
+the fragment stage also reads is computed in each stage (nothing is passed between them).
+
+The builtins keep their meaning: the function fills a ``CustomLitFragment`` from the vertex
+attributes (world position, normal and tangent from the object-space attributes, UVs, vertex
+colour) and evaluates the builtins' own expressions over it, so ``positionWS`` or
+``viewDirWS`` mean in the vertex stage what they mean per pixel, before the offset.
+
+What only the fragment stage can compute (screen position, derivatives, discarding, textures
+sampled with an implicit mip level) is refused with the position of the value that reads it and
+the port it feeds. A graph that connects no vertex port gets no vertex stage at all: its output
+is byte-identical to a compiler without this module.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from customlit.errors import CustomLitError, SourcePos
+from customlit.ir.passes import optimize
+from customlit.ir.values import SurfaceIR, Value, walk
+from customlit.lang import ast as A
+from customlit.lang.checker import Checker, Program
+from customlit.lang.parser import parse_body
+from customlit.lang.types import Ty, parse_type_name
+from customlit.nodes.library import BUILTINS
+
+VERTEX_FUNCTION = "CL_VertexSurface"
+
+#: Intrinsics the vertex stage has no meaning for, with what to say about each.
+FRAGMENT_ONLY_CALLS: dict[str, tuple[str, str]] = {
+    "ddx": ("a screen-space derivative (ddx)", "derivatives exist only between neighbouring pixels"),
+    "ddy": ("a screen-space derivative (ddy)", "derivatives exist only between neighbouring pixels"),
+    "fwidth": ("a screen-space derivative (fwidth)", "derivatives exist only between neighbouring pixels"),
+    "clip": ("clip()", "a vertex cannot be discarded; clip with the Alpha and AlphaClip ports"),
+    "SAMPLE_TEXTURE2D": ("a texture sample without an explicit mip level",
+                         "give the SampleTexture2D node 'lod: 0' (SAMPLE_TEXTURE2D_LOD)"),
+    "SAMPLE_TEXTURE2D_SHADOW": ("a shadow-map comparison sample", "sample the shadow map in the fragment stage"),
+}
+#: Builtins whose value exists only per pixel (they read the fragment's SV_Position).
+FRAGMENT_ONLY_BUILTINS: dict[str, tuple[str, str]] = {
+    "screenPosition": ("the screen position", "the vertex stage has no pixel yet; compute it from positionWS "
+                       "and the view-projection matrix if you need it there"),
+}
+
+# The CustomLitFragment fields the vertex stage fills from the attributes (the rest are zero).
+# ``cl*`` are the parameters of CL_VertexSurface; the pass glue passes its attributes.
+_FIELD_FORMS = {
+    "positionWS": "TransformObjectToWorld(clPositionOS)",
+    "normalWS": "TransformObjectToWorldNormal(clNormalOS)",
+    "tangentWS": "float4(TransformObjectToWorldDir(clTangentOS.xyz), clTangentOS.w * GetOddNegativeScale())",
+    "uv0": "clUV0", "uv1": "clUV1", "uv2": "clUV2", "uv3": "clUV3", "color": "clColor",
+}
+# Optional attribute parameters, in signature order: (field, parameter, URP Attributes member, GLSL attribute).
+ATTRIBUTE_ARGS = (("uv0", "clUV0", "texcoord0", "texcoord0"), ("uv1", "clUV1", "texcoord1", "texcoord1"),
+                  ("uv2", "clUV2", "texcoord2", "texcoord2"), ("uv3", "clUV3", "texcoord3", "texcoord3"),
+                  ("color", "clColor", "color", "color"))
+
+
+@dataclass
+class VertexStage:
+    """What the pass glue needs: the checked function, the CustomFunctions it calls, and which
+    optional attributes (``uv0``..``uv3``, ``color``) it takes after position, normal and tangent."""
+
+    ports: list[str]  # connected vertex ports, in VERTEX_PORTS order
+    function: A.FuncDef
+    custom_functions: list[A.FuncDef]
+    builtins: list[str]
+    fields: list[str]  # optional attributes the function takes, in ATTRIBUTE_ARGS order
+    ir: SurfaceIR
+
+    def urp_args(self) -> list[str]:
+        """``Attributes`` members passed after ``positionOS.xyz, normalOS, tangentOS``."""
+        return [urp for f, _p, urp, _g in ATTRIBUTE_ARGS if f in self.fields]
+
+    def glsl_args(self) -> list[str]:
+        return [glsl for f, _p, _u, glsl in ATTRIBUTE_ARGS if f in self.fields]
+
+
+def vertex_port_exprs(builder, graph) -> dict[str, A.Expr]:
+    """The typed expressions of the vertex ports the graph connects (after its nodes are built)."""
+    out: dict[str, A.Expr] = {}
+    for p in builder.model.spec.vertex_ports:
+        if p.name in graph.inputs:
+            out[p.name] = builder.edge(graph.inputs[p.name], p.type, f"input '{p.name}'")
+    return out
+
+
+# ---- Fragment-only values -----------------------------------------------------------------
+
+
+def check_vertex_values(ir: SurfaceIR, ports: dict[str, A.Expr], program: Program) -> None:
+    """Refuse a vertex port that reaches a fragment-only value, at the position of the expression
+    that reads it, naming the value (node) and the port, in graph evaluation order."""
+    functions = {f.name: f for f in ir.functions}
+    bodies: dict[str, tuple[str, str, SourcePos | None] | None] = {}
+    for port, expr in ports.items():
+        chain: dict[str, str | None] = {}
+        todo: list[tuple[str, str | None]] = []
+        found = _fragment_only(expr, functions, program, bodies)
+        if found is not None:
+            _raise(port, None, [], found, expr.pos)
+        for name in sorted(_refs(expr)):
+            todo.append((name, None))
+        while todo:
+            name, parent = todo.pop(0)
+            if name in chain or name not in ir.values:
+                continue
+            chain[name] = parent
+            v = ir.values[name]
+            trees = [t for t in (v.expr, v.call) if t is not None]
+            for t in trees:
+                found = _fragment_only(t, functions, program, bodies)
+                if found is not None:
+                    _raise(port, v, _path(chain, name), found, v.pos)
+            nexts = set()
+            for t in trees:
+                nexts |= _refs(t)
+            if v.owner is not None:
+                nexts.add(v.owner)
+            todo.extend((n, name) for n in sorted(nexts))
+
+
+def _refs(e: A.Expr) -> set[str]:
+    return {n.name for n in walk(e) if isinstance(n, A.Var) and n.kind == "value"}
+
+
+def _path(chain: dict[str, str | None], name: str) -> list[str]:
+    out = [name]
+    while chain.get(out[-1]) is not None:
+        out.append(chain[out[-1]])  # type: ignore[arg-type]
+    return out[::-1]
+
+
+def _raise(port: str, value: Value | None, path: list[str], found: tuple[str, str, SourcePos | None],
+           fallback: SourcePos | None) -> None:
+    what, hint, pos = found
+    via = f" through {' -> '.join(repr(p) for p in path)}" if path else ""
+    subject = f"value '{value.name}'" if value is not None else f"input '{port}'"
+    raise CustomLitError(f"{subject} reads {what}, which only the fragment stage has, and it feeds the vertex "
+                         f"port '{port}'{via}", pos or fallback, hint)
+
+
+def _fragment_only(e: A.Expr, functions: dict[str, A.FuncDef], program: Program,
+                   memo: dict) -> tuple[str, str, SourcePos | None] | None:
+    """(what, hint, position) of the first fragment-only thing ``e`` computes, also inside the
+    CustomFunction and library functions it calls."""
+    for n in walk(e):
+        if isinstance(n, A.Var) and n.kind == "builtin" and n.name in FRAGMENT_ONLY_BUILTINS:
+            what, hint = FRAGMENT_ONLY_BUILTINS[n.name]
+            return f"{what} ('{n.name}')", hint, n.pos
+        if isinstance(n, A.Call):
+            if n.name in FRAGMENT_ONLY_CALLS:
+                what, hint = FRAGMENT_ONLY_CALLS[n.name]
+                return what, hint, n.pos
+            if n.target == "function":
+                inner = _function_fragment_only(n.name, functions, program, memo)
+                if inner is not None:
+                    what, hint, pos = inner
+                    # Inside a CustomFunction body the inner position is in the graph; inside a
+                    # library function it is not, so point at the call.
+                    return f"{what} in '{n.name}'", hint, pos if n.name in functions else n.pos
+    return None
+
+
+def _function_fragment_only(name: str, functions: dict[str, A.FuncDef], program: Program, memo: dict):
+    if name in memo:
+        return memo[name]
+    memo[name] = None  # recursion is not in the subset; this also guards against it
+    defs = [functions[name]] if name in functions else program.functions.get(name, [])
+    for f in defs:
+        if f.body is None:
+            continue
+        for e in _body_exprs(f.body):
+            found = _fragment_only(e, functions, program, memo)
+            if found is not None:
+                memo[name] = found
+                return found
+    return None
+
+
+def _body_exprs(s: A.Stmt) -> Iterator[A.Expr]:
+    from customlit.ir.specialize import _stmt_exprs
+
+    yield from _stmt_exprs(s)
+
+
+# ---- Lowering -----------------------------------------------------------------------------
+
+
+def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr]) -> VertexStage | None:
+    """The vertex stage for the connected vertex ports, or None when the graph connects none."""
+    if not ports:
+        return None
+    spec = builder.model.spec
+    order = [p.name for p in spec.vertex_ports if p.name in ports]
+    vir = SurfaceIR(ir.values, {p: ports[p] for p in order}, {p.name: p.type for p in spec.vertex_ports},
+                    ir.builtins, ir.functions, ir.samplers)
+    check_vertex_values(vir, vir.ports, builder.program)
+    opt = optimize(vir, order)
+    fields = _fields_read(opt.builtins)
+    func = _vertex_function(opt, order, fields, builder.program)
+    Checker(builder.program).check_function(func)
+    return VertexStage(order, func, copy.deepcopy(opt.functions), opt.builtins, fields, opt)
+
+
+def _fields_read(builtins: list[str]) -> list[str]:
+    """Optional attributes the builtins in use read (through ``IN.uv0`` ... ``IN.color``)."""
+    texts = [BUILTINS[b][1] for b in builtins]
+    return [f for f, _p, _u, _g in ATTRIBUTE_ARGS if any(f"IN.{f}" in t for t in texts)]
+
+
+def _zero(ty: Ty) -> str:
+    if ty.is_scalar:
+        return "0.0"
+    return f"{ty}({', '.join(['0.0'] * ty.rows)})"
+
+
+def _vertex_function(ir: SurfaceIR, order: list[str], fields: list[str], program: Program) -> A.FuncDef:
+    """``void CL_VertexSurface(inout float3 clPositionOS, inout float3 clNormalOS, float4
+    clTangentOS, [float4 clUV0 ... clColor])``: the fragment input's vertex-stage form, the
+    builtins and values the ports reach, then the ports applied to position and normal."""
+    no_pos = lambda line, col: None  # noqa: E731 - generated text has no YAML position
+    struct = program.structs["CustomLitFragment"]
+    given = {"positionWS", "normalWS", "tangentWS", *fields}
+    text = ["CustomLitFragment IN;"]
+    for fld in struct.fields:
+        form = _FIELD_FORMS[fld.name] if fld.name in given else _zero(fld.type_)
+        text.append(f"IN.{fld.name} = {form};")
+    stmts: list[A.Stmt] = parse_body("\n".join(text), no_pos)
+    from customlit.lang.parser import parse_expression
+
+    for b in ir.builtins:
+        ty_name, btext, _doc = BUILTINS[b]
+        stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [parse_expression(btext, no_pos)]))
+    for v in ir.values.values():
+        if v.call is not None:
+            stmts.append(A.ExprStmt(v.pos, v.call))
+        else:
+            stmts.append(A.Decl(v.pos, v.ty, [v.name], [v.expr]))
+    position, normal = A.Var(None, "clPositionOS"), A.Var(None, "clNormalOS")
+    if "VertexOffset" in order:
+        stmts.append(A.Assign(None, position, "+=", ir.ports["VertexOffset"]))
+    if "VertexNormal" in order:
+        stmts.append(A.Assign(None, normal, "=", ir.ports["VertexNormal"]))
+    float3, float4 = Ty("float", 3), Ty("float", 4)
+    params = [A.Param("inout", float3, "clPositionOS"), A.Param("inout", float3, "clNormalOS"),
+              A.Param("in", float4, "clTangentOS")]
+    params += [A.Param("in", float4, p) for f, p, _u, _g in ATTRIBUTE_ARGS if f in fields]
+    return A.FuncDef(None, Ty("void"), VERTEX_FUNCTION, params, A.Block(None, stmts))
