@@ -40,7 +40,7 @@ FRAGMENT_ONLY_CALLS: dict[str, tuple[str, str]] = {
     "fwidth": ("a screen-space derivative (fwidth)", "derivatives exist only between neighbouring pixels"),
     "clip": ("clip()", "a vertex cannot be discarded; clip with the Alpha and AlphaClip ports"),
     "SAMPLE_TEXTURE2D": ("a texture sample without an explicit mip level",
-                         "give the SampleTexture2D node 'lod: 0' (SAMPLE_TEXTURE2D_LOD)"),
+                         "give the SampleTexture2D node 'lod: 0', which samples with SAMPLE_TEXTURE2D_LOD"),
     "SAMPLE_TEXTURE2D_SHADOW": ("a shadow-map comparison sample", "sample the shadow map in the fragment stage"),
 }
 #: Builtins whose value exists only per pixel (they read the fragment's SV_Position).
@@ -204,10 +204,27 @@ def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr]) -> Ve
                     ir.builtins, ir.functions, ir.samplers)
     check_vertex_values(vir, vir.ports, builder.program)
     opt = optimize(vir, order)
+    # A port that folds to its default changes nothing: no vertex stage for it (a graph that
+    # writes VertexOffset: [0, 0, 0] compiles exactly as one that leaves it out).
+    kept = [p for p in order if not _is_default(p, opt.ports[p])]
+    if not kept:
+        return None
+    if kept != order:
+        order = kept
+        opt = optimize(vir, order)
     fields = _fields_read(opt.builtins)
     func = _vertex_function(opt, order, fields, builder.program)
     Checker(builder.program).check_function(func)
     return VertexStage(order, func, copy.deepcopy(opt.functions), opt.builtins, fields, opt)
+
+
+def _is_default(port: str, e: A.Expr) -> bool:
+    from customlit.ir.passes import const_value
+
+    if port == "VertexNormal":
+        return isinstance(e, A.Var) and e.kind == "builtin" and e.name == "normalOS"
+    v = const_value(e)
+    return v is not None and not any(float(x) for x in v)
 
 
 def _fields_read(builtins: list[str]) -> list[str]:

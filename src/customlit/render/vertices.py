@@ -1,0 +1,67 @@
+"""What a pass's vertex program makes of each vertex, read back with transform feedback.
+
+A preview image shows a vertex offset only through rasterisation; here the GPU's own
+per-vertex world position and normal come back as arrays, one row per mesh vertex, so a test
+can hold the vertex stage (``VertexOffset`` / ``VertexNormal``, ir/stages.py) to a formula
+evaluated in numpy at the same vertices, for any pass.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from customlit.render.meshes import Mesh
+from customlit.render.preview import ATTRIBUTES, Renderer
+from customlit.targets.compile import CompiledGraph
+from customlit.targets.glsl import glsl_programs
+
+#: The varyings every pass's vertex program writes (templates/glsl/_varyings.j2).
+CAPTURED = ("vPositionWS", "vNormalWS")
+
+
+@dataclass(frozen=True)
+class VertexOutput:
+    """Per mesh vertex, in mesh order: the world position and (unnormalised) world normal the
+    vertex program passes to the rasteriser."""
+
+    positions: np.ndarray  # (n, 3) float32
+    normals: np.ndarray  # (n, 3) float32
+
+
+def vertex_outputs(renderer: Renderer, cg: CompiledGraph, mesh: Mesh, pass_name: str = "ForwardLit",
+                   keywords: frozenset[str] = frozenset()) -> VertexOutput:
+    """Run ``pass_name``'s vertex program for ``keywords`` over ``mesh`` with the renderer's
+    frame, material defaults and ``time``, capturing :data:`CAPTURED` per vertex."""
+    ctx = renderer.ctx
+    src = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name)[pass_name]
+    prog = ctx.program(vertex_shader=src.vertex, varyings=list(CAPTURED))
+    cam = renderer.scene.camera
+    w, h = renderer.size
+    renderer.frame_uniforms(prog, cam.view_matrix(), cam.projection_matrix(w / h),
+                            np.asarray(cam.position, dtype=np.float64))
+    renderer.material_uniforms(prog, cg, 0)
+    if "_ShadowBias" in prog:  # the caster's bias moves gl_Position only; vPositionWS is unbiased
+        prog["_ShadowBias"].value = (0.0, 0.0, 0.0, 0.0)
+    vbo = ctx.buffer(np.ascontiguousarray(mesh.interleaved(), dtype="f4").tobytes())
+    fmt, names = [], []
+    for name, f in ATTRIBUTES:
+        if name in prog:
+            fmt.append(f)
+            names.append(name)
+        else:
+            fmt.append(f"{int(f[0]) * 4}x")
+    vao = ctx.vertex_array(prog, [(vbo, " ".join(fmt), *names)])
+    n = mesh.vertex_count
+    out = ctx.buffer(reserve=n * 6 * 4)
+    # The headless context has no default framebuffer, and a draw (even with the rasteriser
+    # discarding everything, as transform feedback does) needs a complete one bound.
+    target = ctx.renderbuffer((1, 1))
+    fbo = ctx.framebuffer(color_attachments=[target])
+    fbo.use()
+    vao.transform(out, mode=ctx.POINTS, vertices=n)
+    data = np.frombuffer(out.read(), dtype=np.float32).reshape(n, 6).copy()
+    for obj in (out, vao, vbo, prog, fbo, target):
+        obj.release()
+    return VertexOutput(data[:, :3], data[:, 3:])
