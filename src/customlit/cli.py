@@ -143,6 +143,8 @@ def cmd_schema(args) -> int:
         print(f"  {m.name}: {m.doc}")
         for p in m.ports:
             print(f"    {p.name}: {p.type} = {p.default}  ({p.doc})")
+        for p in m.vertex_ports:
+            print(f"    {p.name}: {p.type} = {p.default}  (vertex stage: {p.doc})")
         for o in m.options:
             default = "+".join(o.default) if isinstance(o.default, tuple) else o.default
             print(f"    option {o.name}: {' | '.join(o.values)} (default {default}) {o.doc}")
