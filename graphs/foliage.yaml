@@ -5,7 +5,9 @@
 # height is uv0.y (0 at the root, 1 at the tip): the root stays put, the tip sways most. The
 # phase varies with the world position so neighbouring cards do not move in lock step.
 # VertexNormal bends the card's normal towards +Y (_NormalUp), the usual trick that lights a
-# clump of grass like one soft surface instead of a set of flat cards.
+# clump of grass like one soft surface instead of a set of flat cards. Only a little (0.2): the
+# ShadowCaster's normal bias follows the vertex normal too (as in URP), and a card whose normal
+# no longer faces away from its own surface shadows itself in stripes.
 customlit: 1
 shader: CustomLit/Foliage
 lighting: {model: lit}
@@ -18,7 +20,7 @@ properties:
   _WindAmplitude: {order: 4, type: range, range: [0, 1], default: 0.25, label: "Sway Amplitude (m)"}
   _WindFrequency: {order: 5, type: range, range: [0, 10], default: 1.7, label: "Sway Frequency (rad/s)"}
   _WindPhase:     {order: 6, type: range, range: [0, 10], default: 1.3, label: "Phase per Metre"}
-  _NormalUp:      {order: 7, type: range, range: [0, 1], default: 0.5, label: "Normal towards Up"}
+  _NormalUp:      {order: 7, type: range, range: [0, 1], default: 0.2, label: "Normal towards Up"}
   _Cutoff:        {order: 8, type: range, range: [0, 1], default: 0.5, label: "Alpha Cutoff"}
 nodes:
   # Vertex stage: what VertexOffset and VertexNormal read.

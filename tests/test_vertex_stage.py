@@ -33,7 +33,7 @@ LIGHT = np.array([0.2, -0.7, -0.7]) / np.linalg.norm([0.2, -0.7, -0.7])
 
 # The foliage graph's defaults (graphs/foliage.yaml), for the numpy side.
 WIND = np.array([1.0, 0.0, 0.3]) / np.linalg.norm([1.0, 0.0, 0.3])
-AMPLITUDE, FREQUENCY, PHASE, NORMAL_UP = 0.25, 1.7, 1.3, 0.5
+AMPLITUDE, FREQUENCY, PHASE, NORMAL_UP = 0.25, 1.7, 1.3, 0.2
 
 
 def _sway(positions: np.ndarray, uv0: np.ndarray, t: float) -> np.ndarray:
