@@ -344,3 +344,32 @@ def test_scene_time_and_the_time_option(run_cli, write, tmp_path):
         assert code == 0, err
         images.append(out.read_bytes())
     assert images[0] != images[1]
+
+
+def test_screen_position_is_the_pixel_position_in_the_fragment_stage(write):
+    from customlit.graph.loader import load_graph
+    from customlit.render.preview import Renderer, scene_keywords
+    from customlit.render.scene import load_scene
+    from customlit.targets.compile import compile_graph
+
+    graph = write("screen.yaml", "customlit: 1\nshader: CustomLit/Screen\nlighting: {model: unlit}\n"
+                                 "inputs:\n  BaseColor: \"float3(screenPosition, 0.0)\"\n")
+    scene = load_scene(write("screen_scene.yaml", "customlit_scene: 1\nmesh: {type: plane, size: 20}\n"
+                                                  "camera: {position: [0, 3, 0], target: [0, 0, 0], up: [0, 0, -1]}\n"
+                                                  "background: [0, 0, 0]\n"))
+    frame = Renderer(scene, (40, 30)).render(compile_graph(load_graph(str(graph))), scene_keywords(scene))
+    rgb = frame.hdr[::-1]  # row 0 at the bottom, as screen positions count
+    x, y = np.meshgrid((np.arange(40) + 0.5) / 40, (np.arange(30) + 0.5) / 30)
+    assert np.abs(rgb[..., 0] - x).max() < 1e-5
+    assert np.abs(rgb[..., 1] - y).max() < 1e-5
+
+
+HLSL_MODELS = ("lit", "hair", "cloth", "skin", "unlit")
+
+
+def test_the_vertex_stage_compiles_as_hlsl_against_urp_for_every_model(run_cli, write):
+    paths = [write(f"h_{m}.yaml", VERTEX_GRAPH.format(model=m)) for m in HLSL_MODELS]
+    code, out, err = run_cli("check", *paths, "--variants", "default", "--language", "hlsl")
+    assert code == 0, out + err
+    m = re.search(r"(\d+) variants compiled, 0 failed", out)
+    assert m and int(m.group(1)) >= len(HLSL_MODELS) * 5, out
