@@ -18,16 +18,16 @@ is byte-identical to a compiler without this module.
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Iterator
 from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, SourcePos
 from customlit.ir.passes import optimize
-from customlit.ir.values import SurfaceIR, Value, walk
+from customlit.ir.values import SurfaceIR, Value
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program
 from customlit.lang.parser import parse_body
+from customlit.lang.tree import freeze, walk
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.library import BUILTINS
 
@@ -215,7 +215,8 @@ def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr]) -> Ve
     fields = _fields_read(opt.builtins)
     func = _vertex_function(opt, order, fields, builder.program)
     Checker(builder.program).check_function(func)
-    return VertexStage(order, func, copy.deepcopy(opt.functions), opt.builtins, fields, opt)
+    # Checked, so frozen, like the passes' surface functions: the targets share the trees.
+    return VertexStage(order, freeze(func), list(opt.functions), opt.builtins, fields, opt.freeze())
 
 
 def _is_default(port: str, e: A.Expr) -> bool:
