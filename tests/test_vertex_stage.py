@@ -290,17 +290,33 @@ def test_a_texture_sampled_without_lod_cannot_feed_a_vertex_port(run_cli, write,
     assert code == 0, err
 
 
-def test_a_custom_function_body_with_a_derivative_cannot_feed_a_vertex_port(run_cli, write, tmp_path):
+# (name, body line, column of the fragment-only call on line 13, what the message names)
+BODIES = [
+    ("fwidth", "Out = fwidth(d);", 13, "screen-space derivative (fwidth) in 'CF_n'"),
+    ("clip", "clip(d.x);\n      Out = d;", 7, "clip() in 'CF_n'"),
+    ("sample", "Out = SAMPLE_TEXTURE2D(_Tex, sampler_Tex, d.xy).rgb;", 13,
+     "a texture sample without an explicit mip level in 'CF_n'"),
+]
+
+
+@pytest.mark.parametrize(("name", "line", "col", "what"), BODIES, ids=[b[0] for b in BODIES])
+def test_a_custom_function_body_with_fragment_only_code_cannot_feed_a_vertex_port(run_cli, write, tmp_path, name,
+                                                                                  line, col, what):
     text = ERROR_GRAPH.replace('n: {type: Expression, expr: "EXPR"}', """n:
     type: CustomFunction
     inputs: {P: positionWS}
     outputs: {Out: float3}
     body: |
       float3 d = P;
-      Out = fwidth(d);""").replace("A: n,", "A: n,").replace("PORT", "VertexOffset")
-    err = _error(run_cli, write("cf.yaml", text), tmp_path)
-    assert ":13:13: error:" in err, err  # at fwidth, inside the body
-    assert "derivative (fwidth) in 'CF_n'" in err and "'VertexOffset'" in err
+      LINE""".replace("LINE", line)).replace("PORT", "VertexOffset")
+    err = _error(run_cli, write(f"cf_{name}.yaml", text), tmp_path)
+    assert f":13:{col}: error: value 'n' reads " in err, err  # at the call, inside the body
+    assert "through 'm' -> 'n' (" in err
+    assert what in err and "'VertexOffset'" in err
+    # The same function is fine in the fragment stage.
+    ok = text.replace("VertexOffset: m", "Emission: m")
+    code, _out, err = run_cli("build", write(f"cf_{name}_ok.yaml", ok), "--out", tmp_path / "ok")
+    assert code == 0, err
 
 
 def test_an_inline_port_expression_is_checked_too(run_cli, write, tmp_path):
@@ -373,3 +389,15 @@ def test_the_vertex_stage_compiles_as_hlsl_against_urp_for_every_model(run_cli, 
     assert code == 0, out + err
     m = re.search(r"(\d+) variants compiled, 0 failed", out)
     assert m and int(m.group(1)) >= len(HLSL_MODELS) * 5, out
+
+
+def test_watch_takes_the_time_too(run_cli, write, tmp_path):
+    scene = write("card.yaml", CARD_SCENE)
+    images = []
+    for t in ("0", "1.5"):
+        out = tmp_path / f"w{t}.png"
+        code, _out, err = run_cli("watch", FOLIAGE, "--scene", scene, "--out", out, "--size", "48", "48",
+                                  "--time", t, "--renders", "1")
+        assert code == 0, err
+        images.append(out.read_bytes())
+    assert images[0] != images[1]

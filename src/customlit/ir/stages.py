@@ -141,8 +141,13 @@ def _path(chain: dict[str, str | None], name: str) -> list[str]:
 def _raise(port: str, value: Value | None, path: list[str], found: tuple[str, str, SourcePos | None],
            fallback: SourcePos | None) -> None:
     what, hint, pos = found
+    name = value.name if value is not None else None
+    if value is not None and value.call is not None and len(path) > 1:
+        # A CustomFunction's call statement is reached through its output: name that, the node's value.
+        path = path[:-1]
+        name = path[-1]
     via = f" through {' -> '.join(repr(p) for p in path)}" if path else ""
-    subject = f"value '{value.name}'" if value is not None else f"input '{port}'"
+    subject = f"value '{name}'" if name is not None else f"input '{port}'"
     raise CustomLitError(f"{subject} reads {what}, which only the fragment stage has, and it feeds the vertex "
                          f"port '{port}'{via}", pos or fallback, hint)
 
