@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, SourcePos
 from customlit.ir.passes import optimize
-from customlit.ir.values import SurfaceIR, Value
+from customlit.ir.values import SurfaceIR, Value, value_refs
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program
 from customlit.lang.parser import parse_body
@@ -97,7 +97,8 @@ def vertex_port_exprs(builder, graph) -> dict[str, A.Expr]:
 
 def check_vertex_values(ir: SurfaceIR, ports: dict[str, A.Expr], program: Program) -> None:
     """Refuse a vertex port that reaches a fragment-only value, at the position of the expression
-    that reads it, naming the value (node) and the port, in graph evaluation order."""
+    that reads it, naming the value (node), the port and the chain between them. Values are
+    visited from the port backwards, nearest first, so the error names the closest culprit."""
     functions = {f.name: f for f in ir.functions}
     bodies: dict[str, tuple[str, str, SourcePos | None] | None] = {}
     for port, expr in ports.items():
@@ -106,7 +107,7 @@ def check_vertex_values(ir: SurfaceIR, ports: dict[str, A.Expr], program: Progra
         found = _fragment_only(expr, functions, program, bodies)
         if found is not None:
             _raise(port, None, [], found, expr.pos)
-        for name in sorted(_refs(expr)):
+        for name in sorted(value_refs(expr)):
             todo.append((name, None))
         while todo:
             name, parent = todo.pop(0)
@@ -121,14 +122,10 @@ def check_vertex_values(ir: SurfaceIR, ports: dict[str, A.Expr], program: Progra
                     _raise(port, v, _path(chain, name), found, v.pos)
             nexts = set()
             for t in trees:
-                nexts |= _refs(t)
+                nexts |= value_refs(t)
             if v.owner is not None:
                 nexts.add(v.owner)
             todo.extend((n, name) for n in sorted(nexts))
-
-
-def _refs(e: A.Expr) -> set[str]:
-    return {n.name for n in walk(e) if isinstance(n, A.Var) and n.kind == "value"}
 
 
 def _path(chain: dict[str, str | None], name: str) -> list[str]:
