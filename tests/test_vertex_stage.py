@@ -75,6 +75,34 @@ def test_glsl_vertex_offset_and_normal_equal_numpy_at_every_vertex(pass_name):
     assert np.abs(got - n).max() < 2e-6
 
 
+def test_object_space_builtins_are_the_attributes_in_the_vertex_stage(write):
+    from customlit.graph.loader import load_graph
+    from customlit.render.preview import Renderer
+    from customlit.render.scene import load_scene
+    from customlit.render.vertices import vertex_outputs
+    from customlit.targets.compile import compile_graph
+
+    graph = write("os.yaml", "customlit: 1\nshader: CustomLit/OS\nlighting: {model: unlit}\ninputs:\n"
+                             "  VertexOffset: \"positionOS * 0.5 + normalOS * 0.25 + tangentOS * 0.125 + "
+                             "float3(uv0, vertexColor.g)\"\n")
+    cg = compile_graph(load_graph(str(graph)))
+    assert "float3 positionOS = clPositionOS;" in urp_vertex_function(cg)
+    renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
+    mesh = renderer.meshes[2]
+    out = vertex_outputs(renderer, cg, mesh, "DepthOnly")
+    want = (mesh.positions * 1.5 + mesh.normals * 0.25 + mesh.tangents[:, :3] * 0.125
+            + np.concatenate([mesh.uv0, mesh.colors[:, 1:2]], axis=1))
+    assert np.abs(out.positions - want).max() < 2e-6
+
+
+def urp_vertex_function(cg) -> str:
+    from customlit.targets.urp import urp_output
+
+    shader = urp_output(cg).shader
+    start = shader.index("void CL_VertexSurface(")
+    return shader[start: shader.index("\n            }\n", start)]
+
+
 def test_a_graph_without_vertex_ports_leaves_vertices_where_the_mesh_has_them(write):
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer

@@ -8,7 +8,8 @@ the fragment stage also reads is computed in each stage (nothing is passed betwe
 The builtins keep their meaning: the function fills a ``CustomLitFragment`` from the vertex
 attributes (world position, normal and tangent from the object-space attributes, UVs, vertex
 colour) and evaluates the builtins' own expressions over it, so ``positionWS`` or
-``viewDirWS`` mean in the vertex stage what they mean per pixel, before the offset.
+``viewDirWS`` mean in the vertex stage what they mean per pixel, before the offset; the
+object-space ones (:data:`VERTEX_FORMS`) are the attributes themselves.
 
 What only the fragment stage can compute (screen position, derivatives, discarding, textures
 sampled with an implicit mip level) is refused with the position of the value that reads it and
@@ -56,6 +57,13 @@ _FIELD_FORMS = {
     "normalWS": "TransformObjectToWorldNormal(clNormalOS)",
     "tangentWS": "float4(TransformObjectToWorldDir(clTangentOS.xyz), clTangentOS.w * GetOddNegativeScale())",
     "uv0": "clUV0", "uv1": "clUV1", "uv2": "clUV2", "uv3": "clUV3", "color": "clColor",
+}
+# Builtins the vertex stage reads straight from the attributes instead of back-transforming the
+# world-space forms (the fragment stage has only those): the same values, without the round trip.
+VERTEX_FORMS = {
+    "positionOS": "clPositionOS",
+    "normalOS": "normalize(clNormalOS)",
+    "tangentOS": "normalize(clTangentOS.xyz)",
 }
 # Optional attribute parameters, in signature order: (field, parameter, URP Attributes member, GLSL attribute).
 ATTRIBUTE_ARGS = (("uv0", "clUV0", "texcoord0", "texcoord0"), ("uv1", "clUV1", "texcoord1", "texcoord1"),
@@ -258,7 +266,8 @@ def _vertex_function(ir: SurfaceIR, order: list[str], fields: list[str], program
 
     for b in ir.builtins:
         ty_name, btext, _doc = BUILTINS[b]
-        stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [parse_expression(btext, no_pos)]))
+        init = parse_expression(VERTEX_FORMS.get(b, btext), no_pos)
+        stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [init]))
     for v in ir.values.values():
         if v.call is not None:
             stmts.append(A.ExprStmt(v.pos, v.call))
