@@ -68,7 +68,7 @@ def test_node_types_models_options_and_ports_come_from_the_registries():
     model_enum = defs["lighting"]["anyOf"][0]["enum"]
     assert model_enum == sorted(MODELS)
     for name, m in MODELS.items():
-        assert set(defs[f"inputs.{name}"]["properties"]) == {p.name for p in m.ports}
+        assert set(defs[f"inputs.{name}"]["properties"]) == {p.name for p in (*m.ports, *m.vertex_ports)}
     rules = defs["lighting"]["anyOf"][1]["allOf"]
     options = {r["if"]["properties"]["model"]["const"]: set(r["then"]["properties"]["options"]["properties"])
                for r in rules}

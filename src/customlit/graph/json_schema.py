@@ -185,7 +185,9 @@ def _model_is(name: str) -> Schema:
 
 
 def _model_inputs(m: ModelSpec) -> Schema:
-    ports = {p.name: _ref("edge", f"{p.type}, default {p.default}. {p.doc}".strip()) for p in m.ports}
+    # The surface ports, then the vertex-stage ports every model takes (VertexOffset, VertexNormal).
+    ports = {p.name: _ref("edge", f"{p.type}, default {p.default}. {p.doc}".strip())
+             for p in (*m.ports, *m.vertex_ports)}
     if m.name == "custom":  # and whatever ports the graph declares under lighting.ports
         return {"type": "object", "additionalProperties": _ref("edge"), "properties": ports,
                 "description": "model: custom's shared master ports and the ports declared under lighting.ports"}
