@@ -11,8 +11,7 @@ from __future__ import annotations
 import os
 
 from customlit.bench.hair_accuracy import ROOT, spirv_counts
-
-PROFILES = ("urp14", "urp17", "urp17.1")
+from customlit.targets.urp_profiles import PROFILES
 
 
 def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
