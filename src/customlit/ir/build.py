@@ -385,10 +385,11 @@ class Builder:
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
-        from customlit.lighting.custom import custom_names
+        from customlit.lighting.custom import custom_names, graph_functions
 
         linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
-        self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()}, custom_names(self.library)))
+        self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()}, custom_names(self.library),
+                                  tuple(graph_functions(self.library))))
         return ir
 
 

@@ -16,8 +16,9 @@ from customlit.lighting.models import ModelSpec
 
 
 def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[str],
-         model_names: set[str] = frozenset()) -> list[CustomLitWarning]:
-    """``model_names``: what the model's own code reads (a custom model's functions read properties)."""
+         model_names: set[str] = frozenset(), model_functions: tuple[A.FuncDef, ...] = ()) -> list[CustomLitWarning]:
+    """``model_names``: what the model's own code reads (a custom model's functions read properties);
+    ``model_functions``: that code, whose ``#if``s test the graph's keywords too."""
     out: list[CustomLitWarning] = []
     live = live_values(ir.values, ir.ports)
     used_nodes = {v.pos for v in ir.values.values() if v.name in live}
@@ -41,11 +42,11 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
     for kw_name, kw in sorted(graph.keywords.items()):
         if kw_name in spec.feature_keywords:
             continue
-        if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in ir.functions) and \
+        if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in (*ir.functions, *model_functions)) and \
                 kw_name not in keyword_nodes:
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
                                         f"branch on it with a Keyword node or #if defined({kw.unity_keywords[0]}) "
-                                        "in a CustomFunction body, or delete it"))
+                                        "in a CustomFunction body or a custom model's function, or delete it"))
     for port in spec.ports:
         if port.range is None or port.name not in graph.inputs:
             continue

@@ -19,6 +19,7 @@ from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
 from customlit.lang.tree import freeze, var_refs
+from customlit.lighting.custom import graph_functions
 from customlit.lighting.features import FEATURES, material_toggles
 from customlit.lighting.models import ModelTexture, TextureData
 from customlit.lighting.resolve import ResolvedModel
@@ -185,6 +186,13 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         # Checked, so frozen: the targets, the probe and the benchmarks share these trees.
         cg.passes[spec.name] = PassSurface(spec, freeze(func), list(pir.functions), pir.builtins, normal_ts,
                                            pir.freeze(), tested_keywords([func, *pir.functions]))
+    # A custom model's functions run in the lit pass (CalculateLighting): it declares their keywords.
+    lighting_keywords = tested_keywords(graph_functions(builder.library))
+    if lighting_keywords:
+        for spec in PASSES:
+            if spec.lit:
+                ps = cg.passes[spec.name]
+                cg.passes[spec.name] = dataclasses.replace(ps, keywords=ps.keywords | lighting_keywords)
     cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
     if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
         moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])
