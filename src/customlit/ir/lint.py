@@ -37,13 +37,14 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
         if not ({name, name + "_ST", name + "_TexelSize"} & names):
             out.append(CustomLitWarning(f"property '{name}' is not read by anything the shader computes", prop.pos,
                                         "use it in an input or delete it"))
-    keyword_nodes = {str(n.params["keyword"].value) for n in graph.nodes.values()
-                     if n.type == "Keyword" and "keyword" in n.params}
+    # What Keyword nodes test, sub-graphs' included: their values carry the branch conditions.
+    keyword_nodes = {name for v in ir.values.values() for cond, _e in (v.select or ()) if cond is not None
+                     for name in A.pp_names(cond)}
     for kw_name, kw in sorted(graph.keywords.items()):
         if kw_name in spec.feature_keywords:
             continue
         if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in (*ir.functions, *model_functions)) and \
-                kw_name not in keyword_nodes:
+                not set(kw.unity_keywords) & keyword_nodes:
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
                                         f"branch on it with a Keyword node or #if defined({kw.unity_keywords[0]}) "
                                         "in a CustomFunction body or a custom model's function, or delete it"))
