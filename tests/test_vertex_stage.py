@@ -347,6 +347,17 @@ def test_a_custom_function_body_with_fragment_only_code_cannot_feed_a_vertex_por
     assert code == 0, err
 
 
+def test_each_branch_of_a_keyword_node_is_checked(run_cli, write, tmp_path):
+    text = ERROR_GRAPH.replace('n: {type: Expression, expr: "EXPR"}',
+                               'n: {type: Keyword, keyword: _WIND, On: "ddx(positionWS)", Off: [0, 0, 0]}')
+    text = text.replace("nodes:\n", "keywords:\n  _WIND: {kind: shader_feature, default: on, stage: all}\nnodes:\n")
+    path = write("keyword.yaml", text.replace("PORT", "VertexOffset"))
+    err = _error(run_cli, path, tmp_path)
+    col = text.splitlines()[8].index("ddx") + 1
+    assert f"{path}:9:{col}: error: value 'n' reads a screen-space derivative (ddx)" in err, err
+    assert "'VertexOffset' through 'm' -> 'n'" in err
+
+
 def test_an_inline_port_expression_is_checked_too(run_cli, write, tmp_path):
     text = ERROR_GRAPH.replace("EXPR", "positionWS").replace("PORT: m", 'VertexOffset: "ddx(positionWS)"')
     path = write("inline.yaml", text)

@@ -123,7 +123,7 @@ def check_vertex_values(ir: SurfaceIR, ports: dict[str, A.Expr], program: Progra
                 continue
             chain[name] = parent
             v = ir.values[name]
-            trees = [t for t in (v.expr, v.call) if t is not None]
+            trees = v.trees()  # the expression, a CustomFunction call, or each Keyword branch
             for t in trees:
                 found = _fragment_only(t, functions, program, bodies)
                 if found is not None:
