@@ -440,3 +440,18 @@ def test_watch_takes_the_time_too(run_cli, write, tmp_path):
         assert code == 0, err
         images.append(out.read_bytes())
     assert images[0] != images[1]
+
+
+def test_a_fragment_only_value_inside_a_sub_graph_points_into_it_and_at_the_using_node(run_cli, write, tmp_path):
+    write("sub/d.yaml", "customlit: 1\nsubgraph: D\ninputs:\n  P: {type: float3}\nnodes:\n"
+                        "  dd: {type: Expression, expr: \"ddx(P) * 0.1\"}\n"
+                        "outputs:\n  Out: {type: float3, value: dd}\n")
+    user = write("user.yaml", "customlit: 1\nshader: CustomLit/User\nlighting: {model: lit}\nnodes:\n"
+                              "  d: {type: SubGraph, graph: sub/d.yaml, P: positionWS}\n"
+                              "inputs:\n  VertexOffset: d.Out\n")
+    err = _error(run_cli, user, tmp_path)
+    assert f"{tmp_path / 'sub' / 'd.yaml'}:6:33: error: value 'd_dd' reads a screen-space derivative (ddx)" in err, err
+    assert f"{user}:5:3: note: reached through value 'd'" in err
+    ok = user.read_text().replace("VertexOffset", "Emission")
+    code, _out, err = run_cli("build", write("user_ok.yaml", ok), "--out", tmp_path / "ok")
+    assert code == 0, err

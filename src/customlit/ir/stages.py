@@ -127,7 +127,7 @@ def check_vertex_values(ir: SurfaceIR, ports: dict[str, A.Expr], program: Progra
             for t in trees:
                 found = _fragment_only(t, functions, program, bodies)
                 if found is not None:
-                    _raise(port, v, _path(chain, name), found, v.pos)
+                    _raise(port, v, _path(chain, name), found, v.pos, ir.values)
             nexts = set()
             for t in trees:
                 nexts |= value_refs(t)
@@ -144,7 +144,7 @@ def _path(chain: dict[str, str | None], name: str) -> list[str]:
 
 
 def _raise(port: str, value: Value | None, path: list[str], found: tuple[str, str, SourcePos | None],
-           fallback: SourcePos | None) -> None:
+           fallback: SourcePos | None, values: dict[str, Value] | None = None) -> None:
     what, hint, pos = found
     name = value.name if value is not None else None
     if value is not None and value.call is not None and len(path) > 1:
@@ -153,8 +153,17 @@ def _raise(port: str, value: Value | None, path: list[str], found: tuple[str, st
         name = path[-1]
     via = f" through {' -> '.join(repr(p) for p in path)}" if path else ""
     subject = f"value '{name}'" if name is not None else f"input '{port}'"
-    raise CustomLitError(f"{subject} reads {what}, which only the fragment stage has, and it feeds the vertex "
+    err = CustomLitError(f"{subject} reads {what}, which only the fragment stage has, and it feeds the vertex "
                          f"port '{port}'{via}", pos or fallback, hint)
+    # Inside a sub-graph file the chain leaves it through the nodes that use it: name each one
+    # where the file changes, as the sub-graph's own errors do.
+    file = (pos or fallback).file if (pos or fallback) is not None else None
+    for name in reversed(path[:-1]):
+        at = values[name].pos if values and name in values else None
+        if at is not None and at.file != file:
+            err.notes.append((f"reached through value '{name}', which uses {file}", at))
+            file = at.file
+    raise err
 
 
 def _fragment_only(e: A.Expr, functions: dict[str, A.FuncDef], program: Program,
