@@ -455,3 +455,20 @@ def test_a_fragment_only_value_inside_a_sub_graph_points_into_it_and_at_the_usin
     ok = user.read_text().replace("VertexOffset", "Emission")
     code, _out, err = run_cli("build", write("user_ok.yaml", ok), "--out", tmp_path / "ok")
     assert code == 0, err
+
+
+def test_the_custom_model_takes_the_vertex_ports_too(write):
+    from customlit.graph.loader import load_graph
+    from customlit.render.context import gl_context
+    from customlit.targets.compile import compile_graph
+    from customlit.targets.glsl import glsl_programs
+    from customlit.targets.urp import urp_output
+
+    text = (ROOT / "graphs" / "toon.yaml").read_text().replace("file: ../textures/", f"file: {ROOT}/textures/")
+    graph = write("toon_sway.yaml", text + "  VertexOffset:  \"float3(0.0, 0.1 * sin(time + positionWS.x), 0.0)\"\n")
+    cg = compile_graph(load_graph(str(graph)))
+    assert cg.spec.name == "custom" and cg.vertex is not None
+    assert urp_output(cg).shader.count("CL_VertexSurface(input.positionOS.xyz") == 5
+    ctx = gl_context()
+    for prog in glsl_programs(cg).values():
+        ctx.program(vertex_shader=prog.vertex, fragment_shader=prog.fragment).release()
