@@ -347,6 +347,17 @@ def test_a_custom_function_body_with_fragment_only_code_cannot_feed_a_vertex_por
     assert code == 0, err
 
 
+def test_each_branch_of_a_keyword_node_is_checked(run_cli, write, tmp_path):
+    text = ERROR_GRAPH.replace('n: {type: Expression, expr: "EXPR"}',
+                               'n: {type: Keyword, keyword: _WIND, On: "ddx(positionWS)", Off: [0, 0, 0]}')
+    text = text.replace("nodes:\n", "keywords:\n  _WIND: {kind: shader_feature, default: on, stage: all}\nnodes:\n")
+    path = write("keyword.yaml", text.replace("PORT", "VertexOffset"))
+    err = _error(run_cli, path, tmp_path)
+    col = text.splitlines()[8].index("ddx") + 1
+    assert f"{path}:9:{col}: error: value 'n' reads a screen-space derivative (ddx)" in err, err
+    assert "'VertexOffset' through 'm' -> 'n'" in err
+
+
 def test_an_inline_port_expression_is_checked_too(run_cli, write, tmp_path):
     text = ERROR_GRAPH.replace("EXPR", "positionWS").replace("PORT: m", 'VertexOffset: "ddx(positionWS)"')
     path = write("inline.yaml", text)
@@ -429,3 +440,35 @@ def test_watch_takes_the_time_too(run_cli, write, tmp_path):
         assert code == 0, err
         images.append(out.read_bytes())
     assert images[0] != images[1]
+
+
+def test_a_fragment_only_value_inside_a_sub_graph_points_into_it_and_at_the_using_node(run_cli, write, tmp_path):
+    write("sub/d.yaml", "customlit: 1\nsubgraph: D\ninputs:\n  P: {type: float3}\nnodes:\n"
+                        "  dd: {type: Expression, expr: \"ddx(P) * 0.1\"}\n"
+                        "outputs:\n  Out: {type: float3, value: dd}\n")
+    user = write("user.yaml", "customlit: 1\nshader: CustomLit/User\nlighting: {model: lit}\nnodes:\n"
+                              "  d: {type: SubGraph, graph: sub/d.yaml, P: positionWS}\n"
+                              "inputs:\n  VertexOffset: d.Out\n")
+    err = _error(run_cli, user, tmp_path)
+    assert f"{tmp_path / 'sub' / 'd.yaml'}:6:33: error: value 'd_dd' reads a screen-space derivative (ddx)" in err, err
+    assert f"{user}:5:3: note: reached through value 'd'" in err
+    ok = user.read_text().replace("VertexOffset", "Emission")
+    code, _out, err = run_cli("build", write("user_ok.yaml", ok), "--out", tmp_path / "ok")
+    assert code == 0, err
+
+
+def test_the_custom_model_takes_the_vertex_ports_too(write):
+    from customlit.graph.loader import load_graph
+    from customlit.render.context import gl_context
+    from customlit.targets.compile import compile_graph
+    from customlit.targets.glsl import glsl_programs
+    from customlit.targets.urp import urp_output
+
+    text = (ROOT / "graphs" / "toon.yaml").read_text().replace("file: ../textures/", f"file: {ROOT}/textures/")
+    graph = write("toon_sway.yaml", text + "  VertexOffset:  \"float3(0.0, 0.1 * sin(time + positionWS.x), 0.0)\"\n")
+    cg = compile_graph(load_graph(str(graph)))
+    assert cg.spec.name == "custom" and cg.vertex is not None
+    assert urp_output(cg).shader.count("CL_VertexSurface(input.positionOS.xyz") == 5
+    ctx = gl_context()
+    for prog in glsl_programs(cg).values():
+        ctx.program(vertex_shader=prog.vertex, fragment_shader=prog.fragment).release()
