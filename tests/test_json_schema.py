@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from conftest import GRAPHS, ROOT
-from customlit.graph.json_schema import PROPERTY_DEFAULTS, REST_KINDS, json_schema, json_schema_text
+from customlit.graph.json_schema import PROPERTY_DEFAULTS, REST_KINDS, json_schema, json_schema_text, model_ports
 from customlit.graph.schema import PROPERTY_TYPES
 from customlit.lighting.models import MODELS
 from customlit.nodes.library import NODES, NodeSpec, Output, Param, Port
@@ -68,7 +68,8 @@ def test_node_types_models_options_and_ports_come_from_the_registries():
     model_enum = defs["lighting"]["anyOf"][0]["enum"]
     assert model_enum == sorted(MODELS)
     for name, m in MODELS.items():
-        assert set(defs[f"inputs.{name}"]["properties"]) == {p.name for p in m.ports}
+        assert set(defs[f"inputs.{name}"]["properties"]) == {p.name for p in model_ports(m)}
+        assert {p.name for p in m.ports} <= {p.name for p in model_ports(m)}
     rules = defs["lighting"]["anyOf"][1]["allOf"]
     options = {r["if"]["properties"]["model"]["const"]: set(r["then"]["properties"]["options"]["properties"])
                for r in rules}

@@ -190,8 +190,14 @@ def _model_is(name: str) -> Schema:
         "required": ["lighting"]}
 
 
+def model_ports(m: ModelSpec) -> tuple:
+    """Every master port a graph may connect for ``m``: its surface ports, and the vertex-stage
+    ports (``ModelSpec.vertex_ports``, which every model has once the vertex stage is in)."""
+    return tuple(m.ports) + tuple(getattr(m, "vertex_ports", ()))
+
+
 def _model_inputs(m: ModelSpec) -> Schema:
-    ports = {p.name: _ref("edge", f"{p.type}, default {p.default}. {p.doc}".strip()) for p in m.ports}
+    ports = {p.name: _ref("edge", f"{p.type}, default {p.default}. {p.doc}".strip()) for p in model_ports(m)}
     return {"type": "object", "additionalProperties": False, "properties": ports,
             "description": f"the '{m.name}' model's master ports"}
 
