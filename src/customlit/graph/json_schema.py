@@ -261,7 +261,15 @@ def _keyword() -> Schema:
     props: Schema = {k: {} for k in KEYWORD_KEYS}
     props.update({"kind": _choice(KEYWORD_KINDS), "scope": _choice(KEYWORD_SCOPES),
                   "stage": _choice(KEYWORD_STAGES), "default": _onoff("on for a new material")})
-    return {"type": "object", "additionalProperties": False, "properties": props}
+    out: Schema = {"type": "object", "additionalProperties": False, "properties": props}
+    if "entries" in KEYWORD_KEYS:  # an enum keyword (entries: [A, B]) defaults to one of its entries
+        props["entries"] = {"type": "array", "items": {"type": "string", "pattern": IDENT}, "minItems": 1,
+                            "uniqueItems": True, "description": "an enum keyword's entries (NAME_ENTRY keywords)"}
+        props["default"] = {"description": "on for a new material; for an enum, its entry"}
+        out["allOf"] = [{"if": {"required": ["entries"]},
+                         "then": {"properties": {"default": {"type": "string", "pattern": IDENT}}},
+                         "else": {"properties": {"default": _onoff("on for a new material")}}}]
+    return out
 
 
 def _surface() -> Schema:
