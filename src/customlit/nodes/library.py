@@ -71,7 +71,9 @@ class Param:
       ``swizzle``: a component mask (``Setting[str]``, checked by the type checker);
     * ``value``: an expression, number or number list (an ``Edge``, like a port's);
     * ``sampler``: filter and wrap (``SamplerState``); ``code``: shading-subset source (``Code``);
-    * ``function_inputs`` / ``function_outputs``: a CustomFunction's signature (``FunctionPort``s).
+    * ``function_inputs`` / ``function_outputs``: a CustomFunction's signature (``FunctionPort``s);
+    * ``path``: a file path relative to the file it is written in (``Setting[str]``; SubGraph's
+      ``graph``, whose node takes the file's declared inputs as ports: ``extra["declared_ports"]``).
 
     ``missing``: the words of the error when the parameter is absent ("'value'", "input
     'texture'"), None where it is optional; ``hint`` goes with that error. An optional parameter
