@@ -4,6 +4,7 @@ bundled graph and sub-graph passes and which refuses what ``customlit build`` re
 from __future__ import annotations
 
 import json
+import re
 
 import jsonschema
 import pytest
@@ -54,6 +55,31 @@ def test_shipped_schema_is_current():
 @pytest.mark.parametrize("path", GRAPHS + SUBGRAPHS, ids=lambda p: str(p.relative_to(ROOT / "graphs")))
 def test_every_bundled_graph_and_subgraph_is_valid(validator, path):
     assert _errors(validator, path.read_text(encoding="utf-8")) == []
+
+
+class _Yaml12(yaml.SafeLoader):
+    """YAML 1.2's core schema, as the YAML language server reads files: only true/false are
+    booleans, so a bare on/off is a string (PyYAML, YAML 1.1, reads it as a boolean)."""
+
+
+_Yaml12.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag != "tag:yaml.org,2002:bool"]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Yaml12.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                              list("tTfF"))
+
+
+@pytest.mark.parametrize("path", GRAPHS + SUBGRAPHS, ids=lambda p: str(p.relative_to(ROOT / "graphs")))
+def test_bundled_graphs_are_valid_as_the_language_server_reads_them(validator, path):
+    data = yaml.load(path.read_text(encoding="utf-8"), Loader=_Yaml12)  # noqa: S506 (a safe loader)
+    assert [e.message for e in validator.iter_errors(data)] == []
+
+
+def test_bare_on_off_is_valid_in_both_yaml_versions(validator):
+    text = HEAD + "keywords:\n  _FX: {default: off}\nsurface: {cull: off, zwrite: true}\n"
+    assert isinstance(yaml.load(text, Loader=_Yaml12)["surface"]["cull"], str)  # noqa: S506
+    assert [e.message for e in validator.iter_errors(yaml.load(text, Loader=_Yaml12))] == []  # noqa: S506
+    assert _errors(validator, text) == []
 
 
 def test_node_types_models_options_and_ports_come_from_the_registries():
