@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from conftest import GRAPHS, ROOT
-from customlit.graph.json_schema import PROPERTY_DEFAULTS, REST_KINDS, json_schema, json_schema_text, model_ports
+from customlit.graph.json_schema import PROPERTY_DEFAULTS, json_schema, json_schema_text
 from customlit.graph.schema import PROPERTY_TYPES
 from customlit.lighting.models import MODELS
 from customlit.nodes.library import NODES, NodeSpec, Output, Param, Port
@@ -89,13 +89,12 @@ def test_node_types_models_options_and_ports_come_from_the_registries():
     assert chooser["properties"]["type"]["enum"] == sorted(NODES)
     for name, spec in NODES.items():
         props = defs[f"node.{name}"]["properties"]
-        params = {p.name for p in spec.params if p.kind not in REST_KINDS}
+        params = {p.name for p in spec.params}
         assert set(props) == {"type"} | {p.name for p in spec.inputs} | params, name
     model_enum = defs["lighting"]["anyOf"][0]["enum"]
     assert model_enum == sorted(MODELS)
     for name, m in MODELS.items():
-        assert set(defs[f"inputs.{name}"]["properties"]) == {p.name for p in model_ports(m)}
-        assert {p.name for p in m.ports} <= {p.name for p in model_ports(m)}
+        assert set(defs[f"inputs.{name}"]["properties"]) == {p.name for p in (*m.ports, *m.vertex_ports)}
     rules = defs["lighting"]["anyOf"][1]["allOf"]
     options = {r["if"]["properties"]["model"]["const"]: set(r["then"]["properties"]["options"]["properties"])
                for r in rules}
@@ -138,6 +137,10 @@ INVALID = [
      "'screen' is not one of"),
     ("bad_uv_channel", HEAD + "nodes:\n  u: {type: UV, channel: 4}\ninputs:\n  Smoothness: u.x\n",
      "greater than the maximum of 3"),
+    ("custom_function_on_lit", HEAD.replace("{model: lit}", "{model: lit, light: 'return half3(0, 0, 0);'}"),
+     "is not valid under any of the given schemas"),
+    ("custom_port_without_type", HEAD.replace("{model: lit}", "{model: custom, ports: {Gloss: {default: 1.0}}}"),
+     "'type' is a required property"),
     ("master_port_of_another_model", HEAD + "inputs:\n  TangentTS: [1, 0, 0]\n", "'TangentTS' was unexpected"),
     ("misspelt_master_port", HEAD + "inputs:\n  BaseColr: [1, 0, 0]\n", "'BaseColr' was unexpected"),
     ("unknown_top_key", HEAD + "node:\n  m: {type: Multiply, A: 1, B: 2}\n", "'node' was unexpected"),

@@ -134,26 +134,20 @@ def _port_doc(port) -> str:
     return " ".join(x for x in (f"{port.type}, {default}.", port.doc) if x)
 
 
-#: Parameter kinds that are no key of their own but every key that is no other port or parameter
-#: (a Keyword node's On/Off or enum entries): they make a node's other keys edges.
-REST_KINDS = ("keyword_inputs",)
-
-
 def _node(spec: NodeSpec) -> Schema:
     props: Schema = {"type": {"const": spec.name, "description": spec.doc}}
     for port in spec.inputs:
         props[port.name] = _ref("edge", _port_doc(port))
-    rest = any(p.kind in REST_KINDS for p in spec.params)
     for p in spec.params:
-        if p.kind not in REST_KINDS:
-            props[p.name] = _param(p)
+        props[p.name] = _param(p)
     outs = ", ".join(f"{o.name}: {o.type}" for o in spec.outputs)
     out: Schema = {"type": "object", "description": spec.doc + (f" Outputs: {outs}." if outs else ""),
                    "properties": props}
     required = [p.name for p in spec.inputs if p.default is None]
     required += [p.name for p in spec.params if p.missing is not None]
-    # A SubGraph's input ports are declared by the file it names: any other key is a port.
-    out["additionalProperties"] = _ref("edge") if rest or spec.extra.get("declared_ports") else False
+    # A SubGraph's input ports are declared by the file it names, a Keyword node's by its keyword
+    # (On/Off, or the enum's entries): any other key is a port.
+    out["additionalProperties"] = _ref("edge") if spec.extra.get("declared_ports") else False
     if required:
         out["required"] = sorted(required)
     return out
@@ -190,16 +184,37 @@ def _model_is(name: str) -> Schema:
         "required": ["lighting"]}
 
 
-def model_ports(m: ModelSpec) -> tuple:
-    """Every master port a graph may connect for ``m``: its surface ports, and the vertex-stage
-    ports (``ModelSpec.vertex_ports``, which every model has once the vertex stage is in)."""
-    return tuple(m.ports) + tuple(getattr(m, "vertex_ports", ()))
-
-
 def _model_inputs(m: ModelSpec) -> Schema:
-    ports = {p.name: _ref("edge", f"{p.type}, default {p.default}. {p.doc}".strip()) for p in model_ports(m)}
+    # The surface ports, then the vertex-stage ports every model takes (VertexOffset, VertexNormal).
+    ports = {p.name: _ref("edge", f"{p.type}, default {p.default}. {p.doc}".strip())
+             for p in (*m.ports, *m.vertex_ports)}
+    if m.name == "custom":  # and whatever ports the graph declares under lighting.ports
+        return {"type": "object", "additionalProperties": _ref("edge"), "properties": ports,
+                "description": "model: custom's shared master ports and the ports declared under lighting.ports"}
     return {"type": "object", "additionalProperties": False, "properties": ports,
             "description": f"the '{m.name}' model's master ports"}
+
+
+def _custom_sections() -> Schema:
+    """lighting: {model: custom}'s ports and functions (graph/custom_lighting.py reads them)."""
+    body = {"type": "string", "description": "the function body in the shading subset (HLSL syntax)"}
+    port = {"anyOf": [_value_type(), {
+        "type": "object", "required": ["type"], "additionalProperties": False,
+        "properties": {"type": _value_type(), "default": {"type": ["number", "array"], "items": {"type": "number"}},
+                       "range": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
+                       "doc": {"type": "string"}}}]}
+    function = {"anyOf": [body, {"type": "object", "required": ["body"], "additionalProperties": False,
+                                 "properties": {"body": body}}]}
+    return {
+        "ports": {"type": "object", "propertyNames": {"pattern": IDENT}, "additionalProperties": port,
+                  "description": "the master ports the graph declares (name: {type, default, range, doc})"},
+        "setup": {"type": "object", "required": ["outputs", "body"], "additionalProperties": False,
+                  "properties": {"outputs": {"type": "object", "minProperties": 1, "propertyNames": {"pattern": IDENT},
+                                             "additionalProperties": _value_type()}, "body": body},
+                  "description": "computed once per pixel; its outputs are visible to light and indirect"},
+        "light": dict(function, description="one light's radiance (attenuation applied): returns half3"),
+        "indirect": dict(function, description="ambient light (bakedGI, occlusion): returns half3"),
+    }
 
 
 def _lighting() -> Schema:
@@ -213,12 +228,16 @@ def _lighting() -> Schema:
     }
     obj["properties"]["model"] = {"enum": models, "description": "; ".join(f"{n}: {MODELS[n].doc}" for n in models)}
     obj["properties"]["options"] = {"type": "object"}
+    custom = _custom_sections()
+    obj["properties"].update(custom)
     for name in models:
         m = MODELS[name]
         options = {"type": "object", "additionalProperties": False,
                    "properties": {o.name: _option(o) for o in m.options}}
-        obj["allOf"].append({"if": {"properties": {"model": {"const": name}}},
-                             "then": {"properties": {"options": options}}})
+        then: Schema = {"options": options}
+        if name != "custom":  # the functions and ports belong to model: custom only
+            then.update({k: False for k in custom})
+        obj["allOf"].append({"if": {"properties": {"model": {"const": name}}}, "then": {"properties": then}})
     return {"description": "the lighting model: {model: NAME, options: {...}} or just NAME",
             "anyOf": [{"enum": models}, obj]}
 
@@ -260,16 +279,15 @@ def _property() -> Schema:
 def _keyword() -> Schema:
     props: Schema = {k: {} for k in KEYWORD_KEYS}
     props.update({"kind": _choice(KEYWORD_KINDS), "scope": _choice(KEYWORD_SCOPES),
-                  "stage": _choice(KEYWORD_STAGES), "default": _onoff("on for a new material")})
-    out: Schema = {"type": "object", "additionalProperties": False, "properties": props}
-    if "entries" in KEYWORD_KEYS:  # an enum keyword (entries: [A, B]) defaults to one of its entries
-        props["entries"] = {"type": "array", "items": {"type": "string", "pattern": IDENT}, "minItems": 1,
-                            "uniqueItems": True, "description": "an enum keyword's entries (NAME_ENTRY keywords)"}
-        props["default"] = {"description": "on for a new material; for an enum, its entry"}
-        out["allOf"] = [{"if": {"required": ["entries"]},
-                         "then": {"properties": {"default": {"type": "string", "pattern": IDENT}}},
-                         "else": {"properties": {"default": _onoff("on for a new material")}}}]
-    return out
+                  "stage": _choice(KEYWORD_STAGES), "default": {},
+                  "entries": {"type": "array", "minItems": 2, "uniqueItems": True,
+                              "items": {"type": "string", "pattern": IDENT},
+                              "description": "an enum keyword's entries: Unity keywords NAME_ENTRY"}})
+    # An enum keyword's default is one of its entries (the loader checks which).
+    enum_default = {"type": "string", "pattern": IDENT, "description": "the entry a new material has"}
+    return {"type": "object", "additionalProperties": False, "properties": props,
+            "if": {"required": ["entries"]}, "then": {"properties": {"default": enum_default}},
+            "else": {"properties": {"default": _onoff("on for a new material")}}}
 
 
 def _surface() -> Schema:

@@ -18,6 +18,7 @@ from customlit.graph.params import edge_from, read_node
 from customlit.graph.schema import (
     BLEND_MODES,
     CULL_MODES,
+    CUSTOM_LIGHTING_KEYS,
     FORMAT_VERSION,
     KEYWORD_KEYS,
     KEYWORD_KINDS,
@@ -148,6 +149,11 @@ def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
     kind = read_choice(m["kind"], "kind", KEYWORD_KINDS) if "kind" in m else "shader_feature"
     scope = read_choice(m["scope"], "scope", KEYWORD_SCOPES) if "scope" in m else "local"
     stage = read_choice(m["stage"], "stage", KEYWORD_STAGES) if "stage" in m else "fragment"
+    if "entries" in m:
+        from customlit.graph.keywords import enum_entries
+
+        entries, entry_pos, default_entry = enum_entries(name, m["entries"], m.get("default"))
+        return Keyword(name, kind, scope, stage, False, kpos, entries, default_entry, entry_pos)
     default = read_boolean(m["default"], "default") if "default" in m else False
     return Keyword(name, kind, scope, stage, default, kpos)
 
@@ -183,13 +189,21 @@ def _surface(node: YNode) -> Surface:
     return s
 
 
-def _lighting(node: YNode) -> Lighting:
+def _lighting(node: YNode) -> tuple[Lighting, dict[str, YNode]]:
+    """The lighting block, and model: custom's sections (read once the properties are known)."""
     if isinstance(node.value, str):
-        return Lighting(node.value, {}, node.pos)
+        return Lighting(node.value, {}, node.pos), {}
     m = expect_map(node, "lighting")
+    custom_keys = CUSTOM_LIGHTING_KEYS  # model: custom's own (graph/custom_lighting.py)
     check_keys(node, LIGHTING_KEYS, "lighting")
     if "model" not in m:
         raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
+    custom = {k: m[k] for k in custom_keys if k in m}
+    if custom and m["model"].value != "custom":
+        first = next(k for k in custom_keys if k in m)
+        raise CustomLitError(f"'{first}' belongs to lighting: {{model: custom}}, not to model "
+                             f"'{m['model'].value}'", node.key_pos[first],
+                             "remove it, or write model: custom to supply the lighting functions")
     options: dict[str, Any] = {}
     option_pos: dict[str, SourcePos] = {}
     if "options" in m:
@@ -198,7 +212,7 @@ def _lighting(node: YNode) -> Lighting:
             options[k] = v.plain()
             option_pos[k] = m["options"].key_pos[k]
             option_pos[k + ".value"] = v.pos
-    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos)
+    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos), custom
 
 
 def _shader_path(node: YNode) -> str:
@@ -245,19 +259,26 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
                              "choose another one with name:")
     if "lighting" not in m:
         raise CustomLitError("the graph needs a lighting model", root.pos, "e.g. lighting: {model: lit}")
-    lighting = _lighting(m["lighting"])
+    lighting, custom_sections = _lighting(m["lighting"])
 
     properties = {}
     if "properties" in m:
         pm = expect_map(m["properties"], "properties")
         for k, v in pm.items():
             properties[k] = _property(k, v, m["properties"].key_pos[k])
+    if lighting.model == "custom":
+        from customlit.graph.custom_lighting import read_custom_lighting
+
+        lighting.custom = read_custom_lighting(custom_sections, lighting, m["lighting"].pos, set(properties))
     keywords = {}
     if "keywords" in m:
         km = expect_map(m["keywords"], "keywords")
         for k, v in km.items():
             keywords[k] = _keyword(k, v, m["keywords"].key_pos[k])
     for p in properties.values():
+        if p.keyword and p.keyword in keywords and keywords[p.keyword].is_enum:
+            raise CustomLitError(f"toggle '{p.name}' switches '{p.keyword}', an enum keyword", p.pos,
+                                 "an enum keyword gets its own [KeywordEnum] property; delete the toggle's keyword")
         if p.keyword and p.keyword not in keywords:
             keywords[p.keyword] = Keyword(p.keyword, "shader_feature", "local", "fragment", bool(p.default), p.pos)
     nodes = {}

@@ -7,6 +7,7 @@ the master inputs the lighting model takes. Errors point into the YAML file.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
@@ -19,6 +20,7 @@ from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_expression, string_origin
 from customlit.lang.tree import clone, freeze
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
+from customlit.lighting.custom import add_custom_modules
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec
 from customlit.lighting.resolve import ResolvedModel, resolve_model
@@ -85,8 +87,12 @@ def library_modules(model: ResolvedModel, profile: str) -> dict[str, A.Module]:
 
 
 @functools.lru_cache(maxsize=16)
-def _checked_library(model_name: str, options_key: tuple, profile: str) -> tuple[Program, dict[str, A.Module]]:
+def _checked_library(model_name: str, options_key: tuple, profile: str,
+                     extra_ports: tuple = ()) -> tuple[Program, dict[str, A.Module]]:
+    """``extra_ports``: the ports a custom model's graph declares (its surface struct has them)."""
     spec = MODELS[model_name]
+    if extra_ports:
+        spec = dataclasses.replace(spec, ports=spec.ports + extra_ports)
     model = ResolvedModel(spec, dict(options_key))
     checker = Checker()
     mods = library_modules(model, profile)
@@ -100,7 +106,8 @@ def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[s
     """The type-checked library for a model, cached and shared: a build checks it once per
     model/profile, and every graph gets an overlay of the frozen program for its own names."""
     key = tuple(sorted(model.options.items()))
-    program, mods = _checked_library(model.spec.name, key, profile)
+    extra = model.custom.ports if model.custom is not None else ()
+    program, mods = _checked_library(model.spec.name, key, profile, extra)
     return program.overlay(), dict(mods)
 
 
@@ -149,6 +156,8 @@ class Builder:
         program, self.library = checked_library(self.model, profile)
         self.program = program
         self._declare_properties()
+        if self.model.custom is not None:  # the graph's lighting functions may read its properties
+            add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
         self.values: dict[str, Value] = {}
         self.node_outputs: dict[str, dict[str, str]] = {}
         self.builtins_used: set[str] = set()
@@ -160,6 +169,7 @@ class Builder:
         # expression made building quadratic in the node count).
         self._parsed: dict[tuple, A.Expr] = {}
         self.warnings: list[CustomLitWarning] = []
+        self.vertex_ports: dict[str, A.Expr] = {}  # connected VertexOffset/VertexNormal (ir/stages.py)
         self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), "builtin", writable=False)
                                          for name, (t, _e, _d) in BUILTINS.items()}
 
@@ -358,8 +368,8 @@ class Builder:
         port_types: dict[str, Ty] = {}
         spec = self.model.spec
         for name in g.inputs:
-            if spec.port(name) is None:
-                names = [p.name for p in spec.ports]
+            if spec.port(name) is None and spec.vertex_port(name) is None:
+                names = [p.name for p in spec.ports + spec.vertex_ports]
                 raise CustomLitError(f"lighting model '{spec.name}' has no input '{name}'", g.input_pos[name],
                                      did_you_mean(name, names) or f"its inputs: {', '.join(names)}")
         for p in spec.ports:
@@ -368,12 +378,17 @@ class Builder:
                 ports[p.name] = self.edge(g.inputs[p.name], p.type, f"input '{p.name}'")
             else:
                 ports[p.name] = self.port_default(p, ports, port_types)
+        from customlit.ir.stages import vertex_port_exprs
+
+        self.vertex_ports = vertex_port_exprs(self, g)  # compiled by ir/stages.py
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
+        from customlit.lighting.custom import custom_names
 
-        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}))
+        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
+        self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()}, custom_names(self.library)))
         return ir
 
 

@@ -154,6 +154,8 @@ def live_values(values: dict[str, Value], ports: dict[str, A.Expr]) -> set[str]:
             todo.extend(v.outputs)
         if v.expr is not None:
             todo.extend(value_refs(v.expr))
+        for _c, e in v.select or ():
+            todo.extend(value_refs(e))
     return live
 
 
@@ -162,6 +164,16 @@ def _reachable(ir: SurfaceIR, ports: dict[str, A.Expr]) -> SurfaceIR:
     live = live_values(ir.values, ports)
     values = {n: v for n, v in ir.values.items() if n in live}
     return SurfaceIR(values, dict(ports), ir.port_types, ir.builtins, ir.functions, ir.samplers)
+
+
+def _fold_select(v: Value, subst: dict[str, A.Expr]) -> Value:
+    """A Keyword value with its branches folded; when they all came out the same, a plain value
+    (``expr``), so the keyword is not tested (nor declared) where it changes nothing."""
+    select = [(c, fold(_replace_refs(e, subst))) for c, e in v.select]
+    first = select[0][1]
+    if all(key(e) == key(first) for _c, e in select[1:]):
+        return dataclasses.replace(v, expr=first, select=None)
+    return dataclasses.replace(v, select=select)
 
 
 def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
@@ -175,6 +187,11 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     seen: dict[tuple, str] = {}
     kept: dict[str, Value] = {}
     for name, v in ir.values.items():
+        if v.select is not None:
+            v = _fold_select(v, subst)
+            if v.select is not None:
+                kept[name] = v  # never merged with another value: its branches differ per variant
+                continue
         if v.call is not None:
             call = _replace_refs(v.call, subst)
             call = map_children(call, fold)
@@ -199,8 +216,7 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     live = live_values(kept, ports)
     values = {n: v for n, v in kept.items() if n in live}
     used_builtins = set()
-    for e in list(ports.values()) + [v.expr for v in values.values() if v.expr is not None] + \
-            [v.call for v in values.values() if v.call is not None]:
+    for e in list(ports.values()) + [t for v in values.values() for t in v.trees()]:
         used_builtins |= {name for name, kind in var_refs(e) if kind == "builtin"}
     builtins = [b for b in BUILTINS if b in used_builtins]
     called = {v.call.name for v in values.values() if v.call is not None}
@@ -223,19 +239,14 @@ def _builtin_expr(text: str) -> A.Expr:
 def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.Expr]) -> A.FuncDef:
     """``CustomLitSurface CL_Surface(CustomLitFragment IN)``: builtins, values, then each port.
     Ports the pass does not read get the model's default (a constant the compiler drops)."""
+    from customlit.ir.branches import value_statements
     from customlit.lang.types import parse_type_name
 
     stmts: list[A.Stmt] = []
     for b in ir.builtins:
         ty_name, text, _doc = BUILTINS[b]
         stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [clone(_builtin_expr(text))]))
-    for v in ir.values.values():
-        if v.call is not None:
-            stmts.append(A.ExprStmt(v.pos, v.call))
-        elif v.expr is None:
-            stmts.append(A.Decl(v.pos, v.ty, [v.name], [None]))
-        else:
-            stmts.append(A.Decl(v.pos, v.ty, [v.name], [v.expr]))
+    stmts.extend(value_statements(ir.values, ir.ports))
     stmts.append(A.Decl(None, Ty("struct", name="CustomLitSurface"), ["surface"], [None]))
     for port in all_ports:
         value = ir.ports.get(port, defaults[port])

@@ -25,6 +25,18 @@ class Value:
     call: A.Call | None = None
     outputs: list[str] = field(default_factory=list)  # for call values: the out locals, in order
     owner: str | None = None  # for out locals: the call value that assigns them
+    # A Keyword node: (preprocessor condition, expression) per branch, the last one's condition
+    # None (#else). Lowered to #if blocks (ir/branches.py); ``expr`` is then None.
+    select: list[tuple[A.PPCond | None, A.Expr]] | None = None
+
+    def trees(self) -> list[A.Expr]:
+        """Every expression the value evaluates (its references to other values are in these)."""
+        out: list[A.Expr] = [] if self.expr is None else [self.expr]
+        if self.call is not None:
+            out.append(self.call)
+        if self.select is not None:
+            out.extend(e for _c, e in self.select)
+        return out
 
 
 @dataclass
@@ -44,6 +56,8 @@ class SurfaceIR:
         for v in self.values.values():
             v.expr = freeze(v.expr) if v.expr is not None else None
             v.call = freeze(v.call) if v.call is not None else None
+            if v.select is not None:
+                v.select = [(c, freeze(e)) for c, e in v.select]
         self.ports = {p: freeze(e) for p, e in self.ports.items()}
         self.functions = [freeze(f) for f in self.functions]
         return self

@@ -54,6 +54,8 @@ class BuildContext(Protocol):
     inline_samplers: set[str]
     #: Generated function name -> (its definition, a signature that tells two definitions apart).
     functions: dict[str, tuple[A.FuncDef, tuple]]
+    #: ``CustomLitWarning``s: what builds but is probably not meant; a node may add its own.
+    warnings: list
 
     def resolve(self, expr: A.Expr, extra: dict[str, Symbol] | None = None) -> A.Expr:
         """Node references rewritten to values, then type-checked in the graph's scope (``extra``:

@@ -6,11 +6,15 @@ target prints it as GLSL programs. Neither re-derives anything from the graph.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
+from customlit.errors import CustomLitError
+from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, build_ir
 from customlit.ir.passes import optimize, surface_function
+from customlit.ir.stages import VertexStage, compile_vertex_stage
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
@@ -52,6 +56,9 @@ class PassSurface:
     builtins: list[str]
     uses_normal_ts: bool
     ir: SurfaceIR
+    # Graph keywords the pass's own code tests (Keyword nodes, CustomFunction #ifs): the ones
+    # it declares (variants.material_lines).
+    keywords: frozenset[str] = frozenset()
 
 
 @dataclass
@@ -63,6 +70,7 @@ class CompiledGraph:
     library: dict[str, A.Module]  # specialised and checked, in dependency order
     passes: dict[str, PassSurface] = field(default_factory=dict)
     features: list[str] = field(default_factory=list)  # feature keywords the graph declares
+    vertex: VertexStage | None = None  # VertexOffset/VertexNormal, when the graph connects one
 
     @property
     def warnings(self):
@@ -103,13 +111,19 @@ class CompiledGraph:
         return out
 
     def referenced_names(self) -> set[str]:
-        """Every name the passes' surface functions read. Computed once: the passes are frozen
-        when compile_graph returns, and each pass body asks (through :meth:`uniforms`)."""
+        """Every name the passes' surface functions (and the vertex stage) read, and a custom
+        model's functions (they read the graph's properties too). Computed once: the passes are
+        frozen when compile_graph returns, and each pass body asks (through :meth:`uniforms`)."""
         cached = self.__dict__.get("_referenced_names")
-        if cached is None or cached[0] != len(self.passes):
-            names = {name for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)
-                     for name, _kind in var_refs(f)}
-            cached = (len(self.passes), frozenset(names))
+        key = (len(self.passes), self.vertex is not None)
+        if cached is None or cached[0] != key:
+            from customlit.lighting.custom import custom_names
+
+            functions = [f for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)]
+            if self.vertex is not None:
+                functions += [self.vertex.function, *self.vertex.custom_functions]
+            names = {name for f in functions for name, _kind in var_refs(f)} | custom_names(self.library)
+            cached = (key, frozenset(names))
             self.__dict__["_referenced_names"] = cached
         return set(cached[1])
 
@@ -153,6 +167,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
 
     check_graph_keywords(graph)
     material_toggles(graph)  # refuses a keyword whose switch's name is taken, before any work
+    material_enums(graph)
     builder, ir = build_ir(graph, profile)
     model = builder.model
     cg = CompiledGraph(graph, model, profile, builder, builder.library)
@@ -169,8 +184,42 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         normal_ts = "NormalTS" in needed and not _is_default_normal(pir.ports.get("NormalTS"))
         # Checked, so frozen: the targets, the probe and the benchmarks share these trees.
         cg.passes[spec.name] = PassSurface(spec, freeze(func), list(pir.functions), pir.builtins, normal_ts,
-                                           pir.freeze())
+                                           pir.freeze(), tested_keywords([func, *pir.functions]))
+    cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
+    if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
+        moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])
+        _check_vertex_keywords(graph, moved)
+        for name, ps in cg.passes.items():
+            cg.passes[name] = dataclasses.replace(ps, keywords=ps.keywords | moved)
     return cg
+
+
+def _check_vertex_keywords(graph: Graph, tested: frozenset[str]) -> None:
+    """A keyword the vertex stage tests must exist in Unity's vertex program: a ``_fragment``
+    directive (stage: fragment, the default) defines it in the fragment program only, so the
+    vertex code would always take its ``#else`` in Unity while the preview took the branch."""
+    for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
+        if kw.stage == "fragment" and tested & set(kw.unity_keywords):
+            raise CustomLitError(
+                f"keyword '{kw.name}' is declared for the fragment stage only (stage: fragment, the default), "
+                "but the vertex stage (VertexOffset/VertexNormal) tests it", kw.pos,
+                f"add stage: all (or vertex) to the keywords: entry of {kw.name}")
+
+
+def tested_keywords(functions: list[A.FuncDef]) -> frozenset[str]:
+    """Every name an ``#if`` in these functions tests."""
+    from customlit.ir.lint import pp_symbols
+
+    return frozenset().union(*(pp_symbols(f.body) for f in functions if f.body is not None))
+
+
+def vertex_functions(cg: CompiledGraph, pass_name: str) -> list[A.FuncDef]:
+    """The vertex stage's CustomFunctions the pass's surface does not define already, then
+    ``CL_VertexSurface``; nothing for a graph without vertex ports."""
+    if cg.vertex is None:
+        return []
+    have = {f.name for f in cg.passes[pass_name].custom_functions}
+    return [f for f in cg.vertex.custom_functions if f.name not in have] + [cg.vertex.function]
 
 
 def flips_back_faces(cg: CompiledGraph, spec: PassSpec) -> bool:
