@@ -470,3 +470,37 @@ def test_bad_texture_input(run_cli, write, tmp_path, user, tile, where, words):
     assert (file, line, col) == (want, *where[1:]), msg
     for w in words:
         assert w in msg, msg
+
+
+SWAY = """\
+customlit: 1
+subgraph: Sway
+inputs:
+  Amount: {type: float, default: 0.1}
+nodes:
+  wave: {type: Expression, expr: "sin(time * 2.0 + positionOS.x * 3.0) * Amount"}
+  tint:
+    type: Keyword
+    keyword: _WARM
+    On: [1.0, 0.8, 0.6]
+    Off: [0.6, 0.8, 1.0]
+outputs:
+  Offset: {type: float3, value: "float3(wave, 0.0, 0.0)"}
+  Tint: {type: float3, value: tint}
+"""
+
+
+def test_keyword_node_and_vertex_offset_inside_a_subgraph(run_cli, write, tmp_path):
+    """A sub-graph's Keyword node branches the graph (and counts as testing the keyword: no
+    'has no effect' warning), and a sub-graph output can drive the vertex stage."""
+    write("sub/sway.yaml", SWAY)
+    graph = write("g.yaml", "customlit: 1\nshader: CustomLit/Sway\nlighting: {model: lit}\nkeywords:\n"
+                  "  _WARM: {kind: shader_feature, default: on}\nnodes:\n"
+                  "  sway: {type: SubGraph, graph: sub/sway.yaml, Amount: 0.2}\n"
+                  "inputs:\n  BaseColor: sway.Tint\n  VertexOffset: sway.Offset\n")
+    code, _, err = run_cli("build", graph, "--out", tmp_path / "o")
+    assert code == 0, err
+    assert "warning" not in err, err
+    shader = (tmp_path / "o" / "Sway.shader").read_text()
+    assert re.search(r"#if defined\(_WARM\)\s+sway_tint = float3\(1\.0, ", shader)
+    assert shader.count("float sway_wave = sin(time * 2.0 + positionOS.x * 3.0) * 0.2;") == 5  # every pass

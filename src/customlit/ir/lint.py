@@ -38,11 +38,14 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
                                         "use it in an input or delete it"))
     keyword_nodes = {str(n.params["keyword"].value) for n in graph.nodes.values()
                      if n.type == "Keyword" and "keyword" in n.params}
+    # A Keyword node in a sub-graph the graph uses is not among its nodes, but its value selects.
+    selected = {name for v in ir.values.values() if v.select for cond, _e in v.select if cond is not None
+                for name in A.pp_names(cond)}
     for kw_name, kw in sorted(graph.keywords.items()):
         if kw_name in spec.feature_keywords:
             continue
         if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in ir.functions) and \
-                kw_name not in keyword_nodes:
+                kw_name not in keyword_nodes and not set(kw.unity_keywords) & selected:
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
                                         f"branch on it with a Keyword node or #if defined({kw.unity_keywords[0]}) "
                                         "in a CustomFunction body, or delete it"))
