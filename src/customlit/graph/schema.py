@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from customlit.errors import SourcePos
 
 if TYPE_CHECKING:
+    from customlit.graph.params import ParamValue
     from customlit.lighting.custom import CustomLighting
 
 FORMAT_VERSION = 1
@@ -82,7 +83,7 @@ class Node:
     pos: SourcePos
     type_pos: SourcePos
     inputs: dict[str, Edge] = field(default_factory=dict)
-    params: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, ParamValue] = field(default_factory=dict)
     key_pos: dict[str, SourcePos] = field(default_factory=dict)  # where each port/param key is
 
 
