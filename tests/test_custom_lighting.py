@@ -412,3 +412,15 @@ def test_preview_sets_texel_size_of_graph_textures_as_unity_does():
     prog = r.program(cg, "ForwardLit", frozenset(scene_keywords(scene)))
     r.material_uniforms(prog, cg, 0)
     assert prog["_RampTex_TexelSize"].value == pytest.approx((1 / WIDTH, 1 / HEIGHT, WIDTH, HEIGHT))
+
+
+def test_a_keyword_tested_in_a_lighting_function_is_used(write, run_cli, tmp_path):
+    """#if defined(KW) in a light body: no 'has no effect' warning, and each variant compiles."""
+    g = write("kw.yaml", LAMBERT.replace("  light: |\n    return BaseColor", "  light: |\n"
+              "    #if defined(_WARM)\n    return half3(1.0, 0.8, 0.6) * BaseColor * light.color;\n    #endif\n"
+              "    return BaseColor", 1) + "keywords:\n  _WARM: {kind: shader_feature, default: off}\n")
+    code, _out, err = run_cli("build", g, "--out", tmp_path / "out", "--werror")
+    assert code == 0, err
+    assert "#if defined(_WARM)" in (tmp_path / "out" / "CustomLambertLighting.hlsl").read_text()
+    code, out, err = run_cli("check", g, "--variants", "each", "--language", "glsl")
+    assert code == 0 and out.strip().endswith(" 0 failed"), out + err

@@ -378,9 +378,10 @@ class Builder:
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
-        from customlit.lighting.custom import custom_names
+        from customlit.lighting.custom import graph_functions
 
-        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()}, custom_names(self.library)))
+        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()},
+                                  tuple(graph_functions(self.library))))
         return ir
 
 

@@ -11,13 +11,14 @@ from customlit.graph.schema import Graph
 from customlit.ir.passes import const_value, fold, live_values
 from customlit.ir.values import SurfaceIR, walk
 from customlit.lang import ast as A
-from customlit.lang.tree import find_all
+from customlit.lang.tree import find_all, var_refs
 from customlit.lighting.models import ModelSpec
 
 
 def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[str],
-         model_names: set[str] = frozenset()) -> list[CustomLitWarning]:
-    """``model_names``: what the model's own code reads (a custom model's functions read properties)."""
+         model_functions: tuple[A.FuncDef, ...] = ()) -> list[CustomLitWarning]:
+    """``model_functions``: the model's own code that the graph wrote (a custom model's functions
+    read properties and test keywords, as CustomFunction bodies do)."""
     out: list[CustomLitWarning] = []
     live = live_values(ir.values, ir.ports)
     used_nodes = {v.pos for v in ir.values.values() if v.name in live}
@@ -25,7 +26,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
         if node.pos not in used_nodes:
             out.append(CustomLitWarning(f"node '{nid}' is not used by any input of the lighting model", node.pos,
                                         "connect it or delete it"))
-    names: set[str] = set(model_names)
+    names: set[str] = {name for f in model_functions for name, _kind in var_refs(f)}
     trees = list(ir.ports.values())
     trees += [v.expr for v in ir.values.values() if v.name in live and v.expr is not None]
     trees += [v.call for v in ir.values.values() if v.name in live and v.call is not None]
@@ -40,7 +41,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
     for kw_name, kw in sorted(graph.keywords.items()):
         if kw_name in spec.feature_keywords:
             continue
-        if not any(kw_name in _pp_symbols(f.body) for f in ir.functions):
+        if not any(kw_name in _pp_symbols(f.body) for f in (*ir.functions, *model_functions)):
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
                                         f"test it with #if defined({kw_name}) in a CustomFunction body, or delete it"))
     for port in spec.ports:
