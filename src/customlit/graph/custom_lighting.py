@@ -14,7 +14,7 @@ from customlit.graph.schema import Lighting
 from customlit.graph.yamlpos import YNode, check_keys
 from customlit.lang.types import Ty, parse_type_name
 from customlit.lighting.custom import INPUTS, CustomBody, CustomLighting, shared_ports
-from customlit.lighting.models import PortSpec
+from customlit.lighting.models import MODELS, PortSpec
 
 _PORT_BASES = ("float", "half")
 
@@ -41,6 +41,10 @@ def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> No
         p = shared[name]
         raise CustomLitError(f"{what} '{name}' is a port every lit model has ({p.type}, default {p.default})", pos,
                              f"do not declare it: connect it under inputs:, and read it as {name} in the functions")
+    vertex = MODELS["custom"].vertex_port(name)
+    if vertex is not None:
+        raise CustomLitError(f"{what} '{name}' is a vertex-stage port every model has ({vertex.type})", pos,
+                             "do not declare it: connect it under inputs:")
     if name in taken:
         raise CustomLitError(f"{what} '{name}' is already {taken[name]}", pos, "give it another name")
     every_input = {k for inputs in INPUTS.values() for k in inputs}

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
-from customlit.graph.schema import Edge
+from customlit.graph.schema import SAMPLER_FILTERS, SAMPLER_WRAPS, Edge
 from customlit.graph.yamlpos import YNode, read_vector
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.library import NodeSpec, Param
@@ -143,6 +143,13 @@ def _identifier(y: YNode, p: Param) -> Setting[str]:
     return Setting(y.value, y.pos)
 
 
+def _path(y: YNode, p: Param) -> Setting[str]:
+    """A file path, relative to the file it is written in (checked when the file is read)."""
+    if not isinstance(y.value, str) or not y.value.strip():
+        raise CustomLitError(f"{p.name} must be a file path", y.pos, p.doc or None)
+    return Setting(y.value, y.pos)
+
+
 def _value(y: YNode, p: Param) -> Edge:
     return edge_from(y, p.name)
 
@@ -168,7 +175,7 @@ def sampler_state(y: YNode) -> SamplerState:
     else:
         raise CustomLitError("sampler must be like 'linear_clamp' or {filter: ..., wrap: ...}", y.pos)
     state = {"filter": "linear", "wrap": "repeat"}
-    for key, allowed in (("filter", ("point", "linear", "trilinear")), ("wrap", ("repeat", "clamp", "mirror"))):
+    for key, allowed in (("filter", SAMPLER_FILTERS), ("wrap", SAMPLER_WRAPS)):
         if key in given:
             if given[key] not in allowed:
                 raise CustomLitError(f"sampler {key} must be one of {', '.join(allowed)}, not {given[key]!r}",
@@ -221,6 +228,7 @@ READERS: dict[str, Reader] = {
     "choice": _choice,
     "int": _int_range,
     "identifier": _identifier,
+    "path": _path,
     "value": _value,
     "code": _code,
     "sampler": _sampler,
@@ -242,12 +250,19 @@ def read_node(spec: NodeSpec, node_id: str, fields: dict[str, YNode], key_pos: d
     ``type`` key."""
     ports = [p.name for p in spec.inputs]
     names = ports + [p.name for p in spec.params]
+    # A node whose ports a file declares (SubGraph: ``NodeSpec.extra["declared_ports"]``) takes any
+    # other key as an edge; the builder checks the names against the file it reads.
+    declared = spec.extra.get("declared_ports", False)
     for key in fields:
-        if key not in names:
+        if key not in names and not declared:
             hint = did_you_mean(key, names) or (f"{spec.name} takes: {', '.join(names)}" if names
                                                 else f"{spec.name} takes no inputs")
             raise CustomLitError(f"{spec.name} node '{node_id}' has no port '{key}'", key_pos.get(key, pos), hint)
     inputs: dict[str, Edge] = {}
+    if declared:
+        for key in sorted(fields):
+            if key not in names:
+                inputs[key] = edge_from(fields[key], f"input '{key}'")
     for port in spec.inputs:
         if port.name in fields:
             inputs[port.name] = edge_from(fields[port.name], f"input '{port.name}'")

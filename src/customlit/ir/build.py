@@ -169,6 +169,7 @@ class Builder:
         # expression made building quadratic in the node count).
         self._parsed: dict[tuple, A.Expr] = {}
         self.warnings: list[CustomLitWarning] = []
+        self.vertex_ports: dict[str, A.Expr] = {}  # connected VertexOffset/VertexNormal (ir/stages.py)
         self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), "builtin", writable=False)
                                          for name, (t, _e, _d) in BUILTINS.items()}
 
@@ -240,14 +241,17 @@ class Builder:
         return out
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
+        from customlit.ir.subgraph import check_output_name, default_output
+
         if isinstance(e, A.Member) and isinstance(e.base, A.Var) and e.base.name in self.node_outputs:
             ports = self.node_outputs[e.base.name]
             if e.name in ports:
                 return A.Var(e.pos, ports[e.name])
+            check_output_name(self.graph.nodes[e.base.name], e.name, ports, e.pos)
         if isinstance(e, A.Var) and e.name in self.node_outputs:
             node = self.graph.nodes[e.name]
             spec = NODES[node.type]
-            return A.Var(e.pos, self.node_outputs[e.name][spec.default_output])
+            return A.Var(e.pos, default_output(node, self.node_outputs[e.name], spec.default_output, e.pos))
         return map_children(e, self._rewrite_refs)
 
     def edge(self, edge: Edge, want: Ty | None, what: str) -> A.Expr:
@@ -364,8 +368,8 @@ class Builder:
         port_types: dict[str, Ty] = {}
         spec = self.model.spec
         for name in g.inputs:
-            if spec.port(name) is None:
-                names = [p.name for p in spec.ports]
+            if spec.port(name) is None and spec.vertex_port(name) is None:
+                names = [p.name for p in spec.ports + spec.vertex_ports]
                 raise CustomLitError(f"lighting model '{spec.name}' has no input '{name}'", g.input_pos[name],
                                      did_you_mean(name, names) or f"its inputs: {', '.join(names)}")
         for p in spec.ports:
@@ -374,13 +378,17 @@ class Builder:
                 ports[p.name] = self.edge(g.inputs[p.name], p.type, f"input '{p.name}'")
             else:
                 ports[p.name] = self.port_default(p, ports, port_types)
+        from customlit.ir.stages import vertex_port_exprs
+
+        self.vertex_ports = vertex_port_exprs(self, g)  # compiled by ir/stages.py
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.lint import lint
         from customlit.lighting.custom import graph_functions
 
-        self.warnings.extend(lint(g, ir, spec, {p.name for p in feature_properties()},
+        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
+        self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()},
                                   tuple(graph_functions(self.library))))
         return ir
 

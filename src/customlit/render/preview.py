@@ -26,6 +26,7 @@ import numpy as np
 
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
+from customlit.ir.subgraph import subgraph_files
 from customlit.lighting.features import feature_properties
 from customlit.render import environment as envmod
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
@@ -135,12 +136,17 @@ def check_variant_names(overrides: dict[str, bool], graphs: list[CompiledGraph])
     from customlit.errors import did_you_mean
     from customlit.targets.variants import profile_keywords
 
-    own = {k for g in graphs for k in g.graph.keywords}
+    own = {k for g in graphs for kw in g.graph.keywords.values() for k in kw.unity_keywords}
+    enums = {kw.name: kw for g in graphs for kw in g.graph.keywords.values() if kw.is_enum}
     possible = sorted(SUPPORTED | own)
     urp = set().union(*(profile_keywords(g.profile) for g in graphs)) if graphs else set()
     for name in overrides:
         if name in SUPPORTED or name in own:
             continue
+        if name in enums:
+            entries = " ".join(f"{k}=on" for k in enums[name].unity_keywords)
+            raise CustomLitError(f"--variant {name}: '{name}' is an enum keyword; choose one of its entries",
+                                 SourcePos("<command line>", 1, 1), entries)
         if name in urp:
             message = f"the preview does not emulate URP's keyword {name}"
         else:
@@ -172,6 +178,7 @@ class Renderer:
         self.lightmap, self.shadowmask = self._lightmaps()
         self.white = self._texture1(UNITY_TEXTURE_DEFAULTS["white"])
         self._textures: dict[tuple, object] = {}
+        self.time = float(scene.time)  # seconds: _Time = (t/20, t, 2t, 3t), as URP sets it
 
     # ---- resources -------------------------------------------------------------------------
     def _texture1(self, rgba) -> object:
@@ -321,7 +328,8 @@ class Renderer:
         set_("_ScreenParams", (float(w), float(h), 1.0 + 1.0 / w, 1.0 + 1.0 / h))
         cam = self.scene.camera
         set_("_ProjectionParams", (1.0, float(cam.near), float(cam.far), 1.0 / float(cam.far)))
-        set_("_Time", (0.0, 0.0, 0.0, 0.0))
+        t = self.time
+        set_("_Time", (t / 20.0, t, 2.0 * t, 3.0 * t))
         set_("unity_LightmapST", (1.0, 1.0, 0.0, 0.0))
         set_("unity_DynamicLightmapST", (1.0, 1.0, 0.0, 0.0))
         set_("_MeshRenderingLayer", 1)
@@ -574,14 +582,15 @@ class Renderer:
         """Per pixel: a runtime quantity (``main_shadow``, ``additional_attenuation`` (distance
         attenuation, shadow, N.L of additional light ``index``), ``sh``, ``baked_gi``,
         ``shadowmask``, ``normal``, ``tangent``) and the world position, both (h, w, 4) float32, row 0 on top."""
-        from customlit.targets.glsl import print_stage
+        from customlit.targets.glsl import print_stage, vertex_context
         from customlit.targets.templates import environment
 
         ctx = self.ctx
         main_sm = self.main_shadow(cg, keywords)
         atlas = self.additional_shadows(cg, keywords)
         env = environment()
-        ctxvars = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": False, "has_emission": True}
+        ctxvars = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": False, "has_emission": True,
+                   **vertex_context(cg)}
         vbody = env.get_template("glsl/forward.vert.j2").render(**ctxvars)
         fbody = env.get_template("glsl/debug.frag.j2").render(channel=channel, index=index, **ctxvars)
         defines = sorted(keywords)
@@ -804,6 +813,12 @@ def render_graph(graph_path: str, scene_path: str, size=(512, 512), overrides=No
     return r.render(cg, scene_keywords(scene, overrides), overrides)
 
 
+def _set_time(renderer: Renderer, args) -> None:
+    """``--time SECONDS`` replaces the scene's ``time:``."""
+    if getattr(args, "time", None) is not None:
+        renderer.time = float(args.time)
+
+
 def preview_command(args) -> int:
     import glob
     import time
@@ -822,6 +837,7 @@ def preview_command(args) -> int:
         compiled = [compile_graph(load_graph(g), "urp17") for g in graphs]
         check_variant_names(overrides, compiled)
         renderer = Renderer(scene, tuple(args.size))
+        _set_time(renderer, args)
         images, labels = [], []
         for g, cg in zip(graphs, compiled, strict=True):
             frame = renderer.render(cg, scene_keywords(scene, overrides), overrides)
@@ -835,6 +851,7 @@ def preview_command(args) -> int:
     cg = compile_graph(load_graph(args.graph), "urp17")
     check_variant_names(overrides, [cg])
     renderer = Renderer(scene, tuple(args.size))
+    _set_time(renderer, args)
     frame = renderer.render(cg, scene_keywords(scene, overrides), overrides)
     to_png(frame.hdr, args.out, tonemap=scene.tonemap, exposure=scene.exposure)
     kws = " ".join(sorted(frame.keywords)) or "no keywords"
@@ -850,8 +867,13 @@ def watch_command(args) -> int:
 
     from customlit.render.tonemap import to_png
 
-    def stamp() -> tuple[float, float]:
-        return tuple(os.stat(p).st_mtime_ns if os.path.exists(p) else 0 for p in (args.graph, args.scene))
+    # The sub-graph files the graph uses are watched too: those of the last good build, plus the
+    # files a failed build's error and notes name (so fixing a broken sub-graph re-renders).
+    watched: list[str] = []
+
+    def stamp() -> tuple[float, ...]:
+        return tuple(os.stat(p).st_mtime_ns if os.path.exists(p) else 0
+                     for p in (args.graph, args.scene, *watched))
 
     overrides = parse_variant_args(args.variant)
     check_output_image(args.out)
@@ -860,19 +882,25 @@ def watch_command(args) -> int:
         while args.renders is None or renders < args.renders:
             now = stamp()
             if now != last:
-                last = now
+                last, before = now, list(watched)
                 t0 = time.perf_counter()
                 try:
                     if renderer is None or now[1] != scene_stamp:
                         renderer = Renderer(load_scene(args.scene), tuple(args.size))
+                        _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")
+                    watched[:] = subgraph_files(cg.builder)
                     check_variant_names(overrides, [cg])
                     frame = renderer.render(cg, scene_keywords(renderer.scene, overrides), overrides)
                     to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
                     print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
                 except CustomLitError as exc:
                     print(exc.format(), flush=True)
+                    named = [pos.file for pos in [exc.pos, *(p for _n, p in exc.notes)] if pos is not None]
+                    watched[:] = sorted(set(watched) | {f for f in named if f not in (args.graph, args.scene)})
+                if watched != before:  # the build named other files:
+                    last = now[:2] + stamp()[2:]  # their present state is the state rendered
                 renders += 1
             else:
                 time.sleep(args.interval)

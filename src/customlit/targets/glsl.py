@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from customlit.emit.glsl import GLSL
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
-from customlit.targets.compile import PASSES, CompiledGraph, flips_back_faces
+from customlit.targets.compile import PASSES, CompiledGraph, flips_back_faces, vertex_functions
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
 
@@ -42,12 +42,18 @@ def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str
 
 def _library_text(cg: CompiledGraph, pass_name: str, body: str) -> str:
     ps = cg.passes[pass_name]
-    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function])
+    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, pass_name)])
     library = print_library(target_modules(cg.library, "glsl") + [surface_mod], set(_IDENT.findall(body)), GLSL())
     uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform sampler2D {t};" for t in cg.textures()]
     # Material uniforms go before the library: the light loop reads feature properties.
     return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "",
                       *library.lines(lambda name: f"// ---- {name} ----")])
+
+
+def vertex_context(cg: CompiledGraph) -> dict[str, object]:
+    """The vertex-stage template variables (``templates/glsl/_vertex_common.j2``): whether the
+    graph has one and the attributes ``CL_VertexSurface`` takes after position, normal, tangent."""
+    return {"vertex_stage": cg.vertex is not None, "vertex_args": cg.vertex.glsl_args() if cg.vertex else []}
 
 
 @deep_recursion
@@ -66,7 +72,8 @@ def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None
         if spec.name == "ForwardLit" and cg.graph.surface.blend == "premultiply":
             defines.append("CL_ALPHA_PREMULTIPLY")  # as the URP pass: colour x alpha for Blend One OneMinusSrcAlpha
         ctx = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": ps.uses_normal_ts,
-               "has_emission": cg.spec.port("Emission") is not None, "two_sided": flips_back_faces(cg, spec)}
+               "has_emission": cg.spec.port("Emission") is not None, "two_sided": flips_back_faces(cg, spec),
+               **vertex_context(cg)}
         vbody = env.get_template(f"glsl/{spec.template}.vert.j2").render(**ctx)
         fbody = env.get_template(f"glsl/{spec.template}.frag.j2").render(**ctx)
         src = os.path.basename(cg.graph.path)
