@@ -238,6 +238,7 @@ ERRORS = [
     ("matrix_port_type", "{type: float, default: 8.0}", "{type: float3x3}", 6, 19, "float3x3", None),
     ("shared_port", "Gloss: {type", "BaseColor: {type", 6, 5, "every lit model has", "inputs"),
     ("port_is_builtin", "Gloss: {type", "uv0: {type", 6, 5, "builtin", None),
+    ("port_is_vertex_port", "Gloss: {type", "VertexOffset: {type", 6, 5, "vertex-stage port", "inputs"),
     ("port_is_input", "Gloss: {type", "N: {type", 6, 5, "lighting function input", None),
     ("port_is_property", "Gloss: {type", "_Ramp: {type", 6, 5, "graph property", None),
     ("port_is_intrinsic", "Gloss: {type", "dot: {type", 6, 5, "intrinsic", None),
@@ -412,3 +413,28 @@ def test_preview_sets_texel_size_of_graph_textures_as_unity_does():
     prog = r.program(cg, "ForwardLit", frozenset(scene_keywords(scene)))
     r.material_uniforms(prog, cg, 0)
     assert prog["_RampTex_TexelSize"].value == pytest.approx((1 / WIDTH, 1 / HEIGHT, WIDTH, HEIGHT))
+
+
+def test_a_keyword_tested_in_a_lighting_function_is_used(write, run_cli, tmp_path):
+    """#if defined(KW) in a light body: no 'has no effect' warning, and each variant compiles."""
+    g = write("kw.yaml", LAMBERT.replace("  light: |\n    return BaseColor", "  light: |\n"
+              "    #if defined(_WARM)\n    return half3(1.0, 0.8, 0.6) * BaseColor * light.color;\n    #endif\n"
+              "    return BaseColor", 1) + "keywords:\n  _WARM: {kind: shader_feature, default: off}\n")
+    code, _out, err = run_cli("build", g, "--out", tmp_path / "out", "--werror")
+    assert code == 0, err
+    assert "#if defined(_WARM)" in (tmp_path / "out" / "CustomLambertLighting.hlsl").read_text()
+    code, out, err = run_cli("check", g, "--variants", "each", "--language", "glsl")
+    assert code == 0 and out.strip().endswith(" 0 failed"), out + err
+
+
+def test_a_custom_model_takes_the_vertex_stage_ports(write, run_cli, tmp_path):
+    g = write("sway.yaml", LAMBERT.replace("inputs:\n  BaseColor: _BaseColor.rgb\n",
+                                           "inputs:\n  BaseColor: _BaseColor.rgb\n"
+                                           "  VertexOffset: \"float3(0.1 * sin(time), 0.0, 0.0)\"\n"))
+    assert "VertexOffset" in g.read_text()
+    code, _out, err = run_cli("build", g, "--out", tmp_path / "out", "--werror")
+    assert code == 0, err
+    shader = (tmp_path / "out" / "Lambert.shader").read_text()
+    assert shader.count("sin(") >= 5  # every pass's vertex stage moves the vertex
+    code, out, err = run_cli("check", g, "--variants", "default")
+    assert code == 0 and out.strip().endswith(" 0 failed"), out + err
