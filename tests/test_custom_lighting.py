@@ -11,6 +11,7 @@ import pytest
 import customlit
 from conftest import ROOT
 from customlit.reference.toon import load_ramp, toon_direct, toon_indirect
+from customlit.targets.urp_profiles import PROFILES
 
 TOON = str(ROOT / "graphs" / "toon.yaml")
 LIT = str(ROOT / "graphs" / "lit.yaml")
@@ -118,7 +119,7 @@ def test_ramp_png_is_reproducible():
 # ---- the light loop and its variants ----------------------------------------------------------
 
 
-@pytest.mark.parametrize("profile", ["urp14", "urp17", "urp17.1"])
+@pytest.mark.parametrize("profile", list(PROFILES))
 def test_custom_model_has_the_keyword_lines_of_lit(profile):
     from customlit.graph.loader import load_graph
     from customlit.targets.compile import PASSES, compile_graph
