@@ -22,10 +22,11 @@ from customlit.lang import ast as A
 from customlit.lang import parser
 from customlit.lang.tree import clone, freeze, key, map_children, replace
 from customlit.targets.compile import compile_graph
+from customlit.targets.urp_profiles import PROFILES as URP_PROFILES
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 GRAPHS = sorted(str(p) for p in (ROOT / "graphs").glob("*.yaml"))
-PROFILES = ("urp14", "urp17", "urp17.1")
+PROFILES = tuple(URP_PROFILES)  # every URP profile record
 
 
 def _program_state(program) -> tuple:

@@ -250,7 +250,7 @@ def parser() -> argparse.ArgumentParser:
     w.set_defaults(func=cmd_watch)
 
     t = sub.add_parser("lut", help="write a lighting model's lookup table (skin: the pre-integration LUT)")
-    from customlit.lighting.skin_lut import add_arguments
+    from customlit.lighting.lut_args import add_arguments
 
     add_arguments(t)
     t.set_defaults(func=cmd_lut)

@@ -73,9 +73,9 @@ def write_atomically(files: dict[str, str | bytes], out_dir: str) -> None:
             os.makedirs(os.path.dirname(target), exist_ok=True)
             remove_stale_stages(os.path.dirname(target))
             fd, tmp = stage_file(target)
+            staged.append((tmp, target))  # before writing: an interrupted write must clean it up too
             with os.fdopen(fd, "wb") as f:
                 f.write(content.encode("utf-8") if isinstance(content, str) else content)
-            staged.append((tmp, target))
         for tmp, target in staged:
             os.replace(tmp, target)
     finally:

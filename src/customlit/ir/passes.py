@@ -10,8 +10,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-
-import numpy as np
+import struct
 
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs
 from customlit.lang import ast as A
@@ -23,31 +22,43 @@ from customlit.nodes.library import BUILTINS
 # ---- Constant folding --------------------------------------------------------------------
 
 
-def const_value(e: A.Expr) -> np.ndarray | None:
-    """The float32 value of a constant float/int expression (scalar or vector), else None."""
+Const = tuple[float, ...]
+_F32 = struct.Struct("<f")
+
+
+def f32(x: float) -> float:
+    """``x`` rounded to float32 (to infinity past float32's range), as the GPU stores it."""
+    try:
+        return _F32.unpack(_F32.pack(x))[0]
+    except OverflowError:
+        return math.copysign(math.inf, x)
+
+
+def const_value(e: A.Expr) -> Const | None:
+    """The float32 components of a constant float/int expression (scalar or vector), else None."""
     if isinstance(e, (A.FloatLit, A.IntLit)) and e.ty is not None and e.ty.is_scalar:
-        return np.array([e.value], dtype=np.float32)
+        return (f32(float(e.value)),)
     if isinstance(e, A.Unary) and e.op == "-":
         v = const_value(e.operand)
-        return None if v is None else -v
+        return None if v is None else tuple(-x for x in v)
     if isinstance(e, A.Construct) and e.ty.is_vector:
         parts = [const_value(a) for a in e.args]
         if any(p is None for p in parts):
             return None
-        out = np.concatenate(parts)
-        return np.repeat(out, e.ty.dim) if len(out) == 1 else out
+        out = tuple(x for p in parts for x in p)
+        return out * e.ty.dim if len(out) == 1 else out
     if isinstance(e, A.Cast) and e.ty.is_floatlike and (e.ty.is_scalar or e.ty.is_vector):
         v = const_value(e.operand)
         if v is None:
             return None
         if len(v) == 1:
-            return np.repeat(v, e.ty.dim)
+            return v * e.ty.dim
         return v[: e.ty.dim]
     return None
 
 
-def literal(values: np.ndarray, ty: Ty, pos) -> A.Expr | None:
-    vals = [float(x) for x in np.asarray(values, dtype=np.float32)]
+def literal(values: Const, ty: Ty, pos) -> A.Expr | None:
+    vals = [f32(x) for x in values]
     if any(not math.isfinite(v) for v in vals):
         return None
     if ty.is_scalar:
@@ -64,15 +75,73 @@ def literal(values: np.ndarray, ty: Ty, pos) -> A.Expr | None:
     return out
 
 
-_NP = {
-    "saturate": lambda x: np.clip(x, 0, 1), "abs": np.abs, "sqrt": np.sqrt, "floor": np.floor, "ceil": np.ceil,
-    "frac": lambda x: x - np.floor(x), "exp": np.exp, "exp2": np.exp2, "log": np.log, "log2": np.log2,
-    "sin": np.sin, "cos": np.cos, "rsqrt": lambda x: 1 / np.sqrt(x), "rcp": lambda x: 1 / x,
-    "min": np.minimum, "max": np.maximum, "pow": np.power, "step": lambda a, x: (x >= a).astype(np.float32),
-    "clamp": lambda x, a, b: np.minimum(np.maximum(x, a), b), "lerp": lambda a, b, t: a + (b - a) * t,
-    "smoothstep": lambda a, b, x: (lambda t: t * t * (3 - 2 * t))(np.clip((x - a) / (b - a), 0, 1)),
+# Float32 arithmetic in Python floats: each IEEE operation of two float32 values computed in
+# double and rounded once to float32 is exactly the float32 operation (a double has more than
+# twice float32's precision), and so is sqrt; min, max, abs, floor, ceil and comparisons are
+# exact. The transcendental functions (exp, log, sin, pow ...) are numpy's float32 routines, as
+# before, imported only when a graph folds one: numpy is a fifth of a cold build's start-up.
+
+
+def _div(a: float, b: float) -> float:
+    if b == 0.0:
+        if a == 0.0 or a != a:
+            return math.nan
+        return math.copysign(math.inf, a) * math.copysign(1.0, b)
+    return f32(a / b)
+
+
+def _sqrt(x: float) -> float:
+    return f32(math.sqrt(x)) if x >= 0.0 else math.nan
+
+
+def _rounded(fn, x: float) -> float:
+    """floor/ceil as C computes them: an integral float keeping the sign of a zero result
+    (``ceil(-0.25)`` is ``-0.0``, which prints differently from ``0.0``)."""
+    return math.copysign(float(fn(x)), x)
+
+
+def _min(a: float, b: float) -> float:
+    return a if a < b else b  # of two equal values (0.0 and -0.0) the second, as numpy's minimum
+
+
+def _max(a: float, b: float) -> float:
+    return a if a > b else b
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    return x if x != x else min(max(x, lo), hi)
+
+
+def _smoothstep(a: float, b: float, x: float) -> float:
+    t = _clip(_div(f32(x - a), f32(b - a)), 0.0, 1.0)
+    return f32(f32(t * t) * f32(3.0 - f32(2.0 * t)))
+
+
+_EXACT: dict[str, object] = {
+    "saturate": lambda x: _clip(x, 0.0, 1.0), "abs": abs, "sqrt": _sqrt,
+    "floor": lambda x: _rounded(math.floor, x), "ceil": lambda x: _rounded(math.ceil, x),
+    "frac": lambda x: f32(x - _rounded(math.floor, x)), "rsqrt": lambda x: _div(1.0, _sqrt(x)),
+    "rcp": lambda x: _div(1.0, x),
+    "min": lambda a, b: _min(a, b), "max": lambda a, b: _max(a, b),
+    "step": lambda a, x: 1.0 if x >= a else 0.0, "clamp": lambda x, a, b: _min(_max(x, a), b),
+    "lerp": lambda a, b, t: f32(a + f32(f32(b - a) * t)), "smoothstep": _smoothstep,
 }
-_BIN = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide}
+_NUMPY = ("exp", "exp2", "log", "log2", "sin", "cos", "pow")
+_BIN = {"+": lambda a, b: f32(a + b), "-": lambda a, b: f32(a - b), "*": lambda a, b: f32(a * b), "/": _div}
+
+
+def _numpy_call(name: str, vals: list[Const]) -> Const:
+    import numpy as np
+
+    fn = {"exp": np.exp, "exp2": np.exp2, "log": np.log, "log2": np.log2, "sin": np.sin, "cos": np.cos,
+          "pow": np.power}[name]
+    with np.errstate(all="ignore"):
+        out = fn(*(np.array(v, dtype=np.float32) for v in vals)).astype(np.float32)
+    return tuple(float(x) for x in out)
+
+
+def _broadcast(vals: list[Const], n: int) -> list[Const]:
+    return [v * n if len(v) == 1 else v for v in vals]
 
 
 def fold(e: A.Expr) -> A.Expr:
@@ -93,31 +162,38 @@ def _fold(e: A.Expr) -> A.Expr:
     e = map_children(e, fold)
     if not (e.ty is not None and e.ty.is_floatlike and (e.ty.is_scalar or e.ty.is_vector)):
         return e
-    with np.errstate(all="ignore"):
-        if isinstance(e, A.Binary) and e.op in _BIN:
-            a, b = const_value(e.left), const_value(e.right)
-            if a is not None and b is not None:
-                return literal(_BIN[e.op](a.astype(np.float32), b.astype(np.float32)), e.ty, e.pos) or e
-            if b is not None and np.all(b == (1 if e.op in "*/" else 0)) and e.left.ty == e.ty:
-                return e.left
-            if a is not None and e.op in "+*" and np.all(a == (1 if e.op == "*" else 0)) and e.right.ty == e.ty:
-                return e.right
-        if isinstance(e, A.Call) and e.target == "intrinsic" and e.name in FOLDABLE and e.name in _NP:
-            vals = [const_value(a) for a in e.args]
-            if all(v is not None for v in vals):
-                n = e.ty.dim
-                vals = [np.repeat(v, n) if len(v) == 1 else v for v in vals]
-                return literal(_NP[e.name](*vals).astype(np.float32), e.ty, e.pos) or e
-        if isinstance(e, (A.Cast, A.Construct, A.Unary)) and const_value(e) is not None:
-            folded = literal(const_value(e), e.ty, e.pos)
-            return folded or e
-        if isinstance(e, A.Member) and e.swizzle:
-            v = const_value(e.base)
-            if v is not None:
-                idx = ["xyzw".index(c) if c in "xyzw" else "rgba".index(c) for c in e.name]
-                if len(v) == 1:
-                    v = np.repeat(v, 4)
-                return literal(v[idx], e.ty, e.pos) or e
+    if isinstance(e, A.Binary) and e.op in _BIN:
+        a, b = const_value(e.left), const_value(e.right)
+        if a is not None and b is not None:
+            a, b = _broadcast([a, b], max(len(a), len(b)))
+            op = _BIN[e.op]
+            return literal(tuple(op(x, y) for x, y in zip(a, b, strict=True)), e.ty, e.pos) or e
+        if b is not None and all(x == (1 if e.op in "*/" else 0) for x in b) and e.left.ty == e.ty:
+            return e.left
+        if a is not None and e.op in "+*" and all(x == (1 if e.op == "*" else 0) for x in a) and e.right.ty == e.ty:
+            return e.right
+    if isinstance(e, A.Call) and e.target == "intrinsic" and e.name in FOLDABLE and \
+            (e.name in _EXACT or e.name in _NUMPY):
+        vals = [const_value(a) for a in e.args]
+        if all(v is not None for v in vals):
+            vals = _broadcast(vals, e.ty.dim)
+            if e.name in _NUMPY:
+                out = _numpy_call(e.name, vals)
+            else:
+                fn = _EXACT[e.name]
+                out = tuple(fn(*xs) for xs in zip(*vals, strict=True))
+            return literal(out, e.ty, e.pos) or e
+    if isinstance(e, (A.Cast, A.Construct, A.Unary)):
+        v = const_value(e)
+        if v is not None:
+            return literal(v, e.ty, e.pos) or e
+    if isinstance(e, A.Member) and e.swizzle:
+        v = const_value(e.base)
+        if v is not None:
+            idx = ["xyzw".index(c) if c in "xyzw" else "rgba".index(c) for c in e.name]
+            if len(v) == 1:
+                v = v * 4
+            return literal(tuple(v[i] for i in idx), e.ty, e.pos) or e
     return e
 
 

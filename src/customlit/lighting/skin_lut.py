@@ -33,13 +33,13 @@ smooth and narrow against the Gaussian). The independent ground truth is
 
 from __future__ import annotations
 
-import argparse
 import functools
 import os
 import time
 
 import numpy as np
 
+from customlit.lighting.lut_args import DEFAULT_SIZE, add_arguments  # noqa: F401 (the command's home)
 from customlit.lighting.models import TextureData
 
 #: d'Eon & Luebke's profile: variances in mm², and the R, G, B weight of each Gaussian.
@@ -54,9 +54,6 @@ PROFILE_WEIGHTS = np.array([
 ])
 #: Curvature v -> inverse radius: 1/r = v * INV_RADIUS_PER_V mm⁻¹ (v = 1 is a 1 mm sphere).
 INV_RADIUS_PER_V = 1.0
-#: Default table size (width = N·L, height = curvature): the smallest whose bilinear-sampled
-#: maximum error against the direct integral is at most 0.5/255 (docs/skin.md, chart).
-DEFAULT_SIZE = (65, 32)
 
 #: Breakpoints in standard deviations out from the centre: each interval between them spans at
 #: most 2 σ, where an 8-point Gauss-Legendre rule is exact to ~1e-12 on a Gaussian.
@@ -210,10 +207,3 @@ def lut_command(args) -> int:
     os.replace(tmp, args.out)
     print(f"wrote {args.out}: {w}x{h} skin LUT{' (fit)' if args.fit else ''} in {time.perf_counter() - t0:.2f} s")
     return 0
-
-
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("model", choices=["skin"], help="the model whose table to write")
-    p.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), default=list(DEFAULT_SIZE))
-    p.add_argument("--fit", action="store_true", help="tabulate Simon Yeung's analytic fit instead")
-    p.add_argument("--out", required=True)

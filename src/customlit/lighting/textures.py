@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import functools
 import importlib
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from customlit.lighting.models import ModelTexture, TextureData
+
+if TYPE_CHECKING:  # numpy is imported where texels are decoded, not on every build's path
+    import numpy as np
 
 
 def texture_used(tex: ModelTexture, symbols: dict[str, bool]) -> bool:
@@ -56,5 +58,7 @@ def _decoded(png: bytes) -> np.ndarray:
 def texels(data: TextureData) -> np.ndarray:
     """float32 (height, width, channels) in [0, 1], row 0 the *bottom* (v = 0, GL's first row),
     decoded from the PNG bytes themselves so the preview reads what Unity imports."""
+    import numpy as np
+
     pixels = _decoded(data.png)
     return np.ascontiguousarray(pixels[::-1].astype(np.float32) / np.float32(65535.0))
