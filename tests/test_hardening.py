@@ -245,17 +245,22 @@ def test_killed_build_leaves_the_previous_output_intact(tmp_path):
     first = dict(before)
     # A different profile writes different bytes, so a partial write would show.
     other = cmd + ["--profile", "urp14"]
+    ref = tmp_path / "ref"
+    subprocess.run([*cmd[:-1], str(ref), "--profile", "urp14"], check=True, capture_output=True)
+    complete = {p.relative_to(ref): p.read_bytes() for p in ref.rglob("*") if p.is_file()}
     for delay, sig in ((0.3, signal.SIGTERM), (0.8, signal.SIGTERM), (1.5, signal.SIGKILL), (0.5, signal.SIGKILL)):
         proc = subprocess.Popen(other, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         time.sleep(delay)
         proc.send_signal(sig)
         proc.wait()
         after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
-        if proc.returncode == 0:  # it finished first: the output is now the new build, whole
-            before = after
-            continue
         staged = [p for p in after if p.name.startswith(".customlit-")]
         after = {p: b for p, b in after.items() if not p.name.startswith(".customlit-")}
+        if proc.returncode == 0 or after == complete:
+            # It finished first, or was killed after its last rename (on its way out): the output
+            # is now the new build, whole.
+            before = after
+            continue
         assert after == before, (delay, sig)
         if sig == signal.SIGTERM:
             assert not staged, staged
