@@ -56,10 +56,14 @@ def _sabotaged(monkeypatch, write):
     where = SourcePos(str(g), 17, 7)
 
     def broken(graph, profile="urp17"):
+        from customlit.lang.tree import replace
+
         cg = real(graph, profile)
-        for ps in cg.passes.values():
-            for f in ps.custom_functions:
-                f.body.stmts.insert(1, A.Raw(where, "this is not code;"))
+        for ps in cg.passes.values():  # compiled trees are frozen: build the broken copy
+            for i, f in enumerate(ps.custom_functions):
+                stmts = list(f.body.stmts)
+                stmts.insert(1, A.Raw(where, "this is not code;"))
+                ps.custom_functions[i] = replace(f, body=replace(f.body, stmts=stmts))
         return cg
 
     monkeypatch.setattr(compile_mod, "compile_graph", broken)
