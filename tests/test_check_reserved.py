@@ -7,6 +7,7 @@ import re
 
 from customlit.errors import SourcePos
 from customlit.lang import ast as A
+from customlit.lang.tree import replace
 
 RESERVED = """\
 customlit: 1
@@ -56,14 +57,12 @@ def _sabotaged(monkeypatch, write):
     where = SourcePos(str(g), 17, 7)
 
     def broken(graph, profile="urp17"):
-        from customlit.lang.tree import replace
-
         cg = real(graph, profile)
-        for ps in cg.passes.values():  # compiled trees are frozen: build the broken copy
-            for i, f in enumerate(ps.custom_functions):
-                stmts = list(f.body.stmts)
-                stmts.insert(1, A.Raw(where, "this is not code;"))
-                ps.custom_functions[i] = replace(f, body=replace(f.body, stmts=stmts))
+        for ps in cg.passes.values():  # the compiled trees are frozen: put in rebuilt copies
+            ps.custom_functions[:] = [
+                replace(f, body=replace(f.body, stmts=(f.body.stmts[0], A.Raw(where, "this is not code;"),
+                                                       *f.body.stmts[1:])))
+                for f in ps.custom_functions]
         return cg
 
     monkeypatch.setattr(compile_mod, "compile_graph", broken)

@@ -29,7 +29,7 @@ from customlit.targets.compile import PASSES, CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.targets.urp_profiles import get_profile
-from customlit.targets.variants import is_valid, pass_keyword_lines, select
+from customlit.targets.variants import graph_keyword_product, is_valid, pass_keyword_lines, select
 from customlit.tools import tool
 
 
@@ -155,7 +155,8 @@ def plan(cg: CompiledGraph, mode: str) -> list[Unit]:
     units = []
     for spec in PASSES:
         lines = pass_keyword_lines(cg, spec.name)
-        for kws in select(lines, mode):
+        variants = graph_keyword_product(cg, spec.name) if mode == "keywords" else select(lines, mode)
+        for kws in variants:
             if is_valid(kws):
                 for lang in ("glsl", "hlsl"):
                     units.append(Unit(lang, spec.name, kws))
@@ -184,8 +185,10 @@ def check_graph(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         to_link: dict[Unit, tuple[str, str]] = {}
 
         def graph_functions(pass_name: str) -> list[A.FuncDef]:
+            from customlit.lighting.custom import graph_functions as custom_lighting
+
             ps = cg.passes[pass_name]
-            return [*ps.custom_functions, ps.function]
+            return [*ps.custom_functions, ps.function, *custom_lighting(cg.library)]
 
         def failure(unit: Unit, stage: str, err: str, source: str) -> Failure:
             dialect = HLSL() if unit.language == "hlsl" else GLSL()

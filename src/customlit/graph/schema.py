@@ -7,9 +7,13 @@ later stages (node typing, expression checking, cycles) can still point at the u
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from customlit.errors import SourcePos
+
+if TYPE_CHECKING:
+    from customlit.graph.params import ParamValue
+    from customlit.lighting.custom import CustomLighting
 
 FORMAT_VERSION = 1
 
@@ -19,6 +23,17 @@ PROPERTY_TYPES = ("float", "range", "color", "vector", "texture2d", "toggle", "i
 KEYWORD_KINDS = ("shader_feature", "multi_compile")
 KEYWORD_SCOPES = ("local", "global")
 KEYWORD_STAGES = ("all", "vertex", "fragment")
+# The keys each part of a graph may have: the loader's checks and the JSON Schema
+# (graph/json_schema.py) both read them, so an editor's completion is what customlit accepts.
+PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file")
+KEYWORD_KEYS = ("kind", "scope", "stage", "default", "entries")
+# model: custom's own sections (graph/custom_lighting.py reads them).
+CUSTOM_LIGHTING_KEYS = ("ports", "setup", "light", "indirect")
+LIGHTING_KEYS = ("model", "options", *CUSTOM_LIGHTING_KEYS)
+SURFACE_KEYS = ("alpha_clip", "cull", "blend", "zwrite")
+CULL_MODES = ("back", "front", "off")
+SAMPLER_FILTERS = ("point", "linear", "trilinear")
+SAMPLER_WRAPS = ("repeat", "clamp", "mirror")
 
 
 @dataclass
@@ -43,12 +58,40 @@ class Property:
 
 @dataclass
 class Keyword:
+    """A material keyword: boolean (``name`` on or off) or, with ``entries``, an enum of which
+    exactly one Unity keyword ``NAME_ENTRY`` is on (Unity's KeywordEnum, Shader Graph's enum
+    keyword). ``default`` is the boolean's; ``default_entry`` the enum's."""
+
     name: str
     kind: str  # shader_feature | multi_compile
     scope: str  # local | global
     stage: str  # all | vertex | fragment
     default: bool
     pos: SourcePos
+    entries: tuple[str, ...] = ()  # enum entries as the graph spells them (node input names)
+    default_entry: str | None = None
+    entry_pos: tuple[SourcePos, ...] = ()
+
+    @property
+    def is_enum(self) -> bool:
+        return bool(self.entries)
+
+    def entry_keyword(self, entry: str) -> str:
+        """Unity's keyword for an enum entry: the name and the entry upper-cased, as KeywordEnum
+        makes them from the property name and the entry's display name."""
+        return f"{self.name}_{entry.upper()}"
+
+    @property
+    def unity_keywords(self) -> tuple[str, ...]:
+        """The keywords this declares, in pragma order."""
+        return tuple(self.entry_keyword(e) for e in self.entries) if self.entries else (self.name,)
+
+    @property
+    def default_keywords(self) -> frozenset[str]:
+        """The keywords a new material has on."""
+        if self.entries:
+            return frozenset({self.entry_keyword(self.default_entry or self.entries[0])})
+        return frozenset({self.name}) if self.default else frozenset()
 
     @property
     def directive(self) -> str:
@@ -79,7 +122,7 @@ class Node:
     pos: SourcePos
     type_pos: SourcePos
     inputs: dict[str, Edge] = field(default_factory=dict)
-    params: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, ParamValue] = field(default_factory=dict)
     key_pos: dict[str, SourcePos] = field(default_factory=dict)  # where each port/param key is
 
 
@@ -89,6 +132,8 @@ class Lighting:
     options: dict[str, Any]
     pos: SourcePos
     option_pos: dict[str, SourcePos] = field(default_factory=dict)
+    #: model: custom: its ports and functions, read by graph/custom_lighting.py (None otherwise).
+    custom: CustomLighting | None = None
 
 
 # ShaderLab's (source, destination) Blend factors of each ``surface.blend``: the one table the
@@ -99,6 +144,7 @@ BLEND_FACTORS = {
     "additive": ("One", "One"),
     "premultiply": ("One", "OneMinusSrcAlpha"),
 }
+BLEND_MODES = tuple(BLEND_FACTORS)
 
 
 @dataclass

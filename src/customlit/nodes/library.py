@@ -38,6 +38,8 @@ BUILTINS: dict[str, tuple[str, str, str]] = {
                   "object-space view direction"),
     "viewDirTS": ("float3", "normalize(mul(CL_TangentToWorld(IN), GetWorldSpaceNormalizeViewDir(IN.positionWS)))",
                   "tangent-space view direction"),
+    "screenPosition": ("float2", "GetNormalizedScreenSpaceUV(IN.positionCS)",
+                       "normalized screen position, (0, 0) bottom left to (1, 1) (fragment stage only)"),
     "vertexColor": ("float4", "IN.color", "vertex colour"),
     "time": ("float", "_Time.y", "seconds since start"),
 }
@@ -72,6 +74,10 @@ class Param:
     * ``value``: an expression, number or number list (an ``Edge``, like a port's);
     * ``sampler``: filter and wrap (``SamplerState``); ``code``: shading-subset source (``Code``);
     * ``function_inputs`` / ``function_outputs``: a CustomFunction's signature (``FunctionPort``s).
+
+    A node whose input ports are not fixed by its spec (SubGraph: the file it names; Keyword: On/Off
+    or the enum's entries) sets ``extra={"declared_ports": True}``: every key that is no parameter
+    is read as an edge into ``Node.inputs``, and its builder checks the names.
 
     ``missing``: the words of the error when the parameter is absent ("'value'", "input
     'texture'"), None where it is optional; ``hint`` goes with that error. An optional parameter
@@ -124,6 +130,17 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              params=(Param("name", "identifier"), Param("inputs", "function_inputs"),
                      Param("outputs", "function_outputs", missing="'outputs'", hint="e.g. outputs: {Out: float3}"),
                      Param("body", "code", missing="'body'", hint="e.g. body: 'Out = X;'")), category="utility"),
+    NodeSpec("SubGraph", "A piece of node graph kept in its own file: the sub-graph's declared inputs are this "
+             "node's input ports, its outputs this node's outputs.",
+             params=(Param("graph", "path", doc="the sub-graph file, relative to the file that uses it",
+                           missing="'graph'", hint="add 'graph: path/to/subgraph.yaml' (relative to this file)"),),
+             category="utility", extra={"declared_ports": True}),
+    NodeSpec("Keyword", "Selects one input per material keyword value, compiled to #if blocks: On and Off "
+             "for a boolean keyword, one input per entry (named as in its entries:) for an enum. Inputs are "
+             "dynamic vectors. The keyword needs an entry under keywords:.",
+             outputs=(Output("Out", "T", ""),),
+             params=(Param("keyword", "identifier", missing="'keyword'", hint="e.g. keyword: _DETAIL, declared "
+                           "under keywords:"),), category="utility", extra={"declared_ports": True}),
     # ---- Textures -------------------------------------------------------------------------
     # The unpack setting is 'texture_type', not Shader Graph's 'Type': a node's own 'type:' key
     # names its node type, so a parameter spelled 'type' could never be given.

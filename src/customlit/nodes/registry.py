@@ -44,8 +44,9 @@ class BuildContext(Protocol):
 
     #: The graph being built (its ``properties`` are what a parameter may name).
     graph: Graph
-    #: The checked library plus the graph's declarations; ``program.globals`` takes new globals
-    #: (an inline sampler state), ``program.functions`` new functions.
+    #: The graph's overlay over the shared, frozen library (``Program.overlay``): ``globals`` takes
+    #: new globals (an inline sampler state), ``functions`` new names, by assignment of a new
+    #: overload list (``fns[name] = [*fns.get(name, ()), f]``); what the library shares is never edited.
     program: Program
     #: Texture property -> its sampler state (``{"filter", "wrap"}``), one per texture.
     samplers: dict[str, dict[str, str]]
@@ -53,6 +54,8 @@ class BuildContext(Protocol):
     inline_samplers: set[str]
     #: Generated function name -> (its definition, a signature that tells two definitions apart).
     functions: dict[str, tuple[A.FuncDef, tuple]]
+    #: ``CustomLitWarning``s: what builds but is probably not meant; a node may add its own.
+    warnings: list
 
     def resolve(self, expr: A.Expr, extra: dict[str, Symbol] | None = None) -> A.Expr:
         """Node references rewritten to values, then type-checked in the graph's scope (``extra``:

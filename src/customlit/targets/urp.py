@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
+from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Property
 from customlit.lang import ast as A
 from customlit.lighting.features import FEATURES, material_toggles
@@ -21,6 +22,7 @@ from customlit.targets.compile import (
     PassSpec,
     builtin_fields,
     flips_back_faces,
+    vertex_functions,
 )
 from customlit.targets.library import LibraryText, print_library, target_modules
 from customlit.targets.templates import environment
@@ -117,6 +119,7 @@ def _properties(cg: CompiledGraph) -> list[str]:
     lines = [property_line(p, p.name in normal_maps) for p in props]
     for t in material_toggles(cg.graph):
         lines.append(f'[Toggle({t.keyword})] {t.property}("{t.label}", Float) = {1 if t.default else 0}')
+    lines += [e.shaderlab() for e in material_enums(cg.graph)]
     for kw in cg.features:
         for prop in FEATURES[kw].properties:
             if prop.name not in cg.graph.properties:
@@ -164,6 +167,9 @@ def _surface_text(cg: CompiledGraph, pass_name: str) -> str:
         lines.extend(p.item(f))
         lines.append("")
     lines.extend(p.item(ps.function))
+    for f in vertex_functions(cg, pass_name):  # the vertex stage (ir/stages.py), when connected
+        lines.append("")
+        lines.extend(p.item(f))
     return "\n".join(lines)
 
 
@@ -188,6 +194,7 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
     body = env.get_template(f"urp/{spec.template}.j2").render(
         fields=fields, uv_fields=uv_fields, alpha_clip=cg.graph.surface.alpha_clip, normal_ts=ps.uses_normal_ts,
         two_sided=flips_back_faces(cg, spec),
+        vertex_stage=cg.vertex is not None, vertex_args=cg.vertex.urp_args() if cg.vertex else [],
         output_sh=_output_sh(cg), probe_occlusion=get_profile(cg.profile).probe_occlusion,
         has_emission=cg.spec.port("Emission") is not None,
         meta_position="UnityMetaVertexPosition(input.positionOS.xyz, input.texcoord1.xy, input.texcoord2.xy)")

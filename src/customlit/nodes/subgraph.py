@@ -1,0 +1,17 @@
+"""The SubGraph node: a sub-graph file's nodes built into the using graph (see ``ir/subgraph.py``)."""
+
+from __future__ import annotations
+
+from customlit.graph.schema import Node
+from customlit.nodes.library import NodeSpec
+from customlit.nodes.registry import BuildContext, node_builder
+
+
+@node_builder("SubGraph")
+def build_subgraph(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
+    # The expansion builds with a second builder sharing this one's IR, so it needs the IR
+    # builder itself, not only the BuildContext protocol; imported here, as ir/build.py imports
+    # the node registry.
+    from customlit.ir.subgraph import expand_subgraph
+
+    expand_subgraph(ctx, node)  # type: ignore[arg-type]
