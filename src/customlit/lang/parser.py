@@ -392,6 +392,7 @@ def _syntax_tree(text: str, start: str) -> Tree:
 
 
 _RELATIVE = file_origin("<relative>")
+_SHORT_MODULE = 2048
 
 
 @functools.lru_cache(maxsize=4096)
@@ -406,7 +407,9 @@ def _relative_ast(text: str, start: str):
 
 def _parse(text: str, start: str, origin: Origin, what: str):
     try:
-        if start != "module":  # library modules are parsed once and cached whole (_parse_cached)
+        # Library modules are parsed once and cached whole (_parse_cached); short modules (the
+        # signatures and stubs code generates per graph) are cached by content like expressions.
+        if start != "module" or len(text) < _SHORT_MODULE:
             from customlit.lang.tree import clone
 
             return clone(_relative_ast(text, start), origin)

@@ -21,13 +21,13 @@ the signature never depends on YAML key order.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.schema import Graph
 from customlit.lang import ast as A
+from customlit.lang.tree import clone
 from customlit.lang.types import Ty
 from customlit.lighting.models import MODELS, PortSpec
 
@@ -190,7 +190,7 @@ def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
     if RETURNS[body.kind] != "void" and not _returns(stmts):
         raise CustomLitError(f"the {body.kind} function must return a half3 on every path", body.pos,
                              "end its body with 'return ...;'")
-    full = _function(body, params, outputs, copy.deepcopy(stmts))
+    full = _function(body, params, outputs, clone(stmts))
     checker = Checker(program.overlay())  # a scratch overlay: this signature is not the one kept
     fns = checker.program.functions
     fns[full.name] = [*fns.get(full.name, ()), full]
