@@ -196,6 +196,8 @@ def test_material_default_and_overrides_pick_the_variant(cg):
     assert pass_variant(cg, "Meta", set(), {"_TINT_WARM": False}) == {"_DETAIL", "_TINT_WARM"}
     assert pass_variant(cg, "DepthNormals", set(), {"_TINT_MONO": True}) == {"_DETAIL"}
     assert pass_variant(cg, "ShadowCaster", set()) == frozenset()
+    mono = compile_graph(load_graph_text(KEYWORD.read_text().replace("default: WARM", "default: MONO"), str(KEYWORD)))
+    assert pass_variant(mono, "ForwardLit", set()) >= {"_DETAIL", "_TINT_MONO"}
 
 
 def test_preview_pixels_follow_the_keyword_values(cg):
