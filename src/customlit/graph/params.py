@@ -212,6 +212,12 @@ def _function_outputs(y: YNode, p: Param) -> tuple[FunctionPort, ...]:
     return tuple(out)
 
 
+def _keyword_inputs(y: YNode, p: Param) -> tuple[FunctionPort, ...]:
+    """The node's keys that are no other port or parameter (handed over as one mapping), as
+    inputs named by their keys; which names are valid depends on the keyword, so the builder checks."""
+    return tuple(FunctionPort(k, y.key_pos[k], None, edge_from(v, f"input '{k}'")) for k, v in y.value.items())
+
+
 Reader = Callable[[YNode, Param], Any]
 
 #: Param kind (the part before ':') -> its reader. Kinds are documented on ``Param``.
@@ -226,6 +232,7 @@ READERS: dict[str, Reader] = {
     "sampler": _sampler,
     "function_inputs": _function_inputs,
     "function_outputs": _function_outputs,
+    "keyword_inputs": _keyword_inputs,
 }
 
 
@@ -259,8 +266,8 @@ def read_node(spec: NodeSpec, node_id: str, fields: dict[str, YNode], key_pos: d
                                  f"add '{port.name}: <value or node.port>'")
     params: dict[str, ParamValue] = {}
     if rest is not None:
-        params[rest.name] = tuple(FunctionPort(k, key_pos.get(k, pos), None, edge_from(v, f"input '{k}'"))
-                                  for k, v in fields.items() if k not in names)
+        extra = {k: v for k, v in fields.items() if k not in names}
+        params[rest.name] = READERS[rest.kind](YNode(extra, pos, {k: key_pos.get(k, pos) for k in extra}), rest)
     for p in spec.params:
         if p is rest:
             continue
