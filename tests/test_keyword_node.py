@@ -465,3 +465,21 @@ def test_yaml_boolean_spellings_of_on_and_off_are_the_inputs():
     err = _error(HEAD + "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, true: 0.5, Off: 0.0}\ninputs:\n"
                  "  BaseColor: k\n")
     assert "gives input 'On' twice ('On' and 'true')" in err.message and (err.pos.line, err.pos.col) == (8, 49)
+
+
+def test_custom_function_if_on_an_enum_name_or_a_misspelt_keyword_warns(write):
+    """#if defined(_LOOK) never holds (Unity defines _LOOK_A or _LOOK_B), nor does a near miss of a
+    declared keyword: both warn at the #if line in the YAML."""
+    text = CF.replace("#if defined(_GLOW)", "#if defined(_LOOK)").replace(
+        "      #else\n", "      #elif defined(_GLOWW)\n      Out = C;\n      #else\n")
+    g = write("cfw.yaml", text)
+    cg = compile_graph(load_graph(str(g)))
+    found = {(w.pos.line, w.message.split(":")[0]) for w in cg.warnings}
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if "#if defined(_LOOK)" in ln)
+    assert (line, "'_LOOK' is an enum keyword") in found, cg.warnings
+    assert any("'_GLOWW' is not a keyword this material declares" in w.message and "_GLOW" in w.hint
+               for w in cg.warnings), cg.warnings
+    # URP's own keywords and names that resemble nothing the graph declares stay quiet.
+    quiet = CF.replace("#if defined(_GLOW)", "#if defined(_MAIN_LIGHT_SHADOWS) || defined(SHADER_API_MOBILE)")
+    cg = compile_graph(load_graph_text(quiet, "cfq.yaml"))
+    assert not [w for w in cg.warnings if "keyword this material" in w.message or "enum keyword" in w.message]

@@ -44,6 +44,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
                                         f"branch on it with a Keyword node or #if defined({kw.unity_keywords[0]}) "
                                         "in a CustomFunction body, or delete it"))
+    out.extend(_custom_function_keywords(graph, ir.functions))
     for port in spec.ports:
         if port.range is None or port.name not in graph.inputs:
             continue
@@ -64,3 +65,34 @@ def pp_symbols(stmt: A.Stmt) -> set[str]:
             if cond is not None:
                 found |= A.pp_names(cond)
     return found
+
+
+def _custom_function_keywords(graph: Graph, functions: list[A.FuncDef]) -> list[CustomLitWarning]:
+    """``#if defined(X)`` in a CustomFunction body where X is never defined by the material: an
+    enum keyword's own name (Unity defines only its ``NAME_ENTRY`` keywords), or a near miss of a
+    graph keyword that nothing else declares (a typo compiles, and the branch is dead)."""
+    from customlit.errors import did_you_mean
+    from customlit.targets.variants import pipeline_keywords
+
+    own = {k for kw in graph.keywords.values() for k in kw.unity_keywords}
+    enums = {kw.name: kw for kw in graph.keywords.values() if kw.is_enum}
+    out: list[CustomLitWarning] = []
+    urp: dict[str, list[str]] | None = None
+    for f in functions:
+        for s in find_all(f.body, A.PPIf):
+            for cond, _body in s.branches:
+                for name in sorted(A.pp_names(cond) if cond is not None else ()):
+                    if name in own:
+                        continue
+                    if name in enums:
+                        entries = ", ".join(enums[name].unity_keywords)
+                        out.append(CustomLitWarning(
+                            f"'{name}' is an enum keyword: Unity never defines it, only its entries' keywords",
+                            s.pos or f.pos, f"test one of {entries}"))
+                        continue
+                    urp = pipeline_keywords() if urp is None else urp
+                    hint = did_you_mean(name, sorted(own)) if name not in urp else None
+                    if hint:
+                        out.append(CustomLitWarning(f"'{name}' is not a keyword this material declares", s.pos or f.pos,
+                                                    hint))
+    return out
