@@ -136,14 +136,26 @@ def cmd_schema(args) -> int:
     from customlit.lighting.models import MODELS
     from customlit.nodes.library import BUILTINS, NODES
 
+    if args.json:  # the JSON Schema editors validate graphs with (graph/json_schema.py)
+        from customlit.graph.json_schema import json_schema_text
+
+        sys.stdout.write(json_schema_text())
+        return 0
+
     print("Lighting models:")
     for m in MODELS.values():
         print(f"  {m.name}: {m.doc}")
         for p in m.ports:
             print(f"    {p.name}: {p.type} = {p.default}  ({p.doc})")
+        for p in m.vertex_ports:
+            print(f"    {p.name}: {p.type} = {p.default}  (vertex stage: {p.doc})")
         for o in m.options:
             default = "+".join(o.default) if isinstance(o.default, tuple) else o.default
             print(f"    option {o.name}: {' | '.join(o.values)} (default {default}) {o.doc}")
+        if m.name == "custom":  # the graph's functions and what they see (lighting/custom.py)
+            from customlit.lighting.custom import describe
+
+            print(describe())
     print("\nNodes:")
     for n in NODES.values():
         ins = ", ".join(f"{p.name}: {p.type}" + ("" if p.default is None else f" = {p.default}") for p in n.inputs)
@@ -190,6 +202,19 @@ def _image_side(text: str) -> int:
     return value
 
 
+def _seconds(text: str) -> float:
+    """A ``--time``: finite, non-negative seconds (URP's ``_Time.y`` counts up from 0)."""
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not math.isfinite(value) or value < 0.0:
+        raise argparse.ArgumentTypeError(f"{text} must be a finite number of seconds >= 0")
+    return value
+
+
 def cmd_lut(args) -> int:
     from customlit.lighting.skin_lut import lut_command
 
@@ -228,7 +253,9 @@ def parser() -> argparse.ArgumentParser:
     v.add_argument("--scene")
     v.set_defaults(func=cmd_variants)
 
-    s = sub.add_parser("schema", help="list lighting models, nodes and builtin names")
+    s = sub.add_parser("schema", help="list lighting models, nodes and builtin names (--json: a JSON Schema)")
+    s.add_argument("--json", action="store_true",
+                   help="print a JSON Schema of graph and sub-graph files, for editors (the YAML language server)")
     s.set_defaults(func=cmd_schema)
 
     p = sub.add_parser("preview", help="render a graph under a scene to an image (PNG, JPEG, ...: by extension)")
@@ -237,6 +264,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="FILE.png", help="the extension picks the format (png, jpg, ...)")
     p.add_argument("--size", nargs=2, type=_image_side, default=(512, 512), metavar=("W", "H"))
     p.add_argument("--variant", action="append", default=[], metavar="KW=on|off")
+    p.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
+                   help="the time graphs read (_Time.y); default: the scene's time, else 0")
     p.add_argument("--sheet", nargs="*", metavar="GRAPH", help="a contact sheet of these graphs (default: graphs/)")
     p.set_defaults(func=cmd_preview)
 
@@ -246,6 +275,8 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--out", required=True, metavar="FILE.png")
     w.add_argument("--size", nargs=2, type=_image_side, default=(512, 512), metavar=("W", "H"))
     w.add_argument("--variant", action="append", default=[], metavar="KW=on|off")
+    w.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
+                   help="the time graphs read (_Time.y); default: the scene's time, else 0")
     w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")
     w.add_argument("--renders", type=int, default=None, help=argparse.SUPPRESS)  # for tests: stop after N
     w.set_defaults(func=cmd_watch)

@@ -16,11 +16,18 @@ from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
 from customlit.graph.params import edge_from, read_node
 from customlit.graph.schema import (
+    BLEND_MODES,
+    CULL_MODES,
+    CUSTOM_LIGHTING_KEYS,
     FORMAT_VERSION,
+    KEYWORD_KEYS,
     KEYWORD_KINDS,
     KEYWORD_SCOPES,
     KEYWORD_STAGES,
+    LIGHTING_KEYS,
+    PROPERTY_KEYS,
     PROPERTY_TYPES,
+    SURFACE_KEYS,
     TEXTURE_DEFAULTS,
     Edge,
     Graph,
@@ -74,9 +81,7 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
         raise CustomLitError(f"property name '{name}' is a reserved word in {langs}", kpos,
                              f"Unity properties usually start with '_', e.g. '_{name[:1].upper()}{name[1:]}'")
     m = expect_map(node, f"property '{name}'")
-    check_keys(node, ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order",
-                       "file"),
-                f"property '{name}'")
+    check_keys(node, PROPERTY_KEYS, f"property '{name}'")
     if "type" not in m:
         raise CustomLitError(f"property '{name}' needs a type", node.pos, f"one of: {', '.join(PROPERTY_TYPES)}")
     ptype = read_choice(m["type"], f"type of property '{name}'", PROPERTY_TYPES)
@@ -140,7 +145,7 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
 def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
     _ident(name, kpos, "keyword")
     m = expect_map(node, f"keyword '{name}'")
-    check_keys(node, ("kind", "scope", "stage", "default", "entries"), f"keyword '{name}'")
+    check_keys(node, KEYWORD_KEYS, f"keyword '{name}'")
     kind = read_choice(m["kind"], "kind", KEYWORD_KINDS) if "kind" in m else "shader_feature"
     scope = read_choice(m["scope"], "scope", KEYWORD_SCOPES) if "scope" in m else "local"
     stage = read_choice(m["stage"], "stage", KEYWORD_STAGES) if "stage" in m else "fragment"
@@ -171,26 +176,34 @@ def _node(node_id: str, node: YNode, kpos: SourcePos) -> Node:
 
 def _surface(node: YNode) -> Surface:
     m = expect_map(node, "surface")
-    check_keys(node, ("alpha_clip", "cull", "blend", "zwrite"), "surface")
+    check_keys(node, SURFACE_KEYS, "surface")
     s = Surface()
     if "alpha_clip" in m:
         s.alpha_clip = read_boolean(m["alpha_clip"], "alpha_clip")
     if "cull" in m:
-        s.cull = read_choice(m["cull"], "cull", ("back", "front", "off"))
+        s.cull = read_choice(m["cull"], "cull", CULL_MODES)
     if "blend" in m:
-        s.blend = read_choice(m["blend"], "blend", ("opaque", "alpha", "additive", "premultiply"))
+        s.blend = read_choice(m["blend"], "blend", BLEND_MODES)
     if "zwrite" in m:
         s.zwrite = read_boolean(m["zwrite"], "zwrite")
     return s
 
 
-def _lighting(node: YNode) -> Lighting:
+def _lighting(node: YNode) -> tuple[Lighting, dict[str, YNode]]:
+    """The lighting block, and model: custom's sections (read once the properties are known)."""
     if isinstance(node.value, str):
-        return Lighting(node.value, {}, node.pos)
+        return Lighting(node.value, {}, node.pos), {}
     m = expect_map(node, "lighting")
-    check_keys(node, ("model", "options"), "lighting")
+    custom_keys = CUSTOM_LIGHTING_KEYS  # model: custom's own (graph/custom_lighting.py)
+    check_keys(node, LIGHTING_KEYS, "lighting")
     if "model" not in m:
         raise CustomLitError("lighting needs a model", node.pos, "e.g. lighting: {model: lit}")
+    custom = {k: m[k] for k in custom_keys if k in m}
+    if custom and m["model"].value != "custom":
+        first = next(k for k in custom_keys if k in m)
+        raise CustomLitError(f"'{first}' belongs to lighting: {{model: custom}}, not to model "
+                             f"'{m['model'].value}'", node.key_pos[first],
+                             "remove it, or write model: custom to supply the lighting functions")
     options: dict[str, Any] = {}
     option_pos: dict[str, SourcePos] = {}
     if "options" in m:
@@ -199,7 +212,7 @@ def _lighting(node: YNode) -> Lighting:
             options[k] = v.plain()
             option_pos[k] = m["options"].key_pos[k]
             option_pos[k + ".value"] = v.pos
-    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos)
+    return Lighting(read_string(m["model"], "model"), options, m["model"].pos, option_pos), custom
 
 
 def _shader_path(node: YNode) -> str:
@@ -225,6 +238,9 @@ def _file_name(shader: str, pos: SourcePos) -> str:
 
 def graph_from_tree(root: YNode, path: str) -> Graph:
     m = expect_map(root, "a graph file")
+    if "subgraph" in m and "lighting" not in m:
+        raise CustomLitError("this is a sub-graph file, not a material graph", root.key_pos["subgraph"],
+                             "use it from a graph's node: {type: SubGraph, graph: path/to/it.yaml}")
     check_keys(root, TOP_KEYS, "the graph")
     if "customlit" not in m:
         raise CustomLitError("not a customlit graph: the first key must be 'customlit: 1'", root.pos)
@@ -243,13 +259,17 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
                              "choose another one with name:")
     if "lighting" not in m:
         raise CustomLitError("the graph needs a lighting model", root.pos, "e.g. lighting: {model: lit}")
-    lighting = _lighting(m["lighting"])
+    lighting, custom_sections = _lighting(m["lighting"])
 
     properties = {}
     if "properties" in m:
         pm = expect_map(m["properties"], "properties")
         for k, v in pm.items():
             properties[k] = _property(k, v, m["properties"].key_pos[k])
+    if lighting.model == "custom":
+        from customlit.graph.custom_lighting import read_custom_lighting
+
+        lighting.custom = read_custom_lighting(custom_sections, lighting, m["lighting"].pos, set(properties))
     keywords = {}
     if "keywords" in m:
         km = expect_map(m["keywords"], "keywords")

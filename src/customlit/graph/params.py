@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
-from customlit.graph.schema import Edge
+from customlit.graph.schema import SAMPLER_FILTERS, SAMPLER_WRAPS, Edge
 from customlit.graph.yamlpos import YNode, read_vector
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.library import NodeSpec, Param
@@ -143,6 +143,13 @@ def _identifier(y: YNode, p: Param) -> Setting[str]:
     return Setting(y.value, y.pos)
 
 
+def _path(y: YNode, p: Param) -> Setting[str]:
+    """A file path, relative to the file it is written in (checked when the file is read)."""
+    if not isinstance(y.value, str) or not y.value.strip():
+        raise CustomLitError(f"{p.name} must be a file path", y.pos, p.doc or None)
+    return Setting(y.value, y.pos)
+
+
 def _value(y: YNode, p: Param) -> Edge:
     return edge_from(y, p.name)
 
@@ -168,7 +175,7 @@ def sampler_state(y: YNode) -> SamplerState:
     else:
         raise CustomLitError("sampler must be like 'linear_clamp' or {filter: ..., wrap: ...}", y.pos)
     state = {"filter": "linear", "wrap": "repeat"}
-    for key, allowed in (("filter", ("point", "linear", "trilinear")), ("wrap", ("repeat", "clamp", "mirror"))):
+    for key, allowed in (("filter", SAMPLER_FILTERS), ("wrap", SAMPLER_WRAPS)):
         if key in given:
             if given[key] not in allowed:
                 raise CustomLitError(f"sampler {key} must be one of {', '.join(allowed)}, not {given[key]!r}",
@@ -212,12 +219,6 @@ def _function_outputs(y: YNode, p: Param) -> tuple[FunctionPort, ...]:
     return tuple(out)
 
 
-def _keyword_inputs(y: YNode, p: Param) -> tuple[FunctionPort, ...]:
-    """The node's keys that are no other port or parameter (handed over as one mapping), as
-    inputs named by their keys; which names are valid depends on the keyword, so the builder checks."""
-    return tuple(FunctionPort(k, y.key_pos[k], None, edge_from(v, f"input '{k}'")) for k, v in y.value.items())
-
-
 Reader = Callable[[YNode, Param], Any]
 
 #: Param kind (the part before ':') -> its reader. Kinds are documented on ``Param``.
@@ -227,12 +228,12 @@ READERS: dict[str, Reader] = {
     "choice": _choice,
     "int": _int_range,
     "identifier": _identifier,
+    "path": _path,
     "value": _value,
     "code": _code,
     "sampler": _sampler,
     "function_inputs": _function_inputs,
     "function_outputs": _function_outputs,
-    "keyword_inputs": _keyword_inputs,
 }
 
 
@@ -248,16 +249,20 @@ def read_node(spec: NodeSpec, node_id: str, fields: dict[str, YNode], key_pos: d
     their defaults) and its parameters (typed; defaults filled in), from its YAML mapping less the
     ``type`` key."""
     ports = [p.name for p in spec.inputs]
-    # A ``keyword_inputs`` parameter takes every other key as an input named by the key (a Keyword
-    # node's On/Off or enum entries: which names are valid depends on the graph's keywords).
-    rest = next((p for p in spec.params if p.kind == "keyword_inputs"), None)
-    names = ports + [p.name for p in spec.params if p is not rest]
+    names = ports + [p.name for p in spec.params]
+    # A node whose ports a file declares (SubGraph: ``NodeSpec.extra["declared_ports"]``) takes any
+    # other key as an edge; the builder checks the names against the file it reads.
+    declared = spec.extra.get("declared_ports", False)
     for key in fields:
-        if key not in names and rest is None:
+        if key not in names and not declared:
             hint = did_you_mean(key, names) or (f"{spec.name} takes: {', '.join(names)}" if names
                                                 else f"{spec.name} takes no inputs")
             raise CustomLitError(f"{spec.name} node '{node_id}' has no port '{key}'", key_pos.get(key, pos), hint)
     inputs: dict[str, Edge] = {}
+    if declared:
+        for key in sorted(fields):
+            if key not in names:
+                inputs[key] = edge_from(fields[key], f"input '{key}'")
     for port in spec.inputs:
         if port.name in fields:
             inputs[port.name] = edge_from(fields[port.name], f"input '{port.name}'")
@@ -265,12 +270,7 @@ def read_node(spec: NodeSpec, node_id: str, fields: dict[str, YNode], key_pos: d
             raise CustomLitError(f"{spec.name} node '{node_id}' is missing input '{port.name}'", pos,
                                  f"add '{port.name}: <value or node.port>'")
     params: dict[str, ParamValue] = {}
-    if rest is not None:
-        extra = {k: v for k, v in fields.items() if k not in names}
-        params[rest.name] = READERS[rest.kind](YNode(extra, pos, {k: key_pos.get(k, pos) for k in extra}), rest)
     for p in spec.params:
-        if p is rest:
-            continue
         if p.name in fields:
             params[p.name] = READERS[p.kind.split(":", 1)[0]](fields[p.name], p)
         elif p.missing is not None:

@@ -10,10 +10,11 @@ folder; the URP profile's own symbols (``CL_URP17`` ...) come from the profile r
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.schema import Graph
+from customlit.lighting.custom import CustomLighting, custom_of, custom_spec
 from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
 from customlit.targets.urp_profiles import profile_symbols
 
@@ -22,6 +23,8 @@ from customlit.targets.urp_profiles import profile_symbols
 class ResolvedModel:
     spec: ModelSpec
     options: dict[str, object]
+    #: model: custom: the graph's lighting functions (lighting/custom.py); None for built-in models.
+    custom: CustomLighting | None = field(default=None, compare=False)
 
     def symbols(self) -> dict[str, bool]:
         """The model's own compile-time symbols: its main-light term, and every option symbol,
@@ -87,6 +90,9 @@ def resolve_model(graph: Graph) -> ResolvedModel:
     if spec is None:
         raise CustomLitError(f"unknown lighting model '{lit.model}'", lit.pos,
                              did_you_mean(lit.model, MODELS) or f"models: {', '.join(sorted(MODELS))}")
+    if spec.name == "custom":  # its own ports and functions, from the graph (it has no options)
+        custom = custom_of(graph)
+        return ResolvedModel(custom_spec(graph, custom), {}, custom)
     options: dict[str, object] = {}
     known = {o.name: o for o in spec.options}
     for name, raw in lit.options.items():

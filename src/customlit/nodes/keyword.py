@@ -58,8 +58,11 @@ def build_keyword(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
     kw = _keyword(ctx, node)
     ports = kw.entries if kw.is_enum else BOOLEAN_INPUTS
     what = f"entries of {kw.name}" if kw.is_enum else "a boolean keyword's inputs"
+    # The node's spec declares no ports (extra declared_ports): graph/params.py read every key that
+    # is not a parameter as an edge, and which names are valid depends on the keyword.
     given: dict[str, FunctionPort] = {}
-    for fp in node.params["inputs"]:
+    for key, edge in node.inputs.items():
+        fp = FunctionPort(key, node.key_pos.get(key, node.pos), None, edge)
         port = fp.name if kw.is_enum else _boolean_port(fp.name)
         if port not in ports:
             near = did_you_mean(fp.name, ports)
