@@ -419,7 +419,12 @@ def test_vertex_only_keyword_read_by_the_surface_warns():
     text = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
         "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, Off: 0.0}\ninputs:\n  BaseColor: k\n"
     cg = compile_graph(load_graph_text(text, "kw.yaml"))
-    assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (8, 31) for w in cg.warnings)
+    assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (5, 3) for w in cg.warnings)
+    # Read by the vertex stage only, a vertex keyword is what it should be: no warning.
+    sway = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
+        "  k: {type: Keyword, keyword: _DETAIL, On: [0, 0.1, 0], Off: [0, 0, 0]}\ninputs:\n  VertexOffset: k\n"
+    cg = compile_graph(load_graph_text(sway, "kw.yaml"))
+    assert not [w for w in cg.warnings if "vertex stage only" in w.message]
 
 
 NESTED = """\

@@ -9,7 +9,7 @@ that never reads the node neither tests nor declares the keyword.
 
 from __future__ import annotations
 
-from customlit.errors import CustomLitError, CustomLitWarning, did_you_mean
+from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.params import FunctionPort
 from customlit.graph.schema import Keyword, Node
 from customlit.lang import ast as A
@@ -93,11 +93,6 @@ def build_keyword(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
         conds: list[A.PPCond | None] = [A.PPDefined(kw.entry_keyword(e)) for e in kw.entries[:-1]] + [None]
     else:
         conds = [A.PPDefined(kw.name), None]
-    if kw.stage == "vertex":
-        ctx.warnings.append(CustomLitWarning(
-            f"keyword '{kw.name}' is declared for the vertex stage only, but Keyword node '{node.id}' is "
-            "evaluated in the fragment stage, where it is never defined", node.params["keyword"].pos,
-            f"use stage: fragment or all in the keywords: entry of {kw.name}"))
     v = ctx.new_value(node.id, None, ty, node.pos)
     v.select = list(zip(conds, exprs, strict=True))
     ctx.set_output(node, "Out", v)

@@ -185,6 +185,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
         # Checked, so frozen: the targets, the probe and the benchmarks share these trees.
         cg.passes[spec.name] = PassSurface(spec, freeze(func), list(pir.functions), pir.builtins, normal_ts,
                                            pir.freeze(), tested_keywords([func, *pir.functions]))
+    _warn_vertex_only_keywords(graph, cg, builder.warnings)
     cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
     if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
         moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])
@@ -204,6 +205,20 @@ def _check_vertex_keywords(graph: Graph, tested: frozenset[str]) -> None:
                 f"keyword '{kw.name}' is declared for the fragment stage only (stage: fragment, the default), "
                 "but the vertex stage (VertexOffset/VertexNormal) tests it", kw.pos,
                 f"add stage: all (or vertex) to the keywords: entry of {kw.name}")
+
+
+def _warn_vertex_only_keywords(graph: Graph, cg: CompiledGraph, warnings: list) -> None:
+    """The converse of :func:`_check_vertex_keywords`: a ``stage: vertex`` keyword that a pass's
+    fragment surface tests is never defined there in Unity (the preview would take the branch)."""
+    from customlit.errors import CustomLitWarning
+
+    tested = frozenset().union(*(ps.keywords for ps in cg.passes.values()))
+    for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
+        if kw.stage == "vertex" and tested & set(kw.unity_keywords):
+            warnings.append(CustomLitWarning(
+                f"keyword '{kw.name}' is declared for the vertex stage only (stage: vertex), but the fragment "
+                "surface tests it, where Unity never defines it", kw.pos,
+                f"use stage: all (or fragment) in the keywords: entry of {kw.name}"))
 
 
 def tested_keywords(functions: list[A.FuncDef]) -> frozenset[str]:
