@@ -11,13 +11,14 @@ from customlit.graph.schema import Graph
 from customlit.ir.passes import const_value, fold, live_values
 from customlit.ir.values import SurfaceIR, walk
 from customlit.lang import ast as A
-from customlit.lang.tree import find_all
+from customlit.lang.tree import find_all, var_refs
 from customlit.lighting.models import ModelSpec
 
 
 def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[str],
-         model_names: set[str] = frozenset()) -> list[CustomLitWarning]:
-    """``model_names``: what the model's own code reads (a custom model's functions read properties)."""
+         model_functions: tuple[A.FuncDef, ...] = ()) -> list[CustomLitWarning]:
+    """``model_functions``: the model's own code that the graph wrote (a custom model's functions
+    read properties and test keywords, as CustomFunction bodies do)."""
     out: list[CustomLitWarning] = []
     live = live_values(ir.values, ir.ports)
     used_nodes = {v.pos for v in ir.values.values() if v.name in live}
@@ -25,7 +26,7 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
         if node.pos not in used_nodes:
             out.append(CustomLitWarning(f"node '{nid}' is not used by any input of the lighting model", node.pos,
                                         "connect it or delete it"))
-    names: set[str] = set(model_names)
+    names: set[str] = {name for f in model_functions for name, _kind in var_refs(f)}
     trees = list(ir.ports.values())
     trees += [t for v in ir.values.values() if v.name in live for t in v.trees()]
     for t in trees:
@@ -36,17 +37,18 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
         if not ({name, name + "_ST", name + "_TexelSize"} & names):
             out.append(CustomLitWarning(f"property '{name}' is not read by anything the shader computes", prop.pos,
                                         "use it in an input or delete it"))
-    keyword_nodes = {str(n.params["keyword"].value) for n in graph.nodes.values()
-                     if n.type == "Keyword" and "keyword" in n.params}
+    # What Keyword nodes test, sub-graphs' included: their values carry the branch conditions.
+    keyword_nodes = {name for v in ir.values.values() for cond, _e in (v.select or ()) if cond is not None
+                     for name in A.pp_names(cond)}
     for kw_name, kw in sorted(graph.keywords.items()):
         if kw_name in spec.feature_keywords:
             continue
-        if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in ir.functions) and \
-                kw_name not in keyword_nodes:
+        if not any(set(kw.unity_keywords) & pp_symbols(f.body) for f in (*ir.functions, *model_functions)) and \
+                not set(kw.unity_keywords) & keyword_nodes:
             out.append(CustomLitWarning(f"keyword '{kw_name}' has no effect: no code tests it", kw.pos,
                                         f"branch on it with a Keyword node or #if defined({kw.unity_keywords[0]}) "
-                                        "in a CustomFunction body, or delete it"))
-    out.extend(_custom_function_keywords(graph, ir.functions))
+                                        "in a CustomFunction body or a custom model's function, or delete it"))
+    out.extend(_custom_function_keywords(graph, [*ir.functions, *model_functions]))
     for port in spec.ports:
         if port.range is None or port.name not in graph.inputs:
             continue
