@@ -196,6 +196,8 @@ def test_material_default_and_overrides_pick_the_variant(cg):
     assert pass_variant(cg, "Meta", set(), {"_TINT_WARM": False}) == {"_DETAIL", "_TINT_WARM"}
     assert pass_variant(cg, "DepthNormals", set(), {"_TINT_MONO": True}) == {"_DETAIL"}
     assert pass_variant(cg, "ShadowCaster", set()) == frozenset()
+    mono = compile_graph(load_graph_text(KEYWORD.read_text().replace("default: WARM", "default: MONO"), str(KEYWORD)))
+    assert pass_variant(mono, "ForwardLit", set()) >= {"_DETAIL", "_TINT_MONO"}
 
 
 def test_preview_pixels_follow_the_keyword_values(cg):
@@ -417,7 +419,12 @@ def test_vertex_only_keyword_read_by_the_surface_warns():
     text = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
         "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, Off: 0.0}\ninputs:\n  BaseColor: k\n"
     cg = compile_graph(load_graph_text(text, "kw.yaml"))
-    assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (8, 31) for w in cg.warnings)
+    assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (5, 3) for w in cg.warnings)
+    # Read by the vertex stage only, a vertex keyword is what it should be: no warning.
+    sway = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
+        "  k: {type: Keyword, keyword: _DETAIL, On: [0, 0.1, 0], Off: [0, 0, 0]}\ninputs:\n  VertexOffset: k\n"
+    cg = compile_graph(load_graph_text(sway, "kw.yaml"))
+    assert not [w for w in cg.warnings if "vertex stage only" in w.message]
 
 
 NESTED = """\
@@ -463,3 +470,21 @@ def test_yaml_boolean_spellings_of_on_and_off_are_the_inputs():
     err = _error(HEAD + "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, true: 0.5, Off: 0.0}\ninputs:\n"
                  "  BaseColor: k\n")
     assert "gives input 'On' twice ('On' and 'true')" in err.message and (err.pos.line, err.pos.col) == (8, 49)
+
+
+def test_custom_function_if_on_an_enum_name_or_a_misspelt_keyword_warns(write):
+    """#if defined(_LOOK) never holds (Unity defines _LOOK_A or _LOOK_B), nor does a near miss of a
+    declared keyword: both warn at the #if line in the YAML."""
+    text = CF.replace("#if defined(_GLOW)", "#if defined(_LOOK)").replace(
+        "      #else\n", "      #elif defined(_GLOWW)\n      Out = C;\n      #else\n")
+    g = write("cfw.yaml", text)
+    cg = compile_graph(load_graph(str(g)))
+    found = {(w.pos.line, w.message.split(":")[0]) for w in cg.warnings}
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if "#if defined(_LOOK)" in ln)
+    assert (line, "'_LOOK' is an enum keyword") in found, cg.warnings
+    assert any("'_GLOWW' is not a keyword this material declares" in w.message and "_GLOW" in w.hint
+               for w in cg.warnings), cg.warnings
+    # URP's own keywords and names that resemble nothing the graph declares stay quiet.
+    quiet = CF.replace("#if defined(_GLOW)", "#if defined(_MAIN_LIGHT_SHADOWS) || defined(SHADER_API_MOBILE)")
+    cg = compile_graph(load_graph_text(quiet, "cfq.yaml"))
+    assert not [w for w in cg.warnings if "keyword this material" in w.message or "enum keyword" in w.message]
