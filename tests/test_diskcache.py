@@ -64,3 +64,20 @@ def test_builds_with_an_empty_and_a_filled_cache_write_the_same_bytes(tmp_path):
     assert outs[0] == outs[1] and outs[0]
     names = {p.name.split("-")[0] for p in (tmp_path / "cache").iterdir()}
     assert {"grammar", "module", "jinja"} <= names
+
+
+def test_a_build_served_from_the_cache_never_imports_lark(tmp_path):
+    """lark (and its tables) load only for a text no earlier process parsed: the second build of
+    a graph runs without it, and its output is the first build's."""
+    script = (
+        "import sys\n"
+        "from customlit.cli import main\n"
+        f"code = main(['build', {str(ROOT / 'graphs' / 'lit.yaml')!r}, '--out', sys.argv[1]])\n"
+        "print(code, 'lark' in sys.modules)\n"
+    )
+    env = dict(os.environ, CUSTOMLIT_CACHE_DIR=str(tmp_path / "cache"))
+    runs = [subprocess.run([sys.executable, "-c", script, str(tmp_path / f"out{i}")], env=env, capture_output=True,
+                           text=True, check=True).stdout.split()[-2:] for i in range(2)]
+    assert runs == [["0", "True"], ["0", "False"]]
+    first, second = (sorted(p.read_bytes() for p in (tmp_path / f"out{i}").iterdir()) for i in range(2))
+    assert first == second

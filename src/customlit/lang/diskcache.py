@@ -24,7 +24,8 @@ from typing import TypeVar
 T = TypeVar("T")
 
 #: Files whose text decides what a cached entry holds (the AST classes, the parse, the grammar).
-_DEPENDENCIES = (("customlit.lang", "ast.py"), ("customlit.lang", "parser.py"), ("customlit.lang", "grammar.lark"),
+_DEPENDENCIES = (("customlit.lang", "ast.py"), ("customlit.lang", "parser.py"), ("customlit.lang", "lark_ast.py"),
+                 ("customlit.lang", "grammar.lark"),
                  ("customlit.lang", "types.py"), ("customlit.lang", "tree.py"), ("customlit", "errors.py"))
 
 
@@ -39,9 +40,15 @@ def cache_dir() -> str | None:
 
 @functools.lru_cache(maxsize=1)
 def _code_version() -> str:
-    import lark
+    # lark's version from its package file, not by importing it: a build served from the cache
+    # never imports lark at all.
+    import importlib.util
 
-    h = hashlib.sha256(f"{sys.version_info[:3]} lark {lark.__version__}".encode())
+    spec = importlib.util.find_spec("lark")
+    h = hashlib.sha256(f"{sys.version_info[:3]} lark".encode())
+    if spec is not None and spec.origin:
+        with open(spec.origin, "rb") as f:
+            h.update(f.read())
     for package, name in _DEPENDENCIES:
         try:
             h.update(resources.files(package).joinpath(name).read_bytes())

@@ -1,24 +1,20 @@
-"""Parsing the shading subset with lark (LALR) into the typed AST.
+"""Parsing the shading subset into the typed AST.
 
-One grammar serves graph expressions, CustomFunction bodies and library modules. The parser
-object is built once per process and library modules are cached by content, because the
-lighting library is re-read for every graph in a build.
+One grammar serves graph expressions, CustomFunction bodies and library modules. Parses are
+cached by content, in the process and on disk (``lang/diskcache.py``), so a build whose texts
+were all parsed before never imports lark: lark itself, its tables and the tree-to-AST
+transformer live in ``lang/lark_ast.py``, loaded on the first text that needs parsing.
 """
 
 from __future__ import annotations
 
 import functools
-import io
 import re
 from collections.abc import Callable
 from importlib import resources
 
-from lark import Lark, Token, Transformer, Tree, v_args
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
-
 from customlit.errors import CustomLitError, SourcePos
 from customlit.lang import ast as A
-from customlit.lang.types import Ty, parse_type_name
 from customlit.limits import check_expression_depth
 
 Origin = Callable[[int, int], SourcePos]
@@ -39,41 +35,6 @@ def string_origin(start: SourcePos, block: bool = False) -> Origin:
         return SourcePos(start.file, start.line + line - 1, col)
 
     return origin
-
-
-@functools.lru_cache(maxsize=1)
-def _lark() -> Lark:
-    """The LALR parser, its tables loaded from the disk cache when a previous process built them
-    (building them is most of a cold start; see ``lang/diskcache.py``)."""
-    from customlit.lang.diskcache import cached
-
-    grammar = resources.files("customlit.lang").joinpath("grammar.lark").read_text(encoding="utf-8")
-
-    def build() -> Lark:
-        return Lark(grammar, start=["module", "expr_only", "body_only"], parser="lalr", propagate_positions=True,
-                    maybe_placeholders=True)
-
-    def dump(parser: Lark) -> bytes:
-        buf = io.BytesIO()
-        parser.save(buf)
-        return buf.getvalue()
-
-    return cached("grammar", grammar, build, dump, lambda data: Lark.load(io.BytesIO(data)))
-
-
-_TOKEN_WORDS = {
-    "SEMICOLON": "';'", "RPAR": "')'", "LPAR": "'('", "RBRACE": "'}'", "LBRACE": "'{'", "COMMA": "','",
-    "RSQB": "']'", "NAME": "a name", "FLOAT": "a number", "INT": "a number", "TYPE_NAME": "a type",
-    "EQUAL": "'='", "DOT": "'.'", "COLON": "':'", "$END": "end of text", "ADD_OP": "'+' or '-'",
-    "MUL_OP": "an operator", "UNARY_OP": "'!'", "BOOL": "true/false", "ASSIGN_OP": "'='", "QMARK": "'?'",
-}
-
-
-def _describe_expected(expected: set[str]) -> str:
-    words = sorted({_TOKEN_WORDS.get(e, e.lower().replace("_", " ")) for e in expected if not e.startswith("__")})
-    if len(words) > 6:
-        words = words[:6] + ["..."]
-    return ", ".join(words)
 
 
 #: HLSL that the shading subset leaves out, with the subset's way to write it. A syntax error in
@@ -106,291 +67,6 @@ def outside_subset(text: str) -> tuple[str, str, int] | None:
     return what, fix, start
 
 
-def _error(exc: UnexpectedInput, origin: Origin, what: str, text: str = "") -> CustomLitError:
-    hit = outside_subset(text)
-    if hit is not None:
-        construct, fix, start = hit
-        line = text.count("\n", 0, start) + 1
-        col = start - (text.rfind("\n", 0, start) + 1) + 1
-        return CustomLitError(f"{construct} in {what}: outside the shading subset", origin(line, col), fix)
-    line, col = getattr(exc, "line", 1) or 1, getattr(exc, "column", 1) or 1
-    if isinstance(exc, UnexpectedToken):
-        tok = exc.token
-        found = "end of text" if tok.type == "$END" else f"'{tok}'"
-        if tok.type == "$END":
-            line, col = exc.line if exc.line != -1 else 1, exc.column if exc.column != -1 else 1
-        msg = f"syntax error in {what}: unexpected {found}"
-        expected = _describe_expected(set(exc.expected))
-        return CustomLitError(msg, origin(line, col), f"expected {expected}" if expected else None)
-    if isinstance(exc, UnexpectedCharacters):
-        return CustomLitError(f"syntax error in {what}: unexpected character '{exc.char}'", origin(line, col))
-    if isinstance(exc, UnexpectedEOF):
-        return CustomLitError(f"syntax error in {what}: the text ends too early", origin(line, col))
-    return CustomLitError(f"syntax error in {what}", origin(line, col))  # pragma: no cover
-
-
-def _type(tok: Token | str) -> Ty:
-    ty = parse_type_name(str(tok))
-    if ty is None:  # a struct name; resolved by the checker
-        return Ty("struct", name=str(tok))
-    return ty
-
-
-class _ToAst(Transformer):
-    """lark tree -> AST, attaching a file position to every node."""
-
-    def __init__(self, origin: Origin):
-        super().__init__(visit_tokens=False)
-        self.origin = origin
-
-    def _pos(self, meta) -> SourcePos | None:
-        if getattr(meta, "empty", True):
-            return None
-        return self.origin(meta.line, meta.column)
-
-    def _tpos(self, tok: Token) -> SourcePos:
-        return self.origin(tok.line, tok.column)
-
-    # Top level ---------------------------------------------------------------------------
-    def module(self, items):
-        return list(items)
-
-    def expr_only(self, items):
-        return items[0]
-
-    def body_only(self, items):
-        return list(items)
-
-    @v_args(meta=True)
-    def struct_def(self, meta, items):
-        name, *fields = items
-        return A.StructDef(self._pos(meta), str(name), list(fields))
-
-    @v_args(meta=True)
-    def field(self, meta, items):
-        ty, name = items
-        return A.Field(ty, str(name), self._tpos(name))
-
-    @v_args(meta=True)
-    def func_def(self, meta, items):
-        ret, name, params, body = items
-        return A.FuncDef(self._tpos(name), ret, str(name), params or [], body)
-
-    @v_args(meta=True)
-    def func_proto(self, meta, items):
-        ext, ret, name, params = items
-        return A.FuncDef(self._tpos(name), ret, str(name), params or [], None, extern=ext is not None)
-
-    def params(self, items):
-        return list(items)
-
-    def param(self, items):
-        qual, ty, name = items
-        return A.Param(str(qual) if qual else "in", ty, str(name), self._tpos(name))
-
-    @v_args(meta=True)
-    def global_const(self, meta, items):
-        ty, name, value = items
-        return A.GlobalConst(self._tpos(name), ty, str(name), value)
-
-    @v_args(meta=True)
-    def texture_decl(self, meta, items):
-        macro, name = items
-        return A.TextureDecl(self._tpos(name), str(macro), str(name))
-
-    @v_args(meta=True)
-    def uniform_decl(self, meta, items):
-        ty, name, count = items
-        if count is not None:
-            ty = Ty(ty.base, ty.rows, ty.cols, ty.name, int(str(count).rstrip("uU"), 0))
-        return A.UniformDecl(self._tpos(name), ty, str(name))
-
-    @v_args(meta=True)
-    def pp_top(self, meta, items):
-        return A.PPTop(self._pos(meta), self._split_pp(items, ("pp_top_elif", "pp_top_else")))
-
-    @v_args(meta=True)
-    def pp_stmt(self, meta, items):
-        return A.PPIf(self._pos(meta), self._split_pp(items, ("pp_elif", "pp_else")))
-
-    def _split_pp(self, items, _names):
-        cond, *rest = items
-        branches: list = [(cond, [])]
-        for it in rest:
-            if isinstance(it, tuple) and it and it[0] in ("elif", "else"):
-                branches.append((it[1], it[2]))
-            else:
-                branches[-1][1].append(it)
-        return branches
-
-    def pp_top_elif(self, items):
-        return ("elif", items[0], list(items[1:]))
-
-    pp_elif = pp_top_elif
-
-    def pp_top_else(self, items):
-        return ("else", None, list(items))
-
-    pp_else = pp_top_else
-
-    def pp_or(self, items):
-        return items[0] if len(items) == 1 else A.PPOr(list(items))
-
-    def pp_andx(self, items):
-        return items[0] if len(items) == 1 else A.PPAnd(list(items))
-
-    def pp_not(self, items):
-        return A.PPNot(items[0])
-
-    def pp_defined(self, items):
-        return A.PPDefined(str(items[0]))
-
-    # Types -------------------------------------------------------------------------------
-    def builtin_type(self, items):
-        return _type(items[0])
-
-    def named_type(self, items):
-        return _type(items[0])
-
-    # Statements --------------------------------------------------------------------------
-    @v_args(meta=True)
-    def block(self, meta, items):
-        return A.Block(self._pos(meta), list(items))
-
-    @v_args(meta=True)
-    def decl(self, meta, items):
-        const_tok, ty, *decls = items
-        const = const_tok is not None
-        return A.Decl(self._pos(meta), ty, [d[0] for d in decls], [d[1] for d in decls], const)
-
-    def declarator(self, items):
-        return (str(items[0]), items[1])
-
-    @v_args(meta=True)
-    def expr_stmt(self, meta, items):
-        return A.ExprStmt(self._pos(meta), items[0])
-
-    @v_args(meta=True)
-    def assign(self, meta, items):
-        target, op, value = items
-        return A.Assign(self._pos(meta), target, str(op), value)
-
-    @v_args(meta=True)
-    def postinc(self, meta, items):
-        return A.Assign(self._pos(meta), items[0], str(items[1]), None)
-
-    @v_args(meta=True)
-    def preinc(self, meta, items):
-        return A.Assign(self._pos(meta), items[1], str(items[0]), None)
-
-    @v_args(meta=True)
-    def if_stmt(self, meta, items):
-        return A.If(self._pos(meta), items[0], items[1], items[2])
-
-    @v_args(meta=True)
-    def for_stmt(self, meta, items):
-        return A.For(self._pos(meta), items[0], items[1], items[2], items[3])
-
-    @v_args(meta=True)
-    def return_stmt(self, meta, items):
-        return A.Return(self._pos(meta), items[0])
-
-    @v_args(meta=True)
-    def break_stmt(self, meta, items):
-        return A.Break(self._pos(meta))
-
-    @v_args(meta=True)
-    def continue_stmt(self, meta, items):
-        return A.Continue(self._pos(meta))
-
-    @v_args(meta=True)
-    def light_loop(self, meta, items):
-        return A.LightLoop(self._pos(meta), items[0], list(items[1:]))
-
-    @v_args(meta=True)
-    def empty_stmt(self, meta, items):
-        return A.Block(self._pos(meta), [])
-
-    # Expressions -------------------------------------------------------------------------
-    @v_args(meta=True)
-    def cond(self, meta, items):
-        return A.Cond(self._pos(meta), *items)
-
-    @v_args(meta=True)
-    def binop(self, meta, items):
-        left, op, right = items
-        return A.Binary(self._tpos(op), str(op), left, right)
-
-    @v_args(meta=True)
-    def binop_or(self, meta, items):
-        return A.Binary(self._pos(meta), "||", items[0], items[1])
-
-    @v_args(meta=True)
-    def binop_and(self, meta, items):
-        return A.Binary(self._pos(meta), "&&", items[0], items[1])
-
-    @v_args(meta=True)
-    def unop(self, meta, items):
-        op, operand = items
-        return A.Unary(self._tpos(op), str(op), operand)
-
-    @v_args(meta=True)
-    def cast(self, meta, items):
-        tok, operand = items
-        return A.Cast(self._pos(meta), _type(tok), operand)
-
-    @v_args(meta=True)
-    def member(self, meta, items):
-        base, name = items
-        return A.Member(self._tpos(name), base, str(name))
-
-    @v_args(meta=True)
-    def index(self, meta, items):
-        return A.Index(self._pos(meta), items[0], items[1])
-
-    @v_args(meta=True)
-    def call(self, meta, items):
-        name, args = items
-        return A.Call(self._tpos(name), str(name), args or [])
-
-    @v_args(meta=True)
-    def construct(self, meta, items):
-        tok, args = items
-        return A.Construct(self._tpos(tok), _type(tok), args or [])
-
-    def args(self, items):
-        return list(items)
-
-    @v_args(meta=True)
-    def var(self, meta, items):
-        return A.Var(self._tpos(items[0]), str(items[0]))
-
-    @v_args(meta=True)
-    def float_lit(self, meta, items):
-        text = str(items[0])
-        half = text[-1] in "hH"
-        return A.FloatLit(self._tpos(items[0]), float(text.rstrip("fFhH")), half)
-
-    @v_args(meta=True)
-    def int_lit(self, meta, items):
-        text = str(items[0])
-        unsigned = text[-1] in "uU"
-        return A.IntLit(self._tpos(items[0]), int(text.rstrip("uU"), 0), unsigned)
-
-    @v_args(meta=True)
-    def bool_lit(self, meta, items):
-        return A.BoolLit(self._tpos(items[0]), str(items[0]) == "true")
-
-
-@functools.lru_cache(maxsize=4096)
-def _syntax_tree(text: str, start: str) -> Tree:
-    """lark's parse of a text, by content: a build parses the same port defaults, node templates
-    and builtins for every graph and pass, and lark's LALR loop is most of a parse's cost. The
-    tree holds no positions of ours, so one parse serves every place the text appears (the
-    transform below attaches each place's positions); lark's Transformer never edits it."""
-    return _lark().parse(text, start=start)
-
-
 _RELATIVE = file_origin("<relative>")
 _SHORT_MODULE = 2048
 
@@ -400,9 +76,17 @@ def _relative_ast(text: str, start: str):
     """The frozen AST of a short text with positions relative to the text itself, by content: a
     build parses the same port defaults, node templates and edges (``uv0``, ``_BaseColor.rgb``)
     for every graph and pass; :func:`_parse` copies it to where each occurrence is."""
+    from customlit.lang.diskcache import cached
     from customlit.lang.tree import freeze
 
-    return freeze(_ToAst(_RELATIVE).transform(_syntax_tree(text, start)))
+    # On disk too: a cold build's own edges and node templates were a fifth of its time in lark.
+    # A text that does not parse raises out of build(), so no entry is ever made for it.
+    def build():
+        from customlit.lang.lark_ast import to_ast
+
+        return freeze(to_ast(text, start, _RELATIVE))
+
+    return cached("short-" + start, text, build)
 
 
 def _parse(text: str, start: str, origin: Origin, what: str):
@@ -413,13 +97,15 @@ def _parse(text: str, start: str, origin: Origin, what: str):
             from customlit.lang.tree import clone
 
             return clone(_relative_ast(text, start), origin)
-        tree = _lark().parse(text, start=start)
-    except UnexpectedInput as exc:
-        raise _error(exc, origin, what, text) from None
-    result = _ToAst(origin).transform(tree)
-    if isinstance(result, Tree):  # pragma: no cover - every rule is transformed
-        raise AssertionError(result)
-    return result
+        from customlit.lang.lark_ast import to_ast
+
+        return to_ast(text, start, origin)
+    except Exception as exc:
+        from customlit.lang.lark_ast import UnexpectedInput, syntax_error
+
+        if isinstance(exc, UnexpectedInput):
+            raise syntax_error(exc, origin, what, text) from None
+        raise
 
 
 def parse_expression(text: str, origin: Origin) -> A.Expr:
