@@ -67,8 +67,9 @@ def test_builds_with_an_empty_and_a_filled_cache_write_the_same_bytes(tmp_path):
 
 
 def test_a_build_served_from_the_cache_never_imports_lark(tmp_path):
-    """lark (and its tables) load only for a text no earlier process parsed: the second build of
-    a graph runs without it, and its output is the first build's."""
+    """lark (and its tables) load only for a text no earlier process parsed, and the checked
+    library is kept too: the second build of a graph runs without lark, and its output is the
+    first build's."""
     script = (
         "import sys\n"
         "from customlit.cli import main\n"
@@ -79,5 +80,7 @@ def test_a_build_served_from_the_cache_never_imports_lark(tmp_path):
     runs = [subprocess.run([sys.executable, "-c", script, str(tmp_path / f"out{i}")], env=env, capture_output=True,
                            text=True, check=True).stdout.split()[-2:] for i in range(2)]
     assert runs == [["0", "True"], ["0", "False"]]
+    kinds = {entry.name.split("-")[0] for entry in (tmp_path / "cache").iterdir()}
+    assert {"grammar", "module", "checked"} <= kinds  # the second build loaded the checked library too
     first, second = (sorted(p.read_bytes() for p in (tmp_path / f"out{i}").iterdir()) for i in range(2))
     assert first == second

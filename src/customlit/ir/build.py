@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import pickle
 
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.params import node_edges
@@ -94,12 +95,46 @@ def _checked_library(model_name: str, options_key: tuple, profile: str,
     if extra_ports:
         spec = dataclasses.replace(spec, ports=spec.ports + extra_ports)
     model = ResolvedModel(spec, dict(options_key))
-    checker = Checker()
-    mods = library_modules(model, profile)
-    for m in mods.values():
-        checker.add_module(m)
-    program = checker.program.freeze()
-    return program, {name: m for name, m in zip(mods, program.modules, strict=True)}
+
+    def build() -> tuple[Program, dict[str, A.Module]]:
+        checker = Checker()
+        mods = library_modules(model, profile)
+        for m in mods.values():
+            checker.add_module(m)
+        program = checker.program.freeze()
+        # Handed out as the disk cache would hand it out (a round trip through pickle), so the
+        # first build on a machine shares exactly what every later one loads.
+        return pickle.loads(pickle.dumps((program, {name: m for name, m in zip(mods, program.modules, strict=True)}),
+                                         protocol=pickle.HIGHEST_PROTOCOL))
+
+    from customlit.lang.diskcache import cached
+
+    # Checking the library was a third of a cold build; the checked, frozen program is a pure
+    # function of what _library_key names, so the disk cache keeps it like the parses.
+    return cached("checked", _library_key(spec, options_key, profile), build)
+
+
+#: Sources besides the library texts whose code decides what a checked library holds (the
+#: disk cache's own key adds the AST, parser, grammar and types).
+_CHECKER_SOURCES = (("customlit.lang", "checker.py"), ("customlit.lang", "builtins.py"),
+                    ("customlit.ir", "specialize.py"), ("customlit.ir", "build.py"),
+                    ("customlit.lighting", "features.py"), ("customlit.lighting", "resolve.py"),
+                    ("customlit.lighting", "models.py"), ("customlit.targets", "urp_profiles.py"),
+                    ("customlit.nodes", "library.py"))
+
+
+def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str:
+    """Everything a checked library depends on, as text: the spec (ports, modules, options,
+    textures), the options and profile, the library modules' sources and the checker's code."""
+    from importlib import resources
+
+    from customlit.lang.parser import library_source
+
+    parts = [repr(spec), repr(options_key), profile, library_source("customlit.runtime", "preview.hlsl")[1]]
+    parts += [library_source("customlit.lighting", name)[1] for name in spec.modules]
+    parts += [resources.files(package).joinpath(name).read_text(encoding="utf-8")
+              for package, name in _CHECKER_SOURCES]
+    return "\0".join(parts)
 
 
 def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[str, A.Module]]:

@@ -67,6 +67,15 @@ class Program:
         self.globals = MappingProxyType(dict(self.globals))  # type: ignore[assignment]
         return self
 
+    def __reduce__(self):
+        """Pickling (the disk cache keeps checked libraries): read-only tables travel as dicts and
+        are made read-only again when loaded; the trees are frozen already."""
+        from types import MappingProxyType
+
+        frozen = isinstance(self.structs, MappingProxyType)
+        return (_program, (dict(self.structs), dict(self.functions), dict(self.globals), list(self.modules),
+                           self.base, frozen))
+
     def overlay(self) -> Program:
         """A program for one graph's own declarations (properties, samplers, CustomFunctions) over
         this shared one. Its tables start as shallow copies, so a graph's names land in the
@@ -74,6 +83,17 @@ class Program:
         tuples) are immutable. A copy of a few hundred entries costs microseconds, where a
         ``ChainMap`` would cost a Python call on every name the checker looks up."""
         return Program(dict(self.structs), dict(self.functions), dict(self.globals), list(self.modules), self)
+
+
+def _program(structs, functions, globals_, modules, base, frozen: bool) -> Program:
+    from types import MappingProxyType
+
+    program = Program(structs, functions, globals_, modules, base)
+    if frozen:
+        program.structs = MappingProxyType(structs)  # type: ignore[assignment]
+        program.functions = MappingProxyType(functions)  # type: ignore[assignment]
+        program.globals = MappingProxyType(globals_)  # type: ignore[assignment]
+    return program
 
 
 def _err(msg: str, pos: SourcePos | None, hint: str | None = None) -> CustomLitError:
