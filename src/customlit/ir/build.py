@@ -111,7 +111,8 @@ def _checked_library(model_name: str, options_key: tuple, profile: str,
 
     # Checking the library was a third of a cold build; the checked, frozen program is a pure
     # function of what _library_key names, so the disk cache keeps it like the parses.
-    return cached("checked", _library_key(spec, options_key, profile), build)
+    key = _library_key(spec, options_key, profile)
+    return build() if key is None else cached("checked", key, build)
 
 
 #: Sources besides the library texts whose code decides what a checked library holds (the
@@ -123,17 +124,21 @@ _CHECKER_SOURCES = (("customlit.lang", "checker.py"), ("customlit.lang", "builti
                     ("customlit.nodes", "library.py"))
 
 
-def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str:
+def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | None:
     """Everything a checked library depends on, as text: the spec (ports, modules, options,
-    textures), the options and profile, the library modules' sources and the checker's code."""
+    textures), the options and profile, the library modules' sources and the checker's code.
+    None for a model whose modules are not all shipped files (a test's model): not cached."""
     from importlib import resources
 
     from customlit.lang.parser import library_source
 
-    parts = [repr(spec), repr(options_key), profile, library_source("customlit.runtime", "preview.hlsl")[1]]
-    parts += [library_source("customlit.lighting", name)[1] for name in spec.modules]
-    parts += [resources.files(package).joinpath(name).read_text(encoding="utf-8")
-              for package, name in _CHECKER_SOURCES]
+    try:
+        parts = [repr(spec), repr(options_key), profile, library_source("customlit.runtime", "preview.hlsl")[1]]
+        parts += [library_source("customlit.lighting", name)[1] for name in spec.modules]
+        parts += [resources.files(package).joinpath(name).read_text(encoding="utf-8")
+                  for package, name in _CHECKER_SOURCES]
+    except OSError:
+        return None
     return "\0".join(parts)
 
 
