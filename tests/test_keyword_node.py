@@ -415,11 +415,12 @@ inputs:
     assert "cos(uv0.y * 5.0)" in on  # only On reads b1
 
 
-def test_vertex_only_keyword_read_by_the_surface_warns():
+def test_vertex_only_keyword_read_by_the_surface_is_an_error():
     text = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
         "  k: {type: Keyword, keyword: _DETAIL, On: 1.0, Off: 0.0}\ninputs:\n  BaseColor: k\n"
-    cg = compile_graph(load_graph_text(text, "kw.yaml"))
-    assert any("vertex stage only" in w.message and (w.pos.line, w.pos.col) == (5, 3) for w in cg.warnings)
+    with pytest.raises(CustomLitError, match="vertex stage only") as exc:
+        compile_graph(load_graph_text(text, "kw.yaml"))
+    assert (exc.value.pos.line, exc.value.pos.col) == (5, 3) and "stage: all" in exc.value.hint
     # Read by the vertex stage only, a vertex keyword is what it should be: no warning.
     sway = HEAD.replace("_DETAIL: {default: on}", "_DETAIL: {default: on, stage: vertex}") + \
         "  k: {type: Keyword, keyword: _DETAIL, On: [0, 0.1, 0], Off: [0, 0, 0]}\ninputs:\n  VertexOffset: k\n"

@@ -193,7 +193,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
             if spec.lit:
                 ps = cg.passes[spec.name]
                 cg.passes[spec.name] = dataclasses.replace(ps, keywords=ps.keywords | lighting_keywords)
-    _warn_vertex_only_keywords(graph, cg, builder.warnings)
+    _check_fragment_keywords(graph, cg)
     cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
     if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
         moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])
@@ -215,18 +215,16 @@ def _check_vertex_keywords(graph: Graph, tested: frozenset[str]) -> None:
                 f"add stage: all (or vertex) to the keywords: entry of {kw.name}")
 
 
-def _warn_vertex_only_keywords(graph: Graph, cg: CompiledGraph, warnings: list) -> None:
+def _check_fragment_keywords(graph: Graph, cg: CompiledGraph) -> None:
     """The converse of :func:`_check_vertex_keywords`: a ``stage: vertex`` keyword that a pass's
-    fragment surface tests is never defined there in Unity (the preview would take the branch)."""
-    from customlit.errors import CustomLitWarning
-
+    fragment surface tests is never defined there in Unity, while the preview would take the branch."""
     tested = frozenset().union(*(ps.keywords for ps in cg.passes.values()))
     for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
         if kw.stage == "vertex" and tested & set(kw.unity_keywords):
-            warnings.append(CustomLitWarning(
+            raise CustomLitError(
                 f"keyword '{kw.name}' is declared for the vertex stage only (stage: vertex), but the fragment "
                 "surface tests it, where Unity never defines it", kw.pos,
-                f"use stage: all (or fragment) in the keywords: entry of {kw.name}"))
+                f"use stage: all (or fragment) in the keywords: entry of {kw.name}")
 
 
 def tested_keywords(functions: list[A.FuncDef]) -> frozenset[str]:
