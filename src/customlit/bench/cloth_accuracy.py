@@ -27,6 +27,7 @@ import re
 import numpy as np
 
 from customlit.bench import hair_accuracy as ha
+from customlit.bench.images import save_figure
 from customlit.reference import cloth as rc
 from customlit.targets.compile import CompiledGraph
 
@@ -180,10 +181,7 @@ def write_chart(r: Report, path: str) -> None:
     b.set_ylabel("max |E - E_Charlie| of the env albedo")
     b.set_title("indirect (blue: table, orange: fit)", fontsize=8)
     fig.tight_layout()
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_figure(fig, path, dpi=110)
 
 
 def update_doc(r: Report, path: str) -> None:

@@ -26,6 +26,8 @@ import os
 
 import numpy as np
 
+from customlit.bench.images import TEXTURES_DIR, write_png8
+
 #: Crossings per tile in each direction.
 THREADS = 16
 SEED = 20170801
@@ -92,24 +94,17 @@ def _srgb(x: np.ndarray) -> np.ndarray:
 
 def write_pngs(out_dir: str, size: int = 256) -> list[str]:
     """Write both maps (atomically) and return their paths."""
-    from PIL import Image
 
     albedo, normal_rough = weave(size)
     os.makedirs(out_dir, exist_ok=True)
     paths = []
     for name, data in (("cloth_albedo.png", _srgb(albedo)), ("cloth_normal_rough.png", normal_rough)):
-        path = os.path.join(out_dir, name)
-        img = np.clip(np.rint(data * 255.0), 0, 255).astype(np.uint8)
-        tmp = path + ".tmp"
-        Image.fromarray(img, "RGB").save(tmp, format="PNG", optimize=False)
-        os.replace(tmp, path)
-        paths.append(path)
+        paths.append(write_png8(os.path.join(out_dir, name), data))
     return paths
 
 
 def default_dir() -> str:
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-    return os.path.join(root, "textures")
+    return TEXTURES_DIR
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -20,6 +20,8 @@ import os
 
 import numpy as np
 
+from customlit.bench.images import TEXTURES_DIR, write_png8
+
 #: Cells per side of the tile and the seed of their jitter.
 CELLS = 8
 SEED = 20261215
@@ -52,20 +54,14 @@ def pebble_normal(size: int = 128, cells: int = CELLS, seed: int = SEED) -> np.n
 
 def write_png(out_dir: str, size: int = 128) -> str:
     """Write the map (atomically) and return its path."""
-    from PIL import Image
 
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, FILE)
-    img = np.clip(np.rint(pebble_normal(size) * 255.0), 0, 255).astype(np.uint8)
-    tmp = path + ".tmp"
-    Image.fromarray(img, "RGB").save(tmp, format="PNG", optimize=False)
-    os.replace(tmp, path)
-    return path
+    return write_png8(path, pebble_normal(size))
 
 
 def default_dir() -> str:
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-    return os.path.join(root, "textures")
+    return TEXTURES_DIR
 
 
 def main(argv: list[str] | None = None) -> None:

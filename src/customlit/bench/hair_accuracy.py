@@ -37,6 +37,8 @@ from collections import Counter
 
 import numpy as np
 
+from customlit.bench.images import save_figure
+from customlit.files import write_file_atomically
 from customlit.reference import hair_chiang as hc
 from customlit.reference import hair_karis as hk
 from customlit.targets.compile import CompiledGraph
@@ -791,10 +793,7 @@ def write_chart(r: Report, path: str) -> None:
     fig.suptitle("hair: error against the h-averaged Chiang model vs cost, per option set "
                  "(o fast, s reference angles; blue lambert, red kajiya)", fontsize=9)
     fig.tight_layout(rect=(0.0, 0.0, 0.78, 1.0))
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_figure(fig, path, dpi=110)
 
 
 def write_lobe_chart(r: Report, path: str) -> None:
@@ -821,10 +820,7 @@ def write_lobe_chart(r: Report, path: str) -> None:
     axes[0][0].legend(fontsize=7)
     fig.suptitle("hair lobes at theta_V = 20 deg (R, TRT at phi = 0; TT at phi = pi): S_p, no pi", fontsize=9)
     fig.tight_layout()
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_figure(fig, path, dpi=100)
 
 
 def update_doc(r: Report, path: str) -> None:
@@ -835,9 +831,7 @@ def update_doc(r: Report, path: str) -> None:
         raise RuntimeError(f"{path} has no {BEGIN} ... {END} section")
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
-    with open(path + ".tmp", "w", encoding="utf-8") as f:
-        f.write(head + BEGIN + "\n" + markdown(r) + "\n" + END + tail)
-    os.replace(path + ".tmp", path)
+    write_file_atomically(path, head + BEGIN + "\n" + markdown(r) + "\n" + END + tail)
 
 
 def main(argv: list[str] | None = None) -> None:

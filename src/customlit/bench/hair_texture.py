@@ -19,12 +19,11 @@ byte reproducible (Pillow writes no timestamp).
 from __future__ import annotations
 
 import argparse
-import io
 import os
 
 import numpy as np
 
-from customlit.files import write_file_atomically
+from customlit.bench.images import TEXTURES_DIR, write_png8
 
 #: Strands across V per texture tile (the card's width).
 STRANDS = 48
@@ -77,19 +76,12 @@ def hair_normal_ao(size: int = 256, strands: int = STRANDS, seed: int = SEED) ->
 
 def write_png(path: str, size: int = 256) -> str:
     """Write the map as an 8-bit RGB PNG (atomically) and return the path."""
-    from PIL import Image
 
-    img = np.clip(np.rint(hair_normal_ao(size) * 255.0), 0, 255).astype(np.uint8)
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    buf = io.BytesIO()
-    Image.fromarray(img, "RGB").save(buf, format="PNG", optimize=False)
-    write_file_atomically(path, buf.getvalue())
-    return path
+    return write_png8(path, hair_normal_ao(size))
 
 
 def default_path() -> str:
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-    return os.path.join(root, "textures", "hair_normal_ao.png")
+    return os.path.join(TEXTURES_DIR, "hair_normal_ao.png")
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from customlit.bench.hair_accuracy import ROOT, SpirvCounts, _tool, count_spirv
+from customlit.bench.images import save_figure
 from customlit.lighting import skin_lut
 from customlit.reference import skin as ref
 from customlit.targets.compile import CompiledGraph
@@ -543,8 +544,7 @@ def chart(r: Report, path: str) -> None:
     bx.set_title("deep-scattering flicker, 32 jittered frames")
     bx.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def markdown(r: Report) -> dict[str, str]:

@@ -16,6 +16,8 @@ import os
 
 import numpy as np
 
+from customlit.bench.images import TEXTURES_DIR, write_png8
+
 #: The curvature (1/r per mm) stored as 1.0: r = 8 mm, above the head blob's tightest bumps.
 MAP_RANGE = 0.125
 
@@ -45,19 +47,12 @@ def skin_curvature(size: tuple[int, int] = (256, 128)) -> np.ndarray:
 
 
 def write_png(path: str, size: tuple[int, int] = (256, 128)) -> str:
-    from PIL import Image
 
-    img = np.clip(np.rint(skin_curvature(size) * 255.0), 0, 255).astype(np.uint8)
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp"
-    Image.fromarray(img, "L").save(tmp, format="PNG", optimize=False)
-    os.replace(tmp, path)
-    return path
+    return write_png8(path, skin_curvature(size), "L")
 
 
 def default_path() -> str:
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-    return os.path.join(root, "textures", "skin_curvature.png")
+    return os.path.join(TEXTURES_DIR, "skin_curvature.png")
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -16,6 +16,8 @@ import os
 
 import numpy as np
 
+from customlit.bench.images import TEXTURES_DIR, png8_bytes
+
 WIDTH = 64
 HEIGHT = 4
 #: (start of the band in u, linear RGB): a cool shadow, a lilac half-tone, a warm lit side.
@@ -36,15 +38,9 @@ def _srgb(x: np.ndarray) -> np.ndarray:
 
 
 def png_bytes() -> bytes:
-    import io
 
-    from PIL import Image
 
-    row = np.clip(np.rint(_srgb(ramp_linear()) * 255.0), 0, 255).astype(np.uint8)
-    img = np.repeat(row[None], HEIGHT, axis=0)
-    buf = io.BytesIO()
-    Image.fromarray(img, "RGB").save(buf, format="PNG", optimize=False)
-    return buf.getvalue()
+    return png8_bytes(np.repeat(_srgb(ramp_linear())[None], HEIGHT, axis=0), "RGB")
 
 
 def write_png(path: str) -> str:
@@ -56,8 +52,7 @@ def write_png(path: str) -> str:
 
 
 def default_path() -> str:
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-    return os.path.join(root, "textures", "toon_ramp.png")
+    return os.path.join(TEXTURES_DIR, "toon_ramp.png")
 
 
 def main(argv: list[str] | None = None) -> None:
