@@ -10,13 +10,13 @@ import pytest
 
 import customlit
 from conftest import ROOT
+from conftest import assert_within_lit_tolerances as assert_matches
 from customlit.reference.toon import load_ramp, toon_direct, toon_indirect
 from customlit.targets.urp_profiles import PROFILES
 
 TOON = str(ROOT / "graphs" / "toon.yaml")
 LIT = str(ROOT / "graphs" / "lit.yaml")
 RAMP = str(ROOT / "textures" / "toon_ramp.png")
-REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3  # the lit tolerances (tests/test_probe_lit.py)
 
 
 def _unit(a):
@@ -59,15 +59,6 @@ def reference(s):
     return toon_direct(s["N"], s["V"], s["L"], s["light_color"], s["attenuation"], s["BaseColor"], load_ramp(RAMP),
                        specular_color=s["SpecularColor"], glossiness=s["Glossiness"], bands=s["SpecularBands"],
                        rim_color=s["RimColor"], rim_power=s["RimPower"])
-
-
-def assert_matches(got, want):
-    assert np.isfinite(got).all()
-    big = np.abs(want) >= FLOOR
-    rel = np.abs(got - want)[big] / np.abs(want)[big]
-    assert rel.max() <= REL, f"max relative error {rel.max():.3g}"
-    small = np.abs(got - want)[~big]
-    assert small.size == 0 or small.max() <= ABS, f"max absolute error {small.max():.3g}"
 
 
 @pytest.mark.parametrize("kind", ["random", "adversarial"])

@@ -4,21 +4,13 @@ from __future__ import annotations
 
 import yaml
 
-from conftest import GRAPHS
+from conftest import GRAPHS, reverse_keys
 
 
 def _build(run_cli, graph, out, *extra):
     code, _, err = run_cli("build", graph, "--out", out, *extra)
     assert code == 0, err
     return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
-
-
-def _reverse_keys(obj):
-    if isinstance(obj, dict):
-        return {k: _reverse_keys(obj[k]) for k in reversed(list(obj))}
-    if isinstance(obj, list):
-        return [_reverse_keys(v) for v in obj]
-    return obj
 
 
 def test_two_builds_are_byte_identical(run_cli, tmp_path):
@@ -34,7 +26,7 @@ def test_output_does_not_depend_on_yaml_key_order(run_cli, tmp_path):
         shuffled = tmp_path / "shuffled" / graph.name
         shuffled.parent.mkdir(exist_ok=True)
         # customlit: 1 must stay first; everything below is reversed, recursively.
-        rest = _reverse_keys({k: v for k, v in data.items() if k != "customlit"})
+        rest = reverse_keys({k: v for k, v in data.items() if k != "customlit"})
         for prop in rest.get("properties", {}).values():  # shipped files stay where they are
             if isinstance(prop, dict) and "file" in prop:
                 prop["file"] = str((graph.parent / prop["file"]).resolve())

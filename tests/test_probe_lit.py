@@ -7,10 +7,10 @@ import pytest
 
 import customlit
 from conftest import ROOT
+from conftest import assert_within_lit_tolerances as assert_matches
 from customlit.reference.lit import lit_direct, lit_indirect
 
 LIT = str(ROOT / "graphs" / "lit.yaml")
-REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3
 
 
 def _unit(a):
@@ -52,15 +52,6 @@ def adversarial_samples() -> dict[str, np.ndarray]:
 def reference(s):
     return lit_direct(s["N"], s["V"], s["L"], s["light_color"], s["attenuation"], s["BaseColor"], s["Metallic"],
                       s["Smoothness"])
-
-
-def assert_matches(got, want):
-    assert np.isfinite(got).all()
-    big = np.abs(want) >= FLOOR
-    rel = np.abs(got - want)[big] / np.abs(want)[big]
-    assert rel.max() <= REL, f"max relative error {rel.max():.3g}"
-    small = np.abs(got - want)[~big]
-    assert small.size == 0 or small.max() <= ABS, f"max absolute error {small.max():.3g}"
 
 
 @pytest.mark.parametrize("kind", ["random", "adversarial"])

@@ -13,7 +13,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import ROOT
+from conftest import ROOT, reverse_keys
 
 SAMPLE = ROOT / "graphs" / "detail_rim.yaml"
 ERROR = re.compile(r"^(.*):(\d+):(\d+): error: (.*)$")
@@ -108,20 +108,12 @@ def test_subgraph_computes_what_the_inlined_nodes_compute(run_cli, pair, write, 
         re.sub(r"\s+", " ", body(strip(b))).replace("inline.yaml", "")
 
 
-def _reverse_keys(obj):
-    if isinstance(obj, dict):
-        return {k: _reverse_keys(obj[k]) for k in reversed(list(obj))}
-    if isinstance(obj, list):
-        return [_reverse_keys(v) for v in obj]
-    return obj
-
-
 def test_output_does_not_depend_on_key_order_in_graph_or_subgraphs(run_cli, tmp_path):
     """The sample and all three of its sub-graph files, every mapping reversed: the same bytes."""
     shuffled = tmp_path / "shuffled"
     for src in [SAMPLE, *sorted((ROOT / "graphs" / "subgraphs").glob("*.yaml"))]:
         data = yaml.safe_load(src.read_text())
-        rest = _reverse_keys({k: v for k, v in data.items() if k != "customlit"})
+        rest = reverse_keys({k: v for k, v in data.items() if k != "customlit"})
         for prop in rest.get("properties", {}).values():  # shipped files stay where they are
             if "file" in prop:
                 prop["file"] = str((src.parent / prop["file"]).resolve())
