@@ -34,7 +34,7 @@ if TYPE_CHECKING:
 #: A path as the caller gives it: kept as given (relative stays relative) in every message.
 PathLike = Union[str, "os.PathLike[str]"]
 
-TARGETS = ("urp", "glsl")
+TARGETS = ("urp", "glsl", "glsles")
 VARIANT_MODES = ("default", "each", "pairwise", "all", "keywords", "scene")
 LANGUAGES = ("both", "glsl", "hlsl")
 #: Output files that get the version/profile/scene comment line (text files with line comments).

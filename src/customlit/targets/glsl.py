@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from customlit.emit.glsl import GLSL, sampled_uniform
 from customlit.emit.glsl_half import GLSLHalf
+from customlit.emit.glsles import GLSLES, PRECISION_HEADER
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
 from customlit.targets.compile import CompiledGraph, emitted_passes, flips_back_faces, vertex_functions
@@ -29,23 +30,29 @@ class GLSLProgram:
 
 
 def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str], body: str,
-                source: str, precision: str = "float") -> str:
+                source: str, precision: str = "float", language: str = "glsl") -> str:
     """The whole stage. The library text does not depend on the defines, so it is printed once
-    per pass and stage and cached on the compiled graph (a check prints dozens of variants)."""
+    per pass and stage and cached on the compiled graph (a check prints dozens of variants).
+    ``language``: ``glsl`` (3.30 core, the preview's) or ``glsles`` (ES 3.00, WebGL2's); each has
+    its program template, ``templates/<language>/program.j2``."""
     key = (pass_name, stage, body) if precision == "float" else (pass_name, stage, body, precision)
+    if language != "glsl":
+        key = (*key, language)
     cache = cg.__dict__.setdefault("_glsl_cache", {})
     if key not in cache:
-        cache[key] = _library_text(cg, pass_name, body, precision)
+        cache[key] = _library_text(cg, pass_name, body, precision, language)
     env = environment()
-    return env.get_template("glsl/program.j2").render(
-        pass_name=pass_name, stage=stage, source=source, defines=defines,
+    return env.get_template(f"{language}/program.j2").render(
+        pass_name=pass_name, stage=stage, source=source, defines=defines, precision_header=PRECISION_HEADER,
         urp_defines=template_text("glsl/urp_defines.glsl"), library=cache[key], body=body).rstrip() + "\n"
 
 
-def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str = "float") -> str:
+def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str = "float",
+                  language: str = "glsl") -> str:
     ps = cg.passes[pass_name]
     surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, pass_name)])
-    dialect = (GLSLHalf if precision == "half" else GLSL)(frozenset(cg.builder.inline_samplers))
+    dialect_class = GLSLES if language == "glsles" else GLSLHalf if precision == "half" else GLSL
+    dialect = dialect_class(frozenset(cg.builder.inline_samplers))
     library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], set(_IDENT.findall(body)), dialect)
     uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform sampler2D {t};" for t in cg.textures()]
     # A binding per texture and inline sampler state the printed code reads (nodes' or bodies').
@@ -77,10 +84,12 @@ def receive_shadows_off(defines: list[str]) -> list[str]:
 
 @deep_recursion
 def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None,
-                  only: str | None = None, precision: str = "float") -> dict[str, GLSLProgram]:
+                  only: str | None = None, precision: str = "float",
+                  language: str = "glsl") -> dict[str, GLSLProgram]:
     """One program per pass. ``keywords``: pass name -> keywords defined in that variant.
     ``precision="half"``: every half value rounded to binary16 (emit/glsl_half.py) and the
-    models' fp16 guards on (``CL_REAL_IS_HALF``), as a mobile GPU runs the pass."""
+    models' fp16 guards on (``CL_REAL_IS_HALF``), as a mobile GPU runs the pass.
+    ``language="glsles"``: GLSL ES 3.00 for WebGL2 (emit/glsles.py), float precision only."""
     env = environment()
     out: dict[str, GLSLProgram] = {}
     for spec in emitted_passes(cg):
@@ -102,7 +111,8 @@ def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None
         vbody = env.get_template(f"glsl/{spec.template}.vert.j2").render(**ctx)
         fbody = env.get_template(f"glsl/{spec.template}.frag.j2").render(**ctx)
         src = os.path.basename(cg.graph.path)
-        out[spec.name] = GLSLProgram(spec.name, print_stage(cg, spec.name, "vertex", defines, vbody, src, precision),
-                                     print_stage(cg, spec.name, "fragment", defines, fbody, src, precision),
+        stage_args = (src, precision, language)
+        out[spec.name] = GLSLProgram(spec.name, print_stage(cg, spec.name, "vertex", defines, vbody, *stage_args),
+                                     print_stage(cg, spec.name, "fragment", defines, fbody, *stage_args),
                                      tuple(defines))
     return out

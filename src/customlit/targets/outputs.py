@@ -69,7 +69,7 @@ def build_files(compiled: list[CompiledGraph], target: str, scene_features: set[
         else:
             from customlit.targets.glsl import glsl_programs
 
-            for pname, prog in glsl_programs(cg).items():
+            for pname, prog in glsl_programs(cg, language=target).items():  # glsl or glsles
                 for stage, text in (("vert", prog.vertex), ("frag", prog.fragment)):
                     files[f"{cg.graph.name}.{pname}.{stage}"] = text
                     origins[f"{cg.graph.name}.{pname}.{stage}"] = where
