@@ -20,7 +20,7 @@ import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 MANIFEST = ROOT / "tests" / "fixtures" / "output_hashes.json"
-TARGETS = ("urp", "glsl")
+TARGETS = ("urp", "glsl", "glsles")
 
 
 def _profiles() -> tuple[str, ...]:
