@@ -344,6 +344,19 @@ def cmd_watch(args) -> int:
     return watch_command(args)
 
 
+def cmd_serve(args) -> int:
+    import importlib.util
+
+    missing = [m for m in ("starlette", "uvicorn", "watchfiles", "websockets") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise CustomLitError(f"serve needs the [serve] extra ({', '.join(missing)} missing)",
+                             SourcePos("<command line>", 1, 1), "pip install 'customlit[serve]'")
+    from customlit.serve.run import serve
+
+    host = args.host or "127.0.0.1"
+    return serve(args.graphs, args.scene, host, args.port, args.open, (args.host,) if args.host else ())
+
+
 def cmd_probe(args) -> int:
     from customlit.render.probe import probe_command
 
@@ -560,6 +573,16 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")
     w.add_argument("--renders", type=int, default=None, help=argparse.SUPPRESS)  # for tests: stop after N
     w.set_defaults(func=cmd_watch)
+
+    sv = sub.add_parser("serve", help="a live viewer in the browser (WebGL2): orbit, lights, a parameter panel, "
+                                      "reload on save (needs the [serve] extra)")
+    sv.add_argument("graphs", nargs="+", metavar="GRAPH")
+    sv.add_argument("--scene", required=True)
+    sv.add_argument("--port", type=int, default=8765, help="0: any free port (the URL is printed)")
+    sv.add_argument("--host", default=None,
+                    help="listen on this address and accept it as Host (default: 127.0.0.1, local requests only)")
+    sv.add_argument("--open", action="store_true", help="open the page in the default browser")
+    sv.set_defaults(func=cmd_serve)
 
     t = sub.add_parser("lut", help="write a lighting model's lookup table (skin: the pre-integration LUT)")
     from customlit.lighting.lut_args import add_arguments

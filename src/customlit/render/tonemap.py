@@ -289,3 +289,16 @@ def contact_sheet(images: Sequence[object], labels: Sequence[str], columns: int,
         tx = x0 + max(0, (tw - int(draw.textlength(text, font=font))) // 2)
         draw.text((tx, y0 + th + 4 - box[1]), text, fill=(214, 216, 222), font=font)
     return _save_atomic(sheet, path)
+
+
+def aces_constants() -> dict[str, object]:
+    """:func:`aces`'s matrices (row-major, applied as ``M @ rgb``) and scalars, for a GPU port of
+    it (``customlit serve``'s page) that must tone map with the same numbers."""
+    mats = {"srgb_to_ap0": _SRGB_TO_AP0, "ap0_to_ap1": _AP0_TO_AP1, "ap1_to_xyz": _AP1_TO_XYZ,
+            "xyz_to_ap1": _XYZ_TO_AP1, "d60_to_d65": _D60_TO_D65, "xyz_to_rec709": _XYZ_TO_REC709}
+    out: dict[str, object] = {k: [[float(x) for x in row] for row in m] for k, m in mats.items()}
+    out["ap1_rgb2y"] = [float(x) for x in _AP1_RGB2Y]
+    out.update(glow_gain=_RRT_GLOW_GAIN, glow_mid=_RRT_GLOW_MID, red_scale=_RRT_RED_SCALE,
+               red_pivot=_RRT_RED_PIVOT, red_hue=_RRT_RED_HUE, red_width=_RRT_RED_WIDTH,
+               rrt_sat=_RRT_SAT_FACTOR, odt_sat=_ODT_SAT_FACTOR, dim_surround_gamma=_DIM_SURROUND_GAMMA)
+    return out

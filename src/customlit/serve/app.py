@@ -1,0 +1,287 @@
+"""The web side of ``customlit serve``: one page, its programs and resources, one WebSocket.
+
+Routes (nothing else is served; none takes a file path, so there is no path to traverse):
+
+* ``/`` and ``/viewer.js``: the page, package data of this module;
+* ``/api/session``: the graphs, the scene's camera and lights, the tone map's constants;
+* ``/program/<id>``, ``/resource/<id>``, ``/mesh/<id>``: what a plan names, by content hash
+  (only ids a plan of this session produced);
+* ``/ws``: the page sends ``view`` (camera, lights, panel values, size) and ``write_defaults``;
+  the server answers with ``plan`` or a positioned ``error``, and pushes a new plan (or the error)
+  whenever a watched file (graphs, their sub-graphs and textures, the scene) changes.
+
+Requests whose Host header is not this machine's loopback name are refused (400) unless
+``--host`` named the host; a WebSocket message that is not what the page sends is answered with an
+``error`` and the connection stays up.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from importlib import resources
+
+from starlette.applications import Starlette
+from starlette.middleware import Middleware
+from starlette.middleware.trustedhost import TrustedHostMiddleware
+from starlette.requests import Request
+from starlette.responses import JSONResponse, PlainTextResponse, Response
+from starlette.routing import Route, WebSocketRoute
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from customlit.errors import CustomLitError
+from customlit.graph.loader import load_graph
+from customlit.ir.subgraph import subgraph_files
+from customlit.render.material import material_settings
+from customlit.render.scene import Scene, load_scene
+from customlit.render.tonemap import aces_constants
+from customlit.serve.plan import PlanBuilder, ViewState, camera_json, panel
+from customlit.serve.yaml_defaults import write_defaults
+from customlit.targets.compile import CompiledGraph, compile_graph
+
+LOCAL_HOSTS = ("127.0.0.1", "localhost", "[::1]", "::1")
+_STATIC = {"/": ("index.html", "text/html; charset=utf-8"),
+           "/viewer.js": ("viewer.js", "text/javascript; charset=utf-8")}
+#: The largest view the page may ask for (a plan's shadow maps and targets scale with it).
+MAX_SIZE = 2048
+
+
+@dataclass
+class GraphState:
+    """One served graph: its file, the last good compile and the last error."""
+
+    path: str
+    compiled: CompiledGraph | None = None
+    error: dict | None = None
+
+    def load(self) -> None:
+        try:
+            self.compiled = compile_graph(load_graph(self.path), "urp17")
+            self.error = None
+        except CustomLitError as exc:
+            self.error = error_json(exc)
+
+    def watched(self) -> set[str]:
+        files = {os.path.abspath(self.path)}
+        if self.compiled is not None:
+            files |= {os.path.abspath(f) for f in subgraph_files(self.compiled.builder)}
+            base = os.path.dirname(os.path.abspath(self.path))
+            for p in self.compiled.graph.properties.values():
+                if getattr(p, "file", None):
+                    files.add(os.path.normpath(os.path.join(base, p.file)))
+        return files
+
+
+def error_json(exc: CustomLitError) -> dict:
+    pos = exc.pos
+    return {"type": "error", "message": exc.message, "hint": exc.hint, "text": exc.format(),
+            "file": pos.file if pos else None, "line": pos.line if pos else None, "col": pos.col if pos else None}
+
+
+@dataclass
+class Session:
+    """Everything one ``serve`` process serves."""
+
+    graphs: list[GraphState]
+    scene_path: str
+    scene: Scene
+    builder: PlanBuilder
+    sockets: dict[WebSocket, dict] = field(default_factory=dict)  # socket -> its last view message
+
+    @classmethod
+    def open(cls, graph_paths: list[str], scene_path: str) -> Session:
+        scene = load_scene(scene_path)
+        graphs = [GraphState(p) for p in graph_paths]
+        for g in graphs:
+            g.load()
+        return cls(graphs, scene_path, scene, PlanBuilder(scene))
+
+    def info(self) -> dict:
+        return {"graphs": [os.path.basename(g.path) for g in self.graphs], "scene": os.path.basename(self.scene_path),
+                "camera": camera_json(self.scene.camera),
+                "lights": [{"type": lt.type, "intensity": lt.intensity, "direction": list(lt.direction or ()),
+                            "main": lt is self.scene.main_light} for lt in self.scene.lights],
+                "tonemap_constants": aces_constants()}
+
+    def plan_message(self, msg: dict) -> dict:
+        """The answer to a ``view`` message: a plan, or the graph's error with the last good plan kept
+        on the page."""
+        index = msg.get("graph", 0)
+        if not isinstance(index, int) or not 0 <= index < len(self.graphs):
+            raise ValueError(f"'graph' must be an index below {len(self.graphs)}")
+        g = self.graphs[index]
+        if g.error is not None or g.compiled is None:
+            return {**(g.error or {"type": "error", "message": "not compiled"}), "graph": index}
+        view = view_state(msg)
+        t0 = time.perf_counter()
+        try:
+            plan = self.builder.plan(g.compiled, view)
+            settings = material_settings(g.compiled, {}, dict(view.values))
+        except CustomLitError as exc:
+            return {**error_json(exc), "graph": index}
+        plan["model"] = {"model": g.compiled.graph.lighting.model,
+                         **{k: list(v) if isinstance(v, tuple) else v for k, v in g.compiled.model.options.items()}}
+        plan["resources"] = {rid: self.builder.resources[rid].meta for d in plan["draws"]
+                             for rid in d["textures"].values() if rid in self.builder.resources}
+        return {"type": "plan", "graph": index, "seq": msg.get("seq"), "plan": plan,
+                "panel": panel(g.compiled, frozenset(plan["keywords"])), "keyword_overrides": settings.keywords,
+                "plan_ms": round((time.perf_counter() - t0) * 1000.0, 1)}
+
+    def write_message(self, msg: dict) -> dict:
+        index = msg.get("graph", 0)
+        values = msg.get("values")
+        if not isinstance(index, int) or not 0 <= index < len(self.graphs) or not isinstance(values, dict):
+            raise ValueError("write_defaults takes 'graph' (an index) and 'values' (property -> value)")
+        g = self.graphs[index]
+        if g.compiled is None:
+            raise ValueError("the graph does not compile: fix it before writing defaults")
+        settings = material_settings(g.compiled, {}, {k: str(v) for k, v in values.items()})
+        props = g.compiled.graph.properties
+        out: dict = {}
+        for name, v in settings.values.items():
+            p = props.get(name)
+            if p is None or p.is_texture:
+                continue  # features and toggles the graph does not declare have no default to edit
+            out[name] = [float(x) for x in v][: len(p.default)] if isinstance(v, (list, tuple)) else \
+                bool(v) if p.type == "toggle" else int(v) if p.type == "int" else float(v)
+        write_defaults(g.path, out)
+        return {"type": "written", "graph": index, "file": os.path.basename(g.path), "properties": sorted(out)}
+
+
+def view_state(msg: dict) -> ViewState:
+    """A ``view`` message's fields, checked: a malformed one raises ValueError."""
+    size = msg.get("size", [256, 256])
+    if not (isinstance(size, list) and len(size) == 2 and all(isinstance(s, int) and 1 <= s <= MAX_SIZE for s in size)):
+        raise ValueError(f"'size' must be [w, h] with 1 <= w, h <= {MAX_SIZE}")
+    camera = msg.get("camera")
+    if camera is not None:
+        ok = isinstance(camera, dict) and all(_vec3(camera.get(k)) for k in ("position", "target")) and \
+            isinstance(camera.get("fov", 35.0), (int, float)) and 1.0 <= float(camera.get("fov", 35.0)) <= 170.0
+        if not ok:
+            raise ValueError("'camera' must be {position: [x, y, z], target: [x, y, z], fov: degrees}")
+    light = msg.get("light_direction")
+    if light is not None and not (_vec3(light) and any(abs(float(x)) > 1e-6 for x in light)):
+        raise ValueError("'light_direction' must be a non-zero [x, y, z]")
+    scale = msg.get("light_scale", [])
+    if not (isinstance(scale, list) and all(isinstance(s, (int, float)) and 0.0 <= s <= 100.0 for s in scale)):
+        raise ValueError("'light_scale' must be a list of factors in [0, 100]")
+    values = msg.get("values", {})
+    if not (isinstance(values, dict) and all(isinstance(k, str) and isinstance(v, (str, int, float))
+                                             for k, v in values.items())):
+        raise ValueError("'values' must map property names to values")
+    return ViewState(camera, tuple(light) if light else None, [float(s) for s in scale],
+                     {k: str(v) for k, v in values.items()}, (size[0], size[1]))
+
+
+def _vec3(v) -> bool:
+    import math
+
+    return isinstance(v, list) and len(v) == 3 and all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)
+
+
+def create_app(session: Session, hosts: tuple[str, ...] = ()) -> Starlette:
+    """The ASGI app. ``hosts``: Host names allowed besides the loopback ones (``--host``)."""
+
+    async def static(request: Request) -> Response:
+        name, media = _STATIC[request.url.path]
+        return Response(resources.files("customlit.serve").joinpath("static", name).read_bytes(), media_type=media)
+
+    async def info(request: Request) -> Response:
+        return JSONResponse(session.info())
+
+    async def program(request: Request) -> Response:
+        p = session.builder.programs.get(request.path_params["pid"])
+        return JSONResponse(p) if p is not None else PlainTextResponse("no such program", 404)
+
+    async def resource(request: Request) -> Response:
+        r = session.builder.resources.get(request.path_params["rid"])
+        if r is None:
+            return PlainTextResponse("no such resource", 404)
+        return Response(r.data, media_type="application/octet-stream", headers={"Cache-Control": "max-age=3600"})
+
+    async def mesh(request: Request) -> Response:
+        m = session.builder.meshes.get(request.path_params["mid"])
+        if m is None:
+            return PlainTextResponse("no such mesh", 404)
+        return Response(m, media_type="application/octet-stream", headers={"Cache-Control": "max-age=3600"})
+
+    async def socket(ws: WebSocket) -> None:
+        await ws.accept()
+        session.sockets[ws] = {}
+        try:
+            while True:
+                text = await ws.receive_text()
+                await ws.send_text(json.dumps(_answer(session, ws, text)))
+        except WebSocketDisconnect:
+            pass
+        finally:
+            session.sockets.pop(ws, None)
+
+    routes = [Route(path, static) for path in _STATIC] + [
+        Route("/api/session", info), Route("/program/{pid:str}", program), Route("/resource/{rid:str}", resource),
+        Route("/mesh/{mid:str}", mesh), WebSocketRoute("/ws", socket)]
+    allowed = [*LOCAL_HOSTS, *hosts]
+    return Starlette(routes=routes, middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed)])
+
+
+def _answer(session: Session, ws: WebSocket, text: str) -> dict:
+    """One message from the page, answered; never raises (a bad message gets an ``error``)."""
+    try:
+        msg = json.loads(text)
+        if not isinstance(msg, dict):
+            raise ValueError("a message is a JSON object")
+        kind = msg.get("type")
+        if kind == "view":
+            session.sockets[ws] = msg
+            return session.plan_message(msg)
+        if kind == "write_defaults":
+            return session.write_message(msg)
+        raise ValueError(f"unknown message type {kind!r} (view, write_defaults)")
+    except CustomLitError as exc:
+        return error_json(exc)
+    except (ValueError, TypeError, KeyError, json.JSONDecodeError) as exc:
+        return {"type": "error", "message": f"bad message: {exc}", "file": None, "line": None, "col": None}
+
+
+async def watch(session: Session, stop: asyncio.Event) -> None:
+    """Recompile on save and push each socket its new plan (or the error)."""
+    from watchfiles import awatch
+
+    while not stop.is_set():
+        files = set().union(*(g.watched() for g in session.graphs)) | {os.path.abspath(session.scene_path)}
+        folders = {os.path.dirname(f) for f in files}
+        async for changes in awatch(*folders, stop_event=stop, debounce=50, step=20):
+            changed = {os.path.abspath(p) for _kind, p in changes}
+            if not changed & files:
+                continue
+            if os.path.abspath(session.scene_path) in changed:
+                try:
+                    session.scene = load_scene(session.scene_path)
+                    session.builder = PlanBuilder(session.scene)
+                except CustomLitError as exc:
+                    await _broadcast(session, error_json(exc))
+                    continue
+            for g in session.graphs:
+                if changed & g.watched():
+                    g.load()
+            for ws, last in list(session.sockets.items()):
+                if last:
+                    msg = {**last, "seq": None, "reason": "reload"}
+                    answer = _answer(session, ws, json.dumps(msg))
+                    answer["reload"] = True
+                    try:
+                        await ws.send_text(json.dumps(answer))
+                    except Exception:  # noqa: BLE001 - a page that went away is dropped
+                        session.sockets.pop(ws, None)
+            break  # the watched set may have changed (a new sub-graph): watch again
+
+
+async def _broadcast(session: Session, message: dict) -> None:
+    for ws in list(session.sockets):
+        try:
+            await ws.send_text(json.dumps(message))
+        except Exception:  # noqa: BLE001
+            session.sockets.pop(ws, None)

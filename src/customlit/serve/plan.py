@@ -1,0 +1,351 @@
+"""What the page draws, computed by the preview's own code: a *frame plan*.
+
+:class:`PlanRenderer` is the moderngl :class:`~customlit.render.preview.Renderer` with its draw
+calls recorded instead of rasterised: every uniform the renderer sets for a draw (matrices, URP's
+light arrays, SH, shadow parameters, fog, material values) is captured with the bytes it would
+upload, together with the draw's program, mesh, viewport and render state. The page replays the
+draws in WebGL2 with the GLSL ES 3.00 programs of the same passes and keywords, so a uniform's
+packing exists once, in render/preview.py, and the browser cannot disagree with ``preview``.
+
+The shadow maps are drawn by the page (the recorded ShadowCaster draws, into a depth texture of
+the size the renderer chose); everything else it samples (material and model textures, the
+prefiltered environment cube) is a *resource*: bytes plus the GL sampling
+state, served by content hash.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from customlit.emit.glsl import sampled_uniform
+from customlit.render.context import model_data_texture
+from customlit.render.material import material_settings, settable_properties
+from customlit.render.meshes import Mesh
+from customlit.render.preview import ATTRIBUTES, Renderer, scene_keywords
+from customlit.render.scene import Camera, Scene
+from customlit.targets.compile import CompiledGraph
+from customlit.targets.glsl import glsl_programs
+
+#: Pipeline features the page draws; a scene keyword outside these is switched off for the page
+#: (and listed in the plan's ``not_drawn``) rather than drawn with a texture it lacks.
+PAGE_FEATURES = frozenset({"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_ADDITIONAL_LIGHTS",
+                           "_ADDITIONAL_LIGHT_SHADOWS", "_SHADOWS_SOFT", "_SHADOWS_SOFT_LOW",
+                           "_SHADOWS_SOFT_MEDIUM", "_SHADOWS_SOFT_HIGH", "FOG_LINEAR", "FOG_EXP", "FOG_EXP2",
+                           "_ADDITIONAL_LIGHTS_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP"})
+
+#: GL enum values (identical in WebGL2) of the sampling states the renderer uses.
+_GL = {"NEAREST": 0x2600, "LINEAR": 0x2601, "REPEAT": 0x2901, "CLAMP_TO_EDGE": 0x812F,
+       "MIRRORED_REPEAT": 0x8370}
+_WRAP = {"repeat": _GL["REPEAT"], "clamp": _GL["CLAMP_TO_EDGE"], "mirror": _GL["MIRRORED_REPEAT"],
+         # D3D's MIRROR_ONCE has no WebGL2 mode: clamping is what it does past [-1, 1].
+         "mirror_once": _GL["CLAMP_TO_EDGE"]}
+_GL_UNSIGNED = frozenset({0x1405, 0x8DC6, 0x8DC7, 0x8DC8})  # uint, uvec2-4
+_GL_SIGNED = frozenset({0x1404, 0x8B53, 0x8B54, 0x8B55, 0x8B56, 0x8B57, 0x8B58, 0x8B59})  # int, ivec, bool
+
+
+@dataclass
+class ViewState:
+    """What the page's controls change: camera, lights, material, keyword overrides, size."""
+
+    camera: dict | None = None  # {position, target, fov}
+    light_direction: tuple[float, float, float] | None = None  # the main light's travel direction
+    light_scale: list[float] = field(default_factory=list)  # per scene light: intensity factor
+    values: dict[str, str] = field(default_factory=dict)  # property -> --set value text
+    size: tuple[int, int] = (256, 256)
+
+
+@dataclass
+class Resource:
+    """Bytes the page uploads as one texture, and how it samples them."""
+
+    data: bytes
+    meta: dict
+
+    @property
+    def id(self) -> str:
+        h = hashlib.sha256(json.dumps(self.meta, sort_keys=True).encode() + self.data)
+        return h.hexdigest()[:24]
+
+
+class _RecordedUniforms:
+    """A moderngl program seen through the renderer's uniform writes: ``name in prog`` and
+    ``prog[name].array_length`` answer from the real (driver-linked) program, writes are kept."""
+
+    def __init__(self, program, key: tuple[CompiledGraph, str, frozenset[str]]):
+        self.program = program
+        self.key = key
+        self.values: dict[str, list] = {}
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.program
+
+    def __getitem__(self, name: str) -> _RecordedUniform:
+        return _RecordedUniform(self, name, self.program[name])
+
+
+class _RecordedUniform:
+    def __init__(self, owner: _RecordedUniforms, name: str, uniform):
+        self._owner, self._name, self._uniform = owner, name, uniform
+
+    @property
+    def array_length(self) -> int:
+        return self._uniform.array_length
+
+    @property
+    def value(self):
+        return self._owner.values.get(self._name)
+
+    @value.setter
+    def value(self, v) -> None:
+        flat = np.asarray(v, dtype=np.float64).ravel()
+        self._owner.values[self._name] = [int(x) if self._integer else float(x) for x in flat]
+
+    def write(self, data: bytes) -> None:
+        dtype = "u4" if self._uniform.gl_type in _GL_UNSIGNED else "i4" if self._uniform.gl_type in _GL_SIGNED \
+            else "f4"
+        self._owner.values[self._name] = np.frombuffer(data, dtype=dtype).tolist()
+
+    @property
+    def _integer(self) -> bool:
+        return self._uniform.gl_type in _GL_UNSIGNED or self._uniform.gl_type in _GL_SIGNED
+
+
+@dataclass
+class _Draw:
+    program: _RecordedUniforms
+    mesh: Mesh
+    viewport: tuple[int, int, int, int]
+
+
+class _DrawRecorder:
+    """What the renderer gets for a vertex array: ``render()`` records the draw."""
+
+    def __init__(self, renderer: PlanRenderer, prog, mesh: Mesh):
+        self._renderer, self._prog, self._mesh = renderer, prog, mesh
+
+    def render(self) -> None:
+        if isinstance(self._prog, _RecordedUniforms):  # the screen-shadow resolve is not a pass draw
+            snapshot = _RecordedUniforms(self._prog.program, self._prog.key)
+            snapshot.values = dict(self._prog.values)
+            self._renderer.draws.append(_Draw(snapshot, self._mesh, tuple(self._renderer.ctx.viewport)))
+
+
+class PlanRenderer(Renderer):
+    """The preview renderer, recording draws (see the module docstring)."""
+
+    def __init__(self, scene: Scene, size: tuple[int, int]):
+        super().__init__(scene, size)
+        self.draws: list[_Draw] = []
+        self.atlas_size: tuple[int, int] | None = None
+
+    def program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]):
+        return _RecordedUniforms(super().program(cg, pass_name, keywords), (cg, pass_name, keywords))
+
+    def _vao(self, prog, mesh: Mesh):
+        return _DrawRecorder(self, prog, mesh)
+
+    def additional_shadows(self, cg, keywords, overrides=None):
+        atlas = super().additional_shadows(cg, keywords, overrides)
+        self.atlas_size = None if atlas is None else tuple(atlas["size"])
+        return atlas
+
+
+class PlanBuilder:
+    """Frame plans of one graph under one scene; keeps the renderer (environment prefiltering,
+    programs) between plans of the same size."""
+
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        self._renderers: dict[tuple[int, int], PlanRenderer] = {}
+        self.programs: dict[str, dict] = {}  # program id -> {vertex, fragment}
+        self.resources: dict[str, Resource] = {}
+        self.meshes: dict[str, bytes] = {}
+        self._program_ids: dict[tuple, str] = {}
+
+    def renderer(self, size: tuple[int, int]) -> PlanRenderer:
+        if size not in self._renderers:
+            self._renderers.clear()  # one size at a time: a renderer holds GL textures
+            self._renderers[size] = PlanRenderer(self.scene, size)
+        return self._renderers[size]
+
+    def plan(self, cg: CompiledGraph, view: ViewState) -> dict:
+        r = self.renderer(tuple(view.size))
+        r.scene = viewed_scene(self.scene, view)
+        settings = material_settings(cg, {}, dict(view.values))
+        r.set_material(cg, settings)
+        wanted = scene_keywords(r.scene, settings.keywords)
+        keywords = frozenset(k for k in wanted if k in PAGE_FEATURES)
+        r.draws = []
+        frame = r.render(cg, keywords, settings.keywords)
+        draws = [self._draw(r, d) for d in r.draws]
+        main = r.scene.main_light
+        shadow = None
+        if frame.main_shadow is not None:
+            shadow = {"size": list(frame.main_shadow.size), "depth_bits": int(main.shadow.depth_bits)}
+        return {
+            "size": list(view.size), "tonemap": r.scene.tonemap, "exposure": float(r.scene.exposure),
+            "background": _background(r.scene),
+            "attributes": [[name, int(fmt[0])] for name, fmt in ATTRIBUTES],
+            "main_shadow": shadow, "additional_shadow": None if r.atlas_size is None else
+            {"size": list(r.atlas_size)},
+            "draws": [d for d in draws if d is not None],
+            "keywords": sorted(frame.keywords),
+            "not_drawn": sorted((wanted - keywords) | ({"environment background"}
+                                                       if r.scene.background == "environment" else set())),
+        }
+
+    # ---- per draw --------------------------------------------------------------------------
+    def _draw(self, r: PlanRenderer, d: _Draw) -> dict | None:
+        cg, pass_name, keywords = d.program.key
+        if pass_name not in ("ShadowCaster", "ForwardLit"):
+            return None  # SSAO's depth prepass: not a feature the page draws
+        surface = cg.graph.surface
+        target = "forward"
+        if pass_name == "ShadowCaster":
+            target = "additional_shadow" if "_CASTING_PUNCTUAL_LIGHT_SHADOW" in keywords else "main_shadow"
+        return {
+            "program": self._program(cg, pass_name, keywords), "pass": pass_name, "target": target,
+            "mesh": self._mesh(d.mesh), "viewport": list(d.viewport), "cull": surface.cull,
+            "blend": list(surface.blend_factors) if surface.transparent and pass_name == "ForwardLit" else None,
+            "zwrite": bool(surface.zwrite) if pass_name == "ForwardLit" else True,
+            "uniforms": d.program.values, "textures": self._textures(r, cg, d.program.program),
+        }
+
+    def _program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]) -> str:
+        key = (id(cg), pass_name, keywords)
+        if key not in self._program_ids:
+            p = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name, language="glsles")[pass_name]
+            pid = hashlib.sha256((p.vertex + "\0" + p.fragment).encode()).hexdigest()[:24]
+            self.programs[pid] = {"vertex": p.vertex, "fragment": p.fragment, "pass": pass_name,
+                                  "keywords": sorted(keywords)}
+            self._program_ids[key] = pid
+        return self._program_ids[key]
+
+    def _mesh(self, mesh: Mesh) -> str:
+        vertices = np.ascontiguousarray(mesh.interleaved(), dtype="<f4").tobytes()
+        indices = np.ascontiguousarray(mesh.indices, dtype="<u4").tobytes()
+        head = np.array([len(vertices), len(indices)], dtype="<u4").tobytes()
+        data = head + vertices + indices
+        mid = hashlib.sha256(data).hexdigest()[:24]
+        self.meshes.setdefault(mid, data)
+        return mid
+
+    def _textures(self, r: PlanRenderer, cg: CompiledGraph, prog) -> dict[str, str]:
+        """Uniform name -> resource id (or a shadow map) for every sampler the program reads."""
+        out: dict[str, str] = {}
+        for name in cg.textures():
+            if name in prog:
+                out[name] = self._gl_resource(r.texture_for(cg, name))
+            for samp, state in sorted(cg.builder.sampler_states.items()):
+                uniform = sampled_uniform(name, samp)
+                if uniform in prog:
+                    mip = bool(cg.graph.properties[name].file)
+                    out[uniform] = self._gl_resource(r.texture_for(cg, name), state, mip)
+        for tex, data in cg.model_textures():
+            if tex.name in prog:
+                out[tex.name] = self._gl_resource(model_data_texture(r.ctx, data))
+        for name in ("unity_SpecCube0", "unity_SpecCube1", "_GlossyEnvironmentCubeMap"):
+            if name in prog:
+                out[name] = self._cube(r)
+        for name, shadow in (("_MainLightShadowmapTexture", "shadow:main"),
+                             ("_AdditionalLightsShadowmapTexture", "shadow:additional")):
+            if name in prog:
+                out[name] = shadow
+            if name + "_Raw" in prog:
+                out[name + "_Raw"] = shadow + ":raw"
+        return out
+
+    def _gl_resource(self, tex, state=None, mipmapped: bool | None = None) -> str:
+        """A moderngl texture's texels (mip 0, float32) and sampling state as a resource; an
+        inline sampler ``state`` overrides the texture's own, as a GL sampler object does."""
+        minify, magnify = tex.filter
+        wrap = _GL["REPEAT"] if tex.repeat_x else _GL["CLAMP_TO_EDGE"]
+        meta = {"kind": "2d", "width": tex.width, "height": tex.height, "components": tex.components,
+                "min": minify, "mag": magnify, "wrap_s": wrap, "wrap_t": wrap,
+                "mipmaps": minify not in (_GL["NEAREST"], _GL["LINEAR"])}
+        if state is not None:
+            meta["min"], meta["mag"] = _state_filters(state.filter, bool(mipmapped))
+            meta["wrap_s"], meta["wrap_t"] = _WRAP[state.wrap_u], _WRAP[state.wrap_v]
+            meta["mipmaps"] = bool(mipmapped)
+        res = Resource(tex.read(), meta)
+        self.resources.setdefault(res.id, res)
+        return res.id
+
+    def _cube(self, r: PlanRenderer) -> str:
+        faces = r.env_faces
+        data = b"".join(np.ascontiguousarray(level, dtype="<f4").tobytes() for level in faces)
+        res = Resource(data, {"kind": "cube", "size": int(faces[0].shape[1]), "levels": len(faces),
+                              "components": 3})
+        self.resources.setdefault(res.id, res)
+        return res.id
+
+
+def _state_filters(name: str, mipmapped: bool) -> tuple[int, int]:
+    """An inline sampler state's (min, mag) filters as the preview's sampler objects set them
+    (render/samplers.py): textures from files have mipmaps (point and linear: nearest mip,
+    trilinear: between mips), 1x1 defaults none."""
+    mag = _GL["NEAREST"] if name == "point" else _GL["LINEAR"]
+    if not mipmapped:
+        return mag, mag
+    return {"point": 0x2700, "linear": 0x2701, "trilinear": 0x2703}[name], mag
+
+
+def viewed_scene(scene: Scene, view: ViewState) -> Scene:
+    """The scene as the page's controls have it: camera, main-light direction, light intensities."""
+    camera = scene.camera
+    if view.camera:
+        camera = replace(camera, position=tuple(float(x) for x in view.camera["position"]),
+                         target=tuple(float(x) for x in view.camera["target"]),
+                         fov=float(view.camera.get("fov", camera.fov)))
+    main = scene.main_light
+    lights = []
+    for i, lt in enumerate(scene.lights):
+        scale = float(view.light_scale[i]) if i < len(view.light_scale) else 1.0
+        new = replace(lt, intensity=lt.intensity * scale)
+        if lt is main and view.light_direction is not None:
+            d = np.asarray(view.light_direction, dtype=np.float64)
+            new = replace(new, direction=tuple(float(x) for x in d / np.linalg.norm(d)))
+        lights.append(new)
+    return replace(scene, camera=camera, lights=lights)
+
+
+def _background(scene: Scene) -> list[float]:
+    bg = scene.background
+    return [0.0, 0.0, 0.0] if isinstance(bg, str) else [float(c) for c in bg]
+
+
+def panel(cg: CompiledGraph, keywords: frozenset[str]) -> list[dict]:
+    """The parameter panel: every property a material sets, with its range, default and (toggles,
+    enums) the state the drawn variant has; ``keywords`` is that variant's."""
+    from customlit.lighting.features import feature_properties
+
+    defaults = {fp.name: fp.default for fp in feature_properties()}
+    out = []
+    for name, s in settable_properties(cg).items():
+        prop = cg.graph.properties.get(name)
+        item: dict = {"name": name, "type": s.type, "range": list(s.range) if s.range else None}
+        if prop is not None and not prop.is_texture:
+            d = prop.default
+            item["default"] = [float(x) for x in d] if isinstance(d, (list, tuple)) else d
+        elif prop is not None:
+            item["default"] = prop.file or prop.default
+        else:
+            item["default"] = defaults.get(name)
+        if s.type == "toggle":
+            item["default"] = bool(s.keyword in keywords) if s.keyword else bool(item["default"])
+        if s.type == "enum":
+            item["entries"] = list(s.entries)
+            on = [e for e, k in zip(s.entries, s.enum_keyword.unity_keywords, strict=False) if k in keywords]
+            item["default"] = on[0] if on else s.entries[0]
+        out.append(item)
+    return out
+
+
+def camera_json(camera: Camera) -> dict:
+    return {"position": list(camera.position), "target": list(camera.target), "fov": camera.fov,
+            "near": camera.near, "far": camera.far}
+
