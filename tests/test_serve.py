@@ -1,0 +1,180 @@
+"""``customlit serve`` without a browser: what it serves and refuses (paths, hosts), that a
+malformed WebSocket message is answered and never ends the server, that a plan carries what the
+page needs, and the positioned YAML write-back of property defaults."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+
+import pytest
+
+pytest.importorskip("starlette", reason="the [serve] extra is not installed")
+pytest.importorskip("websockets", reason="the [serve] extra is not installed")
+pytest.importorskip("httpx", reason="starlette's TestClient needs httpx")
+
+from serve_helpers import ROOT, running_server  # noqa: E402
+from starlette.testclient import TestClient  # noqa: E402
+from websockets.sync.client import connect  # noqa: E402
+
+from customlit.errors import CustomLitError  # noqa: E402
+from customlit.serve.app import Session, create_app  # noqa: E402
+from customlit.serve.yaml_defaults import format_value, write_defaults  # noqa: E402
+
+LIT = os.path.join(ROOT, "graphs", "lit.yaml")
+SCENE = os.path.join(ROOT, "scenes", "shadow_test.yaml")
+
+
+@pytest.fixture(scope="module")
+def client():
+    """The app in-process, for HTTP routes only (no plan: plans need the server's GL thread)."""
+    return TestClient(create_app(Session.open([LIT], SCENE)), base_url="http://127.0.0.1:8765")
+
+
+@pytest.mark.parametrize("path", ["/../pyproject.toml", "/%2e%2e/%2e%2e/etc/passwd", "/static/../app.py",
+                                  "/viewer.js/../../plan.py", "/resource/..%2f..%2fetc%2fpasswd",
+                                  "/program/../../README.md", "/mesh/%2e%2e", "/graphs/lit.yaml", "/index.html",
+                                  "/resource/", "/textures/skin_curvature.png"])
+def test_serves_nothing_outside_its_routes(client, path):
+    r = client.get(path)
+    assert r.status_code == 404, (path, r.status_code, r.text[:200])
+
+
+def test_serves_its_page_and_session(client):
+    assert client.get("/").text.startswith("<!doctype html>")
+    assert "webgl2" in client.get("/viewer.js").text
+    info = client.get("/api/session").json()
+    assert info["graphs"] == ["lit.yaml"] and info["lights"][0]["main"]
+    assert len(info["tonemap_constants"]["srgb_to_ap0"]) == 3
+
+
+@pytest.mark.parametrize("host", ["evil.example", "192.168.1.10:8765", "127.0.0.1.evil.example", "localhost.evil"])
+def test_refuses_non_local_hosts(client, host):
+    assert client.get("/api/session", headers={"Host": host}).status_code == 400
+
+
+def test_allows_the_host_serve_was_given():
+    app = create_app(Session.open([LIT], SCENE), ("viewer.lan",))
+    c = TestClient(app, base_url="http://viewer.lan")
+    assert c.get("/api/session").status_code == 200
+    assert c.get("/api/session", headers={"Host": "other.lan"}).status_code == 400
+
+
+MALFORMED = ["not json", "[1, 2]", "null", '{"type": "launch_missiles"}', '{"no_type": 1}',
+             '{"type": "view", "size": "big"}', '{"type": "view", "size": [100000, 2]}',
+             '{"type": "view", "graph": 7}', '{"type": "view", "graph": "0"}',
+             '{"type": "view", "camera": {"position": [0, 0], "target": [0, 0, 0]}}',
+             '{"type": "view", "camera": {"position": [0, 0, NaN], "target": [0, 0, 0]}}',
+             '{"type": "view", "light_direction": [0, 0, 0]}', '{"type": "view", "light_scale": [-1]}',
+             '{"type": "view", "values": {"_Metallic": [1, 2]}}', '{"type": "view", "values": {"_Nope": "1"}}',
+             '{"type": "view", "values": {"_Metallic": "abc"}}', '{"type": "write_defaults", "values": 3}',
+             '{"type": "write_defaults", "graph": 0, "values": {"_BaseColor": "red"}}', "{" * 5000]
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("serve")
+    graph = folder / "lit.yaml"
+    shutil.copy(LIT, graph)
+    with running_server([str(graph)], SCENE) as url:
+        yield url, graph
+
+
+def test_malformed_messages_are_answered_and_the_server_stays_up(server):
+    url, graph = server
+    before = graph.read_text()
+    with connect(url.replace("http", "ws") + "ws", max_size=None) as ws:
+        for text in MALFORMED:
+            ws.send(text)
+            answer = json.loads(ws.recv(timeout=60))
+            assert answer["type"] == "error", (text, answer)
+        ws.send(json.dumps({"type": "view", "size": [32, 32]}))
+        answer = json.loads(ws.recv(timeout=120))
+    assert answer["type"] == "plan", answer
+    assert graph.read_text() == before  # no malformed write_defaults touched the file
+
+
+def test_a_plan_names_what_the_page_draws(server):
+    url, _graph = server
+    with connect(url.replace("http", "ws") + "ws", max_size=None) as ws:
+        ws.send(json.dumps({"type": "view", "size": [48, 32], "values": {"_Smoothness": "0.25"}}))
+        msg = json.loads(ws.recv(timeout=120))
+    plan = msg["plan"]
+    assert plan["size"] == [48, 32] and plan["tonemap"] == "neutral" and plan["main_shadow"]["size"] == [1024, 1024]
+    targets = [d["target"] for d in plan["draws"]]
+    assert targets == ["main_shadow", "main_shadow", "forward", "forward"]  # sphere and ground, each pass
+    forward = plan["draws"][2]
+    assert forward["uniforms"]["_Smoothness"] == [0.25]
+    assert len(forward["uniforms"]["unity_MatrixVP"]) == 16 and forward["viewport"] == [0, 0, 48, 32]
+    assert forward["textures"]["_MainLightShadowmapTexture"] == "shadow:main"
+    panel = {p["name"]: p for p in msg["panel"]}
+    assert panel["_Metallic"]["range"] == [0.0, 1.0] and panel["_BaseColor"]["type"] == "color"
+    import urllib.request
+
+    with urllib.request.urlopen(url + f"program/{forward['program']}") as r:
+        program = json.loads(r.read())
+    assert program["vertex"].startswith("#version 300 es") and program["pass"] == "ForwardLit"
+
+
+# ---- the YAML write-back ------------------------------------------------------------------------
+COMMENTED = """\
+# A graph with comments everywhere.
+customlit: 1
+shader: Test/Commented
+lighting: {model: lit}   # the model
+properties:
+  # colours first
+  _BaseColor:  {type: color, default: [0.8, 0.3, 0.2, 1], label: "Base"}  # trailing
+  _Smoothness:
+    type: range
+    range: [0, 1]
+    default: 0.5     # block mapping
+  _Metallic: {type: range, range: [0, 1]}
+  _Rough:
+    type: float
+inputs:
+  BaseColor: _BaseColor.rgb
+  Smoothness: _Smoothness
+  Metallic: _Metallic
+"""
+
+
+def test_write_back_changes_only_the_default_values(tmp_path):
+    path = tmp_path / "g.yaml"
+    path.write_text(COMMENTED)
+    text = write_defaults(str(path), {"_BaseColor": [0.1, 0.2, 0.30000001, 1.0], "_Smoothness": 0.75,
+                                      "_Metallic": 0.25, "_Rough": 2.0})
+    assert path.read_text() == text
+    expected = (COMMENTED.replace("default: [0.8, 0.3, 0.2, 1]", "default: [0.1, 0.2, 0.3, 1.0]")
+                .replace("default: 0.5     # block", "default: 0.75     # block")
+                .replace("_Metallic: {type: range, range: [0, 1]}",
+                         "_Metallic: {type: range, range: [0, 1], default: 0.25}")
+                .replace("  _Rough:\n    type: float\n", "  _Rough:\n    type: float\n    default: 2.0\n"))
+    assert text == expected
+    assert [f for f in os.listdir(tmp_path) if f != "g.yaml"] == []  # the staged file was renamed
+
+
+def test_write_back_result_loads_with_the_new_defaults(tmp_path):
+    from customlit.graph.loader import load_graph
+
+    path = tmp_path / "lit.yaml"
+    shutil.copy(LIT, path)
+    write_defaults(str(path), {"_Smoothness": 0.125, "_BaseColor": [0.5, 0.25, 0.125, 1.0]})
+    g = load_graph(str(path))
+    assert g.properties["_Smoothness"].default == 0.125
+    assert tuple(g.properties["_BaseColor"].default) == (0.5, 0.25, 0.125, 1.0)
+
+
+def test_write_back_refuses_an_unknown_property(tmp_path):
+    path = tmp_path / "g.yaml"
+    path.write_text(COMMENTED)
+    with pytest.raises(CustomLitError, match="no property '_Nope'"):
+        write_defaults(str(path), {"_Nope": 1.0})
+    assert path.read_text() == COMMENTED
+
+
+def test_values_are_written_as_the_graphs_write_them():
+    assert format_value(0.6000000001) == "0.6" and format_value(1.0) == "1.0" and format_value(3) == "3"
+    assert format_value([1, 0.5]) == "[1, 0.5]" and format_value(True) == "true"
+    assert format_value(1e-7) == "1e-07"
