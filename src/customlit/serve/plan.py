@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -271,7 +272,14 @@ class PlanBuilder:
             meta["min"], meta["mag"] = _state_filters(state.filter, bool(mipmapped))
             meta["wrap_s"], meta["wrap_t"] = _WRAP[state.wrap_u], _WRAP[state.wrap_v]
             meta["mipmaps"] = bool(mipmapped)
-        res = Resource(tex.read(), meta)
+        data = tex.read()
+        if meta["mipmaps"]:
+            # The preview's own mip chain (glGenerateMipmap on its float texels), level by level:
+            # the page uploads these rather than filtering its own.
+            levels = 1 + int(math.log2(max(tex.width, tex.height)))
+            data = b"".join(tex.read(level=i) for i in range(levels))
+            meta["levels"] = levels
+        res = Resource(data, meta)
         self.resources.setdefault(res.id, res)
         return res.id
 

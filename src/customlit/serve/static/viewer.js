@@ -166,19 +166,18 @@ async function resource(id, meta) {
               sampler: samplerObject(gl.LINEAR_MIPMAP_LINEAR, gl.LINEAR, gl.CLAMP_TO_EDGE, gl.CLAMP_TO_EDGE, false) };
   } else {
     gl.bindTexture(gl.TEXTURE_2D, tex);
-    // Mipmapped textures need a colour-renderable format for generateMipmap: RGBA.
-    const comps = meta.mipmaps ? 4 : meta.components;
-    let pixels = data;
-    if (comps !== meta.components) {
-      pixels = new Float32Array(meta.width * meta.height * 4);
-      for (let i = 0; i < meta.width * meta.height; i++) {
-        for (let c = 0; c < 4; c++) pixels[i * 4 + c] = c < meta.components ? data[i * meta.components + c] : 1.0;
-      }
-    }
-    const [internal, format] = floatFormat(comps);
+    const [internal, format] = floatFormat(meta.components);
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
-    gl.texImage2D(gl.TEXTURE_2D, 0, internal, meta.width, meta.height, 0, format, gl.FLOAT, pixels);
-    if (meta.mipmaps) gl.generateMipmap(gl.TEXTURE_2D);
+    // Every level as the preview built it (the server sends its mip chain).
+    let offset = 0;
+    const levels = meta.levels || 1;
+    for (let level = 0; level < levels; level++) {
+      const w = Math.max(1, meta.width >> level), h = Math.max(1, meta.height >> level);
+      const n = w * h * meta.components;
+      gl.texImage2D(gl.TEXTURE_2D, level, internal, w, h, 0, format, gl.FLOAT, data.subarray(offset, offset + n));
+      offset += n;
+    }
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAX_LEVEL, levels - 1);
     entry = { texture: tex, target: gl.TEXTURE_2D,
               sampler: samplerObject(meta.min, meta.mag, meta.wrap_s, meta.wrap_t, false) };
   }

@@ -1,0 +1,250 @@
+"""``customlit serve`` in a real browser: Playwright drives the system's Chromium (Debian's
+``chromium``; never a downloaded one) with SwiftShader's software WebGL2, and the canvas is held
+to the moderngl ``preview`` of the same graph, scene, camera and material.
+
+Pixel budget: at most 0.5 % of the pixels may differ by more than 2/255 in a channel. What
+differs at all is rasterisation at silhouettes (the two rasterisers cover edge pixels
+differently) and float32 rounding in the tone map; both leave interiors within 2/255.
+
+Graphs that minify a texture file read with Unity's Bilinear filter (GL's
+LINEAR_MIPMAP_NEAREST: one mip level per pixel) get 1.5 %: which level a pixel reads is the
+rasteriser's own rounding of its level of detail (GL leaves the formula to the implementation),
+and llvmpipe and SwiftShader round pixels near a level boundary differently. The page uploads
+the preview's own mip chain (serve/plan.py), so the levels' contents agree; turning mipmaps off
+in the page raises the difference to 28 % on hair.yaml, which is how the cause was found.
+
+Skipped, saying why, only when Playwright or a Chromium executable is missing. One browser for the
+module and one server per scene, at 128^2, to stay affordable on a shared machine.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import os
+import shutil
+import time
+from contextlib import ExitStack
+
+import numpy as np
+import pytest
+
+pytest.importorskip("starlette", reason="the [serve] extra is not installed")
+sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
+
+from PIL import Image  # noqa: E402
+from serve_helpers import ROOT, running_server  # noqa: E402
+
+from customlit.render.preview import render_graph  # noqa: E402
+from customlit.render.scene import load_scene  # noqa: E402
+from customlit.render.tonemap import apply_tonemap  # noqa: E402
+
+SIZE = 128
+BUDGET = 0.005  # fraction of pixels allowed to differ by more than 2/255
+MIP_BUDGET = 0.015  # graphs minifying a texture file through nearest-mip filtering (module docstring)
+CHROMIUM_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--use-gl=angle",
+                  "--ignore-gpu-blocklist", "--disable-gpu-sandbox"]
+#: Each sample graph under the scene made for it (the plain ones under the shadow test).
+SCENES = {"shadow_test.yaml": ["lit", "rim", "detail_rim", "toon", "unlit", "keyword"], "cloth.yaml": ["cloth"],
+          "hair.yaml": ["hair"], "skin.yaml": ["skin"], "foliage.yaml": ["foliage"]}
+GRAPHS = [(g, scene, i) for scene, gs in SCENES.items() for i, g in enumerate(gs)]
+
+
+def chromium() -> str:
+    for name in (os.environ.get("CUSTOMLIT_CHROMIUM"), "chromium", "chromium-browser", "google-chrome"):
+        if name and (path := shutil.which(name)):
+            return path
+    pytest.skip("no Chromium executable (apt-get install chromium, or set CUSTOMLIT_CHROMIUM)")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    exe = chromium()
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=exe, args=CHROMIUM_FLAGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="module")
+def pages(browser):
+    """scene -> (page, url), opened on first use; closed with the module."""
+    stack = ExitStack()
+    opened: dict[str, object] = {}
+
+    def page_for(scene: str):
+        if scene not in opened:
+            graphs = [os.path.join(ROOT, "graphs", f"{g}.yaml") for g in SCENES[scene]]
+            url = stack.enter_context(running_server(graphs, os.path.join(ROOT, "scenes", scene)))
+            opened[scene] = open_page(browser, url)
+        return opened[scene]
+
+    yield page_for
+    stack.close()
+
+
+def open_page(browser, url: str, size: int = SIZE):
+    page = browser.new_page(viewport={"width": 1000, "height": 800})
+    page.goto(f"{url}?size={size}")
+    page.wait_for_function("window.__customlit && (window.__customlit.ready || window.__customlit.errors.length > 0"
+                           " || window.__customlit.lastError !== null)", timeout=120_000)
+    assert page.evaluate("window.__customlit.errors") == []
+    return page
+
+
+def wait_plan(page, after: int) -> None:
+    page.wait_for_function(f"window.__customlit.plans > {after} || window.__customlit.errors.length > 0",
+                           timeout=120_000)
+
+
+def show(page, changes: dict) -> None:
+    before = page.evaluate("window.__customlit.plans")
+    page.evaluate(f"window.__customlit.setView({_js(changes)})")
+    wait_plan(page, before)
+
+
+def _js(value) -> str:
+    import json
+
+    return json.dumps(value)
+
+
+def canvas(page) -> np.ndarray:
+    data = page.evaluate("document.getElementById('canvas').toDataURL('image/png')")
+    with Image.open(io.BytesIO(base64.b64decode(data.split(",", 1)[1]))) as im:
+        return np.asarray(im.convert("RGB")).astype(np.int16)
+
+
+def preview(graph: str, scene: str, material: dict | None = None) -> np.ndarray:
+    s = load_scene(scene)
+    frame = render_graph(graph, scene, (SIZE, SIZE), material=material)
+    return apply_tonemap(frame.hdr, s.tonemap, s.exposure).astype(np.int16)
+
+
+def differing(a: np.ndarray, b: np.ndarray) -> float:
+    return float((np.abs(a - b).max(axis=2) > 2).mean())
+
+
+@pytest.mark.parametrize(("graph", "scene", "index"), GRAPHS, ids=[g for g, _s, _i in GRAPHS])
+def test_page_draws_what_preview_renders(pages, graph, scene, index):
+    page = pages(scene)
+    show(page, {"graph": index, "values": {}})
+    assert page.evaluate("window.__customlit.errors") == []
+    assert page.evaluate("window.__customlit.lastError") is None
+    got = canvas(page)
+    ref = preview(os.path.join(ROOT, "graphs", f"{graph}.yaml"), os.path.join(ROOT, "scenes", scene))
+    frac = differing(got, ref)
+    print(f"\n{graph} under {scene}: {frac * 100:.3f} % of pixels differ by > 2/255, "
+          f"max {int(np.abs(got - ref).max())}/255")
+    assert frac <= (MIP_BUDGET if minifies_texture_files(graph) else BUDGET)
+
+
+def minifies_texture_files(graph: str) -> bool:
+    """Whether the graph samples a texture file with the default (Bilinear) filter."""
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+
+    cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", f"{graph}.yaml")), "urp17")
+    return any(p.file and cg.builder.samplers.get(p.name, {"filter": "linear"})["filter"] == "linear"
+               for p in cg.graph.properties.values() if p.is_texture)
+
+
+def test_slider_changes_pixels_as_preview_predicts(pages):
+    page = pages("shadow_test.yaml")
+    show(page, {"graph": 0, "values": {}})
+    before = canvas(page)
+    n = page.evaluate("window.__customlit.plans")
+    page.locator("input[type=range][data-property=_Smoothness]").fill("0.2")
+    wait_plan(page, n)
+    after = canvas(page)
+    ref = preview(os.path.join(ROOT, "graphs", "lit.yaml"), os.path.join(ROOT, "scenes", "shadow_test.yaml"),
+                  {"_Smoothness": "0.2"})
+    assert differing(after, before) > 0.01  # the highlight moved
+    assert differing(after, ref) <= BUDGET
+
+
+def test_keyword_toggle_swaps_the_variant(pages):
+    page = pages("shadow_test.yaml")
+    index = SCENES["shadow_test.yaml"].index("keyword")
+    show(page, {"graph": index, "values": {}})
+    before = canvas(page)
+    on = page.evaluate("window.__customlit.plan.keywords")
+    n = page.evaluate("window.__customlit.plans")
+    page.locator("input[type=checkbox][data-property=_Detail]").uncheck()
+    wait_plan(page, n)
+    off = page.evaluate("window.__customlit.plan.keywords")
+    assert "_DETAIL" in on and "_DETAIL" not in off
+    after = canvas(page)
+    ref = preview(os.path.join(ROOT, "graphs", "keyword.yaml"), os.path.join(ROOT, "scenes", "shadow_test.yaml"),
+                  {"_Detail": "off"})
+    assert differing(after, before) > 0.01
+    assert differing(after, ref) <= BUDGET
+
+
+@pytest.fixture()
+def edited(browser, tmp_path):
+    """A copy of lit.yaml served from a folder of its own, with a page on it."""
+    graph = tmp_path / "lit.yaml"
+    shutil.copy(os.path.join(ROOT, "graphs", "lit.yaml"), graph)
+    with running_server([str(graph)], os.path.join(ROOT, "scenes", "shadow_test.yaml")) as url:
+        page = open_page(browser, url)
+        yield page, graph
+        page.close()
+
+
+def _save(path, text: str) -> None:
+    tmp = str(path) + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)  # as editors save: the watcher never sees half a file
+
+
+def test_saving_the_yaml_reloads_and_a_broken_edit_keeps_the_last_frame(edited):
+    page, graph = edited
+    text = graph.read_text()
+    n = page.evaluate("window.__customlit.plans")
+    page.evaluate("window.__customlit.markSave()")
+    t = time.perf_counter()
+    _save(graph, text.replace("default: [0.8, 0.3, 0.2, 1]", "default: [0.2, 0.5, 0.8, 1]"))
+    wait_plan(page, n)
+    latency = page.evaluate("window.__customlit.saveToFrameMs")
+    print(f"\nsave-to-frame: {latency:.0f} ms in the page ({(time.perf_counter() - t) * 1000:.0f} ms seen by the test)")
+    blue = canvas(page)
+    assert differing(blue, preview(str(graph), os.path.join(ROOT, "scenes", "shadow_test.yaml"))) <= BUDGET
+    broken = text.replace("Metallic:   _Metallic", "Metallic:   _Metalic")
+    line = broken.splitlines().index("  Metallic:   _Metalic") + 1
+    _save(graph, broken)
+    page.wait_for_function("window.__customlit.lastError !== null", timeout=120_000)
+    err = page.evaluate("window.__customlit.lastError")
+    assert err["line"] == line and err["file"].endswith("lit.yaml") and "_Metalic" in err["message"]
+    shown = page.locator("#error").inner_text()
+    assert f"lit.yaml:{line}:" in shown and "error:" in shown
+    assert np.array_equal(canvas(page), blue)  # the last good material stays drawn
+
+
+def test_copy_values_to_yaml_writes_the_panel_values(edited):
+    page, graph = edited
+    n = page.evaluate("window.__customlit.plans")
+    page.locator("input[type=range][data-property=_Metallic]").fill("0.75")
+    wait_plan(page, n)
+    page.get_by_role("button", name="Copy values to YAML").click()
+    deadline = time.monotonic() + 30
+    while "default: 0.75}" not in graph.read_text() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    text = graph.read_text()
+    assert "_Metallic:   {order: 2, type: range, range: [0, 1], default: 0.75}" in text
+    assert text.replace("default: 0.75}", "default: 0.0}") == open(os.path.join(ROOT, "graphs", "lit.yaml")).read()
+
+
+def test_frame_time_and_first_load_at_512(browser, pages):
+    page = pages("shadow_test.yaml")  # the server of that scene, a second page at 512^2
+    url = page.url.split("?")[0]
+    t = time.perf_counter()
+    big = open_page(browser, url, 512)
+    load = time.perf_counter() - t
+    ms = big.evaluate("window.__customlit.benchmark(5)")
+    first = big.evaluate("window.__customlit.firstFrameMs")
+    print(f"\nfirst load at 512^2: {load * 1000:.0f} ms (first frame {first:.0f} ms after the script started); "
+          f"frame time on SwiftShader at 512^2: {ms:.1f} ms")
+    big.close()
+    assert ms > 0
