@@ -248,3 +248,21 @@ def test_frame_time_and_first_load_at_512(browser, pages):
           f"frame time on SwiftShader at 512^2: {ms:.1f} ms")
     big.close()
     assert ms > 0
+
+
+def test_the_other_scenes_meshes_and_lights(pages):
+    """The page offers the scenes beside --scene (their meshes, lights, cameras)."""
+    page = pages("shadow_test.yaml")
+    scenes = page.evaluate("Array.from(document.querySelectorAll('#scene option')).map(o => o.textContent)")
+    assert scenes[0] == "shadow_test.yaml" and "cloth.yaml" in scenes and "lights.yaml" in scenes
+    show(page, {"graph": 0, "values": {}})
+    n = page.evaluate("window.__customlit.plans")
+    page.select_option("#scene", label="lights.yaml")
+    wait_plan(page, n)
+    got = canvas(page)
+    ref = preview(os.path.join(ROOT, "graphs", "lit.yaml"), os.path.join(ROOT, "scenes", "lights.yaml"))
+    assert page.evaluate("document.querySelectorAll('#lights [data-light]').length") == 2  # point and spot
+    assert differing(got, ref) <= BUDGET
+    n = page.evaluate("window.__customlit.plans")
+    page.select_option("#scene", label="shadow_test.yaml")
+    wait_plan(page, n)

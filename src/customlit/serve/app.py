@@ -36,7 +36,7 @@ from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.ir.subgraph import subgraph_files
 from customlit.render.material import material_settings
-from customlit.render.scene import Scene, load_scene
+from customlit.render.scene import bundled_scenes, load_scene
 from customlit.render.tonemap import aces_constants
 from customlit.serve.plan import PlanBuilder, ViewState, camera_json, panel
 from customlit.serve.yaml_defaults import write_defaults
@@ -83,28 +83,49 @@ def error_json(exc: CustomLitError) -> dict:
 
 @dataclass
 class Session:
-    """Everything one ``serve`` process serves."""
+    """Everything one ``serve`` process serves. ``scenes``: the ``--scene`` file first, then the
+    other scenes of its folder (the page offers their meshes and lights); each has its own plan
+    builder, made when the page first asks for it."""
 
     graphs: list[GraphState]
-    scene_path: str
-    scene: Scene
-    builder: PlanBuilder
+    scenes: list[str]
+    builders: dict[str, PlanBuilder] = field(default_factory=dict)
     sockets: dict[WebSocket, dict] = field(default_factory=dict)  # socket -> its last view message
 
     @classmethod
     def open(cls, graph_paths: list[str], scene_path: str) -> Session:
-        scene = load_scene(scene_path)
-        graphs = [GraphState(p) for p in graph_paths]
-        for g in graphs:
+        first = os.path.abspath(scene_path)
+        others = [str(p) for p in bundled_scenes(os.path.dirname(first)) if os.path.abspath(p) != first]
+        session = cls([GraphState(p) for p in graph_paths], [scene_path, *others])
+        session.builder(0)  # the --scene file must load: its errors stop serve before it listens
+        for g in session.graphs:
             g.load()
-        return cls(graphs, scene_path, scene, PlanBuilder(scene))
+        return session
+
+    def builder(self, index: int) -> PlanBuilder:
+        path = self.scenes[index]
+        if path not in self.builders:
+            self.builders[path] = PlanBuilder(load_scene(path))
+        return self.builders[path]
+
+    def find(self, kind: str, key: str):
+        """A program, resource or mesh some plan of this session named, or None."""
+        for b in self.builders.values():
+            found = getattr(b, kind).get(key)
+            if found is not None:
+                return found
+        return None
+
+    def scene_info(self, index: int) -> dict:
+        scene = self.builder(index).scene
+        return {"index": index, "name": os.path.basename(self.scenes[index]), "camera": camera_json(scene.camera),
+                "lights": [{"type": lt.type, "intensity": lt.intensity, "direction": list(lt.direction or ()),
+                            "main": lt is scene.main_light} for lt in scene.lights]}
 
     def info(self) -> dict:
-        return {"graphs": [os.path.basename(g.path) for g in self.graphs], "scene": os.path.basename(self.scene_path),
-                "camera": camera_json(self.scene.camera),
-                "lights": [{"type": lt.type, "intensity": lt.intensity, "direction": list(lt.direction or ()),
-                            "main": lt is self.scene.main_light} for lt in self.scene.lights],
-                "tonemap_constants": aces_constants()}
+        return {"graphs": [os.path.basename(g.path) for g in self.graphs],
+                "scenes": [os.path.basename(p) for p in self.scenes], **self.scene_info(0),
+                "scene": os.path.basename(self.scenes[0]), "tonemap_constants": aces_constants()}
 
     def plan_message(self, msg: dict) -> dict:
         """The answer to a ``view`` message: a plan, or the graph's error with the last good plan kept
@@ -115,18 +136,22 @@ class Session:
         g = self.graphs[index]
         if g.error is not None or g.compiled is None:
             return {**(g.error or {"type": "error", "message": "not compiled"}), "graph": index}
+        scene = msg.get("scene", 0)
+        if not isinstance(scene, int) or not 0 <= scene < len(self.scenes):
+            raise ValueError(f"'scene' must be an index below {len(self.scenes)}")
         view = view_state(msg)
         t0 = time.perf_counter()
         try:
-            plan = self.builder.plan(g.compiled, view)
+            builder = self.builder(scene)
+            plan = builder.plan(g.compiled, view)
             settings = material_settings(g.compiled, {}, dict(view.values))
         except CustomLitError as exc:
             return {**error_json(exc), "graph": index}
         plan["model"] = {"model": g.compiled.graph.lighting.model,
                          **{k: list(v) if isinstance(v, tuple) else v for k, v in g.compiled.model.options.items()}}
-        plan["resources"] = {rid: self.builder.resources[rid].meta for d in plan["draws"]
-                             for rid in d["textures"].values() if rid in self.builder.resources}
-        return {"type": "plan", "graph": index, "seq": msg.get("seq"), "plan": plan,
+        plan["resources"] = {rid: builder.resources[rid].meta for d in plan["draws"]
+                             for rid in d["textures"].values() if rid in builder.resources}
+        return {"type": "plan", "graph": index, "seq": msg.get("seq"), "plan": plan, "scene": self.scene_info(scene),
                 "panel": panel(g.compiled, frozenset(plan["keywords"])), "keyword_overrides": settings.keywords,
                 "plan_ms": round((time.perf_counter() - t0) * 1000.0, 1)}
 
@@ -193,17 +218,17 @@ def create_app(session: Session, hosts: tuple[str, ...] = ()) -> Starlette:
         return JSONResponse(session.info())
 
     async def program(request: Request) -> Response:
-        p = session.builder.programs.get(request.path_params["pid"])
+        p = session.find("programs", request.path_params["pid"])
         return JSONResponse(p) if p is not None else PlainTextResponse("no such program", 404)
 
     async def resource(request: Request) -> Response:
-        r = session.builder.resources.get(request.path_params["rid"])
+        r = session.find("resources", request.path_params["rid"])
         if r is None:
             return PlainTextResponse("no such resource", 404)
         return Response(r.data, media_type="application/octet-stream", headers={"Cache-Control": "max-age=3600"})
 
     async def mesh(request: Request) -> Response:
-        m = session.builder.meshes.get(request.path_params["mid"])
+        m = session.find("meshes", request.path_params["mid"])
         if m is None:
             return PlainTextResponse("no such mesh", 404)
         return Response(m, media_type="application/octet-stream", headers={"Cache-Control": "max-age=3600"})
@@ -251,19 +276,20 @@ async def watch(session: Session, stop: asyncio.Event) -> None:
     from watchfiles import awatch
 
     while not stop.is_set():
-        files = set().union(*(g.watched() for g in session.graphs)) | {os.path.abspath(session.scene_path)}
+        scenes = {os.path.abspath(p): p for p in session.scenes}
+        files = set().union(*(g.watched() for g in session.graphs)) | set(scenes)
         folders = {os.path.dirname(f) for f in files}
         async for changes in awatch(*folders, stop_event=stop, debounce=50, step=20):
             changed = {os.path.abspath(p) for _kind, p in changes}
             if not changed & files:
                 continue
-            if os.path.abspath(session.scene_path) in changed:
+            for path in changed & set(scenes):
+                if scenes[path] not in session.builders:
+                    continue  # not shown yet: read when the page first asks for it
                 try:
-                    session.scene = load_scene(session.scene_path)
-                    session.builder = PlanBuilder(session.scene)
+                    session.builders[scenes[path]] = PlanBuilder(load_scene(scenes[path]))
                 except CustomLitError as exc:
                     await _broadcast(session, error_json(exc))
-                    continue
             for g in session.graphs:
                 if changed & g.watched():
                     g.load()

@@ -535,7 +535,7 @@ hook.benchmark = (n) => {
 // ---- the session: controls, socket ----------------------------------------------------------
 let session = null;
 let socket = null;
-const view = { type: "view", graph: 0, camera: null, light_direction: null, light_scale: [], values: {},
+const view = { type: "view", graph: 0, scene: 0, camera: null, light_direction: null, light_scale: [], values: {},
                size: [SIZE, SIZE], seq: 0 };
 let inFlight = false;
 let pending = false;
@@ -557,11 +557,17 @@ async function onPlan(msg) {
   const planStart = performance.now();
   try {
     prepared = await prepare(msg.plan);
+    const drawStart = performance.now();
+    hook.prepareMs = drawStart - planStart;
     drawFrame();
+    // Wait for the GPU (a one-pixel read): the frame is on the canvas when the timings say so.
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+    hook.drawMs = performance.now() - drawStart;
   } catch (e) {
     showError({ message: String(e.message || e) });
     return;
   }
+  onScene(msg.scene);
   hook.plan = msg.plan;
   hook.plans++;
   hook.frameMs = performance.now() - planStart;
@@ -643,10 +649,12 @@ function buildPanel(items) {
   }
 }
 
-function buildLights() {
+let litScene = -1;  // the scene whose lights and camera the controls show
+function buildLights(info) {
+  litScene = info.index;
   const root = document.getElementById("lights");
   root.textContent = "";
-  session.lights.forEach((lt, i) => {
+  info.lights.forEach((lt, i) => {
     const label = document.createElement("label");
     const name = document.createElement("span");
     name.className = "name"; name.textContent = `${lt.main ? "main " : ""}${lt.type} ×`;
@@ -674,19 +682,22 @@ function buildLights() {
       }
     }
   });
-  view.light_scale = session.lights.map(() => 1);
+  view.light_scale = info.lights.map(() => 1);
 }
 
 // Orbit (drag), pan (shift- or right-drag), zoom (wheel) around the scene camera's target.
+let resetOrbit = null;
 function setupOrbit() {
-  const cam0 = session.camera;
+  let cam0 = session.camera;
   let orbit = null;
-  const reset = () => {
+  const reset = (camera) => {
+    if (camera) cam0 = camera;
     const off = [0, 1, 2].map((i) => cam0.position[i] - cam0.target[i]);
     const r = Math.hypot(...off);
     orbit = { target: [...cam0.target], r, yaw: Math.atan2(off[0], off[2]), pitch: Math.asin(off[1] / r) };
   };
   reset();
+  resetOrbit = reset;
   const apply = () => {
     const { target, r, yaw, pitch } = orbit;
     const pos = [target[0] + r * Math.cos(pitch) * Math.sin(yaw), target[1] + r * Math.sin(pitch),
@@ -719,6 +730,12 @@ function setupOrbit() {
   document.getElementById("reset").onclick = () => { reset(); view.camera = null; requestPlan(); };
 }
 
+function onScene(info) {
+  if (info.index === litScene) return;
+  buildLights(info);
+  resetOrbit(info.camera);
+}
+
 async function start() {
   session = await (await fetch("/api/session")).json();
   setupTonemap(session.tonemap_constants);
@@ -726,8 +743,13 @@ async function start() {
   const sel = document.getElementById("graph");
   session.graphs.forEach((g, i) => { const o = document.createElement("option"); o.value = i; o.textContent = g; sel.append(o); });
   sel.onchange = () => { view.graph = parseInt(sel.value, 10); view.values = {}; panelKey = ""; requestPlan(); };
-  document.getElementById("scene").textContent = `scene ${session.scene}`;
-  buildLights();
+  const scenes = document.getElementById("scene");
+  session.scenes.forEach((name, i) => { const o = document.createElement("option"); o.value = i; o.textContent = name; scenes.append(o); });
+  scenes.onchange = () => {
+    Object.assign(view, { scene: parseInt(scenes.value, 10), camera: null, light_direction: null, light_scale: [] });
+    requestPlan();
+  };
+  buildLights(session);
   setupOrbit();
   document.getElementById("write").onclick = () => send({ type: "write_defaults", graph: view.graph, values: view.values });
   socket = new WebSocket(`ws://${location.host}/ws`);
