@@ -23,7 +23,8 @@ def test_wheel_contains_templates_and_library(tmp_path):
 
 
 # Packages only the tests and the benchmarks use: none may be needed to import customlit or to build.
-NOT_RUNTIME = ("pytest", "_pytest", "hypothesis", "jsonschema", "matplotlib", "MaterialX")
+NOT_RUNTIME = ("pytest", "_pytest", "hypothesis", "jsonschema", "matplotlib", "MaterialX", "starlette", "uvicorn",
+               "websockets", "watchfiles", "httpx", "playwright")
 
 
 def _readme_commands() -> list[str]:

@@ -178,3 +178,15 @@ def test_values_are_written_as_the_graphs_write_them():
     assert format_value(0.6000000001) == "0.6" and format_value(1.0) == "1.0" and format_value(3) == "3"
     assert format_value([1, 0.5]) == "[1, 0.5]" and format_value(True) == "true"
     assert format_value(1e-7) == "1e-07"
+
+
+def test_serve_refuses_missing_files_and_a_broken_scene_before_listening(tmp_path, capsys):
+    from customlit.cli import main
+
+    assert main(["serve", str(tmp_path / "nope.yaml"), "--scene", SCENE, "--port", "0"]) == 2
+    assert "nope.yaml' does not exist" in capsys.readouterr().err
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("customlit_scene: 1\nmesh: {type: sphere}\ncamera: {fov: many}\n")
+    assert main(["serve", LIT, "--scene", str(broken), "--port", "0"]) == 2
+    err = capsys.readouterr().err
+    assert f"{broken}:3:" in err and "error:" in err and "Traceback" not in err

@@ -23,14 +23,7 @@ import os
 import time
 from dataclasses import dataclass, field
 from importlib import resources
-
-from starlette.applications import Starlette
-from starlette.middleware import Middleware
-from starlette.middleware.trustedhost import TrustedHostMiddleware
-from starlette.requests import Request
-from starlette.responses import JSONResponse, PlainTextResponse, Response
-from starlette.routing import Route, WebSocketRoute
-from starlette.websockets import WebSocket, WebSocketDisconnect
+from typing import TYPE_CHECKING
 
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
@@ -41,6 +34,12 @@ from customlit.render.tonemap import aces_constants
 from customlit.serve.plan import PlanBuilder, ViewState, camera_json, panel
 from customlit.serve.yaml_defaults import write_defaults
 from customlit.targets.compile import CompiledGraph, compile_graph
+
+if TYPE_CHECKING:
+    from starlette.applications import Starlette
+    from starlette.requests import Request
+    from starlette.responses import Response
+    from starlette.websockets import WebSocket
 
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "[::1]", "::1")
 _STATIC = {"/": ("index.html", "text/html; charset=utf-8"),
@@ -209,6 +208,14 @@ def _vec3(v) -> bool:
 
 def create_app(session: Session, hosts: tuple[str, ...] = ()) -> Starlette:
     """The ASGI app. ``hosts``: Host names allowed besides the loopback ones (``--host``)."""
+    # The [serve] extra, imported here so that customlit (and this module's session logic)
+    # imports without it.
+    from starlette.applications import Starlette
+    from starlette.middleware import Middleware
+    from starlette.middleware.trustedhost import TrustedHostMiddleware
+    from starlette.responses import JSONResponse, PlainTextResponse, Response
+    from starlette.routing import Route, WebSocketRoute
+    from starlette.websockets import WebSocketDisconnect
 
     async def static(request: Request) -> Response:
         name, media = _STATIC[request.url.path]

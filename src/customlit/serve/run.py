@@ -41,7 +41,7 @@ def _listening_socket(host: str, port: int) -> socket.socket:
 def serve(graphs: list[str], scene: str, host: str = "127.0.0.1", port: int = 8765,
           open_browser: bool = False, allowed_hosts: tuple[str, ...] = ()) -> int:
     """Serve until interrupted. Graph errors do not stop it: the page shows them."""
-    import uvicorn
+    import uvicorn  # the [serve] extra: imported here so customlit imports without it
 
     from customlit.serve.app import Session, create_app, watch
 
