@@ -190,3 +190,15 @@ def test_serve_refuses_missing_files_and_a_broken_scene_before_listening(tmp_pat
     assert main(["serve", LIT, "--scene", str(broken), "--port", "0"]) == 2
     err = capsys.readouterr().err
     assert f"{broken}:3:" in err and "error:" in err and "Traceback" not in err
+
+
+def test_texture_slots_take_only_the_graphs_textures(server):
+    url, _graph = server
+    with connect(url.replace("http", "ws") + "ws", max_size=None) as ws:
+        ws.send(json.dumps({"type": "view", "size": [32, 32]}))
+        choices = json.loads(ws.recv(timeout=120))["textures"]
+        for bad in ("/etc/passwd", "../../../etc/hostname", os.path.join(ROOT, "textures", "skin_curvature.png")):
+            ws.send(json.dumps({"type": "view", "size": [32, 32], "values": {"_BaseMap": bad}}))
+            answer = json.loads(ws.recv(timeout=60))
+            assert answer["type"] == "error" and "not one of the graph's textures" in answer["message"]
+    assert all(not c.startswith("/") for c in choices)

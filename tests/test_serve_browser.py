@@ -266,3 +266,20 @@ def test_the_other_scenes_meshes_and_lights(pages):
     n = page.evaluate("window.__customlit.plans")
     page.select_option("#scene", label="shadow_test.yaml")
     wait_plan(page, n)
+
+
+def test_texture_slot_takes_another_of_the_graphs_textures(pages):
+    page = pages("shadow_test.yaml")
+    index = SCENES["shadow_test.yaml"].index("detail_rim")
+    show(page, {"graph": index, "values": {}, "scene": 0})
+    before = canvas(page)
+    choice = "../textures/cloth_albedo.png"
+    n = page.evaluate("window.__customlit.plans")
+    page.select_option("select[data-property=_BaseMap]", value=choice)
+    wait_plan(page, n)
+    after = canvas(page)
+    graph = os.path.join(ROOT, "graphs", "detail_rim.yaml")
+    ref = preview(graph, os.path.join(ROOT, "scenes", "shadow_test.yaml"),
+                  {"_BaseMap": os.path.join(ROOT, "textures", "cloth_albedo.png")})
+    assert differing(after, before) > 0.01
+    assert differing(after, ref) <= MIP_BUDGET

@@ -41,6 +41,7 @@ if TYPE_CHECKING:
     from starlette.responses import Response
     from starlette.websockets import WebSocket
 
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tga", ".bmp")
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "[::1]", "::1")
 _STATIC = {"/": ("index.html", "text/html; charset=utf-8"),
            "/viewer.js": ("viewer.js", "text/javascript; charset=utf-8")}
@@ -62,6 +63,32 @@ class GraphState:
             self.error = None
         except CustomLitError as exc:
             self.error = error_json(exc)
+
+    def texture_choices(self) -> list[str]:
+        """The image files a texture slot may take: those in the graph's folder and in the folders
+        of its texture files, relative to the graph's folder (the page never names another file)."""
+        if self.compiled is None:
+            return []
+        base = os.path.dirname(os.path.abspath(self.path))
+        folders = {base} | {os.path.dirname(os.path.normpath(os.path.join(base, p.file)))
+                            for p in self.compiled.graph.properties.values() if getattr(p, "file", None)}
+        out = set()
+        for folder in folders:
+            if os.path.isdir(folder):
+                out |= {os.path.relpath(os.path.join(folder, f), base) for f in os.listdir(folder)
+                        if f.lower().endswith(IMAGE_SUFFIXES)}
+        return sorted(out)
+
+    def resolved_values(self, values: dict[str, str]) -> dict[str, str]:
+        """The page's values with texture slots turned into files, refusing any other file."""
+        out = dict(values)
+        props = self.compiled.graph.properties
+        for name, v in values.items():
+            if name in props and props[name].is_texture:
+                if v not in self.texture_choices():
+                    raise ValueError(f"'{v}' is not one of the graph's textures ({', '.join(self.texture_choices())})")
+                out[name] = os.path.join(os.path.dirname(os.path.abspath(self.path)), v)
+        return out
 
     def watched(self) -> set[str]:
         files = {os.path.abspath(self.path)}
@@ -139,6 +166,7 @@ class Session:
         if not isinstance(scene, int) or not 0 <= scene < len(self.scenes):
             raise ValueError(f"'scene' must be an index below {len(self.scenes)}")
         view = view_state(msg)
+        view.values = g.resolved_values(view.values)
         t0 = time.perf_counter()
         try:
             builder = self.builder(scene)
@@ -152,6 +180,7 @@ class Session:
                              for rid in d["textures"].values() if rid in builder.resources}
         return {"type": "plan", "graph": index, "seq": msg.get("seq"), "plan": plan, "scene": self.scene_info(scene),
                 "panel": panel(g.compiled, frozenset(plan["keywords"])), "keyword_overrides": settings.keywords,
+                "textures": g.texture_choices(),
                 "plan_ms": round((time.perf_counter() - t0) * 1000.0, 1)}
 
     def write_message(self, msg: dict) -> dict:

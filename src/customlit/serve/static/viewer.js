@@ -577,7 +577,7 @@ async function onPlan(msg) {
   errorEl.style.display = "none";
   statusEl.textContent = `${session.graphs[msg.graph]} · ${msg.plan.draws.length} draws · plan ${msg.plan_ms} ms` +
     ` · variant [${msg.plan.keywords.join(" ")}]`;
-  buildPanel(msg.panel);
+  buildPanel(msg.panel, msg.textures);
   document.getElementById("model").textContent = msg.plan.model ? JSON.stringify(msg.plan.model) : "";
   document.getElementById("notes").textContent = msg.plan.not_drawn.length ?
     "not drawn by the page: " + msg.plan.not_drawn.join(", ") : "";
@@ -593,8 +593,10 @@ function showError(msg) {
 }
 
 let panelKey = "";
-function buildPanel(items) {
-  const key = JSON.stringify(items.map((i) => [i.name, i.type, i.range, i.entries]));
+let textureChoices = [];
+function buildPanel(items, textures) {
+  textureChoices = textures || [];
+  const key = JSON.stringify([items.map((i) => [i.name, i.type, i.range, i.entries]), textureChoices]);
   if (key === panelKey) return;
   panelKey = key;
   const root = document.getElementById("panel");
@@ -639,6 +641,16 @@ function buildPanel(items) {
       for (const e of item.entries) { const o = document.createElement("option"); o.textContent = e; sel.append(o); }
       sel.value = item.default;
       sel.onchange = () => set(sel.value);
+      label.append(sel);
+    } else if (item.type === "texture2d") {
+      // A texture slot: the graph's default, or an image beside the graph's own textures.
+      const sel = document.createElement("select");
+      sel.dataset.property = item.name;
+      const first = document.createElement("option");
+      first.value = ""; first.textContent = `(graph: ${item.default})`;
+      sel.append(first);
+      for (const t of textureChoices) { const o = document.createElement("option"); o.value = t; o.textContent = t; sel.append(o); }
+      sel.onchange = () => { if (sel.value) set(sel.value); else { delete view.values[item.name]; requestPlan(); } };
       label.append(sel);
     } else {
       const t = document.createElement("span");
