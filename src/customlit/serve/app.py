@@ -296,10 +296,16 @@ def _answer(session: Session, ws: WebSocket, text: str) -> dict:
             raise ValueError("a message is a JSON object")
         kind = msg.get("type")
         if kind == "view":
-            session.sockets[ws] = msg
-            return session.plan_message(msg)
+            answer = session.plan_message(msg)
+            session.sockets[ws] = msg  # a valid view: what a reload redraws
+            return answer
         if kind == "write_defaults":
-            return session.write_message(msg)
+            try:
+                return session.write_message(msg)
+            except (CustomLitError, ValueError, TypeError, KeyError) as exc:
+                bad = error_json(exc) if isinstance(exc, CustomLitError) else \
+                    {"type": "error", "message": f"bad message: {exc}", "file": None, "line": None, "col": None}
+                return {**bad, "for": "write_defaults"}
         raise ValueError(f"unknown message type {kind!r} (view, write_defaults)")
     except CustomLitError as exc:
         return error_json(exc)

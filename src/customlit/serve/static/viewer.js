@@ -768,7 +768,8 @@ async function start() {
   socket.onopen = () => requestPlan();
   socket.onmessage = async (ev) => {
     const msg = JSON.parse(ev.data);
-    const answered = !msg.reload && msg.type !== "written";
+    // Answers to the view in flight (not reloads, not write_defaults answers) free the next one.
+    const answered = !msg.reload && msg.type !== "written" && msg.for !== "write_defaults";
     if (msg.type === "plan") await onPlan(msg);
     else if (msg.type === "error") showError(msg);
     else if (msg.type === "written") statusEl.textContent = `wrote ${msg.properties.join(", ")} to ${msg.file}`;
