@@ -1,6 +1,6 @@
-"""GLSL ES 3.00 (WebGL2) programs: every sample graph's passes, default and with the scene
-keywords the page turns on, pass glslang's ES front end (``#version 300 es`` selects the ES
-profile), and the dialect states the precisions ES requires."""
+"""GLSL ES 3.00 (WebGL2) programs: every sample graph's passes in the default variant, and its
+ForwardLit and ShadowCaster in the scene variants the page turns on, pass glslang's ES front end
+(``#version 300 es`` selects the ES profile); the dialect states the precisions ES requires."""
 
 from __future__ import annotations
 
@@ -42,7 +42,10 @@ def test_every_pass_validates_as_glsl_es(graph: str, tmp_path) -> None:
     failures = []
     for i, kws in enumerate(SCENE_KEYWORDS):
         keywords = {"ForwardLit": set(kws), "ShadowCaster": set(kws)}
-        for name, prog in glsl_programs(cg, keywords, language="glsles").items():
+        programs = glsl_programs(cg, keywords, language="glsles")
+        if kws:  # the scene variants: the two passes a scene's keywords reach
+            programs = {k: v for k, v in programs.items() if k in ("ForwardLit", "ShadowCaster")}
+        for name, prog in programs.items():
             for stage, text in (("vert", prog.vertex), ("frag", prog.fragment)):
                 assert text.startswith("#version 300 es\n")
                 path = tmp_path / f"{i}.{name}.{stage}"
