@@ -283,3 +283,24 @@ def test_texture_slot_takes_another_of_the_graphs_textures(pages):
                   {"_BaseMap": os.path.join(ROOT, "textures", "cloth_albedo.png")})
     assert differing(after, before) > 0.01
     assert differing(after, ref) <= MIP_BUDGET
+
+
+def test_orbit_and_light_direction_match_a_scene_with_that_camera_and_light(pages, tmp_path):
+    """The page's camera and main-light controls reach the renderer as a scene with that camera
+    and light would: compared with the preview of such a scene file."""
+    page = pages("shadow_test.yaml")
+    camera = {"position": [1.6, 2.4, 2.9], "target": [0.1, 0.4, 0.0], "fov": 36}
+    light = [0.45, -0.8, 0.3]
+    show(page, {"graph": 0, "scene": 0, "values": {}, "camera": camera, "light_direction": light})
+    got = canvas(page)
+    show(page, {"camera": None, "light_direction": None})
+    text = open(os.path.join(ROOT, "scenes", "shadow_test.yaml")).read()
+    scene = tmp_path / "orbit.yaml"
+    scene.write_text(text.replace("camera: {position: [0, 3.2, 3.2], target: [0, 0.3, 0], fov: 40}",
+                                  "camera: {position: [1.6, 2.4, 2.9], target: [0.1, 0.4, 0.0], fov: 36}")
+                     .replace("direction: [0.1, -1.0, 0.05]", "direction: [0.45, -0.8, 0.3]"))
+    ref = preview(os.path.join(ROOT, "graphs", "lit.yaml"), str(scene))
+    assert "[1.6, 2.4, 2.9]" in scene.read_text() and "[0.45, -0.8, 0.3]" in scene.read_text()
+    assert differing(got, ref) <= BUDGET
+    default = preview(os.path.join(ROOT, "graphs", "lit.yaml"), os.path.join(ROOT, "scenes", "shadow_test.yaml"))
+    assert differing(got, default) > 0.05  # the view did move
