@@ -576,8 +576,8 @@ def parser() -> argparse.ArgumentParser:
 
     sv = sub.add_parser("serve", help="a live viewer in the browser (WebGL2): orbit, lights, a parameter panel, "
                                       "reload on save (needs the [serve] extra)")
-    sv.add_argument("graphs", nargs="+", metavar="GRAPH")
-    sv.add_argument("--scene", required=True)
+    sv.add_argument("graphs", nargs="+", metavar="GRAPH", help="graph files (the page switches between them)")
+    sv.add_argument("--scene", required=True, help="the scene shown first; the page offers the scenes beside it too")
     sv.add_argument("--port", type=int, default=8765, help="0: any free port (the URL is printed)")
     sv.add_argument("--host", default=None,
                     help="listen on this address and accept it as Host (default: 127.0.0.1, local requests only)")
