@@ -1,0 +1,183 @@
+"""The surface probe: run a graph's surface function (its nodes) on arbitrary fragment inputs.
+
+:func:`customlit.probe` evaluates the lighting model for master-port values given as samples;
+this evaluates what comes before it, the graph's own ``CL_Surface`` as the ForwardLit pass
+prints it, so a node's value can be compared with a numpy reference on random inputs, in the
+GLSL emitter's code or, with ``language="hlsl"``, the HLSL emitter's (glslang + SPIRV-Cross)::
+
+    surface_probe(graph, {"uv0": uv, "color": c}, port="BaseColor") -> np.ndarray (n, dim)
+
+Sample keys are ``CustomLitFragment`` fields: ``positionWS`` (n, 3), ``normalWS`` (n, 3),
+``tangentWS`` (n, 4), ``uv0`` … ``uv3`` (n, 2 or 4), ``color`` (n, 4) and ``positionCS`` (n, 4:
+pixel coordinates, depth and w; default: the probe texel's own ``gl_FragCoord``). A graph wires
+its nodes' inputs to the builtins that read them (``uv0``, ``vertexColor``, ``positionWS``), so
+each sample row is one set of node inputs. ``uniforms`` sets the runtime's globals (the camera,
+the object matrices, ``_ScreenParams``), ``material`` the properties, as ``--set`` does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from customlit.errors import CustomLitError
+from customlit.lang import ast as A
+from customlit.render.probe import WIDTH, _bind_graph_textures, _compiled, _material_values, _program, material_keywords
+from customlit.targets.compile import CompiledGraph, vertex_functions
+from customlit.targets.glsl import print_stage
+from customlit.targets.library import graph_target_modules, print_library
+from customlit.targets.surface import surface_defines
+from customlit.targets.templates import environment, template_text
+
+#: Fragment field -> (components a sample gives at most, the default of a field not given).
+FIELDS: dict[str, tuple[int, tuple[float, ...]]] = {
+    "positionWS": (3, (0.0, 0.0, 0.0)),
+    "normalWS": (3, (0.0, 0.0, 1.0)),
+    "tangentWS": (4, (1.0, 0.0, 0.0, 1.0)),
+    "uv0": (4, (0.0, 0.0, 0.0, 0.0)),
+    "uv1": (4, (0.0, 0.0, 0.0, 0.0)),
+    "uv2": (4, (0.0, 0.0, 0.0, 0.0)),
+    "uv3": (4, (0.0, 0.0, 0.0, 0.0)),
+    "color": (4, (1.0, 1.0, 1.0, 1.0)),
+    "positionCS": (4, (0.0, 0.0, 0.0, 1.0)),
+}
+_PASS = "ForwardLit"
+
+#: The runtime's globals before ``uniforms``: an object at the origin, unscaled, seen from +Z.
+IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+DEFAULT_UNIFORMS: dict[str, object] = {
+    "unity_ObjectToWorld": IDENTITY, "unity_WorldToObject": IDENTITY, "unity_MatrixV": IDENTITY,
+    "unity_MatrixVP": IDENTITY, "unity_WorldTransformParams": (0.0, 0.0, 0.0, 1.0),
+    "_WorldSpaceCameraPos": (0.0, 0.0, 5.0), "_ScreenParams": (1024.0, 1024.0, 1.0 + 1 / 1024, 1.0 + 1 / 1024),
+    "_ProjectionParams": (1.0, 0.3, 1000.0, 1.0 / 1000.0), "_Time": (0.0, 0.0, 0.0, 0.0),
+}
+
+
+def _field_texture(name: str) -> str:
+    return f"probeField_{name}"
+
+
+def _out_expr(cg: CompiledGraph, port: str, language: str) -> tuple[str, int]:
+    p = cg.spec.port(port)
+    if p is None:
+        names = ", ".join(q.name for q in cg.spec.ports)
+        raise CustomLitError(f"surface probe: the {cg.spec.name} model has no port '{port}' (its ports: {names})")
+    dim = p.type.dim
+    pad = ", ".join(["0.0"] * (4 - dim))
+    vec = "vec" if language == "glsl" else "float"
+    return (f"{vec}4(s.{port}, {pad})" if dim < 4 else f"{vec}4(s.{port})"), dim
+
+
+def _body(textures: list[str], fields: list[tuple[str, str]], out: str, language: str) -> str:
+    env = environment()
+    return env.get_template(f"{language}/surface_probe.frag.j2").render(textures=textures, fields=fields, out=out)
+
+
+def _field_exprs(given: set[str], language: str) -> list[tuple[str, str]]:
+    """Each fragment field from its data texture; positionCS is the texel's own where not given."""
+    out = []
+    for name, (dim, _default) in FIELDS.items():
+        if name == "positionCS" and name not in given:
+            out.append((name, "gl_FragCoord" if language == "glsl" else "fragCoord"))
+            continue
+        comps = "xyzw"[:dim]
+        out.append((name, f"d_{_field_texture(name)}.{comps}"))
+    return out
+
+
+def _glsl_source(cg: CompiledGraph, body: str, defines: list[str]) -> str:
+    return print_stage(cg, _PASS, "fragment", defines, body, "surface probe")
+
+
+def _hlsl_source(cg: CompiledGraph, body: str, defines: list[str]) -> str:
+    """The HLSL emitter's surface function and the library it calls, over the executed-HLSL
+    prelude (``render/hlsl_exec.py``), as the probe's HLSL program is made."""
+    from customlit.emit.hlsl import HLSL
+    from customlit.render.hlsl_exec import material_hlsl, prelude
+
+    ps = cg.passes[_PASS]
+    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, _PASS)])
+    library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], {"CL_Surface"}, HLSL())
+    lines = [f"#define {d}" for d in defines]
+    return "\n".join([*lines, template_text("glsl/urp_defines.glsl"), prelude(), *material_hlsl(cg),
+                      *library.lines(), body])
+
+
+def _column(samples: dict, name: str, n: int) -> np.ndarray:
+    dim, default = FIELDS[name]
+    full = np.zeros((n, 4), dtype=np.float32)
+    if name not in samples:
+        full[:, :dim] = default
+        return full
+    a = np.asarray(samples[name], dtype=np.float32)
+    if a.ndim != 2 or a.shape[0] != n or not 1 <= a.shape[1] <= dim:
+        raise CustomLitError(f"surface probe: sample '{name}' has shape {a.shape}, expected ({n}, 1..{dim})")
+    if not np.isfinite(a).all():
+        row = int(np.argwhere(~np.isfinite(a))[0][0])
+        raise CustomLitError(f"surface probe: sample '{name}' is not finite at row {row}")
+    full[:, :dim] = default
+    full[:, : a.shape[1]] = a
+    return full
+
+
+def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseColor", uniforms: dict | None = None,
+                  material: dict | None = None, variant=None, language: str = "glsl") -> np.ndarray:
+    """The value of master port ``port`` that the graph's surface function computes for each
+    sample row: (n, the port's components) float32. See the module docstring for the keys."""
+    from customlit.render.context import gl_context
+    from customlit.render.hlsl_exec import check_language
+    from customlit.render.material import material_settings
+
+    check_language(language)
+    unknown = sorted(set(samples) - set(FIELDS))
+    if unknown:
+        raise CustomLitError(f"surface probe: unknown sample key '{unknown[0]}' (expected: {', '.join(FIELDS)})")
+    lengths = {int(np.shape(v)[0]) for v in samples.values()}
+    if len(lengths) != 1:
+        raise CustomLitError("surface probe: every sample needs the same number of rows")
+    n = lengths.pop()
+    _key, cg = _compiled(graph)
+    out_expr, dim = _out_expr(cg, port, language)
+    settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
+    defines = sorted(material_keywords(cg, settings) | set(surface_defines(cg, _PASS)))
+    textures = [_field_texture(name) for name in FIELDS]
+    body = _body(textures, _field_exprs(set(samples), language), out_expr, language)
+    src = _hlsl_source(cg, body, defines) if language == "hlsl" else _glsl_source(cg, body, defines)
+    ctx = gl_context()
+    prog = _program(ctx, src, language)
+    height = (n + WIDTH - 1) // WIDTH
+    size = (WIDTH, height)
+    texs = []
+    try:
+        for unit, name in enumerate(FIELDS):
+            data = np.zeros((WIDTH * height, 4), dtype=np.float32)
+            data[:n] = _column(samples, name, n)
+            tex = ctx.texture(size, 4, data.tobytes(), dtype="f4")
+            tex.filter = (ctx.NEAREST, ctx.NEAREST)
+            texs.append(tex)
+            tex.use(unit)
+            if _field_texture(name) in prog:
+                prog[_field_texture(name)].value = unit
+        _bind_graph_textures(ctx, prog, cg, len(FIELDS), settings.textures)
+        values = {**DEFAULT_UNIFORMS, **_material_values(cg, settings), **(uniforms or {})}
+        for name, value in values.items():
+            if name in prog:
+                prog[name].value = value
+        return _draw(ctx, prog, size, n)[:, :dim]
+    finally:
+        for t in texs:
+            t.release()
+
+
+def _draw(ctx, prog, size: tuple[int, int], n: int) -> np.ndarray:
+    from customlit.render.context import fullscreen_triangle
+
+    fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
+    try:
+        fbo.use()
+        ctx.viewport = (0, 0, *size)
+        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
+        fullscreen_triangle(getattr(prog, "program", prog)).render()
+        return np.frombuffer(fbo.color_attachments[0].read(), dtype=np.float32).reshape(-1, 4)[:n].copy()
+    finally:
+        fbo.color_attachments[0].release()
+        fbo.release()
