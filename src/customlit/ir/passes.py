@@ -15,7 +15,7 @@ import struct
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
-from customlit.lang.tree import clone, freeze, key, var_refs
+from customlit.lang.tree import clone, find_all, freeze, key, var_refs
 from customlit.lang.types import Ty
 from customlit.nodes.library import BUILTINS
 
@@ -295,9 +295,23 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     for e in list(ports.values()) + [t for v in values.values() for t in v.trees()]:
         used_builtins |= {name for name, kind in var_refs(e) if kind == "builtin"}
     builtins = [b for b in BUILTINS if b in used_builtins]
-    called = {v.call.name for v in values.values() if v.call is not None}
-    functions = [f for f in ir.functions if f.name in called]
+    functions = called_functions(ir.functions, [*values.values()], list(ports.values()))
     return SurfaceIR(values, ports, ir.port_types, builtins, functions, ir.samplers)
+
+
+def called_functions(functions: list[A.FuncDef], values: list[Value], ports: list[A.Expr]) -> list[A.FuncDef]:
+    """The graph's functions the values and ports call, directly (a CustomFunction's call, a
+    node expression's) or through other graph functions (a file's helpers), in definition order."""
+    defs = {f.name: f for f in functions}
+    trees = [t for v in values for t in v.trees()] + ports
+    todo = [c.name for t in trees for c in find_all(t, A.Call) if c.name in defs]
+    called: set[str] = set()
+    while todo:
+        name = todo.pop()
+        if name not in called:
+            called.add(name)
+            todo.extend(c.name for c in find_all(defs[name].body, A.Call) if c.name in defs)
+    return [f for f in functions if f.name in called]
 
 
 # ---- Lowering ----------------------------------------------------------------------------

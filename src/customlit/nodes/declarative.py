@@ -7,12 +7,15 @@ only when its outputs depend on parameters or it defines code.
 from __future__ import annotations
 
 from customlit.graph.schema import Node
+from customlit.nodes.functions import define_node_functions
 from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext
 
 
 def build_declarative(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
-    """One value per output; a single output takes the node's id as its name."""
+    """One value per output; a single output takes the node's id as its name. The package
+    functions the outputs call (``extra["functions"]``) are defined first."""
+    define_node_functions(ctx, spec.extra.get("functions", ()), node.pos)
     inputs = ctx.node_inputs(node, spec)
     single = len(spec.outputs) == 1
     for out in spec.outputs:

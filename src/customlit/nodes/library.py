@@ -242,6 +242,89 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
               Output("RG", "float2", "float2(R, G)"))),
     NodeSpec("Swizzle", "Reorders components with a mask such as 'zyx' or 'rrr'.", (Port("In", "float4"),),
              outputs=(Output("Out", "float4", ""),), params=(Param("mask", "swizzle", "xyzw"),)),
+    # ---- Shader Graph's node library (names, ports, defaults and code as Unity's node docs) ----
+    # Functions an output calls are the package's (nodes/shadergraph.hlsl), named in
+    # extra["functions"]; choices enter the expressions as nodes/forms.py describes.
+    NodeSpec("TilingAndOffset", "Shader Graph's Tiling And Offset: UV * Tiling + Offset.",
+             (Port("UV", "float2", "uv0"), Port("Tiling", "float2", "float2(1.0, 1.0)"),
+              Port("Offset", "float2", "float2(0.0, 0.0)")), (Output("Out", "float2", "UV * Tiling + Offset"),),
+             category="uv"),
+    NodeSpec("Rotate", "Shader Graph's Rotate: UV rotated about Center by Rotation (unit: radians|degrees).",
+             (Port("UV", "float2", "uv0"), Port("Center", "float2", "float2(0.5, 0.5)"),
+              Port("Rotation", "float", "0.0")),
+             (Output("Out", "float2", "SG_Rotate(UV, Center, Rotation{unit})"),),
+             params=(Param("unit", "choice:radians|degrees", "radians"),), category="uv",
+             extra={"functions": ("SG_Rotate",),
+                    "forms": {"unit": {"radians": "", "degrees": " * (3.1415926 / 180.0)"}}}),
+    NodeSpec("PolarCoordinates", "Shader Graph's Polar Coordinates: (radius, angle) of UV about Center.",
+             (Port("UV", "float2", "uv0"), Port("Center", "float2", "float2(0.5, 0.5)"),
+              Port("RadialScale", "float", "1.0"), Port("LengthScale", "float", "1.0")),
+             (Output("Out", "float2", "SG_PolarCoordinates(UV, Center, RadialScale, LengthScale)"),),
+             category="uv", extra={"functions": ("SG_PolarCoordinates",)}),
+    NodeSpec("Flipbook", "Shader Graph's Flipbook: UV of tile Tile in a Width x Height sheet (invert: which axes "
+             "count tiles from the far side, none|x|y|xy; Shader Graph's default: y, tiles from the top).",
+             (Port("UV", "float2", "uv0"), Port("Width", "float", "1.0"), Port("Height", "float", "1.0"),
+              Port("Tile", "float", "0.0")),
+             (Output("Out", "float2", "SG_Flipbook(UV, Width, Height, Tile, {invert})"),),
+             params=(Param("invert", "choice:none|x|y|xy", "y"),),
+             category="uv", extra={"functions": ("SG_Flipbook",),
+                                   "forms": {"invert": {"none": "float2(0.0, 0.0)", "x": "float2(1.0, 0.0)",
+                                                        "y": "float2(0.0, 1.0)", "xy": "float2(1.0, 1.0)"}}}),
+    NodeSpec("NormalBlend", "Shader Graph's Normal Blend of tangent-space normals A and B (mode: default, "
+             "the whiteout blend; reoriented, Reoriented Normal Mapping).",
+             (Port("A", "float3", "float3(0.0, 0.0, 1.0)"), Port("B", "float3", "float3(0.0, 0.0, 1.0)")),
+             (Output("Out", "float3", ""),), params=(Param("mode", "choice:default|reoriented", "default"),),
+             category="normal", extra={"functions": ("SG_NormalBlendReoriented",), "modes": ("mode", {
+                 "default": {"Out": "normalize(float3(A.rg + B.rg, A.b * B.b))"},
+                 "reoriented": {"Out": "SG_NormalBlendReoriented(A, B)"}})}),
+    NodeSpec("NormalStrength", "Shader Graph's Normal Strength: XY scaled, Z towards 1 as Strength goes to 0.",
+             (Port("In", "float3", "float3(0.0, 0.0, 1.0)"), Port("Strength", "float", "1.0")),
+             (Output("Out", "float3", "float3(In.rg * Strength, lerp(1.0, In.b, saturate(Strength)))"),),
+             category="normal"),
+    NodeSpec("SimpleNoise", "Shader Graph's Simple Noise (value noise, three octaves; the LegacySine hash).",
+             (Port("UV", "float2", "uv0"), Port("Scale", "float", "500.0")),
+             (Output("Out", "float", "SG_SimpleNoise(UV, Scale)"),), category="procedural",
+             extra={"functions": ("SG_SimpleNoise",)}),
+    NodeSpec("GradientNoise", "Shader Graph's Gradient Noise (Perlin noise in [0, 1] about 0.5).",
+             (Port("UV", "float2", "uv0"), Port("Scale", "float", "10.0")),
+             (Output("Out", "float", "SG_GradientNoise(UV, Scale)"),), category="procedural",
+             extra={"functions": ("SG_GradientNoise",)}),
+    NodeSpec("Voronoi", "Shader Graph's Voronoi (Worley) noise: Out the distance to the nearest cell point, "
+             "Cells that cell's random value (the LegacySine hash).",
+             (Port("UV", "float2", "uv0"), Port("AngleOffset", "float", "2.0"), Port("CellDensity", "float", "5.0")),
+             (Output("Out", "float", "SG_Voronoi(UV, AngleOffset, CellDensity).x"),
+              Output("Cells", "float", "SG_Voronoi(UV, AngleOffset, CellDensity).y")), category="procedural",
+             extra={"functions": ("SG_Voronoi",)}),
+    NodeSpec("MainLightDirection", "Shader Graph's Main Light Direction: the direction the main light shines "
+             "in (from the light, world space).", outputs=(Output("Direction", "float3", "-_MainLightPosition.xyz"),),
+             category="input"),
+    NodeSpec("Camera", "Shader Graph's Camera: world position, forward direction, clip planes and the z-buffer "
+             "sign (_ProjectionParams.x).",
+             outputs=(Output("Position", "float3", "_WorldSpaceCameraPos"),
+                      Output("Direction", "float3", "-unity_MatrixV[2].xyz"),
+                      Output("NearPlane", "float", "_ProjectionParams.y"),
+                      Output("FarPlane", "float", "_ProjectionParams.z"),
+                      Output("ZBufferSign", "float", "_ProjectionParams.x")), category="input"),
+    NodeSpec("Object", "Shader Graph's Object: the object's world position and scale (the lengths of the "
+             "object-to-world matrix's columns).",
+             outputs=(Output("Position", "float3", "SG_ObjectPosition()"),
+                      Output("Scale", "float3", "SG_ObjectScale()")),
+             category="input", extra={"functions": ("SG_ObjectPosition", "SG_ObjectScale")}),
+    NodeSpec("ScreenPosition", "Shader Graph's Screen Position (mode: default, raw, center, tiled, pixel).",
+             outputs=(Output("Out", "float4", ""),),
+             params=(Param("mode", "choice:default|raw|center|tiled|pixel", "default"),), category="input",
+             extra={"functions": ("SG_ScreenPositionRaw",), "modes": ("mode", {
+                 "default": {"Out": "float4(SG_ScreenPositionRaw(positionWS).xy / SG_ScreenPositionRaw(positionWS).w, "
+                             "0.0, 0.0)"},
+                 "raw": {"Out": "SG_ScreenPositionRaw(positionWS)"},
+                 "center": {"Out": "float4(SG_ScreenPositionRaw(positionWS).xy / SG_ScreenPositionRaw(positionWS).w "
+                            "* 2.0 - 1.0, 0.0, 0.0)"},
+                 "tiled": {"Out": "frac(float4((SG_ScreenPositionRaw(positionWS).x "
+                           "/ SG_ScreenPositionRaw(positionWS).w "
+                           "* 2.0 - 1.0) * _ScreenParams.x / _ScreenParams.y, SG_ScreenPositionRaw(positionWS).y "
+                           "/ SG_ScreenPositionRaw(positionWS).w * 2.0 - 1.0, 0.0, 0.0))"},
+                 "pixel": {"Out": "float4(SG_ScreenPositionRaw(positionWS).xy / SG_ScreenPositionRaw(positionWS).w "
+                           "* _ScreenParams.xy, 0.0, 0.0)"}})}),
 )}
 
 
