@@ -69,13 +69,14 @@ def test_flipbook(tmp_path, language, invert):
               "float3(f, 0.0)")
     s = rng_samples()
     s["uv0"] = np.abs(s["uv0"]) / 2
-    s["uv1"][:, 0] = np.floor(np.abs(s["uv1"][:, 0]) * 10) + 0.25  # tiles 0..20, away from an edge
+    s["uv1"][:, 0] = np.abs(s["uv1"][:, 0]) * 10  # tiles 0..20, wrapping past 12
     uv, tile = s["uv0"].astype(np.float64), s["uv1"][:, 0].astype(np.float64)
     ix, iy = float("x" in invert), float("y" in invert)
     w, h = 4.0, 3.0
-    tile = np.fmod(tile, w * h)
-    ty = np.abs(iy * h - (np.floor(tile / w) + iy))
-    tx = np.abs(ix * w - ((tile - w * np.floor(tile / w)) + ix))
+    tile = np.floor(np.fmod(tile + 0.00001, w * h))
+    base = np.floor((tile + 0.5) / w)
+    tx = ix * w - ((tile - w * base) + ix) if ix else tile - w * base
+    ty = iy * h - (base + iy) if iy else base
     want = (uv + np.stack([tx, ty], 1)) / np.array([w, h])
     close(surface_probe(g, s, language=language)[:, :2], want)
 

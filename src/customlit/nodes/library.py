@@ -130,10 +130,14 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
     NodeSpec("Expression", "Any expression of the shading subset over properties, builtins and nodes.",
              params=(Param("expr", "value", missing="'expr'"),), category="input"),
     NodeSpec("CustomFunction", "A function written in HLSL syntax (the shading subset); outputs are out "
-             "parameters the body assigns.",
+             "parameters the body assigns. With file: and function: instead of body:, a function of a shared "
+             ".hlsl file (relative to this file), called with its parameters matched to inputs and outputs by name.",
              params=(Param("name", "identifier"), Param("inputs", "function_inputs"),
                      Param("outputs", "function_outputs", missing="'outputs'", hint="e.g. outputs: {Out: float3}"),
-                     Param("body", "code", missing="'body'", hint="e.g. body: 'Out = X;'")), category="utility"),
+                     Param("body", "code"),
+                     Param("file", "path", doc="a .hlsl file of functions, relative to the file the node is in"),
+                     Param("function", "identifier", doc="the function of file: the node calls")),
+             category="utility"),
     NodeSpec("SubGraph", "A piece of node graph kept in its own file: the sub-graph's declared inputs are this "
              "node's input ports, its outputs this node's outputs.",
              params=(Param("graph", "path", doc="the sub-graph file, relative to the file that uses it",

@@ -24,12 +24,15 @@ float2 SG_PolarCoordinates(float2 UV, float2 Center, float RadialScale, float Le
     return float2(radius, angle);
 }
 
+// Shader Graph 12+ (Unity_Flipbook_InvertY_float and its siblings): the tile index is floored
+// after a small bias, and an axis that is not inverted counts tiles from 0 upwards.
 float2 SG_Flipbook(float2 UV, float Width, float Height, float Tile, float2 Invert)
 {
-    Tile = fmod(Tile, Width * Height);
+    Tile = floor(fmod(Tile + 0.00001, Width * Height));
     float2 tileCount = float2(1.0, 1.0) / float2(Width, Height);
-    float tileY = abs(Invert.y * Height - (floor(Tile * tileCount.x) + Invert.y * 1.0));
-    float tileX = abs(Invert.x * Width - ((Tile - Width * floor(Tile * tileCount.x)) + Invert.x * 1.0));
+    float base = floor((Tile + 0.5) * tileCount.x);
+    float tileX = Invert.x > 0.5 ? Invert.x * Width - ((Tile - Width * base) + Invert.x * 1.0) : Tile - Width * base;
+    float tileY = Invert.y > 0.5 ? Invert.y * Height - (base + Invert.y * 1.0) : base;
     return (UV + float2(tileX, tileY)) * tileCount;
 }
 

@@ -28,6 +28,7 @@ from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.ir.subgraph import subgraph_files
 from customlit.lighting.features import feature_properties
+from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import environment as envmod
 from customlit.render import gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
@@ -1561,7 +1562,7 @@ def watch_command(args) -> int:
                         _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")
-                    watched[:] = subgraph_files(cg.builder)
+                    watched[:] = subgraph_files(cg.builder) + hlsl_files(cg.builder.functions)
                     frame = _render_material(renderer, cg, _run_settings(args, cg))
                     to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
                     print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
