@@ -227,3 +227,165 @@ def test_camera_object_main_light_and_screen_position(tmp_path, language):
     # frac() near an integer: 0.9999 and 0.0001 are one value apart by a rounding.
     err = np.abs(got[:, :2] - tiled)
     assert np.all(np.minimum(err, 1 - err) < 1e-4)
+
+
+# ---- nodes that sample a texture ----------------------------------------------------------------
+
+SIZE = 16
+TEXTURE_HEAD = "properties:\n  _Tex: {type: texture2d, default: grey, attributes: [Linear]}\n"
+
+
+def texture_file(tmp_path, seed: int = 11) -> tuple[str, np.ndarray]:
+    """A random RGBA8 texture, saved as PNG, and its texels in GL order (row 0 at v = 0) as the
+    shader reads them (a Linear texture: no sRGB decode)."""
+    from PIL import Image
+
+    rng = np.random.default_rng(seed)
+    texels = rng.integers(0, 256, (SIZE, SIZE, 4), dtype=np.uint8)
+    texels[..., 3] = 255  # plain RGB data: UnpackNormal reads a * r = r
+    path = tmp_path / f"tex{seed}.png"
+    Image.fromarray(texels[::-1]).save(path)
+    return str(path), texels.astype(np.float64) / 255.0
+
+
+def bilinear(texels: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """GL's linear filter with repeat wrap, no mipmaps (the probe binds none)."""
+    h, w = texels.shape[:2]
+    x, y = uv[:, 0] * w - 0.5, uv[:, 1] * h - 0.5
+    x0, y0 = np.floor(x), np.floor(y)
+    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
+    x0, y0 = x0.astype(int) % w, y0.astype(int) % h
+    x1, y1 = (x0 + 1) % w, (y0 + 1) % h
+    t = texels
+    return (t[y0, x0] * (1 - fx) + t[y0, x1] * fx) * (1 - fy) + (t[y1, x0] * (1 - fx) + t[y1, x1] * fx) * fy
+
+
+def unit(a: np.ndarray) -> np.ndarray:
+    return a / np.linalg.norm(a, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_triplanar_default_and_normal(tmp_path, language):
+    """Measured on llvmpipe: 3e-6 at most for the colour (filtered texels of about 0.5), 1.3e-5 for
+    the normal, where UnpackNormal's sqrt(1 - x^2 - y^2) magnifies a filtering rounding near z = 0."""
+    path, texels = texture_file(tmp_path)
+    rng = np.random.default_rng(2)
+    s = {"positionWS": rng.uniform(-2, 2, (N, 3)).astype(F), "normalWS": unit(rng.normal(size=(N, 3))).astype(F),
+         "uv0": rng.uniform(0.5, 3.0, (N, 2)).astype(F)}
+    tangent = unit(np.cross(s["normalWS"], [0.0, 0.0, 1.0]))
+    s["tangentWS"] = np.concatenate([tangent, np.ones((N, 1))], 1).astype(F)
+    nodes = ("  t: {type: Triplanar, texture: _Tex, Tile: uv0.x, Blend: uv0.y}\n"
+             "  n: {type: Triplanar, texture: _Tex, texture_type: normal, Tile: uv0.x, Blend: uv0.y}\n")
+    p, nrm = s["positionWS"].astype(np.float64), s["normalWS"].astype(np.float64)
+    tile, blend = s["uv0"][:, :1].astype(np.float64), s["uv0"][:, 1:].astype(np.float64)
+    uv = p * tile
+    b = np.abs(nrm) ** blend
+    b /= b.sum(1, keepdims=True)
+    x, y, z = (bilinear(texels, uv[:, axes]) for axes in ([2, 1], [0, 2], [0, 1]))
+    want = x * b[:, :1] + y * b[:, 1:2] + z * b[:, 2:]
+    for expr, cols in (("t.rgb", slice(0, 3)), ("float3(t.a, 0.0, 0.0)", slice(3, 4))):
+        got = surface_probe(graph(tmp_path, nodes, expr, TEXTURE_HEAD), s, material={"_Tex": path}, language=language)
+        close(got[:, : cols.stop - cols.start], want[:, cols], rtol=1e-5, atol=5e-6)
+
+    def unpack(t):  # UnpackNormal of RGB data (a = 1): xy from (a * r, g), z rebuilt
+        xy = np.stack([t[:, 3] * t[:, 0], t[:, 1]], 1) * 2 - 1
+        return np.concatenate([xy, np.sqrt(np.maximum(1 - np.clip((xy ** 2).sum(1), 0, 1), 0))[:, None]], 1)
+
+    nx, ny, nz = unpack(x), unpack(y), unpack(z)
+    nx = np.concatenate([nx[:, :2] + nrm[:, [2, 1]], np.abs(nx[:, 2:]) * nrm[:, :1]], 1)
+    ny = np.concatenate([ny[:, :2] + nrm[:, [0, 2]], np.abs(ny[:, 2:]) * nrm[:, 1:2]], 1)
+    nz = np.concatenate([nz[:, :2] + nrm[:, [0, 1]], np.abs(nz[:, 2:]) * nrm[:, 2:]], 1)
+    world = unit(nx[:, [2, 1, 0]] * b[:, :1] + ny[:, [0, 2, 1]] * b[:, 1:2] + nz * b[:, 2:])
+    bitangent = np.cross(nrm, tangent)
+    want_n = np.stack([(world * tangent).sum(1), (world * bitangent).sum(1), (world * nrm).sum(1)], 1)
+    got = surface_probe(graph(tmp_path, nodes, "n.xyz", TEXTURE_HEAD), s, material={"_Tex": path}, language=language)
+    close(got, want_n, rtol=1e-5, atol=3e-5)
+
+
+def _view_ts(rng) -> np.ndarray:
+    """Tangent-space view directions above the surface (z > 0.2)."""
+    v = rng.normal(size=(N, 3))
+    v[:, 2] = np.abs(v[:, 2]) + 0.2 * np.linalg.norm(v, axis=1)
+    return unit(v)
+
+
+def _frame_samples(view: np.ndarray, uv: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """Fragment samples at the origin whose tangent frame is the world axes, so viewDirTS is the
+    view direction, and the camera position that gives it."""
+    return {"positionWS": np.zeros((N, 3), F), "normalWS": np.tile([0.0, 0.0, 1.0], (N, 1)).astype(F),
+            "tangentWS": np.tile([1.0, 0.0, 0.0, 1.0], (N, 1)).astype(F), "uv0": uv.astype(F)}, view[0] * 3.0
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_parallax_mapping(tmp_path, language):
+    path, texels = texture_file(tmp_path, seed=12)
+    rng = np.random.default_rng(4)
+    uv = rng.uniform(-1, 2, (N, 2))
+    nodes = "  p: {type: ParallaxMapping, heightmap: _Tex, Amplitude: 7.0, UVs: uv0}\n"
+    g = graph(tmp_path, nodes, "float3(p, 0.0)", TEXTURE_HEAD)
+    h = bilinear(texels, uv)[:, 1] * 0.07 - 0.07 / 2  # channel g, Amplitude 7 cm
+    for _ in range(3):  # the view direction comes from the camera, a uniform: three draws
+        view = np.repeat(_view_ts(rng)[:1], N, 0)
+        s, cam = _frame_samples(view, uv)
+        got = surface_probe(g, s, material={"_Tex": path}, uniforms={"_WorldSpaceCameraPos": tuple(map(float, cam))},
+                            language=language)
+        v = view.copy()
+        v[:, 2] += 0.42
+        close(got[:, :2], uv + h[:, None] * v[:, :2] / v[:, 2:], rtol=1e-5, atol=1e-6)
+
+
+def _pom_reference(texels, uv, view, amplitude, steps, channel):
+    """Core's ParallaxOcclusionMapping with Shader Graph's node code around it (tiling 1, primitive
+    size 1, object scale 1, LOD 0), vectorised: a sample's loop ends where its own would."""
+    amp = amplitude * 0.01
+    vuv = unit(np.concatenate([view[:, :2] * amp, view[:, 2:]], 1))
+    step = 1.0 / steps
+    per_step = step * (vuv[:, :2] / -vuv[:, 2:])
+
+    def height(o):
+        return bilinear(texels, uv + o)[:, channel]
+
+    n = len(uv)
+    cur = per_step.copy()
+    prev_h, cur_h = height(np.zeros((n, 2))), height(cur)
+    ray = np.full(n, 1.0 - step)
+    active = np.ones(n, bool)
+    for _ in range(steps):
+        active &= ~(cur_h > ray)
+        prev_h = np.where(active, cur_h, prev_h)
+        ray = np.where(active, ray - step, ray)
+        cur = np.where(active[:, None], cur + per_step, cur)
+        cur_h = np.where(active, height(cur), cur_h)
+    pt0, pt1 = ray + step, ray.copy()
+    d0, d1 = pt0 - prev_h, pt1 - cur_h
+    offset = np.zeros((n, 2))
+    going = np.ones(n, bool)
+    for _ in range(3):
+        ih = (pt0 * d1 - pt1 * d0) / (d1 - d0)
+        offset = np.where(going[:, None], (1 - ih)[:, None] * per_step * steps, offset)
+        cur_h = np.where(going, height(offset), cur_h)
+        delta = ih - cur_h
+        going &= ~((delta >= -0.01) & (delta <= 0.01))
+        low, high = going & (delta < 0), going & ~(delta < 0)
+        d1, pt1 = np.where(low, delta, d1), np.where(low, ih, pt1)
+        d0, pt0 = np.where(high, delta, d0), np.where(high, ih, pt0)
+    return uv + offset, (amp - cur_h * amp) / np.maximum(view[:, 2], 0.0001)
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_parallax_occlusion_mapping(tmp_path, language):
+    path, texels = texture_file(tmp_path, seed=13)
+    rng = np.random.default_rng(6)
+    uv = rng.uniform(-1, 2, (N, 2))
+    view = np.repeat(_view_ts(rng)[:1], N, 0)
+    s, cam = _frame_samples(view, uv)
+    nodes = "  pom: {type: ParallaxOcclusionMapping, heightmap: _Tex, Amplitude: 30.0, Steps: 8, UVs: uv0}\n"
+    got = surface_probe(graph(tmp_path, nodes, "float3(pom.ParallaxUVs, pom.PixelDepthOffset)", TEXTURE_HEAD), s,
+                        material={"_Tex": path}, uniforms={"_WorldSpaceCameraPos": tuple(map(float, cam))},
+                        language=language)
+    want_uv, want_depth = _pom_reference(texels, uv, view, 30.0, 8, 0)
+    ok = np.isclose(got[:, :2], want_uv, rtol=1e-5, atol=1e-6).all(1)
+    ok &= np.isclose(got[:, 2], want_depth, rtol=1e-5, atol=1e-6)
+    # A height within a filtering rounding of the ray's may end the search one step apart.
+    assert ok.mean() > 0.99, ok.mean()
+    assert np.abs(got[:, :2] - uv).max() > 0.01  # the march moved the UVs

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from customlit.errors import CustomLitWarning, SourcePos
 from customlit.graph.schema import Graph
-from customlit.ir.passes import const_value, fold, live_values
+from customlit.ir.passes import called_functions, const_value, fold, live_values
 from customlit.ir.values import SurfaceIR, walk
 from customlit.lang import ast as A
 from customlit.lang.tree import children, find_all, var_refs
@@ -45,6 +45,10 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
     trees += [t for v in ir.values.values() if v.name in live for t in v.trees()]
     for t in trees:
         names |= {n.name for n in walk(t) if isinstance(n, A.Var)}
+    # What the graph's functions the live values call read (a file's, a texture node's).
+    live_list = [v for v in ir.values.values() if v.name in live]
+    names |= {name for f in called_functions(ir.functions, live_list, list(ir.ports.values()))
+              for name, _kind in var_refs(f)}
     for name, prop in sorted(graph.properties.items()):
         if name in feature_properties or prop.keyword:
             continue  # read by a keyword's code, or switches a keyword

@@ -15,13 +15,26 @@ import functools
 from customlit.errors import CustomLitError, SourcePos
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
-from customlit.lang.parser import load_library_module
-from customlit.lang.tree import find_all
+from customlit.lang.parser import load_library_module, parse_module
+from customlit.lang.tree import clone, find_all, freeze
 from customlit.lang.truncation import body_truncations
 from customlit.nodes.registry import BuildContext
 
 #: The package's file of Shader Graph node functions (``extra["functions"]`` names them).
 SHADER_GRAPH_FILE = ("customlit.nodes", "shadergraph.hlsl")
+
+
+@functools.lru_cache(maxsize=64)
+def _frozen_parse(text: str, display: str) -> A.Module:
+    from customlit.lang.diskcache import cached
+
+    return cached("module", display + "\0" + text, lambda: freeze(parse_module(text, display)))
+
+
+def parsed_module(text: str, display: str) -> A.Module:
+    """A file's parse, its positions naming ``display``: parsed once per process per content
+    (and once per machine: lang/diskcache.py), a fresh copy each call for the checker to annotate."""
+    return clone(_frozen_parse(text, display))
 
 
 def module_functions(module: A.Module) -> dict[str, A.FuncDef]:

@@ -12,16 +12,13 @@ graph however many nodes (and sub-graph uses) call them (``nodes/functions.py``)
 
 from __future__ import annotations
 
-import functools
 import os
 
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.params import Setting
 from customlit.lang import ast as A
-from customlit.lang.parser import parse_module
-from customlit.lang.tree import clone, freeze
 from customlit.lang.types import VOID
-from customlit.nodes.functions import define_functions, module_functions
+from customlit.nodes.functions import define_functions, module_functions, parsed_module
 from customlit.nodes.registry import BuildContext
 
 #: Folders outside a graph's own folder whose HLSL files its CustomFunction nodes may read.
@@ -56,14 +53,6 @@ def resolve_hlsl_path(param: Setting[str]) -> tuple[str, str]:
     return display, real
 
 
-@functools.lru_cache(maxsize=64)
-def _parsed(text: str, display: str) -> A.Module:
-    """A file's frozen parse, once per process per content (and on disk: lang/diskcache.py)."""
-    from customlit.lang.diskcache import cached
-
-    return cached("module", display + "\0" + text, lambda: freeze(parse_module(text, display)))
-
-
 def load_hlsl_file(param: Setting[str]) -> tuple[str, str, A.Module]:
     """(display path, text, a fresh module the checker may annotate) of the file ``param`` names."""
     display, real = resolve_hlsl_path(param)
@@ -72,7 +61,7 @@ def load_hlsl_file(param: Setting[str]) -> tuple[str, str, A.Module]:
             text = f.read()
     except (OSError, UnicodeDecodeError) as exc:
         raise CustomLitError(f"cannot read HLSL file '{param.value}': {exc}", param.pos) from None
-    return display, text, clone(_parsed(text, display))
+    return display, text, parsed_module(text, display)
 
 
 def hlsl_files(functions: dict[str, tuple[A.FuncDef, tuple]]) -> list[str]:

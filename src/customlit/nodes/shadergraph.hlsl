@@ -157,3 +157,10 @@ float3 SG_ObjectScale()
     float3 z = float3(unity_ObjectToWorld[0].z, unity_ObjectToWorld[1].z, unity_ObjectToWorld[2].z);
     return float3(length(x), length(y), length(z));
 }
+
+// Parallax Occlusion Mapping's GetDisplacementObjectScale: the object's x and z scale, from the
+// rows of the world-to-object matrix (y is 1).
+float3 SG_DisplacementObjectScale()
+{
+    return float3(length(unity_WorldToObject[0].xyz), 1.0, length(unity_WorldToObject[2].xyz));
+}
