@@ -389,3 +389,77 @@ def test_parallax_occlusion_mapping(tmp_path, language):
     # A height within a filtering rounding of the ray's may end the search one step apart.
     assert ok.mean() > 0.99, ok.mean()
     assert np.abs(got[:, :2] - uv).max() > 0.01  # the march moved the UVs
+
+
+# ---- Transform ----------------------------------------------------------------------------------
+
+TRANSFORM_CASES = [(f, t, "position") for f in ("object", "world", "view", "tangent", "absolute_world")
+                   for t in ("object", "world", "view", "tangent") if f != t] + \
+    [(f, t, c) for c in ("direction", "normal") for f, t in (("object", "world"), ("world", "object"),
+                                                             ("view", "world"), ("world", "view"),
+                                                             ("tangent", "world"), ("world", "tangent"),
+                                                             ("object", "tangent"), ("view", "absolute_world"))]
+
+
+def _transform_reference(x, source, target, conversion, m, view, frame, pos):
+    """numpy's Transform: via world; normals by the inverse transpose; unit directions and normals."""
+    minv = np.linalg.inv(m)
+
+    def apply(mat, v, w):
+        return (np.concatenate([v, np.full((len(v), 1), w)], 1) @ mat.T)[:, :3]
+
+    def to_world(v):
+        if source in ("world", "absolute_world"):
+            return v
+        if source == "object":
+            return apply(m, v, 1.0) if conversion == "position" else (
+                v @ minv[:3, :3] if conversion == "normal" else v @ m[:3, :3].T)
+        if source == "view":
+            return apply(np.linalg.inv(view), v, 1.0 if conversion == "position" else 0.0)
+        w = np.einsum("ni,nij->nj", v, frame)
+        return w + pos if conversion == "position" else w
+
+    def from_world(w):
+        if target in ("world", "absolute_world"):
+            return w
+        if target == "object":
+            return apply(minv, w, 1.0) if conversion == "position" else (
+                w @ m[:3, :3] if conversion == "normal" else w @ minv[:3, :3].T)
+        if target == "view":
+            return apply(view, w, 1.0 if conversion == "position" else 0.0)
+        return np.einsum("nij,nj->ni", frame, w - pos if conversion == "position" else w)
+
+    out = from_world(to_world(x))
+    return out if conversion == "position" else unit(out)
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_transform_between_every_space(tmp_path, language):
+    rng = np.random.default_rng(8)
+    m = np.eye(4)
+    m[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0] @ np.diag([1.5, 0.7, 2.0])
+    m[:3, 3] = [0.5, -1.0, 2.0]
+    view = np.eye(4)
+    view[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    view[:3, 3] = [0.3, 0.2, -4.0]
+    normal = unit(rng.normal(size=(N, 3)))
+    tangent = unit(np.cross(normal, unit(rng.normal(size=(N, 3)))))
+    frame = np.stack([tangent, np.cross(normal, tangent), normal], 1)  # rows tangent, bitangent, normal
+    s = {"color": np.concatenate([rng.uniform(-2, 2, (N, 3)), np.ones((N, 1))], 1).astype(F),
+         "positionWS": rng.uniform(-2, 2, (N, 3)).astype(F), "normalWS": normal.astype(F),
+         "tangentWS": np.concatenate([tangent, np.ones((N, 1))], 1).astype(F)}
+
+    def flat(a):
+        return tuple(float(v) for v in a.T.reshape(-1))
+
+    uniforms = {"unity_ObjectToWorld": flat(m), "unity_WorldToObject": flat(np.linalg.inv(m)),
+                "unity_MatrixV": flat(view)}
+    x = s["color"][:, :3].astype(np.float64)
+    for f, t, c in TRANSFORM_CASES:
+        node = f"  x: {{type: Transform, In: vertexColor.xyz, from: {f}, to: {t}, conversion: {c}}}\n"
+        got = surface_probe(graph(tmp_path, node, "x"), s, uniforms=uniforms, language=language)
+        want = _transform_reference(x, f, t, c, m, view, frame, s["positionWS"].astype(np.float64))
+        try:
+            close(got, want, rtol=1e-5, atol=1e-5)
+        except AssertionError as exc:
+            raise AssertionError(f"Transform {f} -> {t} ({c})") from exc

@@ -16,6 +16,7 @@ from customlit.nodes import (  # noqa: F401
     swizzle,
     texture,
     texture_nodes,
+    transform,
     values,
 )
 from customlit.nodes.declarative import build_declarative

@@ -323,6 +323,13 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              params=(Param("heightmap", "property:texture2d", missing="input 'heightmap'",
                            hint="add 'heightmap: <a texture2d property>'"),
                      Param("channel", "choice:r|g|b|a", "r")), category="texture"),
+    NodeSpec("Transform", "Shader Graph's Transform: In from one space to another (from, to: object, world, view, "
+             "tangent, absolute_world; conversion: position, direction or normal, Shader Graph's Type; directions "
+             "and normals come out unit length).",
+             (Port("In", "float3", "float3(0.0, 0.0, 0.0)"),), (Output("Out", "float3", ""),),
+             params=(Param("from", "choice:object|world|view|tangent|absolute_world", "object"),
+                     Param("to", "choice:object|world|view|tangent|absolute_world", "world"),
+                     Param("conversion", "choice:position|direction|normal", "position")), category="geometry"),
     NodeSpec("MainLightDirection", "Shader Graph's Main Light Direction: the direction the main light shines "
              "in (from the light, world space).", outputs=(Output("Direction", "float3", "-_MainLightPosition.xyz"),),
              category="input"),

@@ -164,3 +164,21 @@ float3 SG_DisplacementObjectScale()
 {
     return float3(length(unity_WorldToObject[0].xyz), 1.0, length(unity_WorldToObject[2].xyz));
 }
+
+// The view matrix is a rotation and a translation, so its inverse is its transpose around the
+// translation (the runtime has no inverse view matrix).
+float3 SG_ViewToWorldPosition(float3 positionVS)
+{
+    float3 t = float3(unity_MatrixV[0].w, unity_MatrixV[1].w, unity_MatrixV[2].w);
+    return mul(positionVS - t, (float3x3)unity_MatrixV);
+}
+
+float3 SG_ViewToWorldDir(float3 dirVS)
+{
+    return SafeNormalize(mul(dirVS, (float3x3)unity_MatrixV));
+}
+
+float3 SG_WorldToViewDir(float3 dirWS)
+{
+    return SafeNormalize(mul((float3x3)unity_MatrixV, dirWS));
+}
