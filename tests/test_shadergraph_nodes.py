@@ -463,3 +463,36 @@ def test_transform_between_every_space(tmp_path, language):
             close(got, want, rtol=1e-5, atol=1e-5)
         except AssertionError as exc:
             raise AssertionError(f"Transform {f} -> {t} ({c})") from exc
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+@pytest.mark.parametrize("space", ["tangent", "world"])
+def test_normal_from_height(tmp_path, language, space):
+    """Position and height linear in the probe texel's coordinates, so ddx and ddy (differences to
+    the neighbouring texel) are the slopes, the same for every sample. A derivative is a float32
+    difference of values up to 1024 texels' slope large, so it holds to about 1024 * 2^-24 = 6e-5
+    of itself: the tolerance is 1e-4."""
+    from customlit.render.surface_probe import WIDTH
+
+    rng = np.random.default_rng(9)
+    n = 2 * WIDTH
+    tx, ty = (np.arange(n) % WIDTH)[:, None], (np.arange(n) // WIDTH)[:, None]
+    a, b = rng.normal(size=3) * 0.01, rng.normal(size=3) * 0.01  # world units per texel
+    c, d = rng.normal() * 0.05, rng.normal() * 0.05  # height per texel
+    normal = unit(np.cross(a, b)[None] + rng.normal(size=(1, 3)) * 0.1)
+    tangent = unit(np.cross(normal, [[0.3, 0.9, 0.1]]))
+    s = {"positionWS": (tx * a + ty * b).astype(F),
+         "uv0": np.concatenate([tx * c + ty * d, np.zeros((n, 1))], 1).astype(F),
+         "normalWS": np.repeat(normal, n, 0).astype(F),
+         "tangentWS": np.repeat(np.concatenate([tangent, [[1.0]]], 1), n, 0).astype(F)}
+    g = graph(tmp_path, f"  h: {{type: NormalFromHeight, In: uv0.x, Strength: 2.0, output_space: {space}}}\n", "h")
+    got = surface_probe(g, s, language=language)
+    nrm = normal[0]
+    cross_x, cross_y = np.cross(nrm, a), np.cross(b, nrm)
+    det = np.dot(a, cross_y)
+    surf = np.sign(det) / max(abs(det), 1.192093e-15) * (c * cross_y + d * cross_x)
+    out = unit((nrm - 2.0 * surf)[None])[0]
+    if space == "tangent":
+        frame = np.stack([tangent[0], np.cross(nrm, tangent[0]), nrm])
+        out = frame @ out
+    close(got, np.broadcast_to(out, (n, 3)), rtol=1e-4, atol=1e-4)

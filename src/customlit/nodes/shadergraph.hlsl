@@ -182,3 +182,22 @@ float3 SG_WorldToViewDir(float3 dirWS)
 {
     return SafeNormalize(mul((float3x3)unity_MatrixV, dirWS));
 }
+
+// Normal From Height: the surface gradient of the height In from its screen-space derivatives
+// and those of the position (Mikkelsen's bump mapping), in world space, or in tangent space
+// where toTangent is 1.
+float3 SG_NormalFromHeight(float In, float Strength, float3 Position, float3x3 TangentMatrix, float toTangent)
+{
+    float3 worldDerivativeX = ddx(Position);
+    float3 worldDerivativeY = ddy(Position);
+    float3 crossX = cross(TangentMatrix[2].xyz, worldDerivativeX);
+    float3 crossY = cross(worldDerivativeY, TangentMatrix[2].xyz);
+    float d = dot(worldDerivativeX, crossY);
+    float sgn = d < 0.0 ? -1.0 : 1.0;
+    float surface = sgn / max(0.000000000000001192093, abs(d));
+    float dHdx = ddx(In);
+    float dHdy = ddy(In);
+    float3 surfGrad = surface * (dHdx * crossY + dHdy * crossX);
+    float3 n = SafeNormalize(TangentMatrix[2].xyz - (Strength * surfGrad));
+    return toTangent > 0.5 ? mul(TangentMatrix, n) : n;
+}
