@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+
 import yaml
 
 from conftest import GRAPHS, reverse_keys
@@ -36,6 +38,10 @@ def test_output_does_not_depend_on_yaml_key_order(run_cli, tmp_path):
         for node in rest.get("nodes", {}).values():  # so do sub-graph files (tests/test_subgraph.py
             if isinstance(node, dict) and node.get("type") == "SubGraph":  # shuffles those too)
                 node["graph"] = str((graph.parent / node["graph"]).resolve())
+        for node in rest.get("nodes", {}).values():  # an HLSL file must stay under the graph's folder:
+            if isinstance(node, dict) and node.get("type") == "CustomFunction" and "file" in node:  # copy it
+                (shuffled.parent / node["file"]).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(graph.parent / node["file"], shuffled.parent / node["file"])
         shuffled.write_text(yaml.safe_dump({"customlit": 1, **rest}, sort_keys=False))
         for target in ("urp", "glsl"):
             a = _build(run_cli, graph, tmp_path / f"orig_{graph.stem}_{target}", "--target", target)
