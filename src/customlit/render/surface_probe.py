@@ -102,6 +102,21 @@ def _hlsl_source(cg: CompiledGraph, body: str, defines: list[str]) -> str:
                       *library.lines(), body])
 
 
+def surface_program(graph, port: str = "BaseColor", language: str = "glsl", samples: frozenset[str] = frozenset(),
+                    material: dict | None = None, variant=None) -> str:
+    """The fragment program :func:`surface_probe` draws for ``port``: GLSL, or the executed HLSL
+    (what a cost count compiles, ``bench/nodes.py``). ``samples``: the fields the samples give."""
+    from customlit.render.material import material_settings
+
+    _key, cg = _compiled(graph)
+    out_expr, _dim = _out_expr(cg, port, language)
+    settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
+    defines = sorted(material_keywords(cg, settings) | set(surface_defines(cg, _PASS)))
+    textures = [_field_texture(name) for name in FIELDS]
+    body = _body(textures, _field_exprs(set(samples), language), out_expr, language)
+    return _hlsl_source(cg, body, defines) if language == "hlsl" else _glsl_source(cg, body, defines)
+
+
 def _column(samples: dict, name: str, n: int) -> np.ndarray:
     dim, default = FIELDS[name]
     full = np.zeros((n, 4), dtype=np.float32)
@@ -136,12 +151,9 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
         raise CustomLitError("surface probe: every sample needs the same number of rows")
     n = lengths.pop()
     _key, cg = _compiled(graph)
-    out_expr, dim = _out_expr(cg, port, language)
+    _out, dim = _out_expr(cg, port, language)
     settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
-    defines = sorted(material_keywords(cg, settings) | set(surface_defines(cg, _PASS)))
-    textures = [_field_texture(name) for name in FIELDS]
-    body = _body(textures, _field_exprs(set(samples), language), out_expr, language)
-    src = _hlsl_source(cg, body, defines) if language == "hlsl" else _glsl_source(cg, body, defines)
+    src = surface_program(graph, port, language, frozenset(samples), material, variant)
     ctx = gl_context()
     prog = _program(ctx, src, language)
     height = (n + WIDTH - 1) // WIDTH
