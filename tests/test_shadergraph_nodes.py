@@ -7,8 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import ROOT
+from customlit.graph.loader import load_graph
+from customlit.nodes.library import NODES
 from customlit.render.hlsl_exec import spirv_cross
-from customlit.render.surface_probe import surface_probe
+from customlit.render.surface_probe import WIDTH, surface_probe
 
 LANGUAGES = ["glsl", pytest.param("hlsl", marks=pytest.mark.skipif(spirv_cross() is None, reason="no spirv-cross"))]
 N = 2048
@@ -472,8 +475,6 @@ def test_normal_from_height(tmp_path, language, space):
     the neighbouring texel) are the slopes, the same for every sample. A derivative is a float32
     difference of values up to 1024 texels' slope large, so it holds to about 1024 * 2^-24 = 6e-5
     of itself: the tolerance is 1e-4."""
-    from customlit.render.surface_probe import WIDTH
-
     rng = np.random.default_rng(9)
     n = 2 * WIDTH
     tx, ty = (np.arange(n) % WIDTH)[:, None], (np.arange(n) // WIDTH)[:, None]
@@ -496,3 +497,28 @@ def test_normal_from_height(tmp_path, language, space):
         frame = np.stack([tangent[0], np.cross(nrm, tangent[0]), nrm])
         out = frame @ out
     close(got, np.broadcast_to(out, (n, 3)), rtol=1e-4, atol=1e-4)
+
+
+# ---- the sample graph ---------------------------------------------------------------------------
+
+SHADER_GRAPH_NODES = {"TilingAndOffset", "Rotate", "PolarCoordinates", "Flipbook", "Triplanar", "ParallaxMapping",
+                      "ParallaxOcclusionMapping", "NormalFromHeight", "NormalBlend", "NormalStrength", "SimpleNoise",
+                      "GradientNoise", "Voronoi", "Transform", "Remap", "Fresnel", "MainLightDirection", "Camera",
+                      "Object", "ScreenPosition"}
+
+
+def test_the_sample_graph_uses_every_shader_graph_node_and_a_shared_hlsl_file():
+    assert SHADER_GRAPH_NODES <= set(NODES)
+    g = load_graph(str(ROOT / "graphs" / "shadergraph_nodes.yaml"))
+    used = {n.type for n in g.nodes.values()}
+    assert SHADER_GRAPH_NODES <= used, sorted(SHADER_GRAPH_NODES - used)
+    assert any(n.type == "CustomFunction" and "file" in n.params for n in g.nodes.values())
+
+
+@pytest.mark.parametrize("profile", ["urp14", "urp17", "urp17.1"])
+def test_the_sample_graph_compiles_pairwise_for_every_profile(run_cli, profile):
+    """Both languages: GLSL through glslang and the GL driver, HLSL against the URP stub."""
+    code, out, err = run_cli("check", ROOT / "graphs" / "shadergraph_nodes.yaml", "--variants", "pairwise",
+                             "--profile", profile)
+    assert code == 0, out + err
+    assert out.strip().endswith(" 0 failed") and "variants compiled" in out
