@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import ROOT
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.nodes.hlsl_file import ALLOW_ENV, hlsl_files
@@ -142,3 +143,50 @@ def test_the_file_is_a_build_input_watch_follows_and_a_change_rebuilds(write, tm
     first = next((tmp_path / "o1").glob("*.shader")).read_text()
     second = next((tmp_path / "o2").glob("*.shader")).read_text()
     assert "x * 0.1" in first and "x * 0.2" in second
+
+
+def test_watch_rerenders_when_the_hlsl_file_is_saved(run_cli, write, tmp_path, monkeypatch):
+    """The graph never changes: a broken save of the file is reported at the file's line, and the
+    fixed save renders again."""
+    import threading
+    import time
+
+    import customlit.render.preview as preview
+
+    lit = HEAD.replace("{model: unlit}", "{model: lit}")
+    write("lib/noise.hlsl", NOISE)
+    graph = write("w.yaml", lit + "nodes:\n  a: " + NODE % ("uv0", "4.0") + "\ninputs:\n  BaseColor: a.Out\n")
+    out = tmp_path / "w.png"
+    failed = threading.Event()
+    compile_graph = preview.compile_graph
+
+    def compile_and_tell(*args):
+        try:
+            return compile_graph(*args)
+        except CustomLitError:
+            failed.set()
+            raise
+
+    monkeypatch.setattr(preview, "compile_graph", compile_and_tell)
+
+    def edit():
+        deadline = time.time() + 60
+        while not out.exists() and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.3)
+        write("lib/noise.hlsl", NOISE.replace("x * 0.1", "x * missing"))
+        failed.wait(60)
+        time.sleep(0.3)
+        write("lib/noise.hlsl", NOISE.replace("x * 0.1", "x * 0.3"))
+
+    t = threading.Thread(target=edit)
+    t.start()
+    code, stdout, _ = run_cli("watch", graph, "--scene", ROOT / "scenes" / "sphere.yaml", "--out", out,
+                              "--size", 32, 32, "--interval", "0.05", "--renders", 3)
+    t.join()
+    assert code == 0
+    lines = stdout.strip().splitlines()
+    line = NOISE.splitlines().index("    return saturate(x * 0.1);") + 1
+    assert lines[0].startswith(f"rendered {out}")
+    assert lines[1].startswith(f"{tmp_path / 'lib' / 'noise.hlsl'}:{line}:25: error: undefined name 'missing'"), stdout
+    assert lines[-1].startswith(f"rendered {out}")

@@ -18,7 +18,8 @@ def test_wheel_contains_templates_and_library(tmp_path):
         if rel.is_file() and "__pycache__" not in rel.parts:
             assert "customlit/templates/" + rel.relative_to(ROOT / "templates").as_posix() in names
     for must in ("customlit/lang/grammar.lark", "customlit/runtime/preview.hlsl", "customlit/lighting/lit.hlsl",
-                 "customlit/lighting/lightloop.hlsl", "customlit/py.typed"):
+                 "customlit/lighting/lightloop.hlsl", "customlit/py.typed", "customlit/nodes/shadergraph.hlsl",
+                 "customlit/nodes/shadergraph_textures.hlsl"):
         assert must in names
 
 
