@@ -8,10 +8,12 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.nodes.library import NODES
 from customlit.render.hlsl_exec import spirv_cross
 from customlit.render.surface_probe import WIDTH, surface_probe
+from customlit.targets.compile import compile_graph
 
 LANGUAGES = ["glsl", pytest.param("hlsl", marks=pytest.mark.skipif(spirv_cross() is None, reason="no spirv-cross"))]
 N = 2048
@@ -522,3 +524,14 @@ def test_the_sample_graph_compiles_pairwise_for_every_profile(run_cli, profile):
                              "--profile", profile)
     assert code == 0, out + err
     assert out.strip().endswith(" 0 failed") and "variants compiled" in out
+
+
+def test_a_fragment_only_node_in_the_vertex_stage_is_an_error_at_the_node(tmp_path):
+    """NormalFromHeight differentiates across pixels; the error names the node's place in the
+    graph, not a line of the package's node functions."""
+    path = tmp_path / "v.yaml"
+    path.write_text("customlit: 1\nshader: CustomLit/V\nlighting: {model: lit}\nnodes:\n"
+                    "  h: {type: NormalFromHeight, In: uv0.x}\ninputs:\n  VertexOffset: \"h * 0.01\"\n")
+    with pytest.raises(CustomLitError, match=r"screen-space derivative \(ddx\) in 'SG_NormalFromHeight'") as info:
+        compile_graph(load_graph(str(path)), "urp17")
+    assert info.value.pos.file == str(path) and info.value.pos.line == 5

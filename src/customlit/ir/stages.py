@@ -30,6 +30,7 @@ from customlit.lang.checker import Checker, Program
 from customlit.lang.parser import parse_body
 from customlit.lang.tree import freeze, walk
 from customlit.lang.types import Ty, parse_type_name
+from customlit.nodes.functions import is_shipped
 from customlit.nodes.library import BUILTINS
 
 VERTEX_FUNCTION = "CL_VertexSurface"
@@ -197,7 +198,9 @@ def _fragment_only(e: A.Expr, functions: dict[str, A.FuncDef], program: Program,
                     what, hint, pos = inner
                     # Inside a CustomFunction body the inner position is in the graph; inside a
                     # library function it is not, so point at the call.
-                    return f"{what} in '{n.name}'", hint, pos if n.name in functions else n.pos
+                    # The package's node functions are the node's: point at the call too.
+                    inside = n.name in functions and not is_shipped(pos)
+                    return f"{what} in '{n.name}'", hint, pos if inside else n.pos
     return None
 
 

@@ -15,19 +15,26 @@ import functools
 from customlit.errors import CustomLitError, SourcePos
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
-from customlit.lang.parser import load_library_module, parse_module
+from customlit.lang.diskcache import cached
+from customlit.lang.parser import library_source, load_library_module, parse_module
 from customlit.lang.tree import clone, find_all, freeze
 from customlit.lang.truncation import body_truncations
 from customlit.nodes.registry import BuildContext
 
 #: The package's file of Shader Graph node functions (``extra["functions"]`` names them).
 SHADER_GRAPH_FILE = ("customlit.nodes", "shadergraph.hlsl")
+#: The package's files of node functions, as their positions name them: an error found inside
+#: one is the using node's, not a place the user can edit.
+SHIPPED_FILES = frozenset({"customlit/nodes/shadergraph.hlsl", "customlit/nodes/shadergraph_textures.hlsl"})
+
+
+def is_shipped(pos: SourcePos | None) -> bool:
+    """Whether ``pos`` is inside one of the package's node-function files."""
+    return pos is not None and pos.file in SHIPPED_FILES
 
 
 @functools.lru_cache(maxsize=64)
 def _frozen_parse(text: str, display: str) -> A.Module:
-    from customlit.lang.diskcache import cached
-
     return cached("module", display + "\0" + text, lambda: freeze(parse_module(text, display)))
 
 
@@ -94,8 +101,6 @@ def define_functions(ctx: BuildContext, module: A.Module, names: list[str], sour
 
 @functools.lru_cache(maxsize=1)
 def _shader_graph_text() -> str:
-    from customlit.lang.parser import library_source
-
     path, text = library_source(*SHADER_GRAPH_FILE)
     return path + "\0" + text
 

@@ -19,8 +19,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from customlit.emit.hlsl import HLSL
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
+from customlit.render.hlsl_exec import check_language, material_hlsl, prelude
+from customlit.render.material import material_settings
 from customlit.render.probe import WIDTH, _bind_graph_textures, _compiled, _material_values, _program, material_keywords
 from customlit.targets.compile import CompiledGraph, vertex_functions
 from customlit.targets.glsl import print_stage
@@ -91,9 +94,6 @@ def _glsl_source(cg: CompiledGraph, body: str, defines: list[str]) -> str:
 def _hlsl_source(cg: CompiledGraph, body: str, defines: list[str]) -> str:
     """The HLSL emitter's surface function and the library it calls, over the executed-HLSL
     prelude (``render/hlsl_exec.py``), as the probe's HLSL program is made."""
-    from customlit.emit.hlsl import HLSL
-    from customlit.render.hlsl_exec import material_hlsl, prelude
-
     ps = cg.passes[_PASS]
     surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, _PASS)])
     library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], {"CL_Surface"}, HLSL())
@@ -106,8 +106,6 @@ def surface_program(graph, port: str = "BaseColor", language: str = "glsl", samp
                     material: dict | None = None, variant=None) -> str:
     """The fragment program :func:`surface_probe` draws for ``port``: GLSL, or the executed HLSL
     (what a cost count compiles, ``bench/nodes.py``). ``samples``: the fields the samples give."""
-    from customlit.render.material import material_settings
-
     _key, cg = _compiled(graph)
     out_expr, _dim = _out_expr(cg, port, language)
     settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
@@ -138,9 +136,7 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
                   material: dict | None = None, variant=None, language: str = "glsl") -> np.ndarray:
     """The value of master port ``port`` that the graph's surface function computes for each
     sample row: (n, the port's components) float32. See the module docstring for the keys."""
-    from customlit.render.context import gl_context
-    from customlit.render.hlsl_exec import check_language
-    from customlit.render.material import material_settings
+    from customlit.render.context import gl_context  # moderngl: imported only to draw
 
     check_language(language)
     unknown = sorted(set(samples) - set(FIELDS))
@@ -181,7 +177,7 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
 
 
 def _draw(ctx, prog, size: tuple[int, int], n: int) -> np.ndarray:
-    from customlit.render.context import fullscreen_triangle
+    from customlit.render.context import fullscreen_triangle  # moderngl: imported only to draw
 
     fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
     try:
