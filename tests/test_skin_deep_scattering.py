@@ -119,7 +119,14 @@ def test_finite_for_degenerate_inputs():
 
 
 @functools.cache
-def scene_frame(depth_bits: int = 24, size=(160, 160), shadow_distance: float | None = None):
+def point_skin():
+    """graphs/skin.yaml with ``filter: point``: the one-texel read, whose biases are in the map's texels."""
+    return sa.flicker_graph(None, None, "point")
+
+
+@functools.cache
+def scene_frame(depth_bits: int = 24, size=(160, 160), shadow_distance: float | None = None,
+                filter: str = "bilinear"):
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
 
@@ -130,8 +137,9 @@ def scene_frame(depth_bits: int = 24, size=(160, 160), shadow_distance: float | 
     scene.lights[scene.lights.index(main)] = dataclasses.replace(main, shadow=shadow)
     r = Renderer(scene, size)
     kws = frozenset(scene_keywords(scene) | {"_DEEP_SCATTERING"})
-    val, pos = r.render_debug(skin(), kws, "deep_scattering")
-    normal, _ = r.render_debug(skin(), kws, "normal")
+    cg = skin() if filter == "bilinear" else point_skin()  # bilinear: the default
+    val, pos = r.render_debug(cg, kws, "deep_scattering")
+    normal, _ = r.render_debug(cg, kws, "normal")
     return val.astype(np.float64), pos.astype(np.float64), normal.astype(np.float64), scene
 
 
@@ -150,8 +158,12 @@ def test_thin_shell_transmits_more_than_the_thick_blob():
     assert t_ear[0] > t_ear[1] > t_ear[2]  # red travels furthest
 
 
-def test_rendered_term_matches_the_reference_per_pixel():
-    val, pos, normal, scene = scene_frame()
+@pytest.mark.parametrize("filter", ["point", "bilinear"])
+def test_rendered_term_matches_the_reference_per_pixel(filter):
+    """The debug channel's thickness is the one the term read (the point read's, or the default
+    bilinear one's); every covered pixel's bilinear taps find enough caster that the coverage fade
+    is 1 here."""
+    val, pos, normal, scene = scene_frame(filter=filter)
     covered = (pos[..., 3] > 0) & (val[..., 3] >= 0)
     main = scene.main_light
     base = np.array([0.80, 0.57, 0.47])

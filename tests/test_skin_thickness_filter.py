@@ -228,7 +228,7 @@ def test_ear_energy_barely_changes_with_the_map_resolution():
 @pytest.mark.parametrize("sequence", ["jitter", "sweep"])
 def test_tent_cuts_the_ears_relative_flicker_threefold(sequence):
     point, tent = _scene_flicker("point", sequence), _scene_flicker("tent", sequence)
-    assert point["ear"].mean > 0.1 and tent["ear"].mean > 0.1  # the ear still transmits
+    assert point["ear"].mean > 0.05 and tent["ear"].mean > 0.05  # the ear still transmits (ray cast: 0.085)
     assert point["ear"].relative / tent["ear"].relative >= 3.0, (point["ear"], tent["ear"])
     # No false transmission on the thick head: its mean term and its flicker only go down.
     assert tent["head"].mean <= point["head"].mean and tent["head"].flicker <= point["head"].flicker
@@ -281,3 +281,26 @@ def test_unbiased_ear_energy_matches_the_ray_cast_chords():
                                                   offsets=np.zeros((1, 2)), filter=f)
             got = float(terms[0][ear].mean())
             assert abs(got - analytic) < 0.12 * analytic, (f, res, got, analytic)
+
+
+def test_default_biases_keep_the_ears_energy_resolution_independent():
+    """With the default read and biases (the material's 1 + 1 reference texels, the scene's URP
+    caster bias 0.5 + 0.5, repeated in the material) the ear transmits about the same at 1024²
+    and 2048² and about what the exact chords give. Measured at this size: 0.100 and 0.093 against
+    the ray cast's 0.085 (+18 %, +9 %; at 160² 0.090 and 0.085 against 0.100: -10 %, -15 %: the
+    few rim pixels whose chord nears 0, where T nears 1, carry a third of the mean, so the
+    comparison itself moves with the image size). Before the biases stopped taking their length
+    off the chord: 0.52 and 0.44 (6.1x and 5.2x); the point read's texel biases still give 3.9x
+    and 2.2x."""
+    size = (112, 112)
+    analytic, ear = sa.ear_energy_analytic(size)
+    got = {}
+    for f, res in (("bilinear", 1024), ("bilinear", 2048), ("point", 1024)):
+        terms, _t, _c = sa.transmitted_frames(res, 16, None, None, 1, size, caster_bias=None,
+                                              offsets=np.zeros((1, 2)), filter=f)
+        got[f, res] = float(terms[0][ear].mean())
+    low, high = sorted((got["bilinear", 1024], got["bilinear", 2048]))
+    assert high < 1.10 * low, got
+    for res in (1024, 2048):
+        assert abs(got["bilinear", res] - analytic) < 0.20 * analytic, (res, got, analytic)
+    assert got["point", 1024] > 2.5 * analytic, got  # what the receiver biases did to the chord

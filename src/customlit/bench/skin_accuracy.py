@@ -166,6 +166,8 @@ cbuffer CLCostInputs
     float _DSThicknessScale;
     float _DSBias;
     float _DSNormalBias;
+    float _DSCasterBias;
+    float _DSCasterNormalBias;
     float _MicroShadowStrength;
 {port_fields}
 }};
@@ -285,9 +287,11 @@ def kernel_seconds_per_light(cg: CompiledGraph, deep: bool = False, repeat: int 
 FILTERS = ("point", "bilinear", "tent", "poisson")
 
 
-def flicker_graph(bias: float | None, normal_bias: float | None, filter: str = "point"):
-    """graphs/skin.yaml with deep scattering's biases set (None: the feature defaults) and its
-    thickness filter."""
+def flicker_graph(bias: float | None, normal_bias: float | None, filter: str = "point",
+                  caster: tuple[float, float] | None = None):
+    """graphs/skin.yaml with deep scattering's biases set (None: the feature defaults), its
+    thickness filter and ``caster``, the light's URP bias the material repeats (None: the
+    feature's defaults, URP's 1, 1)."""
     from customlit.graph.loader import load_graph_text
     from customlit.targets.compile import compile_graph
 
@@ -299,9 +303,11 @@ def flicker_graph(bias: float | None, normal_bias: float | None, filter: str = "
         props += f"  _DSBias: {{type: float, default: {bias!r}}}\n"
     if normal_bias is not None:
         props += f"  _DSNormalBias: {{type: float, default: {normal_bias!r}}}\n"
+    if caster is not None:
+        props += f"  _DSCasterBias: {{type: float, default: {float(caster[0])!r}}}\n"
+        props += f"  _DSCasterNormalBias: {{type: float, default: {float(caster[1])!r}}}\n"
     text = text.replace("properties:\n", "properties:\n" + props, 1)
-    if filter != "point":
-        text = text.replace("lighting: {model: skin}", f"lighting: {{model: skin, options: {{filter: {filter}}}}}", 1)
+    text = text.replace("lighting: {model: skin}", f"lighting: {{model: skin, options: {{filter: {filter}}}}}", 1)
     return compile_graph(load_graph_text(text, os.path.join(ROOT, "graphs", "skin-flicker.yaml")), "urp17")
 
 
@@ -345,7 +351,7 @@ def transmitted_frames(resolution: int, depth_bits: int, bias: float | None, nor
     r = Renderer(scene, size)
     _center, radius = r.scene_bounds()
     per_texel = 2.0 / resolution  # one texel of the 2-radius-wide map, seen from the bounding radius
-    cg = flicker_graph(bias, normal_bias, filter)
+    cg = flicker_graph(bias, normal_bias, filter, shadow.bias)  # the material repeats the light's bias
     kws = frozenset(scene_keywords(scene) | {"_DEEP_SCATTERING"})
     terms, thick, mask = [], [], None
     for off in (jitter_offsets(frames) if offsets is None else offsets):
@@ -607,6 +613,7 @@ def evaluate_deep_scattering(cg: CompiledGraph, position: np.ndarray, normal: np
             if name in prog:
                 prog[name].value = unit
         values = {"_DSStrength": 1.0, "_DSThicknessScale": 1000.0, "_DSBias": 0.0, "_DSNormalBias": 0.0,
+                  "_DSCasterBias": 0.0, "_DSCasterNormalBias": 0.0,
                   "_MainLightShadowParams": (1.0, 0.0, 0.0, 0.0), "_WorldSpaceCameraPos": (0.0, 0.0, 0.0),
                   "_MainLightShadowmapSize": (1.0 / dm.shape[1], 1.0 / dm.shape[0], float(dm.shape[1]),
                                               float(dm.shape[0]))}
@@ -717,6 +724,7 @@ def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray,
             if name in prog:
                 prog[name].value = unit
         values = {"_DSStrength": 1.0, "_DSThicknessScale": 1000.0, "_DSBias": 0.0, "_DSNormalBias": 0.0,
+                  "_DSCasterBias": 0.0, "_DSCasterNormalBias": 0.0,
                   "_AdditionalShadowFadeParams": (0.0, 0.0, 0.0, 0.0), "_WorldSpaceCameraPos": (0.0, 0.0, 0.0),
                   "_AdditionalShadowmapSize": (1.0 / am.shape[1], 1.0 / am.shape[0], float(am.shape[1]),
                                                float(am.shape[0]))}

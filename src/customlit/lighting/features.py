@@ -49,7 +49,11 @@ FEATURES: dict[str, FeatureSpec] = {f.keyword: f for f in (
                  FeatureProperty("_DSThicknessScale", "Deep Scattering Thickness Scale (mm per unit)", 1000.0,
                                  (0.0, 5000.0)),
                  FeatureProperty("_DSBias", "Deep Scattering Bias (shadow texels)", 1.0, (0.0, 10.0)),
-                 FeatureProperty("_DSNormalBias", "Deep Scattering Normal Bias (shadow texels)", 1.0, (0.0, 10.0)))),
+                 FeatureProperty("_DSNormalBias", "Deep Scattering Normal Bias (shadow texels)", 1.0, (0.0, 10.0)),
+                 # The main light's own URP Depth / Normal Bias, which a filtered read adds back
+                 # (URP does not pass them to the forward pass); 1, 1 are URP's defaults.
+                 FeatureProperty("_DSCasterBias", "Deep Scattering Light's Depth Bias", 1.0, (0.0, 10.0)),
+                 FeatureProperty("_DSCasterNormalBias", "Deep Scattering Light's Normal Bias", 1.0, (0.0, 10.0)))),
 )}
 
 

@@ -234,7 +234,7 @@ MODELS: dict[str, ModelSpec] = {
                        "additional spot or point light that casts shadows, through its slice (a point light's "
                        "cube face) of URP's additional-light shadow atlas", quiet_default=True),
             PRECISION,
-            OptionSpec("filter", ("point", "bilinear", "tent", "poisson"), "point",
+            OptionSpec("filter", ("point", "bilinear", "tent", "poisson"), "bilinear",
                        "deep scattering's shadow-map thickness read: point (one raw texel), bilinear (the 4 texels "
                        "of a bilinear fetch), tent (URP's 3-texel soft-shadow tent, 16 texels) or poisson (8 rotated "
                        "taps within 1.5 texels); the thickness of the texels with a caster is averaged and the "

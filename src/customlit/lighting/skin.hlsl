@@ -260,21 +260,71 @@ float3 CL_SkinShadowFilterSums(float3 c, float3 positionWS, float zScale)
     return sums;
 }
 
-// The receiver's bias under a filter, resolution-independent: _DSNormalBias along -Ng and
-// _DSBias toward the light in texels of a CL_SKIN_BIAS_REFERENCE_TEXELS-wide map of the pixel's
-// cascade, a fixed world distance whatever the map's resolution (a bias in the map's own texels
-// moves the lookup half as far at 2048² as at 1024², and the thin part's thickness with it).
+// The receiver's biases under a filter, resolution-independent: _DSNormalBias along -Ng and
+// _DSBias in texels of a CL_SKIN_BIAS_REFERENCE_TEXELS-wide map of the pixel's cascade, a fixed
+// world distance whatever the map's resolution. They decide *where* the map is read, never the
+// depth it is compared with: a bias that moved the compared point toward the light (as the point
+// read's does) takes its own length off every thickness, about half a millimetre of a 2-6 mm ear
+// at 1024², and T(d) is steep enough there to quadruple the ear's term.
 static const float CL_SKIN_BIAS_REFERENCE_TEXELS = 1024.0;
 
+// One texel of a reference-width map over the first cascade, in world units: the same distance
+// in every cascade (a texel of the pixel's own cascade grows from one to the next, and a bias in
+// it makes the thickness jump at the seam) and at every map resolution.
+float CL_SkinReferenceTexel()
+{
+    float4x4 first = _MainLightWorldToShadow[0];
+    float3 xRow = float3(first[0][0], first[0][1], first[0][2]);
+    return 1.0 / (CL_SKIN_BIAS_REFERENCE_TEXELS * max(length(xRow), 1.0e-8));
+}
+
+// The normal bias's move of the lookup (along -Ng): it carries a lookup near a silhouette, as
+// the light sees it, inside the caster, so sub-texel light motion does not flip it off the rim.
 float3 CL_SkinShadowThicknessBias(float4x4 worldToShadow, float3 Ng, float3 L)
 {
+    return -Ng * (_DSNormalBias * CL_SkinReferenceTexel());
+}
+
+// How far URP's caster bias (ApplyShadowBias) moved the front surface away from the light, in
+// world units: its depth bias, and its normal bias's inset (1 - N.L) along -N, whose share along
+// the light is N.L (1 - N.L); both in texels of the pixel's cascade (the map's own: this one is
+// resolution-dependent by construction), times the soft-shadow kernel (1.5, 2.5, 3.5 for
+// _MainLightShadowParams.y = 1, 2, 3). URP does not pass the light's biases to the forward pass,
+// so the material repeats them (_DSCasterBias, _DSCasterNormalBias). A thin part's front faces
+// the way its back does, so -Ng stands in for the caster's normal.
+float CL_SkinCasterOffset(float4x4 worldToShadow, float3 Ng, float3 L)
+{
     float3 xRow = float3(worldToShadow[0][0], worldToShadow[0][1], worldToShadow[0][2]);
-    float texel = 1.0 / (CL_SKIN_BIAS_REFERENCE_TEXELS * max(length(xRow), 1.0e-8));
-    return -Ng * (_DSNormalBias * texel) + L * (_DSBias * texel);
+    float texel = _MainLightShadowmapSize.x / max(length(xRow), 1.0e-8);
+    float kernel = _MainLightShadowParams.y > 0.0 ? _MainLightShadowParams.y + 0.5 : 1.0;
+    float cosFront = saturate(dot(-Ng, L));
+    return (_DSCasterBias + _DSCasterNormalBias * (1.0 - cosFront) / max(cosFront, 0.25)) * texel * kernel;
+}
+
+// The point the map's depth is compared with. The normal bias reads the map along the ray
+// through p - Ng nb; the compared point is where that ray crosses the pixel's tangent plane, so a
+// plane-parallel shell keeps its whole chord (comparing the moved point itself shortens it by nb
+// toward the light and lengthens it again by the slope it moved along: both resolution-dependent
+// for a bias in the map's texels, and 20 % of the ear's term for one in reference texels).
+// s = nb / (Ng.L) puts it on the plane; nb (Ng.L) / max((Ng.L)^2, 1/16) is that for |Ng.L| >= 1/4
+// and falls to 0 at the terminator, where the plane holds the ray. The depth bias moves it toward
+// the light on faces that look at the light only, the ones read against their own caster (URP
+// draws front faces into the map): a back face, where transmission leaves, keeps its chord.
+// Then it moves back by the caster's own offset.
+float3 CL_SkinShadowComparedPoint(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L)
+{
+    float texel = CL_SkinReferenceTexel();
+    float cosNL = dot(Ng, L);
+    float alongRay = (_DSNormalBias * texel) * cosNL / max(cosNL * cosNL, 0.0625);
+    float towardLight = _DSBias * texel * saturate(cosNL);
+    return positionWS + CL_SkinShadowThicknessBias(worldToShadow, Ng, L)
+         + L * (alongRay + towardLight - CL_SkinCasterOffset(worldToShadow, Ng, L));
 }
 
 // (thickness in world units or -1, coverage 0..1): the filtered counterpart of
-// CL_SkinShadowThickness, with its cascade and validity rules and the bias above.
+// CL_SkinShadowThickness, with its cascade and validity rules and the biases above. The map is
+// read around the normal-biased lookup, and every tap compares CL_SkinShadowComparedPoint's
+// depth, so neither the receiver's biases nor the caster's take length off the chord.
 float2 CL_SkinShadowThicknessFiltered(float3 positionWS, float3 Ng, float3 L)
 {
     #if defined(_MAIN_LIGHT_SHADOWS_CASCADE)
@@ -283,8 +333,9 @@ float2 CL_SkinShadowThicknessFiltered(float3 positionWS, float3 Ng, float3 L)
     int cascadeIndex = 0;
     #endif
     float4x4 worldToShadow = _MainLightWorldToShadow[cascadeIndex];
-    float3 p = positionWS + CL_SkinShadowThicknessBias(worldToShadow, Ng, L);
-    float3 c = mul(worldToShadow, float4(p, 1.0)).xyz;
+    float3 lookup = mul(worldToShadow, float4(positionWS + CL_SkinShadowThicknessBias(worldToShadow, Ng, L), 1.0)).xyz;
+    float3 compared = CL_SkinShadowComparedPoint(worldToShadow, positionWS, Ng, L);
+    float3 c = float3(lookup.xy, mul(worldToShadow, float4(compared, 1.0)).z);
     float3 zRow = float3(worldToShadow[2][0], worldToShadow[2][1], worldToShadow[2][2]);
     float zScale = length(zRow);
     bool inMap = c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0;
@@ -294,6 +345,17 @@ float2 CL_SkinShadowThicknessFiltered(float3 positionWS, float3 Ng, float3 L)
     return found ? float2(sums.x / sums.y, sums.y / max(sums.z, 1.0e-8)) : float2(-1.0, 0.0);
 }
 #endif
+
+// The thickness (world units, -1: none) the shadow mode's term reads under the graph's filter:
+// the preview's deep_scattering debug channel reports it.
+float CL_SkinShadowThicknessRead(float3 positionWS, float3 Ng, float3 L)
+{
+    #if defined(CL_SKIN_FILTER_POINT)
+    return CL_SkinShadowThickness(positionWS, Ng, L);
+    #else
+    return CL_SkinShadowThicknessFiltered(positionWS, Ng, L).x;
+    #endif
+}
 
 #if defined(CL_SKIN_THICKNESS_SHADOW)
 // BaseColor * T(d) * saturate(0.3 + dot(L, -Ng)) * lightColor * distanceAttenuation * strength,
