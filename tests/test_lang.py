@@ -84,11 +84,11 @@ float4 run(float4 a, float4 b)
 """
 
 
-def _run_on_gpu(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _run_on_gpu(a: np.ndarray, b: np.ndarray, kernel: str = KERNEL) -> np.ndarray:
     from customlit.render.context import gl_context
 
     ctx = gl_context()
-    body = glsl(KERNEL)
+    body = glsl(kernel)
     vs = "#version 330 core\nin vec2 p; void main() { gl_Position = vec4(p, 0.0, 1.0); }"
     fs = ("#version 330 core\nuniform vec4 ua; uniform vec4 ub; out vec4 o;\n" + body +
           "\nvoid main() { o = run(ua, ub); }")
@@ -114,3 +114,26 @@ def test_glsl_matches_hlsl_semantics_on_the_gpu():
     want = np.array([v[0] + w[1] * 10.0, v[2] - w[0], r + fm, 0.0])  # saturate(NaN) = 0
     got = _run_on_gpu(a, b)
     np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-5)
+
+
+MATMUL_KERNEL = """
+float4 run(float4 a, float4 b)
+{
+    float2x3 m = float2x3(a.xyz, b.xyz);
+    float3x2 n = float3x2(a.w, 2.0, -1.0, b.w, 0.5, 3.0);
+    float2x2 mn = mul(m, n);
+    float3x3 nm = mul(n, m);
+    return float4(mn[0][1], mn[1][0], nm[2][1], nm[0][2]);
+}
+"""
+
+
+def test_glsl_matrix_products_match_hlsl_on_the_gpu():
+    """mul of two (non-square) matrices prints as the transposed product SPIR-V computes."""
+    a = np.array([0.3, -0.7, 1.5, 1.25], dtype=np.float32)
+    b = np.array([2.0, 0.5, -1.25, -2.0], dtype=np.float32)
+    m = np.stack([a[:3], b[:3]])
+    n = np.array([[a[3], 2.0], [-1.0, b[3]], [0.5, 3.0]])
+    mn, nm = m @ n, n @ m
+    got = _run_on_gpu(a, b, MATMUL_KERNEL)
+    np.testing.assert_allclose(got, [mn[0, 1], mn[1, 0], nm[2, 1], nm[0, 2]], rtol=1e-5, atol=1e-5)

@@ -3,14 +3,20 @@ names for a dozen intrinsics and no NaN guarantees in min/max/clamp; each differ
 entry below.
 
 Matrices: a HLSL ``floatRxC`` (R rows) becomes GLSL ``matCxR`` holding the same mathematical
-matrix, so ``mul(M, v)`` is ``M * v`` and ``mul(v, M)`` is ``v * M``. HLSL constructors list
-rows, GLSL columns, hence the ``transpose`` around matrix constructors, and ``m[i]`` (row i in
-HLSL) reads a column of the transpose.
+matrix. HLSL constructors list rows, GLSL columns, hence the ``transpose`` around matrix
+constructors, and ``m[i]`` (row i in HLSL) reads a column of the transpose.
+
+``mul`` is printed in the shape the shipped HLSL takes on its way through SPIR-V: glslang stores
+a HLSL matrix's rows as SPIR-V columns, so ``mul(M, v)`` becomes ``OpVectorTimesMatrix`` (one dot
+product of ``v`` with each row) and ``mul(v, M)`` ``OpMatrixTimesVector``. Printing ``M * v``
+instead sums the same products in another order, and the last-bit difference, multiplied by a
+shadow map's texel count in a shadow coordinate, is what made the executed HLSL and the GLSL
+differ on shadowed pixels; ``v * transpose(M)`` (``transpose`` is exact) sums as the HLSL does.
 """
 
 from __future__ import annotations
 
-from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, Dialect, Printer
+from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, UNARY_PREC, Dialect, Printer
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
 from customlit.lang.types import TEXDECL_TYPES, Ty
@@ -139,6 +145,19 @@ class GLSL(Dialect):
         if e.op == "*" and e.left.ty.is_matrix:
             return f"matrixCompMult({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
         return None
+
+    def intrinsic_call(self, p: Printer, e: A.Call) -> tuple[str, int] | None:
+        if e.name != "mul" or len(e.args) != 2:
+            return None
+        a, b = e.args
+        if not (a.ty.is_matrix or b.ty.is_matrix) or a.ty.is_scalar or b.ty.is_scalar:
+            return None
+        ta, tb = p.expr(a, 0), p.expr(b, 0)
+        if a.ty.is_matrix and b.ty.is_matrix:  # SPIR-V: B' * A', the transpose of the product
+            return f"transpose(transpose({tb}) * transpose({ta}))", POSTFIX_PREC
+        if a.ty.is_matrix:  # mul(M, v): dot products of v with M's rows
+            return f"({p.expr(b, UNARY_PREC)} * transpose({ta}))", ATOM_PREC
+        return f"(transpose({tb}) * {p.expr(a, UNARY_PREC)})", ATOM_PREC
 
     def index(self, p: Printer, e: A.Index) -> tuple[str, int]:
         if e.base.ty.is_matrix:

@@ -68,6 +68,10 @@ class Dialect:
         """A texture sample printed its own way (None: by the intrinsic's format)."""
         return None
 
+    def intrinsic_call(self, p: Printer, e: A.Call) -> tuple[str, int] | None:
+        """An intrinsic whose spelling depends on its argument types (None: by its format)."""
+        return None
+
     def index(self, p: Printer, e: A.Index) -> tuple[str, int]:
         return f"{p.expr(e.base, POSTFIX_PREC)}[{p.expr(e.index)}]", POSTFIX_PREC
 
@@ -180,6 +184,8 @@ class Printer:
         if e.target == "intrinsic":
             key = e.name
             if key.startswith("SAMPLE_") and (own := d.sample(self, e)) is not None:
+                return own
+            if (own := d.intrinsic_call(self, e)) is not None:
                 return own
             fmt = d.intrinsics.get(key)
             for h in d.intrinsic_helpers.get(key, ()):
