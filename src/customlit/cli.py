@@ -199,6 +199,12 @@ def _execute(args: argparse.Namespace) -> int:
     errors = _Errors()
     compiled, _warnings, _notes = _compile_all(graph_files(args.graphs, errors), _profile(args.profile), False, errors)
     errors.raise_if_any([])
+    if getattr(args, "precision", "float") == "half":
+        from customlit.render.half_execute import half_report
+
+        differ = half_report(compiled, args.scene, args.variants, tuple(args.size))
+        print(f"{differ} variants turn NaN or Inf in half")
+        return differ
     differ = execute_report(compiled, args)
     print(f"{differ} executed variants differ")
     return differ
@@ -513,6 +519,9 @@ def parser() -> argparse.ArgumentParser:
                         "and compare the HDR images")
     c.add_argument("--size", nargs=2, type=_image_side, default=(64, 64), metavar=("W", "H"),
                    help="--execute's image size (default 64 64)")
+    c.add_argument("--precision", choices=("float", "half"), default="float",
+                   help="with --execute: half renders each variant with half emulated against float and fails on "
+                        "a NaN or Inf pixel that only half has")
     c.set_defaults(func=cmd_check)
 
     v = sub.add_parser("variants", help="count keyword variants per pass")
@@ -557,6 +566,8 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=SET_HELP)
     w.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
                    help="the time graphs read (_Time.y); default: the scene's time, else 0")
+    w.add_argument("--precision", choices=("float", "half"), default="float",
+                   help="half: round every value the HLSL declares half to binary16, as a mobile GPU computes it")
     w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")
     w.add_argument("--renders", type=int, default=None, help=argparse.SUPPRESS)  # for tests: stop after N
     w.set_defaults(func=cmd_watch)

@@ -299,6 +299,8 @@ def _property() -> Schema:
         "attributes": {"type": "array", "items": {"type": "string"}, "description": "extra inspector attributes"},
         "order": {"type": "integer", "description": "inspector position (ties sorted by name)"},
         "file": {"type": "string", "description": "textures: an image beside the graph that builds ship"},
+        "precision": {"enum": ["float", "half"],
+                      "description": "float, range, color, vector: half declares the cbuffer member half"},
     })
     rules = [{"if": {"properties": {"type": {"const": t}}, "required": ["type"]},
               "then": {"properties": {"default": PROPERTY_DEFAULTS[t]}}} for t in PROPERTY_TYPES]

@@ -20,6 +20,7 @@ from customlit.graph.schema import (
     CULL_MODES,
     CUSTOM_LIGHTING_KEYS,
     FORMAT_VERSION,
+    HALF_PROPERTY_TYPES,
     KEYWORD_KEYS,
     KEYWORD_KINDS,
     KEYWORD_SCOPES,
@@ -73,6 +74,17 @@ def _reserved_word(name: str) -> str | None:
 
     langs = [lang for lang, words in (("HLSL", HLSL_RESERVED), ("GLSL", GLSL_RESERVED)) if name in words]
     return " and ".join(langs) or None
+
+
+def _property_precision(name: str, ptype: str, node: YNode) -> str:
+    """A property's ``precision:``: half declares its cbuffer member half (half4 for colours and
+    vectors), which only a float-valued property can be: Unity sets ints, toggles' floats that
+    switch keywords, and textures through other calls."""
+    precision = read_choice(node, f"precision of '{name}'", ("float", "half"))
+    if precision == "half" and ptype not in HALF_PROPERTY_TYPES:
+        raise CustomLitError(f"precision: half on {ptype} property '{name}': only a number, colour or vector "
+                             "can be half", node.pos, f"half goes on types {', '.join(HALF_PROPERTY_TYPES)}")
+    return precision
 
 
 def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
@@ -141,6 +153,8 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
                              node.key_pos["keyword"],
                              "only type: toggle takes keyword: ([Toggle(KW)]); for another switch declare the "
                              "keyword under keywords:")
+    if "precision" in m:
+        prop.precision = _property_precision(name, ptype, m["precision"])
     if "order" in m:
         prop.order = read_integer(m["order"], "order", hint="the inspector position")
     if "attributes" in m:

@@ -26,7 +26,10 @@ KEYWORD_SCOPES = ("local", "global")
 KEYWORD_STAGES = ("all", "vertex", "fragment")
 # The keys each part of a graph may have: the loader's checks and the JSON Schema
 # (graph/json_schema.py) both read them, so an editor's completion is what customlit accepts.
-PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file")
+PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file",
+                 "precision")
+# Property types whose cbuffer member may be declared half (URP Lit: half4 _BaseColor, half _Cutoff).
+HALF_PROPERTY_TYPES = ("float", "range", "color", "vector")
 KEYWORD_KEYS = ("kind", "scope", "stage", "default", "entries")
 # model: custom's own sections (graph/custom_lighting.py reads them).
 CUSTOM_LIGHTING_KEYS = ("ports", "setup", "light", "indirect")
@@ -53,6 +56,7 @@ class Property:
     attributes: tuple[str, ...] = ()  # extra inspector attributes, e.g. "NoScaleOffset"
     order: int = 0  # inspector position; ties sort by name, so YAML key order never matters
     file: str | None = None  # textures: an image beside the graph the preview binds and builds copy
+    precision: str = "float"  # float | half: the cbuffer member's type (half for mobile, as URP Lit)
 
     @property
     def is_texture(self) -> bool:

@@ -22,7 +22,7 @@ from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_expression, string_origin
 from customlit.lang.tree import clone, freeze
 from customlit.lang.truncation import truncation_warning
-from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
+from customlit.lang.types import FLOAT, HALF, INT, Ty, conversion, parse_type_name
 from customlit.lighting.custom import add_custom_modules
 from customlit.lighting.features import feature_properties
 from customlit.lighting.models import MODELS, ModelSpec, option_ports
@@ -196,12 +196,14 @@ def _constant_default(base: Program | None, port) -> A.Expr | None:
 
 
 
-def property_type(ptype: str) -> Ty:
+def property_type(ptype: str, precision: str = "float") -> Ty:
     """The cbuffer type backing a property. ShaderLab's ``Integer`` is backed by an ``int``
-    (Unity sets it with SetInteger); a ``float`` there would read the int's bits."""
+    (Unity sets it with SetInteger); a ``float`` there would read the int's bits. ``precision:
+    half`` backs a number, colour or vector with ``half``/``half4``, as URP Lit's cbuffer does."""
     if ptype == "int":
         return INT
-    return FLOAT4 if ptype in ("color", "vector") else FLOAT
+    base = HALF if precision == "half" else FLOAT
+    return Ty(base.base, 4) if ptype in ("color", "vector") else base
 
 
 def _sanitize(name: str) -> str:
@@ -253,7 +255,7 @@ class Builder:
                 if p.scale_offset:
                     g[p.name + "_ST"] = Symbol(FLOAT4, "global", writable=False)
             else:
-                g[p.name] = Symbol(property_type(p.type), "global", writable=False)
+                g[p.name] = Symbol(property_type(p.type, p.precision), "global", writable=False)
 
     # Expressions ----------------------------------------------------------------------------
     def parse_edge(self, edge: Edge, keep: bool = False) -> A.Expr:

@@ -402,33 +402,51 @@ def compare_frames(glsl: np.ndarray, hlsl: np.ndarray) -> tuple[float, float, in
     return float(rel.max()), float(same.mean()), int((rel.max(axis=-1) > REL).sum())
 
 
-def execute_variants(cg, scene_path: str, mode: str, size: tuple[int, int] = (64, 64),
-                     progress=None) -> list[Execution]:
-    """Render every checked ForwardLit variant of ``cg`` (``mode`` as ``check --variants``) under
-    the scene with the GLSL programs and with the shipped HLSL, and compare the HDR targets."""
+def checked_forward_variants(cg, scene, mode: str, skip: frozenset = frozenset()) -> tuple[list, set[str]]:
+    """The ForwardLit keyword sets ``check --variants MODE`` compiles for ``cg`` (under ``scene``
+    for ``scene`` mode), less ``skip``, and the material's own keywords among them."""
     from customlit.check import plan
-    from customlit.render.material import material_settings
-    from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
     from customlit.targets.player import scene_keywords
     from customlit.targets.variants import material_lines
 
-    require_spirv_cross()
-    scene = load_scene(scene_path)
     # --variants scene: exactly the variants this scene keeps (targets/variant_report.py).
     kept = frozenset(scene_keywords(scene, cg.profile)) if mode == "scene" else None
     variants = list(dict.fromkeys(u.keywords for u in plan(cg, mode, kept)
-                                  if u.pass_name == "ForwardLit" and u.language == "glsl"))
+                                  if u.pass_name == "ForwardLit" and u.language == "glsl"
+                                  and frozenset(u.keywords) not in skip))
     own = {v for line in material_lines(cg, "ForwardLit") for v in line.values if v != "_"}
+    return variants, own
+
+
+def render_forward_variant(renderers, cg, kws, own: set[str]) -> list[np.ndarray]:
+    """The HDR image of one forward variant from each renderer (the material's own keywords
+    set on the material, the scene's through the renderer)."""
+    from customlit.render.material import material_settings
+
+    overrides = {k: k in kws for k in sorted(own)}
+    frames = []
+    for r in renderers:
+        r.set_material(cg, material_settings(cg, overrides, {}))
+        frames.append(r.render(cg, frozenset(kws - own), overrides).hdr)
+    return frames
+
+
+def execute_variants(cg, scene_path: str, mode: str, size: tuple[int, int] = (64, 64),
+                     progress=None, skip: frozenset = frozenset()) -> list[Execution]:
+    """Render every checked ForwardLit variant of ``cg`` (``mode`` as ``check --variants``) under
+    the scene with the GLSL programs and with the shipped HLSL, and compare the HDR targets.
+    ``skip``: keyword sets already executed (under another scene), left out here."""
+    from customlit.render.preview import Renderer
+    from customlit.render.scene import load_scene
+
+    require_spirv_cross()
+    scene = load_scene(scene_path)
+    variants, own = checked_forward_variants(cg, scene, mode, skip)
     renderers = [Renderer(scene, size, lang) for lang in LANGUAGES]
     out = []
     for i, kws in enumerate(variants):
-        overrides = {k: k in kws for k in sorted(own)}
-        frames = []
         try:
-            for r in renderers:
-                r.set_material(cg, material_settings(cg, overrides, {}))
-                frames.append(r.render(cg, frozenset(kws - own), overrides).hdr)
+            frames = render_forward_variant(renderers, cg, kws, own)
         except CustomLitError as exc:
             out.append(Execution(frozenset(kws), float("inf"), 0.0, size[0] * size[1], size[0] * size[1], exc.message))
             continue
@@ -439,16 +457,20 @@ def execute_variants(cg, scene_path: str, mode: str, size: tuple[int, int] = (64
     return out
 
 
+def require_scene(scene: str | None) -> None:
+    from customlit.errors import SourcePos
+
+    if not scene:
+        raise CustomLitError("check --execute needs a scene to render under", SourcePos("<command line>", 1, 1),
+                             "add --scene scenes/sphere.yaml")
+
+
 def execute_report(compiled, args) -> int:
     """``check --execute --scene S``: one line per forward variant with its largest HLSL-vs-GLSL
     difference; the number of variants that differ beyond rounding."""
     import time
 
-    from customlit.errors import SourcePos
-
-    if not getattr(args, "scene", None):
-        raise CustomLitError("check --execute needs a scene to render under", SourcePos("<command line>", 1, 1),
-                             "add --scene scenes/sphere.yaml")
+    require_scene(getattr(args, "scene", None))
     failed = 0
     for cg in compiled:
         t0 = time.perf_counter()

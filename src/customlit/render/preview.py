@@ -31,6 +31,7 @@ from customlit.lighting.features import feature_properties
 from customlit.render import environment as envmod
 from customlit.render import gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
+from customlit.render.half_upload import stored_value
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
@@ -409,7 +410,7 @@ class Renderer:
                 continue
             if p.name not in prog:
                 continue
-            v = values.get(p.name, p.default)
+            v = stored_value(p, values.get(p.name, p.default), self.precision)
             prog[p.name].value = tuple(float(x) for x in v) if isinstance(v, (list, tuple)) else \
                 int(v) if p.type == "int" else float(v)
         unit = bind_inline_samplers(self.ctx, prog, cg, lambda name: self.texture_for(cg, name), unit)
@@ -1558,6 +1559,7 @@ def watch_command(args) -> int:
                 try:
                     if renderer is None or now[1] != scene_stamp:
                         renderer = Renderer(load_scene(args.scene), tuple(args.size))
+                        renderer.precision = getattr(args, "precision", "float")
                         _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")

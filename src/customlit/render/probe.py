@@ -37,6 +37,7 @@ from customlit.emit.printer import Printer
 from customlit.errors import CustomLitError
 from customlit.graph.schema import Graph
 from customlit.lang.types import Ty
+from customlit.render.half_upload import stored_value
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
@@ -297,8 +298,8 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
         # Units: the data textures, then the model's own textures, then the indirect cubemap.
         next_unit = bind_model_textures(ctx, prog, cg, len(textures))
         next_unit = _bind_graph_textures(ctx, prog, cg, next_unit, settings.textures)
-        _set_uniforms(ctx, prog, cg, indirect, sh, env_color, {**_material_values(cg, settings), **(uniforms or {})},
-                      next_unit)
+        values = {**_material_values(cg, settings, precision), **(uniforms or {})}
+        _set_uniforms(ctx, prog, cg, indirect, sh, env_color, values, next_unit)
         fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
         fbo.use()
         ctx.viewport = (0, 0, WIDTH, height)
@@ -324,8 +325,9 @@ def material_keywords(cg: CompiledGraph, settings) -> set[str]:
     return set(pass_variant(cg, "ForwardLit", frozenset(), settings.keywords) & own)
 
 
-def _material_values(cg: CompiledGraph, settings) -> dict[str, object]:
-    """Uniform values of the material's properties: the graph's defaults, then ``--set``'s."""
+def _material_values(cg: CompiledGraph, settings, precision: str = "float") -> dict[str, object]:
+    """Uniform values of the material's properties: the graph's defaults, then ``--set``'s (a
+    ``precision: half`` property's rounded to binary16 in a half run)."""
     out: dict[str, object] = {}
     for p in cg.graph.properties.values():
         if p.is_texture or p.default is None:
@@ -335,7 +337,7 @@ def _material_values(cg: CompiledGraph, settings) -> dict[str, object]:
     for name, v in settings.values.items():
         prop = cg.graph.properties.get(name)
         out[name] = v if isinstance(v, tuple) else int(v) if prop is not None and prop.type == "int" else float(v)
-    return out
+    return {name: stored_value(cg.graph.properties.get(name), v, precision) for name, v in out.items()}
 
 
 def _port_defaults(cg: CompiledGraph) -> dict[str, list[float]]:

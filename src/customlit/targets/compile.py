@@ -128,7 +128,7 @@ class CompiledGraph:
                 if p.scale_offset:
                     out.append(("float4", p.name + "_ST"))
             else:
-                out.append((str(property_type(p.type)), p.name))
+                out.append((str(property_type(p.type, p.precision)), p.name))
         for kw in self.features:
             for prop in FEATURES[kw].properties:
                 if prop.name not in self.graph.properties:
