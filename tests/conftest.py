@@ -82,6 +82,9 @@ def write(tmp_path):
 def pytest_addoption(parser):
     parser.addoption("--fuzz-long", action="store_true",
                      help="run the fuzz properties (tests/test_fuzz.py) with many more, fresh examples")
+    parser.addoption("--every-variant", action="store_true",
+                     help="execute every forward variant the scenes keep in both languages "
+                          "(tests/test_hlsl_exec_kept.py), not a pairwise-covering subset of them")
 
 
 def pytest_configure(config):

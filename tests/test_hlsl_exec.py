@@ -207,28 +207,25 @@ def _render_both(renderers, graph: str, scene: str, drop=frozenset()):
 
 @pytest.mark.parametrize(("graph", "scene"), PREVIEWS)
 def test_hlsl_preview_agrees_with_glsl(renderers, graph, scene):
-    """Every pixel of the scene's variant, shadows included: within 1e-5 relative except where a
-    shadow-map or LUT lookup magnifies a last-bit difference of its coordinate (HLSL's
-    mul(M, v) is v * M in SPIR-V, which sums in another order than the GLSL's M * v)."""
-    from customlit.render.hlsl_exec import ROUNDING_MAX, compare_frames
+    """Every pixel of the scene's variant, shadows included, within 1e-5 relative (the GLSL
+    prints mul as the dot products SPIR-V makes of HLSL's, so shadow coordinates are the same
+    bits; measured: at most 2e-7), most of them bit for bit."""
+    from customlit.render.hlsl_exec import compare_frames
 
     glsl, hlsl, kws = _render_both(renderers, graph, scene)
     max_rel, identical, differing = compare_frames(glsl, hlsl)
-    assert max_rel <= ROUNDING_MAX and identical > 0.5, (kws, max_rel, identical)
-    assert differing <= 0.10 * SIZE[0] * SIZE[1], (kws, max_rel, differing)  # measured: at most 5.7 %
+    assert max_rel <= REL and differing == 0 and identical > 0.5, (kws, max_rel, identical)
 
 
 @pytest.mark.parametrize(("graph", "scene"), PREVIEWS)
-def test_hlsl_preview_without_shadows_agrees_on_all_but_texel_edges(renderers, graph, scene):
-    """With the shadow keywords off, what is left of the difference comes from textures sampled
-    at a computed coordinate (lightmaps, LUTs, detail maps, ramps): bilinear weights are the
-    coordinate times the texture size, so an ulp there is 1e-5-scale at a texel edge. Every
-    pixel stays within 1e-3 and at most 1 % of them beyond 1e-5."""
+def test_hlsl_preview_without_shadows_agrees(renderers, graph, scene):
+    """With the shadow keywords off: textures sampled at a computed coordinate (lightmaps, LUTs,
+    detail maps, ramps) read the same texels with the same weights, every pixel within 1e-5."""
     from customlit.render.hlsl_exec import compare_frames
 
     glsl, hlsl, kws = _render_both(renderers, graph, scene, drop=frozenset(SHADOW_KEYWORDS))
     max_rel, _identical, differing = compare_frames(glsl, hlsl)
-    assert max_rel <= 1e-3 and differing <= 0.01 * SIZE[0] * SIZE[1], (sorted(kws), max_rel, differing)
+    assert max_rel <= REL and differing == 0, (sorted(kws), max_rel, differing)
 
 
 def test_a_broken_hlsl_table_entry_makes_the_preview_differ(monkeypatch):
@@ -261,7 +258,7 @@ def test_check_execute_reports_each_forward_variant(run_cli):
                              "--scene", str(ROOT / "scenes" / "sphere.yaml"), "--size", "32", "32")
     assert code == 0, out + err
     line = next(ln for ln in out.splitlines() if "execute ForwardLit" in ln)
-    assert "max relative difference" in line and line.endswith(("agree", "agree to rounding"))
+    assert "max relative difference" in line and line.endswith("agree")
     assert "0 executed variants differ" in out
 
 

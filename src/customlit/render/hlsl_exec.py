@@ -360,15 +360,10 @@ def pass_program(ctx, cg, pass_name: str, keywords: frozenset[str]) -> MappedPro
 #: at least FLOOR) counts as the same value.
 REL = 1e-5
 FLOOR = 1e-6
-#: A variant agrees "to rounding" when at most this fraction of its pixels differ beyond REL and
-#: none by more than ROUNDING_MAX: HLSL's mul(M, v) is v * M in SPIR-V, which sums in another
-#: order than GLSL's M * v, and a last-bit difference of a shadow, lightmap, cookie or LUT
-#: coordinate moves a filter weight by the texel count times an ulp, on the pixels at shadow and
-#: texel edges (measured: up to 0.03 on 14 % of the pixels, under cascades, the high soft filter,
-#: SSAO, cookies and a lightmap together). An emitter bug moves pixels by far more (a swapped
-#: saturate: 2x), or a small error moves most of them.
-ROUNDING_PIXELS = 0.5
-ROUNDING_MAX = 0.1
+#: Both languages sum the same products in the same order (the GLSL dialect prints mul in the
+#: shape SPIR-V gives HLSL's, emit/glsl.py), so no pixel may differ by more than REL: before that,
+#: a last-bit difference of a shadow, lightmap or LUT coordinate moved a filter weight by the
+#: texel count times an ulp (up to 2e-4, and 6e-3 for skin's deep scattering, on shadow edges).
 
 
 @dataclass(frozen=True)
@@ -386,10 +381,7 @@ class Execution:
     def verdict(self) -> str:
         if self.error is not None:
             return f"FAILED ({self.error})"
-        if self.max_rel <= REL:
-            return "agree"
-        rounding = self.differing_pixels <= ROUNDING_PIXELS * self.pixels and self.max_rel <= ROUNDING_MAX
-        return "agree to rounding" if rounding else "DIFFER"
+        return "agree" if self.max_rel <= REL else "DIFFER"
 
 
 def compare_frames(glsl: np.ndarray, hlsl: np.ndarray) -> tuple[float, float, int]:
