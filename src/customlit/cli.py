@@ -551,6 +551,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
                    help="the time graphs read (_Time.y); default: the scene's time, else 0")
     p.add_argument("--sheet", nargs="*", metavar="GRAPH", help="a contact sheet of these graphs (default: graphs/)")
+    p.add_argument("--mesh", metavar="FILE", help="draw this glTF (.gltf, .glb) or OBJ mesh, not the scene objects")
     p.add_argument("--precision", choices=("float", "half"), default="float",
                    help="half: round every value the HLSL declares half to binary16, as a mobile GPU computes it")
     p.add_argument("--language", choices=("glsl", "hlsl"), default="glsl",
@@ -566,6 +567,7 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=SET_HELP)
     w.add_argument("--time", type=_seconds, default=None, metavar="SECONDS",
                    help="the time graphs read (_Time.y); default: the scene's time, else 0")
+    w.add_argument("--mesh", metavar="FILE", help="draw this glTF (.gltf, .glb) or OBJ mesh, not the scene objects")
     w.add_argument("--precision", choices=("float", "half"), default="float",
                    help="half: round every value the HLSL declares half to binary16, as a mobile GPU computes it")
     w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")

@@ -35,6 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
+from customlit.render.hdr_images import HDR_IMAGE_TYPES, read_hdr_image
+
 RadianceFn = Callable[[np.ndarray], np.ndarray]
 
 #: URP's ``UNITY_SPECCUBE_LOD_STEPS``: the last convolved mip index of a reflection probe.
@@ -152,12 +154,15 @@ class EquirectMap:
 
 
 def load_equirect(path: str | Path, intensity: float = 1.0, rotation: float = 0.0) -> EquirectMap:
-    """Load an equirect environment: ``.npy`` float HDR ``(h, w, 3)`` taken as linear, or an 8/16-bit
-    PNG/JPEG taken as sRGB-encoded and decoded to linear. Raises ``ValueError`` for other formats."""
+    """Load an equirect environment: ``.npy`` float HDR ``(h, w, 3)``, Radiance ``.hdr`` or OpenEXR
+    ``.exr``, taken as linear, or an 8/16-bit PNG/JPEG taken as sRGB-encoded and decoded to linear.
+    Raises ``ValueError`` for other formats."""
     p = Path(path)
     ext = p.suffix.lower()
     if ext == ".npy":
         img = np.load(p, allow_pickle=False).astype(np.float32)
+    elif ext in HDR_IMAGE_TYPES:  # linear HDR captures
+        img = read_hdr_image(p)
     elif ext in (".png", ".jpg", ".jpeg"):
         from PIL import Image
 
@@ -171,7 +176,7 @@ def load_equirect(path: str | Path, intensity: float = 1.0, rotation: float = 0.
                 arr = np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0
         img = srgb_to_linear(arr)
     else:
-        raise ValueError(f"unsupported environment image '{p.name}': use .png, .jpg or .npy (linear float)")
+        raise ValueError(f"unsupported environment image '{p.name}': use .hdr, .exr, .png, .jpg or .npy (linear float)")
     return EquirectMap(img, intensity=intensity, rotation=rotation, source=str(p))
 
 

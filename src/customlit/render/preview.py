@@ -33,6 +33,7 @@ from customlit.render import gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
 from customlit.render.half_upload import stored_value
 from customlit.render.material import MaterialSettings, material_settings
+from customlit.render.mesh_override import with_mesh
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
@@ -1491,7 +1492,7 @@ def preview_command(args) -> int:
     t0 = time.perf_counter()
     parse_variant_args(args.variant)
     check_output_image(args.out)
-    scene = load_scene(args.scene)
+    scene = with_mesh(load_scene(args.scene), getattr(args, "mesh", None))
     if args.sheet is not None:
         graphs = args.sheet or ([args.graph] if args.graph else sorted(glob.glob("graphs/*.yaml")))
         if not graphs:
@@ -1558,7 +1559,8 @@ def watch_command(args) -> int:
                 t0 = time.perf_counter()
                 try:
                     if renderer is None or now[1] != scene_stamp:
-                        renderer = Renderer(load_scene(args.scene), tuple(args.size))
+                        renderer = Renderer(with_mesh(load_scene(args.scene), getattr(args, "mesh", None)),
+                                            tuple(args.size))
                         renderer.precision = getattr(args, "precision", "float")
                         _set_time(renderer, args)
                         scene_stamp = now[1]

@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +72,8 @@ from customlit.graph.yamlpos import (
 )
 from customlit.render import environment as env
 from customlit.render import meshes
+from customlit.render.hdr_images import HDR_IMAGE_TYPES, read_hdr_image
+from customlit.render.mesh_files import MESH_FILE_TYPES, load_mesh_file
 from customlit.render.transforms import look_at, perspective
 from customlit.targets.player import Player, read_player
 
@@ -114,7 +116,7 @@ class SceneObject:
 
     def build(self) -> meshes.Mesh:
         """Generate the mesh (deterministic) and move it into world space."""
-        mesh = meshes.MESHES[self.type](**self.params)
+        mesh = load_mesh_file(self.params["path"]) if self.type == "file" else meshes.MESHES[self.type](**self.params)
         if not np.allclose(self.matrix, np.eye(4)):
             mesh = meshes.transform(mesh, self.matrix)
         if self.name:
@@ -558,12 +560,15 @@ _TOP_KEYS = ("customlit_scene", "mesh", "ground", "camera", "lights", "ambient",
 _OBJECT_KEYS = ("type", "name", "translate", "rotate", "scale")
 
 
-def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> SceneObject:
+def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None, base: Path = Path(".")) -> SceneObject:
     r = _Reader(node, what, at)
+    types = (*meshes.MESHES, "file")
     if ground:
-        type_name = r.choice("type", "plane", tuple(meshes.MESHES)) if r.has("type") else "plane"
+        type_name = r.choice("type", "plane", types) if r.has("type") else "plane"
     else:
-        type_name = read_choice(r.require("type", "sphere"), f"{what}.type", tuple(meshes.MESHES))
+        type_name = read_choice(r.require("type", "sphere"), f"{what}.type", types)
+    if type_name == "file":
+        return _file_object(node, r, what, ground, base)
     params_spec = meshes.mesh_params(type_name)
     reserved = _OBJECT_KEYS + (("albedo",) if ground else ())
     r.check_keys(reserved + tuple(params_spec), {"albedo": "is only for the ground"} if not ground else None)
@@ -608,13 +613,27 @@ def _object(node: YNode, what: str, *, ground: bool, at: SourcePos | None) -> Sc
     return SceneObject(type_name, params, matrix, name, albedo, node.pos)
 
 
-def _objects(node: YNode, at: SourcePos) -> list[SceneObject]:
+def _file_object(node: YNode, r: _Reader, what: str, ground: bool, base: Path) -> SceneObject:
+    """``{type: file, path: model.glb}``: a glTF or OBJ mesh (render/mesh_files.py), placed by
+    the same ``translate``/``rotate``/``scale``."""
+    r.check_keys(_OBJECT_KEYS + ("path",) + (("albedo",) if ground else ()))
+    path = _resolve_file(r.require("path", "model.glb"), f"{what}.path", base, MESH_FILE_TYPES,
+                         _verify_readable(load_mesh_file))
+    # The placement keys read as for any object (a plane stands in for the type: it has no
+    # parameter the check could confuse with the file's).
+    kept = {k: v for k, v in node.value.items() if k not in ("type", "path")}
+    stripped = YNode({**kept, "type": YNode("plane", node.pos)}, node.pos, node.key_pos)
+    placed = _object(stripped, what, ground=ground, at=node.pos)
+    return replace(placed, type="file", params={"path": str(path)})
+
+
+def _objects(node: YNode, at: SourcePos, base: Path = Path(".")) -> list[SceneObject]:
     if node.is_list():
         if not node.value:
             raise CustomLitError("mesh is an empty list", node.pos, "give at least one {type: ...} object")
-        return [_object(item, f"mesh[{i}]", ground=False, at=item.pos) for i, item in enumerate(node.value)]
+        return [_object(item, f"mesh[{i}]", ground=False, at=item.pos, base=base) for i, item in enumerate(node.value)]
     if node.is_map():
-        return [_object(node, "mesh", ground=False, at=at)]
+        return [_object(node, "mesh", ground=False, at=at, base=base)]
     raise CustomLitError(f"mesh must be a mapping {{type: ...}} or a list of them, got {describe(node)}",
                          node.pos, f"mesh types: {', '.join(meshes.MESHES)}")
 
@@ -826,7 +845,7 @@ def _ambient(node: YNode, at: SourcePos) -> Ambient:
     return Ambient("coefficients", coefficients=coeffs, intensity=intensity)  # type: ignore[arg-type]
 
 
-def _resolve_file(node: YNode, what: str, base: Path, exts: tuple[str, ...]) -> Path:
+def _resolve_file(node: YNode, what: str, base: Path, exts: tuple[str, ...], verify=verify_image) -> Path:
     text = read_string(node, what)
     p = (base / text).resolve() if not Path(text).is_absolute() else Path(text)
     if p.suffix.lower() not in exts:
@@ -834,8 +853,20 @@ def _resolve_file(node: YNode, what: str, base: Path, exts: tuple[str, ...]) -> 
                              f"use one of: {', '.join(exts)}")
     if not p.is_file():
         raise CustomLitError(f"{what} '{text}' does not exist", node.pos, f"paths are relative to {base}")
-    verify_image(p, node.pos, what)
+    verify(p, node.pos, what)
     return p
+
+
+def _verify_readable(read):
+    """A ``_resolve_file`` check that reads the file with ``read`` and positions its error."""
+    def verify(p: Path, pos: SourcePos, what: str) -> None:
+        try:
+            read(p)
+        except CustomLitError as exc:
+            if exc.pos is not None:  # positioned inside the file itself (an OBJ line): the better place
+                raise
+            raise CustomLitError(f"{what}: {exc.message}", pos, exc.hint) from None
+    return verify
 
 
 def _environment(node: YNode, at: SourcePos, base: Path, main: Light | None) -> Environment:
@@ -845,8 +876,11 @@ def _environment(node: YNode, at: SourcePos, base: Path, main: Light | None) -> 
     both = ("type", "intensity")
     if type_name == "equirect":
         r.check_keys(both + ("path", "rotation"), {k: "applies only to type: procedural" for k in proc})
-        exts = (".png", ".jpg", ".jpeg", ".npy")
-        path = _resolve_file(r.require("path", "sky.png"), "environment.path", base, exts)
+        exts = (".hdr", ".exr", ".png", ".jpg", ".jpeg", ".npy")
+        pnode = r.require("path", "sky.png")
+        hdr = str(pnode.value).lower().endswith(HDR_IMAGE_TYPES)
+        path = _resolve_file(pnode, "environment.path", base, exts,
+                             _verify_readable(read_hdr_image) if hdr else verify_image)
         return Environment("equirect", intensity=r.number("intensity", 1.0, lo=0.0), path=path,
                            rotation=r.number("rotation", 0.0, unit=" degrees"))
     r.check_keys(both + proc, {k: "applies only to type: equirect" for k in ("path", "rotation")})
@@ -1019,11 +1053,11 @@ def scene_from_yaml(root: YNode, path: str) -> Scene:
         raise CustomLitError(f"unsupported scene format version {v}", version.pos,
                              f"this customlit reads version {SCENE_VERSION}")
     base = Path(path).resolve().parent
-    objects = _objects(r.require("mesh", "{type: sphere}"), r.key_pos("mesh"))
+    objects = _objects(r.require("mesh", "{type: sphere}"), r.key_pos("mesh"), base)
     ground = None
     gnode = r.get("ground")
     if gnode is not None and gnode.value is not None and gnode.value is not False:
-        ground = _object(gnode, "ground", ground=True, at=r.key_pos("ground"))
+        ground = _object(gnode, "ground", ground=True, at=r.key_pos("ground"), base=base)
     camera = _camera(r.get("camera"), r.key_pos("camera")) if r.has("camera") else Camera()  # type: ignore[arg-type]
     lights = _lights(r.get("lights"), base) if r.has("lights") else []  # type: ignore[arg-type]
     main = next((lt for lt in lights if lt.type == "directional"), None)
