@@ -130,6 +130,15 @@ def test_mikktspace_of_a_flat_quad_and_its_mirror():
     np.testing.assert_allclose(t, np.tile([-1.0, 0.0, 0.0, -1.0], (4, 1)), atol=1e-12)
 
 
+def test_mikktspace_welds_equal_vertices():
+    """A quad stored as two unshared triangles (a glTF without indices): the corners equal in
+    position, normal and UV are one vertex, as the reference welds them."""
+    pos = QUAD[TRIS.reshape(-1)]
+    t, source, tris = mikktspace(pos, np.tile([0.0, 0.0, 1.0], (6, 1)), pos[:, :2], np.arange(6).reshape(2, 3))
+    assert len(source) == 4 and tris.max() == 3
+    np.testing.assert_array_equal(pos[source][tris], pos[np.arange(6).reshape(2, 3)])
+
+
 def test_mikktspace_splits_a_vertex_on_a_mirrored_seam():
     """Two quads sharing the edge x = 1, the second with its u mirrored about the seam: the seam's
     vertices come back once per side, with opposite signs, as MikkTSpace splits them."""

@@ -8,6 +8,7 @@ The parts of the reference that decide the result are kept:
   ``dP/dv``; its bitangent sign is the sign of the triangle's UV area (orientation);
 * a corner's contribution is weighted by the corner's angle, measured between the edges
   projected onto that tangent plane;
+* vertices equal in position, normal and UV are welded into one, as the reference does first;
 * corners are grouped by the vertex they share *and* by orientation, so a vertex on a mirrored
   UV seam is split into one vertex per side, each with its own sign; the group's tangent is the
   normalised weighted sum;
@@ -61,21 +62,20 @@ def mikktspace(positions: np.ndarray, normals: np.ndarray, uv: np.ndarray,
     b = _unit(b - nc * np.sum(b * nc, axis=1, keepdims=True))
     angle = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
     weight = np.where(usable[tri_of], angle, 0.0)
-    # One output vertex per (vertex, orientation) group, in first-use order (deterministic).
+    # Vertices equal in position, normal and UV are one (the reference welds them first); one
+    # output vertex per (welded vertex, orientation) group, in first-use order (deterministic).
+    weld = np.unique(np.concatenate([p, n, t], axis=1), axis=0, return_inverse=True)[1].reshape(-1)
     flag = preserving[tri_of].astype(np.int64)
-    key = corners * 2 + flag
+    key = weld[corners] * 2 + flag
     _uniq, first, group = np.unique(key, return_index=True, return_inverse=True)
     order = np.argsort(first, kind="stable")
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
     group = rank[group.reshape(-1)]
-    count = len(order)
-    acc = np.zeros((count, 3))
+    acc = np.zeros((len(order), 3))
     np.add.at(acc, group, proj * weight[:, None])
-    source = np.empty(count, np.int64)
-    source[group] = corners
-    sign = np.empty(count)
-    sign[group] = np.where(flag == 1, 1.0, -1.0)
+    source = corners[first[order]]
+    sign = np.where(flag[first[order]] == 1, 1.0, -1.0)
     tangent = _unit(acc)
     missing = np.linalg.norm(tangent, axis=1) < 0.5
     if missing.any():
