@@ -11,12 +11,15 @@ programs' render, which plain ``check --execute`` shows to agree with the shippe
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from customlit.errors import CustomLitError
 from customlit.render.hlsl_exec import FLOOR, checked_forward_variants, render_forward_variant, require_scene
+from customlit.render.preview import Renderer
+from customlit.render.scene import load_scene
 
 
 @dataclass(frozen=True)
@@ -50,9 +53,6 @@ def compare_half(single: np.ndarray, half: np.ndarray) -> tuple[float, float, in
 
 def execute_half_variants(cg, scene_path: str, mode: str, size: tuple[int, int] = (64, 64)) -> list[HalfExecution]:
     """Render every checked ForwardLit variant of ``cg`` under the scene in float and in half."""
-    from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
-
     scene = load_scene(scene_path)
     variants, own = checked_forward_variants(cg, scene, mode)
     single, half = Renderer(scene, size, "glsl"), Renderer(scene, size, "glsl")
@@ -72,8 +72,6 @@ def execute_half_variants(cg, scene_path: str, mode: str, size: tuple[int, int] 
 def half_report(compiled, scene: str, mode: str, size: tuple[int, int]) -> int:
     """One line per forward variant with half's error against float; how many variants half
     makes non-finite (or could not run)."""
-    import time
-
     require_scene(scene)
     failed = 0
     for cg in compiled:
