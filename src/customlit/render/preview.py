@@ -32,7 +32,9 @@ from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import environment as envmod
 from customlit.render import gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
+from customlit.render.half_upload import stored_value
 from customlit.render.material import MaterialSettings, material_settings
+from customlit.render.mesh_override import with_mesh
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
@@ -410,7 +412,7 @@ class Renderer:
                 continue
             if p.name not in prog:
                 continue
-            v = values.get(p.name, p.default)
+            v = stored_value(p, values.get(p.name, p.default), self.precision)
             prog[p.name].value = tuple(float(x) for x in v) if isinstance(v, (list, tuple)) else \
                 int(v) if p.type == "int" else float(v)
         unit = bind_inline_samplers(self.ctx, prog, cg, lambda name: self.texture_for(cg, name), unit)
@@ -1491,7 +1493,7 @@ def preview_command(args) -> int:
     t0 = time.perf_counter()
     parse_variant_args(args.variant)
     check_output_image(args.out)
-    scene = load_scene(args.scene)
+    scene = with_mesh(load_scene(args.scene), getattr(args, "mesh", None))
     if args.sheet is not None:
         graphs = args.sheet or ([args.graph] if args.graph else sorted(glob.glob("graphs/*.yaml")))
         if not graphs:
@@ -1558,7 +1560,9 @@ def watch_command(args) -> int:
                 t0 = time.perf_counter()
                 try:
                     if renderer is None or now[1] != scene_stamp:
-                        renderer = Renderer(load_scene(args.scene), tuple(args.size))
+                        renderer = Renderer(with_mesh(load_scene(args.scene), getattr(args, "mesh", None)),
+                                            tuple(args.size))
+                        renderer.precision = getattr(args, "precision", "float")
                         _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")
