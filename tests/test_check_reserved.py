@@ -74,7 +74,7 @@ def test_check_reports_yaml_positions_and_counts_what_it_prints(run_cli, write, 
     code, out, _ = run_cli("check", g, "--variants", "default")
     assert code == 1
     lines = out.strip().splitlines()
-    failures, summary = lines[:-1], lines[-1]
+    failures, summary = [ln for ln in lines[:-1] if " distinct programs for " not in ln], lines[-1]
     m = re.fullmatch(r"(\d+) variants compiled, (\d+) failed", summary)
     # ForwardLit and Meta (which reads BaseColor) in GLSL and in HLSL: one line each, and each
     # HLSL line covers both stages that failed.

@@ -24,6 +24,7 @@ from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_yo
 from customlit.limits import MAX_REPORTED_ERRORS
 
 if TYPE_CHECKING:
+    from customlit.check_distinct import ProgramCounts
     from customlit.graph.schema import Graph
     from customlit.manifest import GraphRecord
     from customlit.render.scene import Scene
@@ -135,6 +136,8 @@ class CheckResult:
     warnings: tuple[CustomLitWarning, ...]
     notes: tuple[Note, ...] = ()
     scene: str | None = None  # the scene's file name (``variants="scene"`` compiles its kept set)
+    #: Distinct programs among the variants: how many, compiled now or found in the result cache.
+    programs: ProgramCounts | None = None
 
     @property
     def ok(self) -> bool:
@@ -564,12 +567,15 @@ Progress = Callable[[str, int, int], None]
 def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", language: str = "both",
           profile: str | None = None, werror: bool = False, jobs: int | None = None,
           progress: Progress | None = None, scene: PathLike | None = None,
-          max_variants: int | None = None) -> CheckResult:
+          max_variants: int | None = None, scheduler: str | None = None) -> CheckResult:
     """Compile the ``variants`` selection of every graph's passes with glslang (GLSL and HLSL)
     and the GL driver; one :class:`VariantResult` per pass, keyword set and language.
     ``variants="scene"`` compiles exactly the variants ``scene`` keeps; a scene that contradicts
-    a graph, and a pass over ``max_variants`` (after the scene), are refused before compiling."""
+    a graph, and a pass over ``max_variants`` (after the scene), are refused before compiling.
+    Each distinct preprocessed program is compiled once and remembered (check_distinct.py), on
+    ``jobs`` local threads or on the Dask cluster whose scheduler is at ``scheduler``."""
     from customlit.check import check_units
+    from customlit.check_distinct import ProgramCounts, accepted_units
     from customlit.targets.variant_report import check_scene_set
 
     mode = _choice(variants, VARIANT_MODES, "variant selection")
@@ -595,14 +601,22 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
                 errors.add(exc)
     errors.raise_if_any(warnings)
     results: list[VariantResult] = []
+    counts = ProgramCounts()
     for cg in compiled:
         path = cg.graph.path
         report = None if progress is None else (lambda i, n, path=path: progress(path, i, n))
-        units, failures = check_units(cg, mode, languages, jobs=jobs, progress=report, scene_keywords=keywords)
+
+        def distinct(units, cg=cg):
+            done, found = accepted_units(cg, units, jobs, scheduler)
+            counts.add(found)
+            return done
+
+        units, failures = check_units(cg, mode, languages, jobs=jobs, progress=report, scene_keywords=keywords,
+                                      accepted=distinct)
         failed = {f.unit: f for f in failures}
         for unit in units:
             f = failed.get(unit)
             results.append(VariantResult(path, unit.pass_name, unit.language, tuple(sorted(unit.keywords)), f is None,
                                          f and f.stage, f and f.message, f and f.pos))
     return CheckResult(profile, mode, languages, tuple(cg.graph.path for cg in compiled), tuple(results),
-                       tuple(warnings), tuple(notes), None if scene is None else os.path.basename(scene))
+                       tuple(warnings), tuple(notes), None if scene is None else os.path.basename(scene), counts)

@@ -16,6 +16,7 @@ import os
 import re
 import subprocess
 import tempfile
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from importlib import resources
@@ -184,12 +185,22 @@ def check_graph(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
     return len(units), failures
 
 
+def hlsl_defines(unit: Unit, version: int | str) -> list[str]:
+    """An HLSL variant's ``-D`` values: Unity defines each enabled keyword as 1 (so URP's own
+    '#define KW 1' agrees), and the stub tree is told the profile's URP version."""
+    return [f"{k}=1" for k in sorted(unit.keywords)] + [f"CUSTOMLIT_URP_VERSION={version}"]
+
+
 def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str, ...] = ("glsl", "hlsl"),
                 jobs: int | None = None, progress=None,
-                scene_keywords: frozenset[str] | None = None) -> tuple[list[Unit], list[Failure]]:
+                scene_keywords: frozenset[str] | None = None,
+                accepted: Callable[[list[Unit]], frozenset[Unit]] | None = None) -> tuple[list[Unit], list[Failure]]:
     """Compile every unit of the plan; returns (the units, in plan order; one failure per failed
-    unit), so a caller can report each variant, passed or not (``customlit check --json``)."""
+    unit), so a caller can report each variant, passed or not (``customlit check --json``).
+    ``accepted(units)``: the units already known to compile (check_distinct.py), which are
+    not compiled again one by one."""
     units = [u for u in plan(cg, mode, scene_keywords) if u.language in languages]
+    known = accepted(units) if accepted is not None else frozenset()
     failures: list[Failure] = []
     with tempfile.TemporaryDirectory(prefix="customlit-check-") as work:
         hlsl_files: dict[str, str] = {}
@@ -222,8 +233,7 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         def run(unit: Unit) -> list[Failure]:
             found = []
             if unit.language == "hlsl":
-                # Unity defines each enabled keyword as 1 (so URP's own '#define KW 1' agrees).
-                defines = [f"{k}=1" for k in sorted(unit.keywords)] + [f"CUSTOMLIT_URP_VERSION={version}"]
+                defines = hlsl_defines(unit, version)
                 for stage, entry in (("vert", "vert"), ("frag", "frag")):
                     err = compile_hlsl_stage(hlsl_files[unit.pass_name], stage, entry, defines, [stub_root(), work],
                                              work)
@@ -242,10 +252,10 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         # glslang runs in worker threads; linking stays on this thread, where the EGL context
         # is current (a GL context belongs to the thread that made it current).
         with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
-            for i, result in enumerate(pool.map(run, units)):
+            for i, result in enumerate(pool.map(run, [u for u in units if u not in known])):
                 failures.extend(result)
                 if progress is not None:
-                    progress(i + 1, len(units))
+                    progress(len(known) + i + 1, len(units))
         for unit, (vertex, fragment) in to_link.items():
             err = link_glsl(vertex, fragment)
             if err:

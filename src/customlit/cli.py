@@ -161,7 +161,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     try:
         result = customlit.check(args.graphs, variants=args.variants, language=args.language, profile=args.profile,
                                  werror=args.werror, progress=progress if interactive else None, scene=args.scene,
-                                 max_variants=args.max_variants)
+                                 max_variants=args.max_variants, jobs=args.jobs, scheduler=args.scheduler)
     except CustomLitError as exc:
         if args.junit:
             _write_junit(args.junit, None, exc)
@@ -180,6 +180,10 @@ def cmd_check(args: argparse.Namespace) -> int:
         elif level >= VERBOSE:
             print(f"{r.graph}: ok: {r.language} {r.pass_name} [{' '.join(r.keywords) or 'default'}]")
     if level >= NORMAL:
+        if result.programs is not None and result.programs.variants:
+            p = result.programs
+            print(f"{p.distinct} distinct programs for {p.variants} variants: {p.compiled} compiled, "
+                  f"{p.cached} from the cache")
         print(f"{len(result.results)} variants compiled, {len(result.failures)} failed")
     if args.execute:
         try:
@@ -389,6 +393,17 @@ def _variant_budget(text: str) -> int:
     return value
 
 
+def _jobs(text: str) -> int:
+    """A ``--jobs``: a whole number of local compile threads, 1 to 256."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of jobs") from None
+    if not 1 <= value <= 256:
+        raise argparse.ArgumentTypeError(f"{value} is outside 1..256 jobs")
+    return value
+
+
 def cmd_cache(args: argparse.Namespace) -> int:
     """``customlit cache info|clear``: where the compiler cache is, what it holds, its cap."""
     from customlit.lang import diskcache
@@ -513,6 +528,11 @@ def parser() -> argparse.ArgumentParser:
                         "and compare the HDR images")
     c.add_argument("--size", nargs=2, type=_image_side, default=(64, 64), metavar=("W", "H"),
                    help="--execute's image size (default 64 64)")
+    c.add_argument("--jobs", type=_jobs, metavar="N",
+                   help="compile on N local threads, each driving one glslang process (default: up to 4)")
+    c.add_argument("--scheduler", metavar="ADDRESS",
+                   help="compile the distinct programs on the Dask cluster whose scheduler is at ADDRESS "
+                        "(e.g. tcp://10.0.0.5:8786; pip install 'customlit[dask]')")
     c.set_defaults(func=cmd_check)
 
     v = sub.add_parser("variants", help="count keyword variants per pass")

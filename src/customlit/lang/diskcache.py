@@ -171,8 +171,8 @@ def _after_write(folder: str, size: int) -> None:
 
 
 #: Sub-folders of the cache and the suffix of their entries: jinja's template bytecode
-#: (targets/templates.py) lives in ``jinja/``.
-_SUBFOLDERS = (("", ENTRY_SUFFIX), ("jinja", ".cache"))
+#: (targets/templates.py) lives in ``jinja/``, the check's accepted programs (check_cache.py) in ``check/``.
+_SUBFOLDERS = (("", ENTRY_SUFFIX), ("jinja", ".cache"), ("check", ".ok"))
 
 
 def entries(folder: str) -> list[tuple[float, int, str]]:

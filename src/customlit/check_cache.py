@@ -1,0 +1,128 @@
+"""The check's result cache: which distinct programs a compiler already accepted.
+
+A check compiles each distinct preprocessed program once (check_distinct.py); this folder keeps
+the verdict across runs so a CI job that checks the same materials again compiles only what
+changed. Entries are content-addressed: the name is a hash of everything that decides the
+result (the preprocessed text, language, stage, entry point, the compiler's flags and identity,
+the GL driver for links), so an entry is never stale and a changed source is simply a new name.
+Besides the verdicts, it maps each variant's exact input (its text, defines, the stub tree, the
+compiler) to its preprocessed key, so an unchanged variant is not even preprocessed again.
+Only acceptances are kept: a failing program is compiled again, per variant, every run, so its
+diagnostics are always the compiler's own words for that variant.
+
+The entries live in ``check/`` under the compiler cache (lang/diskcache.py: ``CUSTOMLIT_CACHE_DIR``,
+``XDG_CACHE_HOME``, ``~/.cache/customlit``), so ``customlit cache info|clear`` and its size cap
+cover them; besides, an entry not read for :data:`MAX_AGE_DAYS` days (``CUSTOMLIT_CHECK_CACHE_DAYS``)
+is deleted when a check writes. A cache that cannot be read or written only costs compiles.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+from customlit.lang import diskcache
+
+#: The sub-folder of the compiler cache and the suffix of its entries.
+SUBFOLDER = "check"
+SUFFIX = ".ok"
+#: Entries unread for this many days are pruned (``CUSTOMLIT_CHECK_CACHE_DAYS`` overrides).
+MAX_AGE_DAYS = 30.0
+#: A read entry's mtime (its age for pruning) is moved forward at most this often.
+_TOUCH_AFTER_S = 3600.0
+_ENTRY = b"ok\n"
+
+
+def result_dir() -> str | None:
+    """The folder of check results, or None when the compiler cache is off."""
+    folder = diskcache.cache_dir()
+    return None if folder is None else os.path.join(folder, SUBFOLDER)
+
+
+def max_age_s() -> float:
+    """How long an unread entry is kept: ``CUSTOMLIT_CHECK_CACHE_DAYS`` (a number >= 0) or the default."""
+    text = os.environ.get("CUSTOMLIT_CHECK_CACHE_DAYS", "").strip()
+    days = float(text) if text and diskcache.valid_cap(text) else MAX_AGE_DAYS
+    return days * 86400.0
+
+
+def read(keys: list[str]) -> dict[str, bytes]:
+    """The entries an earlier check stored under ``keys`` (each read marks it used)."""
+    folder = result_dir()
+    if folder is None:
+        return {}
+    found = {}
+    now = time.time()
+    for key in keys:
+        path = os.path.join(folder, key + SUFFIX)
+        try:
+            with open(path, "rb") as f:
+                found[key] = f.read()
+                mtime = os.fstat(f.fileno()).st_mtime
+        except OSError:
+            continue
+        if now - mtime > _TOUCH_AFTER_S:
+            try:
+                os.utime(path, (now, now))
+            except OSError:  # a read-only cache is still a cache
+                pass
+    return found
+
+
+def accepted(keys: list[str]) -> set[str]:
+    """Which of ``keys`` an earlier check recorded as accepted."""
+    return {k for k, v in read(keys).items() if v == _ENTRY}
+
+
+def record(keys: list[str]) -> None:
+    """Remember ``keys`` as accepted."""
+    write(dict.fromkeys(keys, _ENTRY))
+
+
+def write(entries: dict[str, bytes]) -> None:
+    """Store ``entries`` (key -> content), then prune old entries (only when writing)."""
+    folder = result_dir()
+    if folder is None or not entries:
+        return
+    from customlit.files import stage_file
+
+    try:
+        os.makedirs(folder, exist_ok=True)
+        for key, value in entries.items():
+            # Staged and renamed, one entry at a time (a reader sees an entry whole or not at all).
+            target = os.path.join(folder, key + SUFFIX)
+            fd, tmp = stage_file(target)
+            try:
+                with os.fdopen(fd, "wb") as f:
+                    f.write(value)
+                os.replace(tmp, target)
+            finally:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+    except OSError:  # a read-only home or a full disk costs the next run its compiles, nothing else
+        return
+    prune_old(folder, max_age_s())
+    base = diskcache.cache_dir()
+    if base is not None:
+        diskcache.prune(base, diskcache.cap_bytes())
+
+
+def prune_old(folder: str, age_s: float) -> int:
+    """Delete entries not read for ``age_s`` seconds; returns how many."""
+    cutoff = time.time() - age_s
+    removed = 0
+    try:
+        it = os.scandir(folder)
+    except OSError:
+        return 0
+    with it:
+        for e in it:
+            if not e.name.endswith(SUFFIX):
+                continue
+            try:
+                if e.stat(follow_symlinks=False).st_mtime < cutoff:
+                    os.unlink(e.path)
+                    removed += 1
+            except OSError:  # pruned by another process meanwhile
+                continue
+    return removed

@@ -1,0 +1,446 @@
+"""Check throughput: compile each distinct preprocessed program once, and remember it.
+
+Most keyword variants of a pass differ only in lines that preprocess away, and a check used to
+start one compiler per variant and stage. Here every variant's stages are first run through
+glslang's preprocessor (``-E``: one process per pass and stage for HLSL, one per few hundred
+files for GLSL, so the defines and include tree are resolved by the compiler itself). The
+preprocessed text, with its line bookkeeping (blank lines, ``#line``) dropped, plus the
+language, stage, entry point, flags and the compiler's identity make a stage's key; a GLSL
+program's link key adds the GL driver's name and version. Each distinct key is compiled once,
+for one variant that has it, in batches (check_batches.py: local threads or a Dask cluster);
+GLSL stages go many to one glslang process, HLSL ones keep today's command line. Keys that
+passed are recorded in the result cache (check_cache.py).
+
+A variant every one of whose keys was accepted is done. Every other variant (a key failed, or
+preprocessing failed) is compiled as before, on its own (check.py), so a failing variant reports
+its own keyword line, stage and message: the dedupe only ever skips variants that pass.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import os
+import re
+import subprocess
+import tempfile
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+from customlit import check_cache
+from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
+from customlit.check_batches import run_batches
+from customlit.check_cache import accepted, record
+from customlit.targets.compile import CompiledGraph
+from customlit.targets.glsl import glsl_programs
+from customlit.targets.urp import urp_output
+from customlit.targets.urp_profiles import get_profile
+from customlit.tools import locate, tool_env
+
+#: Changes whenever what a key covers changes (a new key scheme leaves old entries unread).
+KEY_FORMAT = "customlit-check-key/1"
+#: The first line of each preprocessed file names its unit in the concatenated ``-E`` output.
+_MARK = "#pragma customlit_unit_"
+_MARK_LINE = re.compile(r"^#pragma customlit_unit_(\d+)\s*$")
+#: Files per glslang process when preprocessing or compiling GLSL (the command line stays short).
+GLSL_FILES_PER_PROCESS = 24
+#: HLSL stage compiles per batch: each is its own process (``-V`` links every file it is given).
+HLSL_COMPILES_PER_BATCH = 3
+_STAGE_ENTRY = {"vert": "vert", "frag": "frag"}
+
+
+@dataclass
+class ProgramCounts:
+    """What ``check`` prints: variants, the distinct programs among them, and where each came from."""
+
+    variants: int = 0
+    distinct: int = 0
+    compiled: int = 0
+    cached: int = 0
+
+    def add(self, other: ProgramCounts) -> None:
+        self.variants += other.variants
+        self.distinct += other.distinct
+        self.compiled += other.compiled
+        self.cached += other.cached
+
+
+@dataclass(frozen=True)
+class StageJob:
+    """One stage of one representative variant: GLSL text, or an HLSL pass file and its defines."""
+
+    language: str
+    stage: str
+    text: str = ""
+    pass_name: str = ""
+    defines: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Batch:
+    """What one task compiles: its stage jobs, and for HLSL the files they include."""
+
+    jobs: tuple[StageJob, ...]
+    files: tuple[tuple[str, str], ...] = ()
+
+
+@dataclass
+class _Variant:
+    unit: Unit
+    stage_keys: list[str | None] = field(default_factory=list)
+    texts: tuple[str, str] | None = None  # GLSL (vertex, fragment), for the link
+
+    def program_key(self) -> str | None:
+        if None in self.stage_keys:
+            return None
+        return _digest("program", self.unit.language, *self.stage_keys)
+
+
+def _digest(*parts: str) -> str:
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(p.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:40]
+
+
+def glslang_identity() -> str:
+    """Which glslang compiles: the executable and its libraries, by path, size and mtime (a
+    rebuilt or upgraded compiler is a new identity, so its verdicts are not reused)."""
+    exe, lib = locate("glslangValidator")
+    paths = [exe]
+    if lib is not None and os.path.isdir(lib):
+        libs = ("libglslang", "libSPIRV", "libHLSL")
+        paths += sorted(os.path.join(lib, n) for n in os.listdir(lib) if n.startswith(libs))
+    parts = []
+    for p in paths:
+        try:
+            st = os.stat(p)
+        except OSError:
+            continue
+        parts.append(f"{os.path.realpath(p)}:{st.st_size}:{st.st_mtime_ns}")
+    return _digest("glslang", *parts)
+
+
+def gl_identity() -> str:
+    """Which GL driver links the GLSL programs (vendor, renderer, version)."""
+    from customlit.render.context import gl_context
+
+    info = gl_context().info
+    return _digest("gl", *(str(info.get(k, "")) for k in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION")))
+
+
+def normalized(preprocessed: str) -> str:
+    """The preprocessed text without what only moves line numbers (blank lines, ``#line``):
+    two variants equal here compile to the same verdict, though their messages may cite
+    different lines (which is why failures are recompiled per variant)."""
+    keep = []
+    for line in preprocessed.splitlines():
+        s = line.rstrip()
+        if not s.strip() or s.lstrip().startswith("#line"):
+            continue
+        keep.append(s)
+    return "\n".join(keep) + "\n"
+
+
+def _split_marked(output: str) -> dict[int, str]:
+    """The concatenated ``-E`` output of marked files, by file number."""
+    parts: dict[int, list[str]] = {}
+    current: list[str] | None = None
+    for line in output.splitlines():
+        m = _MARK_LINE.match(line.strip())
+        if m:
+            current = parts.setdefault(int(m.group(1)), [])
+            continue
+        if current is not None:
+            current.append(line)
+    return {i: "\n".join(lines) for i, lines in parts.items()}
+
+
+def _glslang(args: list[str]) -> subprocess.CompletedProcess:
+    return subprocess.run([locate("glslangValidator")[0], *args], capture_output=True, text=True,
+                          env=tool_env("glslangValidator"))
+
+
+def _preprocess_glsl(texts: list[tuple[str, str]], work: str) -> list[str | None]:
+    """Each (stage, text) preprocessed by glslang, normalized; None where it could not be."""
+    out: list[str | None] = [None] * len(texts)
+    for start in range(0, len(texts), GLSL_FILES_PER_PROCESS * 8):
+        paths = []
+        for i in range(start, min(start + GLSL_FILES_PER_PROCESS * 8, len(texts))):
+            stage, text = texts[i]
+            head, _, rest = text.partition("\n")  # '#version' stays the first line
+            path = os.path.join(work, f"pp{i}.{stage}")
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(f"{head}\n{_MARK}{i}\n{rest}")
+            paths.append(path)
+        found = _split_marked(_glslang(["-E", *paths]).stdout)
+        for i, text in found.items():
+            out[i] = normalized(text)
+    return out
+
+
+def _preprocess_hlsl(pass_name: str, stage: str, defines: list[tuple[str, ...]], work: str) -> list[str | None]:
+    """Each define set's ``pass_name`` source preprocessed as ``stage`` by glslang, in one process."""
+    from customlit.check import stub_root
+
+    paths = []
+    for i, ds in enumerate(defines):
+        lines = [f"{_MARK}{i}", *(f"#define {d.partition('=')[0]} {d.partition('=')[2]}" for d in ds),
+                 f'#include "{pass_name}.hlsl"', ""]
+        path = os.path.join(work, f"pp-{pass_name}-{stage}-{i}.hlsl")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("\n".join(lines))
+        paths.append(path)
+    r = _glslang(["-D", "-E", "-S", stage, "-e", _STAGE_ENTRY[stage], f"-I{stub_root()}", f"-I{work}", *paths])
+    found = _split_marked(r.stdout)
+    return [normalized(found[i]) if i in found else None for i in range(len(defines))]
+
+
+def compile_batch(batch: Batch) -> tuple[str, tuple[bool, ...]]:
+    """Compile every job of ``batch`` in a folder of its own; (this compiler's identity, whether
+    each job compiled). A pure function of the batch, so a Dask worker may run it, and run it
+    again after a lost worker, with the same answer."""
+    with tempfile.TemporaryDirectory(prefix="customlit-batch-") as work:
+        for name, text in batch.files:
+            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
+                f.write(text)
+        oks: list[bool] = [False] * len(batch.jobs)
+        glsl = [i for i, j in enumerate(batch.jobs) if j.language == "glsl"]
+        for start in range(0, len(glsl), GLSL_FILES_PER_PROCESS):
+            chunk = glsl[start:start + GLSL_FILES_PER_PROCESS]
+            for i, ok in zip(chunk, _compile_glsl_files([batch.jobs[i] for i in chunk], work), strict=True):
+                oks[i] = ok
+        from customlit.check import stub_root
+
+        for i, job in enumerate(batch.jobs):
+            if job.language == "hlsl":
+                err = compile_hlsl_stage(os.path.join(work, f"{job.pass_name}.hlsl"), job.stage,
+                                         _STAGE_ENTRY[job.stage], list(job.defines), [stub_root(), work], work)
+                oks[i] = err is None
+    return glslang_identity(), tuple(oks)
+
+
+def _compile_glsl_files(jobs: list[StageJob], work: str) -> list[bool]:
+    """GLSL stages compiled by one glslang process (which compiles each file on its own and
+    prints each file's name before its log)."""
+    paths = []
+    for i, job in enumerate(jobs):
+        path = os.path.join(work, f"c{i}.{job.stage}")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(job.text)
+        paths.append(path)
+    r = _glslang(paths)
+    if len(paths) == 1:
+        return [r.returncode == 0]
+    failed: set[int] = set()
+    current = None
+    index = {p: i for i, p in enumerate(paths)}
+    for line in (r.stdout + r.stderr).splitlines():
+        if line.strip() in index:
+            current = index[line.strip()]
+        elif current is not None and line.startswith("ERROR"):
+            failed.add(current)
+    if r.returncode != 0 and not failed:  # a failure it did not attribute: trust no file of the process
+        return [False] * len(paths)
+    return [i not in failed for i in range(len(paths))]
+
+
+def _hlsl_files(cg: CompiledGraph) -> tuple[tuple[str, str], ...]:
+    out = urp_output(cg)
+    files = [(out.include_name, out.include)]
+    files += [(f"{name}.hlsl", src) for name, src in hlsl_pass_sources(out.shader).items()]
+    return tuple(files)
+
+
+@functools.lru_cache(maxsize=1)
+def stub_tree_digest() -> str:
+    """The URP stub headers' contents (HLSL variants include them)."""
+    from customlit.check import stub_root
+
+    h = hashlib.sha256()
+    for folder, dirs, names in sorted(os.walk(stub_root())):
+        dirs.sort()
+        for name in sorted(names):
+            path = os.path.join(folder, name)
+            h.update(os.path.relpath(path, stub_root()).encode() + b"\0")
+            with open(path, "rb") as f:
+                h.update(f.read() + b"\0")
+    return h.hexdigest()[:40]
+
+
+_Slot = tuple[_Variant, int, StageJob, str]  # a variant, its stage's index, the job, the input's key
+
+
+def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: str | None = None,
+                   progress: Callable[[int, int], None] | None = None) -> tuple[frozenset[Unit], ProgramCounts]:
+    """The units whose every stage (and GLSL link) a compiler accepted, now or in an earlier
+    run; the others are for check.py to compile one by one. Also the program counts."""
+    counts = ProgramCounts(variants=len(units))
+    if not units:
+        return frozenset(), counts
+    identity = glslang_identity()
+    variants = [_Variant(u) for u in units]
+    files = _hlsl_files(cg) if any(u.language == "hlsl" for u in units) else ()
+    slots = _slots(cg, variants, files, identity)
+    rep = _stage_keys(slots, files, identity, jobs)
+    link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
+    link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
+                 for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
+    every_key = sorted(set(rep) | set(link_keys.values()))
+    known = accepted(every_key)
+    todo = sorted(k for k in rep if k not in known)
+    ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
+    ok = known | ok_now
+    linked = _link_distinct(variants, link_keys, ok)
+    ok |= linked
+    record(sorted(ok_now | linked))
+    done = set()
+    programs: dict[str, bool] = {}
+    for v in variants:
+        keys = list(v.stage_keys) + ([link_keys.get(id(v))] if v.unit.language == "glsl" else [])
+        if None in keys:
+            counts.distinct += 1
+            counts.compiled += 1
+            continue
+        pk = v.program_key()
+        if pk not in programs:
+            programs[pk] = all(k in known for k in keys)
+        if all(k in ok for k in keys):
+            done.add(v.unit)
+    counts.distinct += len(programs)
+    counts.cached += sum(programs.values())
+    counts.compiled += len(programs) - sum(programs.values())
+    return frozenset(done), counts
+
+
+def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, str], ...],
+           identity: str) -> list[_Slot]:
+    """Every stage of every variant, with the key of its exact input (text or pass files,
+    defines, stub tree, compiler)."""
+    version = get_profile(cg.profile).stub_version
+    files_key = _digest("files", *(f"{n}\0{t}" for n, t in files), stub_tree_digest()) if files else ""
+    out: list[_Slot] = []
+    for v in variants:
+        if v.unit.language == "glsl":
+            prog = glsl_programs(cg, {v.unit.pass_name: set(v.unit.keywords)},
+                                 only=v.unit.pass_name)[v.unit.pass_name]
+            v.texts = (prog.vertex, prog.fragment)
+            for i, (stage, text) in enumerate((("vert", prog.vertex), ("frag", prog.fragment))):
+                job = StageJob("glsl", stage, text=text)
+                out.append((v, i, job, _digest("input", KEY_FORMAT, identity, stage, text)))
+        else:
+            defines = tuple(hlsl_defines(v.unit, version))
+            for i, stage in enumerate(("vert", "frag")):
+                job = StageJob("hlsl", stage, pass_name=v.unit.pass_name, defines=defines)
+                out.append((v, i, job, _digest("input", KEY_FORMAT, identity, stage, v.unit.pass_name, files_key,
+                                               *defines)))
+        v.stage_keys = [None, None]
+    return out
+
+
+def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity: str,
+                jobs: int | None) -> dict[str, StageJob]:
+    """Set each variant's stage keys: from the cache for an input seen before, else by
+    preprocessing. Returns one job per distinct stage key (the first variant that has it)."""
+    known = check_cache.read(sorted({s[3] for s in slots}))
+    rep: dict[str, StageJob] = {}
+    missing = []
+    for slot in slots:
+        v, i, job, input_key = slot
+        key = known.get(input_key, b"").decode("ascii", "replace").strip()
+        if len(key) == 40:
+            v.stage_keys[i] = key
+            rep.setdefault(key, job)
+        else:
+            missing.append(slot)
+    if not missing:
+        return rep
+    learned: dict[str, bytes] = {}
+    with tempfile.TemporaryDirectory(prefix="customlit-pp-") as work:
+        for name, text in files:
+            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
+                f.write(text)
+        tasks = _preprocess_tasks(missing, work)
+        with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
+            results = list(pool.map(lambda t: t[0](), tasks))
+    for (_run, group), texts in zip(tasks, results, strict=True):
+        for (v, i, job, input_key), text in zip(group, texts, strict=True):
+            if text is None:
+                continue
+            key = _digest(KEY_FORMAT, identity, job.language, job.stage, _STAGE_ENTRY[job.stage], text)
+            v.stage_keys[i] = key
+            rep.setdefault(key, job)
+            learned[input_key] = key.encode("ascii")
+    check_cache.write(learned)
+    return rep
+
+
+def _preprocess_tasks(slots: list[_Slot], work: str):
+    """(a call returning preprocessed texts, the slots they belong to): GLSL in chunks of
+    files, HLSL one call per pass and stage."""
+    tasks = []
+    glsl_slots = [s for s in slots if s[2].language == "glsl"]
+    step = GLSL_FILES_PER_PROCESS * 8
+    for start in range(0, len(glsl_slots), step):
+        group = glsl_slots[start:start + step]
+        texts = [(job.stage, job.text) for _v, _i, job, _k in group]
+        sub = os.path.join(work, f"glsl{start}")
+        os.makedirs(sub)
+        tasks.append(((lambda texts=texts, sub=sub: _preprocess_glsl(texts, sub)), group))
+    by_pass: dict[tuple[str, str], list[_Slot]] = {}
+    for slot in slots:
+        if slot[2].language == "hlsl":
+            by_pass.setdefault((slot[2].pass_name, slot[2].stage), []).append(slot)
+    for (pass_name, stage), group in by_pass.items():
+        ds = [job.defines for _v, _i, job, _k in group]
+        tasks.append(((lambda p=pass_name, s=stage, ds=ds: _preprocess_hlsl(p, s, ds, work)), group))
+    return tasks
+
+
+def batches_of(todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str, str], ...]) -> list[Batch]:
+    """The distinct stages to compile, in batches: GLSL by glslang process, HLSL a few a task
+    (each task is then tens to hundreds of milliseconds of work, against about 1 ms of a
+    scheduler's overhead)."""
+    glsl = [rep[k] for k in todo if rep[k].language == "glsl"]
+    hlsl = [rep[k] for k in todo if rep[k].language == "hlsl"]
+    out = [Batch(tuple(glsl[i:i + GLSL_FILES_PER_PROCESS])) for i in range(0, len(glsl), GLSL_FILES_PER_PROCESS)]
+    out += [Batch(tuple(hlsl[i:i + HLSL_COMPILES_PER_BATCH]), files)
+            for i in range(0, len(hlsl), HLSL_COMPILES_PER_BATCH)]
+    return out
+
+
+def _compile_distinct(todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str, str], ...],
+                      identity: str, jobs: int | None, scheduler: str | None,
+                      progress: Callable[[int, int], None] | None) -> set[str]:
+    """The keys of ``todo`` that compiled (a worker with another glslang counts as not run:
+    its verdicts would be cached under this compiler's name)."""
+    glsl = [k for k in todo if rep[k].language == "glsl"]
+    hlsl = [k for k in todo if rep[k].language == "hlsl"]
+    keys = [glsl[i:i + GLSL_FILES_PER_PROCESS] for i in range(0, len(glsl), GLSL_FILES_PER_PROCESS)]
+    keys += [hlsl[i:i + HLSL_COMPILES_PER_BATCH] for i in range(0, len(hlsl), HLSL_COMPILES_PER_BATCH)]
+    batches = batches_of(todo, rep, files)
+    ok: set[str] = set()
+    for batch_keys, result in zip(keys, run_batches(compile_batch, batches, jobs, scheduler, progress), strict=True):
+        if result is None or result[0] != identity:
+            continue
+        ok.update(k for k, passed in zip(batch_keys, result[1], strict=True) if passed)
+    return ok
+
+
+def _link_distinct(variants: list[_Variant], link_keys: dict[int, str], ok: set[str]) -> set[str]:
+    """Link each distinct GLSL program whose stages compiled and whose link is not known good,
+    on this thread (the GL context's)."""
+    linked: set[str] = set()
+    tried: set[str] = set()
+    for v in variants:
+        key = link_keys.get(id(v))
+        if key is None or key in ok or key in tried or not all(k in ok for k in v.stage_keys):
+            continue
+        tried.add(key)
+        assert v.texts is not None
+        if link_glsl(*v.texts) is None:
+            linked.add(key)
+    return linked
+
