@@ -72,20 +72,17 @@ def connect(address: str):
 
 def _on_dask(fn: Callable[[B], R], batches: Sequence[B], address: str,
              progress: Callable[[int, int], None] | None) -> list[R | None]:
-    from distributed import as_completed  # lazy: see connect()
-
     client = connect(address)
     try:
         futures = client.map(fn, list(batches), pure=False, retries=RETRIES)
-        for done, _future in enumerate(as_completed(futures), 1):
-            if progress is not None:
-                progress(done, len(futures))
         out: list[R | None] = []
-        for future in futures:  # batch order, not completion order
+        for done, future in enumerate(futures, 1):  # batch order, not completion order
             try:
                 out.append(future.result())
             except Exception:  # noqa: BLE001 - compiled locally instead (see the module docstring)
                 out.append(None)
+            if progress is not None:
+                progress(done, len(futures))
         return out
     finally:
         client.close()
