@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from customlit.files import stage_file
+from customlit.render.blas import one_blas_thread
 
 TONEMAPS = ("aces", "neutral", "none")
 
@@ -221,7 +222,9 @@ def to_png(hdr: np.ndarray, path: str | Path, tonemap: str = "aces", exposure: f
     image in the format ``path``'s extension names (PNG, JPEG, ...: :func:`image_format`)."""
     from PIL import Image
 
-    return _save_atomic(Image.fromarray(apply_tonemap(hdr, tonemap, exposure)), path)
+    with one_blas_thread():  # the colour matrices: same bytes, without OpenBLAS's thread contention
+        rgb8 = apply_tonemap(hdr, tonemap, exposure)
+    return _save_atomic(Image.fromarray(rgb8), path)
 
 
 def _as_rgb8(img: object, tonemap: str, exposure: float) -> np.ndarray:
