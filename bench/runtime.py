@@ -4,6 +4,7 @@
 
 * preview, cold: `customlit preview` of graphs/lit.yaml under scenes/sphere.yaml at 512x512 in a
   fresh process (Python start-up, environment prefiltering, shader compiles included);
+* watch, first frame: a new `customlit watch` in a fresh process, up to its first PNG;
 * preview, warm: the edit-to-PNG loop with the scene's GPU resources kept (compile the graph,
   link, shadow pass, forward pass, read back, tone map, write the PNG), as `watch` would run it;
 * probe: samples per second for 10^6 samples of lit (upload, draw, read back), warm.
@@ -38,6 +39,14 @@ def main() -> None:
         subprocess.run([sys.executable, "-m", "customlit", "preview", graph, "--scene", scene_path, "--out",
                         os.path.join(tmp, "c.png"), "--size", "512", "512"], check=True, capture_output=True)
         cold.append(time.perf_counter() - t)
+
+    first = []  # a new `watch`: start-up to its first PNG, then it stops (--renders 1)
+    for _ in range(max(2, args.repeat // 2)):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "customlit", "watch", graph, "--scene", scene_path, "--out",
+                        os.path.join(tmp, "f.png"), "--size", "512", "512", "--renders", "1"], check=True,
+                       capture_output=True)
+        first.append(time.perf_counter() - t)
 
     from customlit.graph.loader import load_graph
     from customlit.render.context import renderer_name
@@ -83,6 +92,7 @@ def main() -> None:
     print(f"| measurement | median of {args.repeat} |")
     print("|---|---|")
     print(f"| `customlit preview` 512x512 sphere, cold (fresh process) | {med(cold):.2f} s |")
+    print(f"| `customlit watch` 512x512 sphere, first frame (fresh process) | {med(first):.2f} s |")
     print(f"| preview 512x512 sphere, warm (compile + render + PNG) | {med(warm) * 1000:.0f} ms |")
     for k in ("shadows", "forward", "readback"):
         print(f"| &nbsp;&nbsp;of which {k} | {med([p[k] for p in parts]) * 1000:.0f} ms |")

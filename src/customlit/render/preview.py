@@ -28,8 +28,7 @@ from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.ir.subgraph import subgraph_files
 from customlit.lighting.features import feature_properties
-from customlit.render import environment as envmod
-from customlit.render import gl_state
+from customlit.render import env_cache, gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.meshes import Mesh
@@ -210,7 +209,7 @@ class Renderer:
         self._drawn: dict[tuple, tuple[CompiledGraph, str, frozenset[str]]] = {}
         self._culled: dict[tuple[int, str], tuple[Mesh, Mesh]] = {}
         env = scene.environment_model()
-        self.env_faces = envmod.prefiltered_mips(env, CUBE_SIZE, CUBE_LEVELS)
+        self.env_faces = env_cache.prefiltered_mips(env, CUBE_SIZE, CUBE_LEVELS)  # kept across processes
         self.cube = self._cubemap(self.env_faces)
         probes = scene.reflection_probes.probes if scene.reflection_probes is not None else ()
         # Each probe captured the environment, tinted: its own cubemap (unity_SpecCube0 / 1).
