@@ -95,3 +95,19 @@ def test_an_unreachable_scheduler_is_a_positioned_error(run_cli, cache):
                              "--scheduler", "tcp://127.0.0.1:9")
     assert code == 2 and err.startswith("<command line>:1:1: error: cannot reach the Dask scheduler"), err
     assert "Traceback" not in err
+
+
+def test_the_result_cache_is_pruned_by_age_and_by_count(tmp_path, cache):
+    from customlit import check_cache
+
+    folder = tmp_path / "entries"
+    folder.mkdir()
+    for i in range(10):
+        path = folder / f"k{i}{check_cache.SUFFIX}"
+        path.write_bytes(b"ok\n")
+        os.utime(path, (1000.0 + i, 1000.0 + i))  # k0 least recently used
+    (folder / "other.txt").write_text("not an entry")
+    assert check_cache.prune_old(str(folder), age_s=1e12, cap=8 * check_cache.ENTRY_DISK_BYTES) == 4
+    assert sorted(os.listdir(folder)) == ["k4.ok", "k5.ok", "k6.ok", "k7.ok", "k8.ok", "k9.ok", "other.txt"]
+    assert check_cache.prune_old(str(folder), age_s=60.0) == 6  # all far older than a minute
+    assert os.listdir(folder) == ["other.txt"]

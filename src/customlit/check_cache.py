@@ -11,9 +11,10 @@ Only acceptances are kept: a failing program is compiled again, per variant, eve
 diagnostics are always the compiler's own words for that variant.
 
 The entries live in ``check/`` under the compiler cache (lang/diskcache.py: ``CUSTOMLIT_CACHE_DIR``,
-``XDG_CACHE_HOME``, ``~/.cache/customlit``), so ``customlit cache info|clear`` and its size cap
-cover them; besides, an entry not read for :data:`MAX_AGE_DAYS` days (``CUSTOMLIT_CHECK_CACHE_DAYS``)
-is deleted when a check writes. A cache that cannot be read or written only costs compiles.
+``XDG_CACHE_HOME``, ``~/.cache/customlit``), so ``customlit cache info|clear`` cover them. When a
+check writes, entries not read for :data:`MAX_AGE_DAYS` days (``CUSTOMLIT_CHECK_CACHE_DAYS``) are
+deleted, and the folder is held to the cache's size cap counting each entry as the disk block it
+occupies (a few bytes each, but thousands of them). A cache that cannot be read or written only costs compiles.
 """
 
 from __future__ import annotations
@@ -107,22 +108,38 @@ def write(entries: dict[str, bytes]) -> None:
         diskcache.prune(base, diskcache.cap_bytes())
 
 
-def prune_old(folder: str, age_s: float) -> int:
-    """Delete entries not read for ``age_s`` seconds; returns how many."""
+#: What an entry costs on disk, whatever its few bytes: one file-system block. The folder is
+#: held to the compiler cache's cap counted this way (``cap / ENTRY_DISK_BYTES`` entries).
+ENTRY_DISK_BYTES = 4096
+
+
+def prune_old(folder: str, age_s: float, cap: int | None = None) -> int:
+    """Delete entries not read for ``age_s`` seconds, then, while more than ``cap`` bytes' worth
+    of entries (at :data:`ENTRY_DISK_BYTES` each) remain, the least recently used down to 3/4
+    of that. Returns how many were deleted."""
     cutoff = time.time() - age_s
-    removed = 0
+    limit = (diskcache.cap_bytes() if cap is None else cap) // ENTRY_DISK_BYTES
+    found: list[tuple[float, str]] = []
     try:
         it = os.scandir(folder)
     except OSError:
         return 0
     with it:
         for e in it:
-            if not e.name.endswith(SUFFIX):
-                continue
-            try:
-                if e.stat(follow_symlinks=False).st_mtime < cutoff:
-                    os.unlink(e.path)
-                    removed += 1
-            except OSError:  # pruned by another process meanwhile
-                continue
+            if e.name.endswith(SUFFIX):
+                try:
+                    found.append((e.stat(follow_symlinks=False).st_mtime, e.path))
+                except OSError:  # pruned by another process meanwhile
+                    continue
+    found.sort()
+    old = [p for m, p in found if m < cutoff]
+    keep = len(found) - len(old)
+    doomed = old + ([p for m, p in found if m >= cutoff][:keep - limit * 3 // 4] if keep > limit else [])
+    removed = 0
+    for path in doomed:
+        try:
+            os.unlink(path)
+            removed += 1
+        except OSError:
+            continue
     return removed
