@@ -30,6 +30,7 @@ from customlit.ir.subgraph import subgraph_files
 from customlit.lighting.features import feature_properties
 from customlit.render import env_cache, gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
+from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
@@ -206,6 +207,8 @@ class Renderer:
         self.ground = ground
         self._vbos: dict[int, tuple[object, object, int]] = {}
         self._programs: dict[tuple, object] = {}
+        self._program_graphs: dict[tuple, CompiledGraph] = {}
+        self._linked = LinkedPrograms()  # by text: a save relinks only the passes it changed
         self._drawn: dict[tuple, tuple[CompiledGraph, str, frozenset[str]]] = {}
         self._culled: dict[tuple[int, str], tuple[Mesh, Mesh]] = {}
         env = scene.environment_model()
@@ -375,18 +378,18 @@ class Renderer:
         """The pass's program for exactly ``keywords`` (a variant from ``variants.pass_variant``)."""
         key = (id(cg), pass_name, keywords, self.precision)
         self._drawn.setdefault(key, (cg, pass_name, keywords))
-        if key not in self._programs and self.language == "hlsl":
+        if key in self._programs and self._program_graphs.get(key) is cg:
+            return self._programs[key]
+        if len(self._program_graphs) > MAX_PROGRAMS:  # a long watch: let old graphs go
+            self._program_graphs.clear()
+        if self.language == "hlsl":
             from customlit.render.hlsl_exec import pass_program
 
             self._programs[key] = pass_program(self.ctx, cg, pass_name, keywords)
-        if key not in self._programs:
-            kws = {pass_name: set(keywords)}
-            progs = glsl_programs(cg, kws, only=pass_name, precision=self.precision)
-            p = progs[pass_name]
-            try:
-                self._programs[key] = self.ctx.program(vertex_shader=p.vertex, fragment_shader=p.fragment)
-            except Exception as exc:  # a driver rejection of generated code is a customlit bug
-                raise RuntimeError(f"the GL driver rejected the {pass_name} program: {exc}") from None
+        else:
+            progs = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name, precision=self.precision)
+            self._programs[key] = self._linked.program(self.ctx, progs[pass_name])
+        self._program_graphs[key] = cg  # an id() is reused once its graph is freed: check it is this one
         return self._programs[key]
 
     # ---- uniforms --------------------------------------------------------------------------
