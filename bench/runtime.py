@@ -5,7 +5,8 @@
 * preview, cold: `customlit preview` of graphs/lit.yaml under scenes/sphere.yaml at 512x512 in a
   fresh process (Python start-up, environment prefiltering, shader compiles included);
 * watch, first frame: a new `customlit watch` in a fresh process, up to its first PNG;
-* preview, warm: the edit-to-PNG loop with the scene's GPU resources kept (compile the graph,
+* preview, warm: the edit-to-PNG loop (each save changes a constant of the surface code) with
+  the scene's GPU resources kept (compile the graph,
   link, shadow pass, forward pass, read back, tone map, write the PNG), as `watch` would run it;
 * probe: samples per second for 10^6 samples of lit (upload, draw, read back), warm.
 """
@@ -58,9 +59,15 @@ def main() -> None:
     scene = load_scene(scene_path)
     r = Renderer(scene, (512, 512))
     warm, parts = [], []
+    with open(graph, encoding="utf-8") as f:
+        text = f.read()
+    edited = os.path.join(tmp, "lit.yaml")
     for i in range(args.repeat + 1):
+        # An edit that changes the surface code (a new constant each save), as a user's would.
+        with open(edited, "w", encoding="utf-8") as f:
+            f.write(text.replace("Smoothness: _Smoothness", f'Smoothness: "_Smoothness * {1 - 0.001 * (i + 1):.3f}"'))
         t = time.perf_counter()
-        cg = compile_graph(load_graph(graph))  # an edit: the graph is recompiled and relinked
+        cg = compile_graph(load_graph(edited))  # the edited graph is recompiled, its changed passes relinked
         frame = r.render(cg, scene_keywords(scene))
         to_png(frame.hdr, os.path.join(tmp, "w.png"), scene.tonemap, scene.exposure)
         if i:  # the first iteration warms the library caches
