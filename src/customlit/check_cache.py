@@ -32,6 +32,7 @@ MAX_AGE_DAYS = 30.0
 #: A read entry's mtime (its age for pruning) is moved forward at most this often.
 _TOUCH_AFTER_S = 3600.0
 _ENTRY = b"ok\n"
+_pruned = False  # this process has pruned the folder (at its first write)
 
 
 def result_dir() -> str | None:
@@ -102,10 +103,13 @@ def write(entries: dict[str, bytes]) -> None:
                     os.unlink(tmp)
     except OSError:  # a read-only home or a full disk costs the next run its compiles, nothing else
         return
-    prune_old(folder, max_age_s())
-    base = diskcache.cache_dir()
-    if base is not None:
-        diskcache.prune(base, diskcache.cap_bytes())
+    global _pruned
+    if not _pruned:  # a scan of the folder: once per process (a check of many graphs writes per graph)
+        _pruned = True
+        prune_old(folder, max_age_s())
+        base = diskcache.cache_dir()
+        if base is not None:
+            diskcache.prune(base, diskcache.cap_bytes())
 
 
 #: What an entry costs on disk, whatever its few bytes: one file-system block. The folder is
