@@ -574,8 +574,7 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
     a graph, and a pass over ``max_variants`` (after the scene), are refused before compiling.
     Each distinct preprocessed program is compiled once and remembered (check_distinct.py), on
     ``jobs`` local threads or on the Dask cluster whose scheduler is at ``scheduler``."""
-    from customlit.check import check_units
-    from customlit.check_distinct import ProgramCounts, accepted_units
+    from customlit.check_batches import connect
     from customlit.targets.variant_report import check_scene_set
 
     mode = _choice(variants, VARIANT_MODES, "variant selection")
@@ -600,6 +599,24 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
             except CustomLitError as exc:
                 errors.add(exc)
     errors.raise_if_any(warnings)
+    # One client for every graph, and a bad address refused before anything is compiled.
+    client = connect(scheduler) if scheduler is not None else None
+    try:
+        results, counts = _check_compiled(compiled, mode, languages, jobs, client, progress, keywords)
+    finally:
+        if client is not None:
+            client.close()
+    return CheckResult(profile, mode, languages, tuple(cg.graph.path for cg in compiled), tuple(results),
+                       tuple(warnings), tuple(notes), None if scene is None else os.path.basename(scene), counts)
+
+
+def _check_compiled(compiled: list[CompiledGraph], mode: str, languages: tuple[str, ...], jobs: int | None,
+                    client: object, progress: Progress | None,
+                    keywords: frozenset[str] | None) -> tuple[list[VariantResult], ProgramCounts]:
+    """Every graph's variants compiled (distinct programs once: check_distinct.py), in plan order."""
+    from customlit.check import check_units
+    from customlit.check_distinct import ProgramCounts, accepted_units
+
     results: list[VariantResult] = []
     counts = ProgramCounts()
     for cg in compiled:
@@ -607,7 +624,7 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
         report = None if progress is None else (lambda i, n, path=path: progress(path, i, n))
 
         def distinct(units, cg=cg):
-            done, found = accepted_units(cg, units, jobs, scheduler)
+            done, found = accepted_units(cg, units, jobs, client)
             counts.add(found)
             return done
 
@@ -618,5 +635,4 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
             f = failed.get(unit)
             results.append(VariantResult(path, unit.pass_name, unit.language, tuple(sorted(unit.keywords)), f is None,
                                          f and f.stage, f and f.message, f and f.pos))
-    return CheckResult(profile, mode, languages, tuple(cg.graph.path for cg in compiled), tuple(results),
-                       tuple(warnings), tuple(notes), None if scene is None else os.path.basename(scene), counts)
+    return results, counts

@@ -33,9 +33,10 @@ def default_jobs() -> int:
     return min(4, os.cpu_count() or 2)
 
 
-def run_batches(fn: Callable[[B], R], batches: Sequence[B], jobs: int | None = None, scheduler: str | None = None,
+def run_batches(fn: Callable[[B], R], batches: Sequence[B], jobs: int | None = None, scheduler: object = None,
                 progress: Callable[[int, int], None] | None = None) -> list[R | None]:
-    """``fn`` of every batch, in batch order; ``None`` for a batch the cluster could not run."""
+    """``fn`` of every batch, in batch order; ``None`` for a batch the cluster could not run.
+    ``scheduler``: a Dask client (:func:`connect`) or a scheduler's address, or None for local threads."""
     if not batches:
         return []
     if scheduler is not None:
@@ -65,14 +66,33 @@ def connect(address: str):
                              SourcePos("<command line>", 1, 1),
                              "pip install 'customlit[dask]', or leave out --scheduler to compile locally") from None
     try:
+        _reachable(address)
         return Client(address, set_as_default=False, timeout=CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as exc:
         raise scheduler_error(address, exc) from None
 
 
-def _on_dask(fn: Callable[[B], R], batches: Sequence[B], address: str,
+def _reachable(address: str) -> None:
+    """Raise (ValueError, OSError) unless ``address`` parses and, for TCP, accepts a connection:
+    before a Client exists, since a Client that failed to connect hangs the interpreter's exit
+    for its close timeout and prints a traceback there."""
+    import socket
+
+    from distributed.comm.addressing import parse_address, parse_host_port  # lazy: see connect()
+    from distributed.comm.registry import get_backend
+
+    scheme, location = parse_address(address)
+    get_backend(scheme)  # ValueError naming the known schemes
+    if scheme in ("tcp", "tls"):
+        host, port = parse_host_port(location)
+        with socket.create_connection((host, port), timeout=CONNECT_TIMEOUT_S):
+            pass
+
+
+def _on_dask(fn: Callable[[B], R], batches: Sequence[B], scheduler: object,
              progress: Callable[[int, int], None] | None) -> list[R | None]:
-    client = connect(address)
+    own = isinstance(scheduler, str)
+    client = connect(scheduler) if own else scheduler
     try:
         futures = client.map(fn, list(batches), pure=False, retries=RETRIES)
         out: list[R | None] = []
@@ -85,4 +105,5 @@ def _on_dask(fn: Callable[[B], R], batches: Sequence[B], address: str,
                 progress(done, len(futures))
         return out
     finally:
-        client.close()
+        if own:
+            client.close()

@@ -273,7 +273,7 @@ def stub_tree_digest() -> str:
 _Slot = tuple[_Variant, int, StageJob, str]  # a variant, its stage's index, the job, the input's key
 
 
-def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: str | None = None,
+def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: object = None,
                    progress: Callable[[int, int], None] | None = None) -> tuple[frozenset[Unit], ProgramCounts]:
     """The units whose every stage (and GLSL link) a compiler accepted, now or in an earlier
     run; the others are for check.py to compile one by one. Also the program counts."""
@@ -412,7 +412,7 @@ def batches_of(todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str
 
 
 def _compile_distinct(todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str, str], ...],
-                      identity: str, jobs: int | None, scheduler: str | None,
+                      identity: str, jobs: int | None, scheduler: object,
                       progress: Callable[[int, int], None] | None) -> set[str]:
     """The keys of ``todo`` that compiled (a worker with another glslang counts as not run:
     its verdicts would be cached under this compiler's name)."""
