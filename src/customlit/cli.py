@@ -161,7 +161,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     try:
         result = customlit.check(args.graphs, variants=args.variants, language=args.language, profile=args.profile,
                                  werror=args.werror, progress=progress if interactive else None, scene=args.scene,
-                                 max_variants=args.max_variants)
+                                 max_variants=args.max_variants, jobs=args.jobs, scheduler=args.scheduler)
     except CustomLitError as exc:
         if args.junit:
             _write_junit(args.junit, None, exc)
@@ -180,6 +180,10 @@ def cmd_check(args: argparse.Namespace) -> int:
         elif level >= VERBOSE:
             print(f"{r.graph}: ok: {r.language} {r.pass_name} [{' '.join(r.keywords) or 'default'}]")
     if level >= NORMAL:
+        if result.programs is not None and result.programs.variants:
+            p = result.programs
+            print(f"{p.distinct} distinct programs for {p.variants} variants: {p.compiled} compiled, "
+                  f"{p.cached} from the cache")
         print(f"{len(result.results)} variants compiled, {len(result.failures)} failed")
     if args.execute:
         try:
@@ -408,6 +412,17 @@ def _variant_budget(text: str) -> int:
     return value
 
 
+def _jobs(text: str) -> int:
+    """A ``--jobs``: a whole number of local compile threads, 1 to 256."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of jobs") from None
+    if not 1 <= value <= 256:
+        raise argparse.ArgumentTypeError(f"{value} is outside 1..256 jobs")
+    return value
+
+
 def cmd_cache(args: argparse.Namespace) -> int:
     """``customlit cache info|clear``: where the compiler cache is, what it holds, its cap."""
     from customlit.lang import diskcache
@@ -535,6 +550,11 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--precision", choices=("float", "half"), default="float",
                    help="with --execute: half renders each variant with half emulated against float and fails on "
                         "a NaN or Inf pixel that only half has")
+    c.add_argument("--jobs", type=_jobs, metavar="N",
+                   help="compile on N local threads, each driving one glslang process (default: up to 4)")
+    c.add_argument("--scheduler", metavar="ADDRESS",
+                   help="compile the distinct programs on the Dask cluster whose scheduler is at ADDRESS "
+                        "(e.g. tcp://10.0.0.5:8786; pip install 'customlit[dask]')")
     c.set_defaults(func=cmd_check)
 
     v = sub.add_parser("variants", help="count keyword variants per pass")
