@@ -22,8 +22,8 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 def fragment_instructions(cg, pass_name: str, keywords: frozenset[str]) -> int:
     from customlit.bench.hair_accuracy import count_spirv
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import urp_output
-    from customlit.targets.urp_profiles import get_profile
     from customlit.tools import tool as _tool
 
     out = urp_output(cg)

@@ -25,7 +25,7 @@ TARGETS = ("urp", "glsl")
 
 def _profiles() -> tuple[str, ...]:
     """Every URP profile record: a new one must add its keys (``--add``) to pass."""
-    from customlit.targets.urp_profiles import PROFILES
+    from customlit.defs.urp import PROFILES
 
     return tuple(PROFILES)
 

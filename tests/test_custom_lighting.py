@@ -11,8 +11,8 @@ import pytest
 import customlit
 from conftest import ROOT
 from conftest import assert_within_lit_tolerances as assert_matches
+from customlit.defs.urp import PROFILES
 from customlit.reference.toon import load_ramp, toon_direct, toon_indirect
-from customlit.targets.urp_profiles import PROFILES
 
 TOON = str(ROOT / "graphs" / "toon.yaml")
 LIT = str(ROOT / "graphs" / "lit.yaml")
@@ -374,7 +374,7 @@ def test_a_compiler_error_in_a_lighting_function_points_at_its_yaml_line():
     from customlit.check import graph_position
     from customlit.emit.glsl import GLSL
     from customlit.graph.loader import load_graph
-    from customlit.lighting.custom import graph_functions
+    from customlit.ir.custom_model import graph_functions
     from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
 

@@ -16,13 +16,13 @@ import pickle
 import pytest
 
 from customlit.cli import build_files
+from customlit.defs.urp import PROFILES as URP_PROFILES
 from customlit.graph.loader import load_graph
 from customlit.ir import build
 from customlit.lang import ast as A
 from customlit.lang import parser
 from customlit.lang.tree import clone, freeze, key, map_children, replace
 from customlit.targets.compile import compile_graph
-from customlit.targets.urp_profiles import PROFILES as URP_PROFILES
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 GRAPHS = sorted(str(p) for p in (ROOT / "graphs").glob("*.yaml"))
@@ -41,7 +41,7 @@ def fingerprint(obj) -> str:
 def _cached_parses(model: build.ResolvedModel) -> list[A.Module]:
     sources = [parser.library_source("customlit.runtime", "preview.hlsl")]
     sources += [parser.library_source("customlit.lighting", name) for name in model.spec.modules]
-    return [parser._parse_cached(text, path) for path, text in sources]
+    return [parser.parse_cached(text, path) for path, text in sources]
 
 
 def _snapshot() -> dict[str, str]:
@@ -96,7 +96,7 @@ def test_a_shared_tree_refuses_edits():
 
 
 def test_the_fingerprint_sees_a_change():
-    m = clone(parser._parse_cached(*reversed(parser.library_source("customlit.lighting", "lit.hlsl"))))
+    m = clone(parser.parse_cached(*reversed(parser.library_source("customlit.lighting", "lit.hlsl"))))
     before = fingerprint(freeze(clone(m)))
     first = next(i for i in m.items if isinstance(i, A.FuncDef))
     first.name += "_"

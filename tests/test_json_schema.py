@@ -11,10 +11,10 @@ import pytest
 import yaml
 
 from conftest import GRAPHS, ROOT
+from customlit.defs.models import MODELS
+from customlit.defs.nodes import NODES, NodeSpec, Output, Param, Port
 from customlit.graph.json_schema import PROPERTY_DEFAULTS, json_schema, json_schema_text
 from customlit.graph.schema import PROPERTY_TYPES
-from customlit.lighting.models import MODELS
-from customlit.nodes.library import NODES, NodeSpec, Output, Param, Port
 
 SUBGRAPHS = sorted((ROOT / "graphs" / "subgraphs").glob("*.yaml"))
 SHIPPED = ROOT / "docs" / "customlit.schema.json"

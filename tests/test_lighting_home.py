@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from customlit.defs.features import FEATURES, FeatureSpec, feature_properties, toggle_property_name
+from customlit.defs.models import MODELS
+from customlit.defs.urp import PROFILES, profile_symbols
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph_text
-from customlit.lighting.features import FEATURES, FeatureSpec, feature_properties, toggle_property_name
-from customlit.lighting.models import MODELS
 from customlit.lighting.resolve import ResolvedModel, resolve_model
-from customlit.targets.urp_profiles import PROFILES, profile_symbols
 
 HAIR = """customlit: 1
 shader: Test/Hair

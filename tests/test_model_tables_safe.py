@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from customlit.lighting.models import MODELS, TextureData
+from customlit.defs.models import MODELS, TextureData
 from customlit.lighting.png16 import encode_png16
 
 #: A unit white light on albedo <= 1: what any model returns stays far below this. A table read
@@ -211,10 +211,10 @@ def make_raw(options: dict) -> TextureData:
 def test_the_check_catches_a_table_decoded_without_a_bound(write, monkeypatch):
     """What the guard is for: a model that decodes t / (1 - t) unclamped, as cloth did, gives a
     sane value over its own table and 1e6 over white, which the test above refuses."""
+    from customlit.defs import models
+    from customlit.defs.models import ModelSpec, ModelTexture
     from customlit.graph.loader import load_graph
     from customlit.ir import build
-    from customlit.lighting import models
-    from customlit.lighting.models import ModelSpec, ModelTexture
     from customlit.targets.compile import compile_graph
 
     spec = ModelSpec(name="raw", title="Raw", doc="test model: an unbounded table decode",

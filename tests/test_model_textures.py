@@ -9,8 +9,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from customlit.lighting import models
-from customlit.lighting.models import ModelSpec, ModelTexture, TextureData
+from customlit.defs import models
+from customlit.defs.models import ModelSpec, ModelTexture, TextureData
 from customlit.lighting.png16 import decode_png16, encode_png16
 
 W, H = 8, 4

@@ -10,6 +10,7 @@ import typing
 import pytest
 
 from conftest import GRAPHS, ROOT
+from customlit.defs.nodes import NODES, NodeSpec, Output, Param, Port
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.errors import CustomLitError
@@ -18,9 +19,7 @@ from customlit.graph.params import Code, FunctionPort, SamplerState, Setting
 from customlit.graph.yamlpos import YNode
 from customlit.ir.build import Builder
 from customlit.nodes import registry
-from customlit.nodes.builders import builder_for
-from customlit.nodes.declarative import build_declarative
-from customlit.nodes.library import NODES, NodeSpec, Output, Param, Port
+from customlit.nodes.declarative import build_declarative, builder_for
 from customlit.targets.compile import compile_graph
 
 HEAD = """\

@@ -1,5 +1,5 @@
 """A URP profile is one record (issue 10 item 3): the CLI, the variants, the templates and the
-library's specialisation all read it from ``targets/urp_profiles.PROFILES``, so a profile added
+library's specialisation all read it from ``defs/urp.PROFILES``, so a profile added
 there (here a throwaway one, monkeypatched in) works everywhere without other edits."""
 
 from __future__ import annotations
@@ -10,11 +10,12 @@ import re
 import pytest
 
 from conftest import ROOT
+from customlit.defs import urp as up
+from customlit.defs.urp import pipeline_keywords
 from customlit.graph.loader import load_graph
-from customlit.targets import urp_profiles as up
 from customlit.targets.compile import compile_graph, profile_passes
 from customlit.targets.urp import urp_output
-from customlit.targets.variants import pass_keyword_lines, pipeline_keywords, profile_keywords
+from customlit.targets.variants import pass_keyword_lines, profile_keywords
 
 LIT = ROOT / "graphs" / "lit.yaml"
 

@@ -126,7 +126,7 @@ def test_premultiply_scales_the_diffuse_by_alpha_like_urp():
 
 
 def test_premultiply_is_honoured_by_every_model_and_compiles(run_cli, write):
-    from customlit.lighting.models import MODELS
+    from customlit.defs.models import MODELS
 
     for model in sorted(MODELS):
         text = _graph(model, "premultiply")

@@ -19,8 +19,8 @@ import pytest
 
 from conftest import ROOT
 from customlit.bench import skin_accuracy as sa
+from customlit.defs.urp import PROFILES
 from customlit.reference import skin as ref
-from customlit.targets.urp_profiles import PROFILES
 
 SCENE = str(ROOT / "scenes" / "skin.yaml")
 SKIN = str(ROOT / "graphs" / "skin.yaml")
@@ -208,10 +208,10 @@ def _raw_shadow_reads(spirv_dis: str) -> int:
 @pytest.mark.parametrize("profile", list(PROFILES))
 def test_forward_spirv_has_no_raw_read_with_the_keyword_off(profile):
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.defs.urp import get_profile
     from customlit.graph.loader import load_graph
     from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
-    from customlit.targets.urp_profiles import get_profile
 
     cg = compile_graph(load_graph(SKIN), profile)
     out = urp_output(cg)

@@ -215,8 +215,8 @@ def _atlas_raw_reads(dis: str) -> int:
 
 def forward_spirv(cg, defines: list[str]) -> str:
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import urp_output
-    from customlit.targets.urp_profiles import get_profile
 
     out = urp_output(cg)
     with tempfile.TemporaryDirectory() as tmp:

@@ -183,8 +183,8 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
 
     from customlit.bench.hair_accuracy import _tool
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import urp_output
-    from customlit.targets.urp_profiles import get_profile
 
     cg = graph(filter)
     out = urp_output(cg)

@@ -148,8 +148,8 @@ def test_baked_spirv_never_reads_the_shadow_map():
     """thickness: baked with main-light shadows and the keyword on: no raw shadow-map read;
     combined still has one."""
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import urp_output
-    from customlit.targets.urp_profiles import get_profile
 
     counts = {}
     with tempfile.TemporaryDirectory() as tmp:

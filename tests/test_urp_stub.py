@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from customlit.targets.urp_profiles import PROFILES, URP17, URPProfile, variant_count
+from customlit.defs.urp import PROFILES, URP17, URPProfile, variant_count
 from customlit.tools import tool
 
 STUB_ROOT = Path(__file__).resolve().parents[1] / "templates" / "urp_stub"

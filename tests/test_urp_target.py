@@ -7,10 +7,10 @@ import re
 import pytest
 
 from conftest import GRAPHS
+from customlit.defs.urp import PROFILES, render_line
 from customlit.graph.loader import load_graph
 from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
-from customlit.targets.urp_profiles import PROFILES, render_line
 from customlit.targets.variants import pass_keyword_lines
 
 LIT = next(g for g in GRAPHS if g.name == "lit.yaml")

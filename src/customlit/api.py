@@ -165,7 +165,7 @@ def _choice(value: str, choices: Iterable[str], what: str) -> str:
 
 
 def _profile(name: str | None) -> str:
-    from customlit.targets.urp_profiles import DEFAULT_PROFILE, PROFILES
+    from customlit.defs.urp import DEFAULT_PROFILE, PROFILES
 
     return DEFAULT_PROFILE if name is None else _choice(name, PROFILES, "URP profile")
 

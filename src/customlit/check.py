@@ -20,6 +20,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from importlib import resources
 
+from customlit.defs.urp import get_profile
 from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
@@ -28,7 +29,6 @@ from customlit.lang import ast as A
 from customlit.targets.compile import CompiledGraph, emitted_passes
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
-from customlit.targets.urp_profiles import get_profile
 from customlit.targets.variants import graph_keyword_product, is_valid, pass_keyword_lines, select
 from customlit.tools import locate, tool_env
 
@@ -208,7 +208,7 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         to_link: dict[Unit, tuple[str, str]] = {}
 
         def graph_functions(pass_name: str) -> list[A.FuncDef]:
-            from customlit.lighting.custom import graph_functions as custom_lighting
+            from customlit.ir.custom_model import graph_functions as custom_lighting
 
             ps = cg.passes[pass_name]
             return [*ps.custom_functions, ps.function, *custom_lighting(cg.library)]

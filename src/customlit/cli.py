@@ -296,8 +296,8 @@ def variants_json(counts: Sequence[PassVariants], profile: str, scene: str | Non
 
 
 def cmd_schema(args) -> int:
-    from customlit.lighting.models import MODELS
-    from customlit.nodes.library import BUILTINS, NODES
+    from customlit.defs.models import MODELS
+    from customlit.defs.nodes import BUILTINS, NODES
 
     if args.json:  # the JSON Schema editors validate graphs with (graph/json_schema.py)
         from customlit.graph.json_schema import json_schema_text
@@ -315,8 +315,8 @@ def cmd_schema(args) -> int:
         for o in m.options:
             default = "+".join(o.default) if isinstance(o.default, tuple) else o.default
             print(f"    option {o.name}: {' | '.join(o.values)} (default {default}) {o.doc}")
-        if m.name == "custom":  # the graph's functions and what they see (lighting/custom.py)
-            from customlit.lighting.custom import describe
+        if m.name == "custom":  # the graph's functions and what they see (ir/custom_model.py)
+            from customlit.ir.custom_model import describe
 
             print(describe())
     print("\nNodes:")
@@ -466,7 +466,7 @@ def parser() -> argparse.ArgumentParser:
     # The URP versions are the profile records' names, read when the parser is made.
     from customlit import __version__
     from customlit.api import LANGUAGES, TARGETS, VARIANT_MODES
-    from customlit.targets.urp_profiles import DEFAULT_PROFILE, PROFILES
+    from customlit.defs.urp import DEFAULT_PROFILE, PROFILES
 
     profiles = list(PROFILES)
     ap = _Parser(prog="customlit", description=__doc__.splitlines()[0])

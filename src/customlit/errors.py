@@ -7,6 +7,7 @@ Anything else escaping is a bug in customlit, not in the user's input.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 
@@ -26,6 +27,11 @@ class SourcePos:
         if line_delta == 0:
             return SourcePos(self.file, self.line, self.col + col - 1)
         return SourcePos(self.file, self.line + line_delta, col)
+
+
+#: Where a parsed text's (line, column) is in its file: the parser reports positions through it,
+#: so an error in a YAML string value points into the YAML.
+Origin = Callable[[int, int], SourcePos]
 
 
 class CustomLitError(ValueError):

@@ -150,8 +150,8 @@ def spirv_counts(cg: CompiledGraph, indirect: bool = False) -> SpirvCounts:
     The stub's platform functions are simplified stand-ins, so ``indirect=True`` counts are only
     comparable between models, not absolute."""
     from customlit.check import stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import include_name, lighting_include
-    from customlit.targets.urp_profiles import get_profile
 
     fields, assigns = [], []
     for p in cg.spec.ports:

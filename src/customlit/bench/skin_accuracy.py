@@ -211,8 +211,8 @@ def spirv_counts(cg: CompiledGraph, deep: bool, spot: bool = False) -> SpirvCoun
     shadows on), through glslang's HLSL front end against the URP stub (main-light shadows on),
     ``spirv-opt -O``."""
     from customlit.check import stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import include_name, lighting_include
-    from customlit.targets.urp_profiles import get_profile
 
     fields = [f"    {p.type} cost{p.name};" for p in cg.spec.ports]
     assigns = [f"    s.{p.name} = cost{p.name};" for p in cg.spec.ports]

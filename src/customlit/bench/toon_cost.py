@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 
 from customlit.bench.hair_accuracy import ROOT, spirv_counts
-from customlit.targets.urp_profiles import PROFILES
+from customlit.defs.urp import PROFILES
 
 
 def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
@@ -28,9 +28,9 @@ def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
 
 
 def variant_counts(profile: str) -> dict[str, int]:
+    from customlit.defs.urp import variant_count
     from customlit.graph.loader import load_graph
     from customlit.targets.compile import compile_graph, emitted_passes
-    from customlit.targets.urp_profiles import variant_count
     from customlit.targets.variants import pass_keyword_lines
 
     cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", "toon.yaml")), profile)

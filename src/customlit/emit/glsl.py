@@ -13,24 +13,13 @@ from __future__ import annotations
 from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, Dialect, Printer
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
+from customlit.lang.names import GLSL_RESERVED
 from customlit.lang.types import TEXDECL_TYPES, Ty
 
 _SCALAR = {"float": "float", "half": "float", "int": "int", "uint": "uint", "bool": "bool"}
 _VEC_PREFIX = {"float": "vec", "half": "vec", "int": "ivec", "uint": "uvec", "bool": "bvec"}
 _RESOURCES = {"Texture2D": "sampler2D", "Texture2DShadow": "sampler2DShadow", "TextureCube": "samplerCube"}
 
-# Names GLSL reserves that are valid HLSL identifiers (GLSL 4.60 keywords and reserved words).
-_RESERVED = frozenset("""
-attribute const uniform varying buffer shared coherent volatile restrict readonly writeonly atomic_uint
-layout centroid flat smooth noperspective patch sample invariant precise break continue do for while
-switch case default if else subroutine in out inout int void bool true false discard return mat2 mat3
-mat4 lowp mediump highp precision sampler1D sampler2D sampler3D samplerCube input output filter common
-partition active asm class union enum typedef template this resource goto inline noinline public static
-extern external interface long short double half fixed unsigned superp sizeof cast namespace using
-vec2 vec3 vec4 dvec2 dvec3 dvec4 ivec2 ivec3 ivec4 uvec2 uvec3 uvec4 bvec2 bvec3 bvec4 texture packed hvec2
-hvec3 hvec4 fvec2 fvec3 fvec4 sampler2DRect sampler3DRect sampler2DRectShadow
-""".split())
-RESERVED = _RESERVED
 
 _SAT = """
 float cl_saturate(float x) { return x >= 0.0 ? min(x, 1.0) : 0.0; }
@@ -84,7 +73,7 @@ class GLSL(Dialect):
             },
             helpers={"cl_saturate": _SAT, "cl_max0": _MAX0, "cl_fmod": _FMOD},
             intrinsic_helpers={"saturate": ("cl_saturate",), "max0": ("cl_max0",), "fmod": ("cl_fmod",)},
-            reserved=_RESERVED,
+            reserved=GLSL_RESERVED,
         )
 
     def type_name(self, ty: Ty) -> str:

@@ -6,29 +6,11 @@ from __future__ import annotations
 
 from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, UNARY_PREC, Dialect, Printer, format_float
 from customlit.lang import ast as A
+from customlit.lang.names import HLSL_RESERVED
 from customlit.lang.types import conversion
 
 _COMPONENTS = "xyzw"
 
-# HLSL keywords and reserved words (Microsoft's "Keywords" and "Reserved Words" pages, plus the
-# interpolation and geometry modifiers) that the subset's grammar takes as plain names: a graph
-# may call a CustomFunction input 'in' or 'sample', and 'float in' does not compile. The printer
-# appends '_' to them, as the GLSL table does for GLSL's; both spellings of one name agree.
-RESERVED = frozenset("""
-AppendStructuredBuffer asm asm_fragment BlendState break Buffer ByteAddressBuffer case cbuffer centroid class
-column_major compile compile_fragment CompileShader const continue ComputeShader ConsumeStructuredBuffer default
-DepthStencilState DepthStencilView discard do double DomainShader dword else export extern false fxgroup
-GeometryShader groupshared Hullshader if in inline inout InputPatch interface line lineadj linear LineStream
-matrix namespace nointerpolation noperspective NULL out OutputPatch packoffset pass pixelfragment PixelShader
-point PointStream precise RasterizerState RenderTargetView return register row_major RWBuffer
-RWByteAddressBuffer RWStructuredBuffer RWTexture1D RWTexture1DArray RWTexture2D RWTexture2DArray RWTexture3D
-sample sampler SamplerComparisonState shared snorm stateblock stateblock_state static string struct switch
-StructuredBuffer tbuffer technique technique10 technique11 texture Texture1D Texture1DArray Texture2DArray
-Texture2DMS Texture2DMSArray Texture3D TextureCubeArray true typedef triangle triangleadj TriangleStream uniform
-unorm unsigned vector vertexfragment VertexShader void volatile while auto catch char const_cast delete
-dynamic_cast enum explicit friend goto long mutable new operator private protected public reinterpret_cast short
-signed sizeof static_cast template this throw try typename union using virtual
-""".split())
 
 
 class HLSL(Dialect):
@@ -39,7 +21,7 @@ class HLSL(Dialect):
                 "max0": "max({0}, 0.0)",  # D3D10+ max() returns the non-NaN operand
                 "SAMPLE_SHADOW_DEPTH_RAW": "SAMPLE_TEXTURE2D_LOD({0}, {1}, {2}, 0).r",
             },
-            reserved=RESERVED,
+            reserved=HLSL_RESERVED,
         )
 
     def float_lit(self, value: float, half: bool) -> str:

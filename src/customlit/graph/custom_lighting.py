@@ -2,19 +2,20 @@
 type, default, range, doc) and its setup, light and indirect functions (body text where it sits,
 the setup's outputs), with every name checked against what the functions' scope already holds.
 
-The result is :class:`customlit.lighting.custom.CustomLighting`, plain data with positions: no
+The result is :class:`customlit.defs.custom_model.CustomLighting`, plain data with positions: no
 YAML node travels past ``graph/``. Parsing and type-checking the bodies happens when the graph's
 library is built, where the properties' and the library's names are known.
 """
 
 from __future__ import annotations
 
+from customlit.defs.custom_model import INPUTS, CustomBody, CustomLighting, shared_ports
+from customlit.defs.models import MODELS, PortSpec
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.schema import Lighting
 from customlit.graph.yamlpos import YNode, check_keys
+from customlit.lang.names import IDENT, reserved_word
 from customlit.lang.types import Ty, parse_type_name
-from customlit.lighting.custom import INPUTS, CustomBody, CustomLighting, shared_ports
-from customlit.lighting.models import MODELS, PortSpec
 
 _PORT_BASES = ("float", "half")
 
@@ -29,9 +30,8 @@ def _value_type(y: YNode, what: str) -> Ty:
 
 def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> None:
     """Refuse a port or output name that another meaning already has in the functions' scope."""
-    from customlit.graph.loader import IDENT, _reserved_word
+    from customlit.defs.nodes import BUILTINS
     from customlit.lang.builtins import INTRINSICS
-    from customlit.nodes.library import BUILTINS
 
     if not IDENT.match(name):
         raise CustomLitError(f"{what} '{name}' is not an identifier", pos,
@@ -57,7 +57,7 @@ def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> No
     if name in INTRINSICS or parse_type_name(name) is not None or name.startswith("CL_"):
         raise CustomLitError(f"{what} '{name}' is a type, an intrinsic or a library name", pos,
                              "give it another name")
-    if (langs := _reserved_word(name)) is not None:
+    if (langs := reserved_word(name)) is not None:
         raise CustomLitError(f"{what} '{name}' is a reserved word in {langs}", pos, "give it another name")
 
 
@@ -165,7 +165,7 @@ def read_custom_lighting(sections: dict[str, YNode], lit: Lighting, pos: SourceP
                          properties: set[str]) -> CustomLighting:
     """Read ``model: custom``'s sections (structure, names, types, defaults) once the graph's
     properties are known; the bodies are parsed and type-checked when the library is built
-    (``lighting/custom.py``)."""
+    (``ir/custom_model.py``)."""
     if lit.options:
         name = next(iter(lit.options))
         raise CustomLitError(f"lighting model 'custom' has no options (got '{name}')", lit.option_pos.get(name, pos),

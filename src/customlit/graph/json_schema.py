@@ -2,8 +2,8 @@
 
 Editors with the YAML language server use it to complete and check graphs as they are typed.
 Nothing here lists a node, a model, a port or an option by hand: node types and their ports and
-parameters come from ``nodes/library.py`` (``NODES``), lighting models with their ports and
-options from ``lighting/models.py`` (``MODELS``), the keys and choices of properties, keywords
+parameters come from ``defs/nodes.py`` (``NODES``), lighting models with their ports and
+options from ``defs/models.py`` (``MODELS``), the keys and choices of properties, keywords
 and surface settings from ``graph/schema.py``, sub-graph files from ``graph/subgraph.py``. A node
 type or model added there is in the next ``customlit schema --json``.
 
@@ -18,6 +18,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from customlit.defs.models import MODELS, ModelSpec, OptionSpec
+from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Param
 from customlit.graph.samplers import SAMPLER_ANISO, SAMPLER_KEYS
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -37,8 +39,6 @@ from customlit.graph.schema import (
 )
 from customlit.graph.subgraph import INPUT_KEYS, OUTPUT_KEYS, SUBGRAPH_KEYS, SUBGRAPH_TYPES, TEXTURE_TYPE, VALUE_TYPES
 from customlit.graph.toggles import ADDITIONAL_LIGHTS, FOG_MODES, PROBE_KEYS
-from customlit.lighting.models import MODELS, ModelSpec, OptionSpec
-from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Param
 
 DRAFT = "http://json-schema.org/draft-07/schema#"
 IDENT = "^[A-Za-z_][A-Za-z0-9_]*$"

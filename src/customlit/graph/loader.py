@@ -12,6 +12,7 @@ import os
 import re
 from typing import Any
 
+from customlit.defs.nodes import NODES
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
 from customlit.graph.params import edge_from, read_node
@@ -52,10 +53,9 @@ from customlit.graph.yamlpos import (
     read_string,
     read_vector,
 )
+from customlit.lang.names import IDENT, reserved_word
 from customlit.limits import MAX_NODES
-from customlit.nodes.library import NODES
 
-IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 TOP_KEYS = ("customlit", "shader", "name", "lighting", "properties", "keywords", "nodes", "inputs", "surface")
 
 
@@ -66,18 +66,9 @@ def _ident(name: str, pos: SourcePos, what: str) -> str:
     return name
 
 
-def _reserved_word(name: str) -> str | None:
-    """The target languages that reserve ``name`` ('HLSL and GLSL', ...), or None."""
-    from customlit.emit.glsl import RESERVED as GLSL_RESERVED
-    from customlit.emit.hlsl import RESERVED as HLSL_RESERVED
-
-    langs = [lang for lang, words in (("HLSL", HLSL_RESERVED), ("GLSL", GLSL_RESERVED)) if name in words]
-    return " and ".join(langs) or None
-
-
 def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
     _ident(name, kpos, "property name")
-    if (langs := _reserved_word(name)) is not None:
+    if (langs := reserved_word(name)) is not None:
         # Code names can be escaped by the printers, but Unity binds a property to the cbuffer
         # member of the same name, so a property must be spelled the same in every output.
         raise CustomLitError(f"property name '{name}' is a reserved word in {langs}", kpos,

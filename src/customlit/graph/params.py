@@ -8,7 +8,7 @@ choice that is not one, a malformed sampler or CustomFunction signature) is refu
 position of the offending text; what needs the rest of the graph (a property that does not exist,
 an expression's types) is checked when the IR is built (``nodes/``).
 
-Each :class:`~customlit.nodes.library.Param` kind has one reader below (``READERS``); a new kind
+Each :class:`~customlit.defs.nodes.Param` kind has one reader below (``READERS``); a new kind
 is one more function there.
 """
 
@@ -18,12 +18,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
 
+from customlit.defs.nodes import NodeSpec, Param
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.samplers import SamplerState, sampler_state
 from customlit.graph.schema import Edge
 from customlit.graph.yamlpos import YNode, read_vector
 from customlit.lang.types import Ty, parse_type_name
-from customlit.nodes.library import NodeSpec, Param
 
 T = TypeVar("T")
 

@@ -13,8 +13,8 @@ from customlit.errors import SourcePos
 from customlit.graph.render_state import RENDER_STATE_KEYS, PassState
 
 if TYPE_CHECKING:
+    from customlit.defs.custom_model import CustomLighting
     from customlit.graph.params import ParamValue
-    from customlit.lighting.custom import CustomLighting
 
 FORMAT_VERSION = 1
 

@@ -16,13 +16,13 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.loader import _ident, _node
 from customlit.graph.params import Setting, edge_from
 from customlit.graph.schema import FORMAT_VERSION, Edge, Node
 from customlit.graph.yamlpos import YNode, check_keys, expect_map, load_yaml, read_string
 from customlit.limits import MAX_NODES
-from customlit.nodes.library import BUILTINS
 
 #: The value types a sub-graph output (and input) may declare: fixed types, as Shader Graph's
 #: sub-graph ports are (a dynamic ``T`` would make the outputs' types depend on each use).

@@ -12,23 +12,25 @@ import functools
 import pickle
 import re
 
+from customlit.defs.features import feature_properties
+from customlit.defs.models import MODELS, ModelSpec, option_ports
+from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Port
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.params import node_edges
 from customlit.graph.schema import Edge, Graph, Node
+from customlit.ir.custom_model import add_custom_modules
 from customlit.ir.specialize import specialize_module
-from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
+from customlit.ir.values import SurfaceIR, Value, dynamic_type, map_children, value_refs, walk
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_expression, string_origin
 from customlit.lang.tree import clone, freeze
 from customlit.lang.truncation import truncation_warning
 from customlit.lang.types import FLOAT, INT, Ty, conversion, parse_type_name
-from customlit.lighting.custom import add_custom_modules
-from customlit.lighting.features import feature_properties
-from customlit.lighting.models import MODELS, ModelSpec, option_ports
 from customlit.lighting.resolve import ResolvedModel, resolve_model
-from customlit.nodes.builders import builder_for
-from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Port
+from customlit.nodes.declarative import builder_for
+
+_SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
 
 FLOAT4 = Ty("float", 4)
 
@@ -100,10 +102,10 @@ def _model_module(model: ResolvedModel, name: str) -> A.Module:
     types, the checker's conversions and the printed HLSL all say half."""
     if model.options.get("precision") != "half" or name in _SHARED_MODULES:
         return load_library_module("customlit.lighting", name)
-    from customlit.lang.parser import _parse_cached, library_source
+    from customlit.lang.parser import library_source, parse_cached
 
     path, text = library_source("customlit.lighting", name)
-    return clone(_parse_cached(_FLOAT_TYPE.sub("half", text), path))
+    return clone(parse_cached(_FLOAT_TYPE.sub("half", text), path))
 
 
 @functools.lru_cache(maxsize=16)
@@ -138,9 +140,9 @@ def _checked_library(model_name: str, options_key: tuple, profile: str,
 #: disk cache's own key adds the AST, parser, grammar and types).
 _CHECKER_SOURCES = (("customlit.lang", "checker.py"), ("customlit.lang", "builtins.py"),
                     ("customlit.ir", "specialize.py"), ("customlit.ir", "build.py"),
-                    ("customlit.lighting", "features.py"), ("customlit.lighting", "resolve.py"),
-                    ("customlit.lighting", "models.py"), ("customlit.targets", "urp_profiles.py"),
-                    ("customlit.nodes", "library.py"))
+                    ("customlit.defs", "features.py"), ("customlit.lighting", "resolve.py"),
+                    ("customlit.defs", "models.py"), ("customlit.defs", "urp.py"),
+                    ("customlit.defs", "nodes.py"))
 
 
 def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | None:
@@ -301,8 +303,6 @@ class Builder:
         return out
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
-        from customlit.ir.subgraph import check_output_name, default_output
-
         if isinstance(e, A.Member) and isinstance(e.base, A.Var) and e.base.name in self.node_outputs:
             ports = self.node_outputs[e.base.name]
             if e.name in ports:
@@ -373,7 +373,7 @@ class Builder:
 
     def _coerce_ports(self, node: Node, ports: tuple[Port, ...], raw: dict[str, A.Expr]) -> dict[str, A.Expr]:
         dyn = [raw[p.name] for p in ports if p.type == "T"]
-        t_ty = _dynamic_type(dyn, node)
+        t_ty = dynamic_type(dyn, node)
         checker = Checker(self.program)
         out = {}
         for p in ports:
@@ -448,8 +448,8 @@ class Builder:
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
+        from customlit.ir.custom_model import graph_functions
         from customlit.ir.lint import lint
-        from customlit.lighting.custom import graph_functions
 
         linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
         self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()},
@@ -498,13 +498,25 @@ def _substitute_ports(e: A.Expr, ports: dict[str, A.Expr]) -> A.Expr:
     return map_children(e, lambda c: _substitute_ports(c, ports))
 
 
-def _dynamic_type(exprs: list[A.Expr], node: Node) -> Ty:
-    """Shader Graph's dynamic vector: the smallest vector among the inputs; scalars splat."""
-    dims = [e.ty.rows for e in exprs if e.ty.is_vector]
-    for e in exprs:
-        if not (e.ty.is_scalar or e.ty.is_vector):
-            raise CustomLitError(f"node '{node.id}' takes scalars or vectors, not {e.ty}", e.pos or node.pos)
-    return Ty("float", min(dims)) if dims else FLOAT
+def check_output_name(node: Node, name: str, outputs: dict[str, str], pos: SourcePos | None) -> None:
+    """``use.Foo`` where ``use`` is a SubGraph node: an output it lacks is named as such (other
+    nodes let the checker call it a bad swizzle, which it may be)."""
+    if node.type == "SubGraph" and name not in outputs and not _SWIZZLE.fullmatch(name):
+        raise CustomLitError(f"SubGraph node '{node.id}' has no output '{name}'", pos or node.pos,
+                             did_you_mean(name, outputs) or f"its outputs: {', '.join(sorted(outputs))}")
+
+
+def default_output(node: Node, outputs: dict[str, str], preferred: str, pos: SourcePos | None) -> str:
+    """The value a bare reference to a node means: its ``preferred`` output, or its only one."""
+    if preferred in outputs:
+        return outputs[preferred]
+    if len(outputs) == 1:
+        return next(iter(outputs.values()))
+    if node.type == "SamplerState":
+        raise CustomLitError(f"SamplerState node '{node.id}' is not a value", pos or node.pos,
+                             f"a texture sample takes it: sampler: {node.id}")
+    raise CustomLitError(f"node '{node.id}' has no output '{preferred}'; name the one you mean", pos or node.pos,
+                         ", ".join(f"{node.id}.{o}" for o in sorted(outputs)) or "it has no outputs")
 
 
 def _constant_expr(value, pos: SourcePos) -> A.Expr:

@@ -6,14 +6,15 @@ progress. Each one names the place and the likely fix, like an error does.
 
 from __future__ import annotations
 
+from customlit.defs.models import ModelSpec
 from customlit.errors import CustomLitWarning, SourcePos
 from customlit.graph.schema import Graph
+from customlit.ir.normal_maps import unpacked_textures
 from customlit.ir.passes import const_value, fold, live_values
 from customlit.ir.values import SurfaceIR, walk
 from customlit.lang import ast as A
 from customlit.lang.tree import children, find_all, var_refs
 from customlit.lang.truncation import body_truncations, truncated_cast, truncation_warning
-from customlit.lighting.models import ModelSpec
 
 
 def named_sampler_nodes(nodes: dict, used: set) -> set:
@@ -126,8 +127,8 @@ def _custom_function_keywords(graph: Graph, functions: list[A.FuncDef]) -> list[
     """``#if defined(X)`` in a CustomFunction body where X is never defined by the material: an
     enum keyword's own name (Unity defines only its ``NAME_ENTRY`` keywords), or a near miss of a
     graph keyword that nothing else declares (a typo compiles, and the branch is dead)."""
+    from customlit.defs.urp import pipeline_keywords
     from customlit.errors import did_you_mean
-    from customlit.targets.variants import pipeline_keywords
 
     own = {k for kw in graph.keywords.values() for k in kw.unity_keywords}
     enums = {kw.name: kw for kw in graph.keywords.values() if kw.is_enum}
@@ -154,7 +155,7 @@ def _custom_function_keywords(graph: Graph, functions: list[A.FuncDef]) -> list[
 
 
 def _model_function_name(f: A.FuncDef) -> str:
-    from customlit.lighting.custom import FUNCTION_NAMES
+    from customlit.ir.custom_model import FUNCTION_NAMES
 
     kinds = {name: kind for kind, name in FUNCTION_NAMES.items()}
     return f"the {kinds.get(f.name, f.name)} function"
@@ -185,8 +186,6 @@ def _raw_normal_maps(graph: Graph, ir: SurfaceIR) -> list[CustomLitWarning]:
     """A normal map sampled into NormalTS as stored: its 0..1 (or DXT5nm-swizzled) texels are not a
     tangent-space normal until unpacked. A texture is a normal map where its default is ``bump``
     or where the graph unpacks it somewhere (Unity then imports it as one)."""
-    from customlit.targets.unity_meta import unpacked_textures
-
     if "NormalTS" not in graph.inputs or "NormalTS" not in ir.ports:
         return []
     normal_maps = {name for name, p in graph.properties.items() if p.is_texture and p.default == "bump"}

@@ -12,12 +12,12 @@ import functools
 import math
 import struct
 
+from customlit.defs.nodes import BUILTINS
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
 from customlit.lang.tree import clone, freeze, key, var_refs
 from customlit.lang.types import Ty
-from customlit.nodes.library import BUILTINS
 
 # ---- Constant folding --------------------------------------------------------------------
 

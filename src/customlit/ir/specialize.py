@@ -12,7 +12,7 @@ reachable from a target's entry points calls.
 from __future__ import annotations
 
 from customlit.lang import ast as A
-from customlit.lang.tree import children, find_all, is_frozen, map_fields, replace, same_items
+from customlit.lang.tree import find_all, is_frozen, map_fields, module_functions, replace, same_items
 
 
 def _partial(c: A.PPCond, fixed: dict[str, bool]) -> bool | A.PPCond:
@@ -112,19 +112,6 @@ def specialize_module(module: A.Module, fixed: dict[str, bool]) -> A.Module:
 # ---- Function-level dead-code elimination ------------------------------------------------
 
 
-def _stmt_exprs(s: A.Stmt):
-    """The outermost expressions of a statement tree (those not inside another expression)."""
-    stack = [s]
-    while stack:
-        n = stack.pop()
-        if isinstance(n, A.Expr):
-            yield n
-            continue
-        kids = children(n)
-        kids.reverse()
-        stack.extend(kids)
-
-
 def called_functions(f: A.FuncDef) -> set[str]:
     """Names the function calls. Kept on a frozen function (the shared library's), so pruning
     the library for a target does not walk every body again."""
@@ -139,20 +126,11 @@ def called_functions(f: A.FuncDef) -> set[str]:
     return set(hit)
 
 
-def _functions(items: list):
-    for item in items:
-        if isinstance(item, A.PPTop):
-            for _c, body in item.branches:
-                yield from _functions(body)
-        elif isinstance(item, A.FuncDef):
-            yield item
-
-
 def reachable_functions(modules: list[A.Module], roots: set[str]) -> set[str]:
     """Names of the functions reachable from ``roots`` (all overloads of a name count)."""
     calls: dict[str, set[str]] = {}
     for m in modules:
-        for f in _functions(m.items):
+        for f in module_functions(m.items):
             calls.setdefault(f.name, set()).update(called_functions(f))
     seen: set[str] = set()
     todo = [r for r in roots if r in calls]

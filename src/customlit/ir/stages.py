@@ -22,6 +22,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError, SourcePos
 from customlit.ir.passes import optimize
 from customlit.ir.values import SurfaceIR, Value, value_refs
@@ -30,7 +31,6 @@ from customlit.lang.checker import Checker, Program
 from customlit.lang.parser import parse_body
 from customlit.lang.tree import freeze, walk
 from customlit.lang.types import Ty, parse_type_name
-from customlit.nodes.library import BUILTINS
 
 VERTEX_FUNCTION = "CL_VertexSurface"
 #: The same stage at the previous frame's time, for the motion-vector pass (URP 17+).
@@ -218,9 +218,9 @@ def _function_fragment_only(name: str, functions: dict[str, A.FuncDef], program:
 
 
 def _body_exprs(s: A.Stmt) -> Iterator[A.Expr]:
-    from customlit.ir.specialize import _stmt_exprs
+    from customlit.lang.tree import stmt_exprs
 
-    yield from _stmt_exprs(s)
+    yield from stmt_exprs(s)
 
 
 # ---- Lowering -----------------------------------------------------------------------------

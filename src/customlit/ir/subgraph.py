@@ -16,6 +16,7 @@ import dataclasses
 import os
 import re
 
+from customlit.defs.nodes import BUILTINS, NODES
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.params import Setting
 from customlit.graph.schema import Node
@@ -28,9 +29,7 @@ from customlit.lang import ast as A
 from customlit.lang.checker import Symbol
 from customlit.lang.types import Ty, parse_type_name
 from customlit.limits import MAX_NODES
-from customlit.nodes.library import BUILTINS, NODES
 
-_SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
 _UNDEFINED = re.compile(r"undefined name '(\w+)'")
 
 
@@ -112,27 +111,6 @@ def _texture_argument(b: Builder, node: Node, name: str, sub: SubGraph) -> str:
                              did_you_mean(text, textures) or (f"name one of: {', '.join(textures)}" if textures
                                                               else "declare a texture2d property"))
     return text
-
-
-def check_output_name(node: Node, name: str, outputs: dict[str, str], pos: SourcePos | None) -> None:
-    """``use.Foo`` where ``use`` is a SubGraph node: an output it lacks is named as such (other
-    nodes let the checker call it a bad swizzle, which it may be)."""
-    if node.type == "SubGraph" and name not in outputs and not _SWIZZLE.fullmatch(name):
-        raise CustomLitError(f"SubGraph node '{node.id}' has no output '{name}'", pos or node.pos,
-                             did_you_mean(name, outputs) or f"its outputs: {', '.join(sorted(outputs))}")
-
-
-def default_output(node: Node, outputs: dict[str, str], preferred: str, pos: SourcePos | None) -> str:
-    """The value a bare reference to a node means: its ``preferred`` output, or its only one."""
-    if preferred in outputs:
-        return outputs[preferred]
-    if len(outputs) == 1:
-        return next(iter(outputs.values()))
-    if node.type == "SamplerState":
-        raise CustomLitError(f"SamplerState node '{node.id}' is not a value", pos or node.pos,
-                             f"a texture sample takes it: sampler: {node.id}")
-    raise CustomLitError(f"node '{node.id}' has no output '{preferred}'; name the one you mean", pos or node.pos,
-                         ", ".join(f"{node.id}.{o}" for o in sorted(outputs)) or "it has no outputs")
 
 
 def subgraph_files(b: Builder) -> list[str]:

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from customlit.errors import SourcePos
+from customlit.errors import CustomLitError, SourcePos
+from customlit.graph.schema import Node
 from customlit.lang import ast as A
 from customlit.lang.tree import children, freeze, map_children, var_refs, walk
-from customlit.lang.types import Ty
+from customlit.lang.types import FLOAT, Ty
 
 
 @dataclass
@@ -75,3 +76,12 @@ def value_var(v: Value, pos: SourcePos | None = None) -> A.Var:
 
 
 __all__ = ["Value", "SurfaceIR", "children", "map_children", "walk", "value_refs", "value_var"]
+
+
+def dynamic_type(exprs: list[A.Expr], node: Node) -> Ty:
+    """Shader Graph's dynamic vector: the smallest vector among the inputs; scalars splat."""
+    dims = [e.ty.rows for e in exprs if e.ty.is_vector]
+    for e in exprs:
+        if not (e.ty.is_scalar or e.ty.is_vector):
+            raise CustomLitError(f"node '{node.id}' takes scalars or vectors, not {e.ty}", e.pos or node.pos)
+    return Ty("float", min(dims)) if dims else FLOAT

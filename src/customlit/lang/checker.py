@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.lang import ast as A
 from customlit.lang.builtins import INTRINSICS
-from customlit.lang.tree import clone, find_all
+from customlit.lang.tree import always_returns, clone, find_all
 from customlit.lang.types import (
     BOOL,
     FLOAT,
@@ -215,7 +215,7 @@ class Checker:
         self.ret = f.ret
         self.loop_depth = 0
         self.block(f.body.stmts, new_scope=True)
-        if f.ret != VOID and not _returns(f.body.stmts):
+        if f.ret != VOID and not always_returns(f.body.stmts):
             raise _err(f"function '{f.name}' must return a {f.ret} on every path", f.pos,
                        "add a return statement at the end")
         self.scopes = []
@@ -227,7 +227,7 @@ class Checker:
         self.scopes = [scope]
         self.ret = ret
         self.block(stmts, new_scope=True)
-        if ret != VOID and not _returns(stmts):
+        if ret != VOID and not always_returns(stmts):
             raise _err(f"the body must return a {ret} on every path", pos, "end it with 'return ...;'")
         self.scopes = []
 
@@ -842,23 +842,6 @@ def _retype_literal(e: A.Expr, ty: Ty) -> A.Expr:
         out = A.IntLit(e.pos, int(value), ty.base == "uint")
     out.ty = ty
     return out
-
-
-def _returns(stmts: list[A.Stmt]) -> bool:
-    """Whether every path through ``stmts`` ends in a return (conservatively)."""
-    for s in reversed(stmts):
-        if isinstance(s, A.Return):
-            return True
-        if isinstance(s, A.Block):
-            if _returns(s.stmts):
-                return True
-        elif isinstance(s, A.If):
-            if s.other is not None and _returns([s.then]) and _returns([s.other]):
-                return True
-        elif isinstance(s, A.PPIf):
-            if s.branches[-1][0] is None and all(_returns(b) for _c, b in s.branches):
-                return True
-    return False
 
 
 def _const_int(e: A.Expr | None, checker: Checker) -> bool:

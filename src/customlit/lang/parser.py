@@ -9,15 +9,11 @@ transformer live in ``lang/lark_ast.py``, loaded on the first text that needs pa
 from __future__ import annotations
 
 import functools
-import re
-from collections.abc import Callable
 from importlib import resources
 
-from customlit.errors import CustomLitError, SourcePos
+from customlit.errors import CustomLitError, Origin, SourcePos
 from customlit.lang import ast as A
 from customlit.limits import check_expression_depth
-
-Origin = Callable[[int, int], SourcePos]
 
 
 def file_origin(file: str) -> Origin:
@@ -35,49 +31,6 @@ def string_origin(start: SourcePos, block: bool = False) -> Origin:
         return SourcePos(start.file, start.line + line - 1, col)
 
     return origin
-
-
-#: HLSL that the shading subset leaves out, with the subset's way to write it. A syntax error in
-#: text that contains one of these is reported as the construct, not as the token lark stopped at.
-OUTSIDE_SUBSET: tuple[tuple[re.Pattern, str, str], ...] = tuple((re.compile(p), what, fix) for p, what, fix in (
-    (r"\bwhile\s*\(|\bdo\s*\{", "'while' and 'do' loops",
-     "write a for loop with a constant bound, e.g. for (int i = 0; i < 8; i++) { if (done) break; }"),
-    (r"\bswitch\s*\(", "'switch'", "write if / else if"),
-    (r"#\s*define\b", "#define", "use a const (const float k = 2.0; in a body, static const at a module's top "
-     "level), a property, or a keyword tested with #if defined(NAME)"),
-    (r"#\s*ifn?def\b", "#ifdef and #ifndef", "write #if defined(NAME) or #if !defined(NAME)"),
-    (r"#\s*include\b", "#include", "URP's library is included for you: call its functions directly"),
-    (r"\.\s*Sample(Level|Bias|Grad|CmpLevelZero)?\s*\(", "texture methods such as .Sample()",
-     "write SAMPLE_TEXTURE2D(tex, sampler_tex, uv) or SAMPLE_TEXTURE2D_LOD(tex, sampler_tex, uv, lod)"),
-    (r"\[\s*(unroll|loop|branch|flatten|fastopt)\b[^\]]*\]", "attributes such as [unroll]",
-     "drop it: loops have constant bounds, and the compilers unroll them"),
-    (r"\bdiscard\b", "'discard'", "write clip(-1.0)"),
-    (r"\bgoto\b", "'goto'", "structure the code with if and for"),
-    (r"\bstatic\s+(?!const\b)\w", "static variables", "write static const for a constant"),
-    (r":\s*SV_\w+", "semantics such as ': SV_Target'",
-     "CustomFunction inputs and outputs are declared by name under inputs: and outputs:"),
-))
-
-
-#: What a function body leaves out besides OUTSIDE_SUBSET: HLSL allows a ``static const`` local,
-#: whose initialiser runs once per program rather than per call; GLSL has no such thing.
-OUTSIDE_BODY: tuple[tuple[re.Pattern, str, str], ...] = tuple((re.compile(p), what, fix) for p, what, fix in (
-    (r"\bstatic\s+const\b", "'static const' declarations",
-     "write const float k = ...; (static const is for a module's top level)"),
-    (r"\bstatic\s+(?!const\b)\w", "static variables", "write const float k = ...; for a constant"),
-))
-
-
-def outside_subset(text: str, body: bool = False) -> tuple[str, str, int] | None:
-    """The first construct of OUTSIDE_SUBSET (and, in a function ``body``, of OUTSIDE_BODY) in
-    ``text``: (what, the subset's way, offset)."""
-    tables = ((0, OUTSIDE_BODY), (1, OUTSIDE_SUBSET)) if body else ((1, OUTSIDE_SUBSET),)
-    found = [(m.start(), rank, what, fix) for rank, table in tables for pattern, what, fix in table
-             if (m := pattern.search(text))]
-    if not found:
-        return None
-    start, _rank, what, fix = min(found)  # at one offset, a body's own words first
-    return what, fix, start
 
 
 _RELATIVE = file_origin("<relative>")
@@ -104,7 +57,7 @@ def _relative_ast(text: str, start: str):
 
 def _parse(text: str, start: str, origin: Origin, what: str):
     try:
-        # Library modules are parsed once and cached whole (_parse_cached); short modules (the
+        # Library modules are parsed once and cached whole (parse_cached); short modules (the
         # signatures and stubs code generates per graph) are cached by content like expressions.
         if start != "module" or len(text) < _SHORT_MODULE:
             from customlit.lang.tree import clone
@@ -152,7 +105,7 @@ def library_source(package: str, name: str) -> tuple[str, str]:
 
 
 @functools.lru_cache(maxsize=64)
-def _parse_cached(text: str, file: str) -> A.Module:
+def parse_cached(text: str, file: str) -> A.Module:
     """A shipped module's frozen parse: once per process, and once per machine through the disk
     cache (lark's parse of the whole lighting library took a cold build most of a second)."""
     from customlit.lang.diskcache import cached
@@ -167,4 +120,4 @@ def load_library_module(package: str, name: str) -> A.Module:
     from customlit.lang.tree import clone
 
     path, text = library_source(package, name)
-    return clone(_parse_cached(text, path))
+    return clone(parse_cached(text, path))

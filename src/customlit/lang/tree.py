@@ -272,5 +272,63 @@ def key(node: object) -> tuple:
     return out
 
 
+def stmt_exprs(s: A.Stmt):
+    """The outermost expressions of a statement tree (those not inside another expression)."""
+    stack = [s]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, A.Expr):
+            yield n
+            continue
+        kids = children(n)
+        kids.reverse()
+        stack.extend(kids)
+
+
+def module_functions(items: list):
+    """The functions of a module's items, including those under a top-level ``#if``."""
+    for item in items:
+        if isinstance(item, A.PPTop):
+            for _c, body in item.branches:
+                yield from module_functions(body)
+        elif isinstance(item, A.FuncDef):
+            yield item
+
+
+def always_returns(stmts: list[A.Stmt]) -> bool:
+    """Whether every path through ``stmts`` ends in a return (conservatively)."""
+    for s in reversed(stmts):
+        if isinstance(s, A.Return):
+            return True
+        if isinstance(s, A.Block):
+            if always_returns(s.stmts):
+                return True
+        elif isinstance(s, A.If):
+            if s.other is not None and always_returns([s.then]) and always_returns([s.other]):
+                return True
+        elif isinstance(s, A.PPIf):
+            if s.branches[-1][0] is None and all(always_returns(b) for _c, b in s.branches):
+                return True
+    return False
+
+
+def assigns(stmts: list[A.Stmt], name: str) -> bool:
+    """Whether the statements assign ``name`` (or a part of it), or pass it to a call, which may
+    take it as an out argument."""
+    for s in stmts:
+        for t in find_all(s, A.Assign, A.Call):
+            if isinstance(t, A.Call):
+                if any(isinstance(a, A.Var) and a.name == name for a in t.args):
+                    return True  # passed on as an out argument
+                continue
+            root = t.target
+            while isinstance(root, (A.Member, A.Index)):
+                root = root.base
+            if isinstance(root, A.Var) and root.name == name:
+                return True
+    return False
+
+
 __all__ = ["children", "walk", "find_all", "replace", "map_children", "map_fields", "same_items", "transform",
-           "clone", "freeze", "is_frozen", "key", "var_refs"]
+           "clone", "freeze", "is_frozen", "key", "var_refs",
+           "stmt_exprs", "module_functions", "always_returns", "assigns"]

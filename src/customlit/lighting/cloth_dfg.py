@@ -35,8 +35,8 @@ import functools
 
 import numpy as np
 
+from customlit.defs.models import TextureData
 from customlit.lighting import textures
-from customlit.lighting.models import TextureData
 from customlit.reference import cloth as rc
 
 #: Texels (x = NoV, y = roughness), chosen by error (docs/cloth.md): the smallest measured size whose

@@ -42,8 +42,8 @@ import functools
 
 import numpy as np
 
+from customlit.defs.models import TextureData
 from customlit.lighting import textures
-from customlit.lighting.models import TextureData
 from customlit.reference import hair_chiang as hc
 
 #: Table size (texels along phi and along |sin(theta_o)|), chosen by the error it leaves (docs/hair.md).

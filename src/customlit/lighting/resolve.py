@@ -5,25 +5,40 @@ Options never become runtime branches: each value defines ``CL_<MODEL>_<OPTION>_
 specialisation pass decides every ``#if`` on them before printing. Resolution lives beside the
 model registry so that a model, its options and what they mean to the library are read in one
 folder; the URP profile's own symbols (``CL_URP17`` ...) come from the profile record in
-``targets/urp_profiles.py``.
+``defs/urp.py``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
+from customlit.defs.custom_model import CustomLighting, shared_ports
+from customlit.defs.models import MODELS, ModelSpec, OptionSpec, option_ports
+from customlit.defs.urp import profile_symbols
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.schema import Graph
-from customlit.lighting.custom import CustomLighting, custom_of, custom_spec
-from customlit.lighting.models import MODELS, ModelSpec, OptionSpec, option_ports
-from customlit.targets.urp_profiles import profile_symbols
+
+
+def custom_of(graph: Graph) -> CustomLighting:
+    """The graph's custom lighting, as the loader read it."""
+    if graph.lighting.custom is None:  # a Graph made in code rather than loaded
+        raise CustomLitError("lighting: {model: custom} has no functions", graph.lighting.pos,
+                             "load the graph with customlit.graph.loader, which reads them")
+    return graph.lighting.custom
+
+
+def custom_spec(graph: Graph, custom: CustomLighting):
+    """The graph's own :class:`ModelSpec`: the shared ports and the declared ones. Its title names
+    the include after the graph (``CustomToonLighting.hlsl``), since each custom graph has its own."""
+    return dataclasses.replace(MODELS["custom"], title=f"Custom{graph.name}", ports=shared_ports() + custom.ports)
 
 
 @dataclass(frozen=True)
 class ResolvedModel:
     spec: ModelSpec
     options: dict[str, object]
-    #: model: custom: the graph's lighting functions (lighting/custom.py); None for built-in models.
+    #: model: custom: the graph's lighting functions (defs/custom_model.py); None for built-in models.
     custom: CustomLighting | None = field(default=None, compare=False)
 
     def symbols(self) -> dict[str, bool]:

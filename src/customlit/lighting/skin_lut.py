@@ -39,8 +39,8 @@ import time
 
 import numpy as np
 
+from customlit.defs.models import TextureData
 from customlit.lighting.lut_args import DEFAULT_SIZE, add_arguments  # noqa: F401 (the command's home)
-from customlit.lighting.models import TextureData
 
 #: d'Eon & Luebke's profile: variances in mm², and the R, G, B weight of each Gaussian.
 PROFILE_VARIANCES = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])

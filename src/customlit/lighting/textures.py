@@ -13,7 +13,7 @@ import os
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
-from customlit.lighting.models import ModelTexture, TextureData
+from customlit.defs.models import ModelTexture, TextureData
 
 if TYPE_CHECKING:  # numpy is imported where texels are decoded, not on every build's path
     import numpy as np

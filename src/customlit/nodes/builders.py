@@ -1,18 +1,11 @@
 """The node implementations: importing this module registers every build function.
 
-A new node module is added to the import list below; ``builder_for`` is the lookup the IR
-builder makes for each node.
+A new node module is added to the import list below. The IR builder looks node types up in
+the registry (``nodes/declarative.py``'s ``builder_for``) and imports no implementation, so the
+pipeline driver (``targets/compile.py``) imports this module.
 """
 
 from __future__ import annotations
 
 # Imported for their @node_builder registrations.
 from customlit.nodes import custom_function, geometry, keyword, subgraph, swizzle, texture, values  # noqa: F401
-from customlit.nodes.declarative import build_declarative
-from customlit.nodes.library import NodeSpec
-from customlit.nodes.registry import NodeBuild, build_function
-
-
-def builder_for(spec: NodeSpec) -> NodeBuild:
-    """The node type's build function, or the declarative one (outputs are port expressions)."""
-    return build_function(spec.name) or build_declarative

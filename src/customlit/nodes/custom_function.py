@@ -4,16 +4,16 @@ parsed and checked, and the node becomes one call statement plus one value per o
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.errors import CustomLitError
 from customlit.graph.schema import Node
 from customlit.ir.values import Value, value_var
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
 from customlit.lang.parser import parse_body, string_origin
-from customlit.lang.tree import find_all
+from customlit.lang.tree import assigns
 from customlit.lang.truncation import body_truncations
 from customlit.lang.types import Ty
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 
@@ -51,7 +51,7 @@ def build_custom_function(ctx: BuildContext, node: Node, spec: NodeSpec) -> None
         fc.check_function(func)
         ctx.warnings.extend(body_truncations(func, f"CustomFunction '{fname}'"))
         for p in params:
-            if p.qual == "out" and not _assigns(stmts, p.name):
+            if p.qual == "out" and not assigns(stmts, p.name):
                 raise CustomLitError(f"the body of '{fname}' never assigns output '{p.name}'", body.pos,
                                      f"add '{p.name} = ...;'")
         ctx.functions[func.name] = (func, signature)
@@ -67,18 +67,3 @@ def build_custom_function(ctx: BuildContext, node: Node, spec: NodeSpec) -> None
     ctx.move_to_end([*out_vals, cv])
 
 
-def _assigns(stmts: list[A.Stmt], name: str) -> bool:
-    """Whether the statements assign ``name`` (or a part of it), or pass it to a call, which may
-    take it as an out argument."""
-    for s in stmts:
-        for t in find_all(s, A.Assign, A.Call):
-            if isinstance(t, A.Call):
-                if any(isinstance(a, A.Var) and a.name == name for a in t.args):
-                    return True  # passed on as an out argument
-                continue
-            root = t.target
-            while isinstance(root, (A.Member, A.Index)):
-                root = root.base
-            if isinstance(root, A.Var) and root.name == name:
-                return True
-    return False

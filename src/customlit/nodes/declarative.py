@@ -6,9 +6,9 @@ only when its outputs depend on parameters or it defines code.
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.graph.schema import Node
-from customlit.nodes.library import NodeSpec
-from customlit.nodes.registry import BuildContext
+from customlit.nodes.registry import BuildContext, NodeBuild, build_function
 
 
 def build_declarative(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
@@ -19,3 +19,10 @@ def build_declarative(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
         expr = ctx.template(out.expr, inputs, node)
         v = ctx.new_value(node.id if single else f"{node.id}_{out.name}", expr, expr.ty, node.pos)
         ctx.set_output(node, out.name, v)
+
+
+def builder_for(spec: NodeSpec) -> NodeBuild:
+    """The node type's build function, or the declarative one (outputs are port expressions).
+    The registrations are made by importing ``nodes/builders.py`` (the pipeline driver does), so
+    the IR builder needs no node implementation at import time."""
+    return build_function(spec.name) or build_declarative

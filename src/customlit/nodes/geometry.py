@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.graph.schema import Node
 from customlit.lang import ast as A
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 #: Node type -> the builtin names' stem (``normal`` + ``WS``).

@@ -9,12 +9,13 @@ that never reads the node neither tests nor declares the keyword.
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.params import FunctionPort
 from customlit.graph.schema import Keyword, Node
+from customlit.ir.values import dynamic_type
 from customlit.lang import ast as A
 from customlit.lang.types import FLOAT, Ty
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 BOOLEAN_INPUTS = ("On", "Off")
@@ -34,7 +35,7 @@ def _keyword(ctx: BuildContext, node: Node) -> Keyword:
     keywords = ctx.graph.keywords
     if name in keywords:
         return keywords[name]
-    from customlit.targets.variants import pipeline_keywords
+    from customlit.defs.urp import pipeline_keywords
 
     owner = next((kw for kw in keywords.values() if name in kw.unity_keywords), None)
     if owner is not None:
@@ -53,8 +54,6 @@ def _keyword(ctx: BuildContext, node: Node) -> Keyword:
 
 @node_builder("Keyword")
 def build_keyword(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
-    from customlit.ir.build import _dynamic_type
-
     kw = _keyword(ctx, node)
     ports = kw.entries if kw.is_enum else BOOLEAN_INPUTS
     what = f"entries of {kw.name}" if kw.is_enum else "a boolean keyword's inputs"
@@ -86,7 +85,7 @@ def build_keyword(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
         raw.append(e)
     # Shader Graph's dynamic vector: the narrowest input sets the type; a wider one is truncated,
     # with the builder's warning, and a scalar splats.
-    ty: Ty = _dynamic_type(raw, node) if raw else FLOAT
+    ty: Ty = dynamic_type(raw, node) if raw else FLOAT
     exprs = [ctx.coerce(e, ty, given[port].value.pos, f"input '{port}' of Keyword node '{node.id}'")
              for port, e in zip(ports, raw, strict=True)]
     if kw.is_enum:

@@ -1,6 +1,6 @@
 """Node implementations by node type, and the interface they build with.
 
-A node type is its :class:`~customlit.nodes.library.NodeSpec` (in ``nodes/library.py``) and, when
+A node type is its :class:`~customlit.defs.nodes.NodeSpec` (in ``defs/nodes.py``) and, when
 its outputs are not expressions over its ports (it has parameters, or makes a function), a build
 function registered here for the type's name::
 
@@ -10,8 +10,9 @@ function registered here for the type's name::
         expr = ctx.resolve(A.Var(node.pos, f"uv{channel.value}"))
         ctx.set_output(node, "Out", ctx.new_value(node.id, expr, expr.ty, node.pos))
 
-and its module listed in ``nodes/builders.py`` (the one list the IR builder imports, so that
-every registration has run before the first lookup). Types with no build function are built
+and its module listed in ``nodes/builders.py`` (the one list of implementations; the pipeline
+driver, ``targets/compile.py``, imports it, so every registration has run before the first
+lookup, and the IR builder imports no implementation). Types with no build function are built
 from their spec's output expressions (``nodes/declarative.py``). The IR builder
 (``ir/build.py: Builder``) implements :class:`BuildContext`; a build function uses only what
 the protocol lists, so it never depends on how the builder stores its state.
@@ -30,13 +31,13 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
+    from customlit.defs.nodes import NodeSpec
     from customlit.errors import SourcePos
     from customlit.graph.schema import Edge, Graph, Node
     from customlit.ir.values import Value
     from customlit.lang import ast as A
     from customlit.lang.checker import Program, Symbol
     from customlit.lang.types import Ty
-    from customlit.nodes.library import NodeSpec
 
 
 class BuildContext(Protocol):

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.graph.schema import Node
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 

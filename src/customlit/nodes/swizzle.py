@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import copy
 
+from customlit.defs.nodes import NodeSpec
 from customlit.graph.schema import Node
 from customlit.lang import ast as A
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 

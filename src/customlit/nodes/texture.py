@@ -3,6 +3,7 @@ SamplerState node a sample may name."""
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.params import Setting
 from customlit.graph.samplers import SamplerState, state_from_fields
@@ -11,7 +12,6 @@ from customlit.ir.values import value_var
 from customlit.lang import ast as A
 from customlit.lang.checker import Symbol
 from customlit.lang.types import FLOAT, Ty
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 

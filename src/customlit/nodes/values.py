@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.schema import Node
 from customlit.lang import ast as A
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 

@@ -261,12 +261,12 @@ def runtime_core(cg) -> str:
     """The stand-in for URP's Core.hlsl + Lighting.hlsl: URP's derived defines, the macro
     preludes and the preview runtime (the module the GLSL programs print) printed as HLSL."""
     from customlit.emit.hlsl import HLSL
-    from customlit.ir.specialize import _functions
+    from customlit.lang.tree import module_functions
     from customlit.targets.library import print_library
     from customlit.targets.templates import template_text
 
     runtime = cg.library["runtime"]
-    library = print_library([runtime], {f.name for f in _functions(runtime.items)}, HLSL())
+    library = print_library([runtime], {f.name for f in module_functions(runtime.items)}, HLSL())
     return "\n".join(["#ifndef CUSTOMLIT_EXEC_CORE", "#define CUSTOMLIT_EXEC_CORE",
                       template_text("glsl/urp_defines.glsl"), prelude(), template_text("hlsl/exec_core.hlsl"),
                       *library.lines(), "#endif"]) + "\n"

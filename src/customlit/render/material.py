@@ -57,8 +57,8 @@ class _Settable:
 
 def settable_properties(cg) -> dict[str, _Settable]:
     """Every property of the ``.shader``'s Properties block a material can set, by name."""
+    from customlit.defs.features import FEATURES, material_toggles
     from customlit.graph.keywords import material_enums
-    from customlit.lighting.features import FEATURES, material_toggles
 
     out: dict[str, _Settable] = {}
     for p in cg.graph.properties.values():

@@ -24,10 +24,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from customlit.defs.features import feature_properties
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.ir.subgraph import subgraph_files
-from customlit.lighting.features import feature_properties
 from customlit.render import environment as envmod
 from customlit.render import gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context

@@ -414,7 +414,7 @@ def _program(ctx, src: str, language: str = "glsl"):
 
 
 def _set_uniforms(ctx, prog, cg, indirect, sh, env_color, extra, first_unit: int) -> None:
-    from customlit.lighting.features import feature_properties
+    from customlit.defs.features import feature_properties
     from customlit.reference.sh import pack_unity_sh
 
     values: dict[str, object] = {"unity_SpecCube0_HDR": (1.0, 1.0, 1.0, 1.0), "_ScreenParams": (1.0, 1.0, 2.0, 2.0)}

@@ -9,22 +9,23 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
+from customlit.defs.features import FEATURES, material_toggles
+from customlit.defs.models import ModelTexture, TextureData
+from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError
 from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, build_ir
+from customlit.ir.custom_model import graph_functions
 from customlit.ir.passes import optimize, surface_function
 from customlit.ir.stages import VertexStage, compile_vertex_stage
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
 from customlit.lang.tree import freeze, var_refs
-from customlit.lighting.custom import graph_functions
-from customlit.lighting.features import FEATURES, material_toggles
-from customlit.lighting.models import ModelTexture, TextureData
 from customlit.lighting.resolve import ResolvedModel
 from customlit.limits import deep_recursion
-from customlit.nodes.library import BUILTINS
+from customlit.nodes import builders  # noqa: F401  (registers every node implementation for the IR builder)
 
 
 @dataclass(frozen=True)
@@ -52,7 +53,7 @@ def profile_passes(profile: str) -> tuple[PassSpec, ...]:
     """The passes a graph gets for a URP profile: :data:`PASSES`, then the motion-vector pass
     where that URP version's Lit declares one (URP 17+; URP 14 draws moving objects with its
     own fallback shader, which knows nothing of a vertex offset)."""
-    from customlit.targets.urp_profiles import get_profile
+    from customlit.defs.urp import get_profile
 
     if get_profile(profile).motion_vectors is None:
         return PASSES
@@ -142,7 +143,7 @@ class CompiledGraph:
         cached = self.__dict__.get("_referenced_names")
         key = (len(self.passes), self.vertex is not None)
         if cached is None or cached[0] != key:
-            from customlit.lighting.custom import custom_names
+            from customlit.ir.custom_model import custom_names
 
             functions = [f for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)]
             if self.vertex is not None:
@@ -231,8 +232,8 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
 def _check_pass_overrides(graph: Graph, profile: str, builder: Builder) -> None:
     """A ``surface.passes`` entry for a pass the profile does not emit (MotionVectors under
     urp14) builds, but sets nothing: say so."""
+    from customlit.defs.urp import get_profile
     from customlit.errors import CustomLitWarning
-    from customlit.targets.urp_profiles import get_profile
 
     have = {spec.name for spec in profile_passes(profile)}
     for name in graph.surface.passes:

@@ -14,9 +14,9 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from customlit.emit.printer import Dialect, Printer
-from customlit.ir.specialize import _functions, prune_items, reachable_functions
+from customlit.ir.specialize import prune_items, reachable_functions
 from customlit.lang import ast as A
-from customlit.lang.tree import is_frozen
+from customlit.lang.tree import is_frozen, module_functions
 
 # Library modules each target does not print. URP: what URP itself provides in Unity (the
 # runtime) or the .shader's material block declares (feature properties, model data textures).
@@ -70,7 +70,7 @@ def _printed_module(m: A.Module, keep: set[str], dialect: Dialect) -> tuple[tupl
     if frozen:
         names = m.__dict__.get("_function_names")
         if names is None:
-            names = m.__dict__["_function_names"] = frozenset(f.name for f in _functions(m.items))
+            names = m.__dict__["_function_names"] = frozenset(f.name for f in module_functions(m.items))
         memo_key = (type(dialect).__name__, frozenset(keep & names))
         memo = m.__dict__.setdefault("_printed", {})
         hit = memo.get(memo_key)

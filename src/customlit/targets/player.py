@@ -45,7 +45,7 @@ class Player:
 
     def urp_keywords(self, profile: str) -> set[str]:
         """The URP keywords this player section keeps, for one URP profile (its Forward+ keyword)."""
-        from customlit.targets.urp_profiles import get_profile
+        from customlit.defs.urp import get_profile
 
         out = {FOG_KEYWORDS[m] for m in self.fog} | set(self.keywords)
         if self.instancing:
@@ -60,7 +60,7 @@ class Player:
 def read_player(node: YNode, at: SourcePos) -> Player:
     r = MapReader(node, "player", at)
     r.check_keys(_KEYS)
-    from customlit.targets.variants import pipeline_keywords
+    from customlit.defs.urp import pipeline_keywords
 
     return Player(_names(r, "platforms", BUILD_TARGETS), r.boolean("instancing", True), r.boolean("dots", False),
                   r.boolean("forward_plus", False), _names(r, "fog", tuple(FOG_KEYWORDS)),

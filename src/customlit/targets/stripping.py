@@ -30,9 +30,9 @@ import os
 from dataclasses import dataclass
 from itertools import product
 
+from customlit.defs.urp import KeywordLine, variant_count
 from customlit.errors import CustomLitError, SourcePos
 from customlit.targets.compile import emitted_passes
-from customlit.targets.urp_profiles import KeywordLine, variant_count
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
 SCRIPT = "Editor/CustomLitStripping.cs"

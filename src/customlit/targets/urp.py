@@ -7,12 +7,13 @@ import functools
 import os
 from dataclasses import dataclass
 
+from customlit.defs.features import FEATURES, material_toggles
+from customlit.defs.urp import get_profile, render_line
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Property
 from customlit.lang import ast as A
-from customlit.lighting.features import FEATURES, material_toggles
 from customlit.limits import deep_recursion
 from customlit.targets.compile import (
     ENTRY_POINTS,
@@ -28,7 +29,6 @@ from customlit.targets.library import LibraryText, graph_target_modules, print_l
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment
 from customlit.targets.unity_meta import normal_unpacked_textures
-from customlit.targets.urp_profiles import get_profile, render_line
 from customlit.targets.variants import pass_keyword_lines
 
 _URP = "Packages/com.unity.render-pipelines.universal"

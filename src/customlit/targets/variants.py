@@ -1,7 +1,7 @@
 """Keywords, passes and variants: which keyword lines each pass declares, how many variants
 they make, what a scene needs, and covering sets to compile when the full product is too big.
 
-URP's own lines come from the profile record (``targets/urp_profiles.py``: its pass map and
+URP's own lines come from the profile record (``defs/urp.py``: its pass map and
 keyword lines); the graph's keywords are added after them.
 
 A *variant* is the set of keywords defined for one compile. The full forward product is in
@@ -15,23 +15,8 @@ from __future__ import annotations
 
 from itertools import combinations
 
+from customlit.defs.urp import LIGHTING_KEYWORDS, PROFILES, KeywordLine, get_profile, pipeline_keywords, variant_count
 from customlit.graph.toggles import removed_keywords
-from customlit.targets.urp_profiles import LIGHTING_KEYWORDS, PROFILES, KeywordLine, get_profile, variant_count
-
-
-def pipeline_keywords() -> dict[str, list[str]]:
-    """Every keyword URP itself declares or sets, in any pass of any profile (the values of the
-    profiles' lines, including what fog, instancing and include lines expand to), with the
-    profiles that declare it. A graph keyword spelled like one would be declared twice (Unity
-    counts both lines: the variant count doubles) and switched by URP, not by the material."""
-    found: dict[str, list[str]] = {}
-    for prof in PROFILES.values():
-        for pp in prof.passes:
-            for line in pp.keywords:
-                for v in line.values:
-                    if v != "_" and prof.name not in found.setdefault(v, []):
-                        found[v].append(prof.name)
-    return found
 
 
 def check_graph_keywords(graph) -> None:

@@ -286,8 +286,8 @@ MODELS: dict[str, ModelSpec] = {
                          "roughness (customlit.lighting.cloth_dfg)"),
         ),
     ),
-    # The graph supplies the lighting (lighting/custom.py builds each graph's spec from this one:
-    # the shared ports plus those the graph declares, and the model module from its functions).
+    # The graph supplies the lighting (lighting/resolve.py builds each graph's spec from this one:
+    # the shared ports plus those the graph declares; ir/custom_model.py the model module from its functions).
     "custom": ModelSpec(
         name="custom",
         title="Custom",

@@ -21,103 +21,15 @@ the signature never depends on YAML key order.
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
-
-from customlit.errors import CustomLitError, SourcePos
-from customlit.graph.schema import Graph
+from customlit.defs.custom_model import FUNCTION_NAMES, INPUTS, RETURNS, CustomBody, CustomLighting
+from customlit.defs.nodes import BUILTINS
+from customlit.errors import CustomLitError
+from customlit.ir.specialize import specialize_module
+from customlit.ir.values import walk
 from customlit.lang import ast as A
-from customlit.lang.tree import clone
-from customlit.lang.types import Ty
-from customlit.lighting.models import MODELS, PortSpec
-
-
-def shared_ports() -> tuple[PortSpec, ...]:
-    """The ports every custom model has: the registry's ``custom`` entry's (the shared ones of every
-    lit model), so a port added to every model there reaches custom models too."""
-    return MODELS["custom"].ports
-
-
-#: What each function may read beside the ports (and, for light and indirect, the setup outputs):
-#: name -> (type, the expression the generated wrapper passes, what it is).
-INPUTS: dict[str, dict[str, tuple[str, str, str]]] = {
-    "setup": {
-        "N": ("half3", "inputData.normalWS", "world-space unit normal (normal map applied)"),
-        "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
-        "positionWS": ("float3", "inputData.positionWS", "world-space position"),
-        "screenUV": ("float2", "inputData.normalizedScreenSpaceUV", "normalised screen-space UV"),
-        "tangentToWorld": ("half3x3", "inputData.tangentToWorld", "rows: tangent, bitangent, normal"),
-    },
-    "light": {
-        "light": ("Light", "light", "URP's Light: direction (to the light), color, distanceAttenuation, "
-                                     "shadowAttenuation; SSAO and the micro shadow are already in color "
-                                     "and shadowAttenuation"),
-        "N": ("half3", "inputData.normalWS", "world-space unit normal"),
-        "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
-        "positionWS": ("float3", "inputData.positionWS", "world-space position"),
-        "tangentToWorld": ("half3x3", "inputData.tangentToWorld", "rows: tangent, bitangent, normal"),
-    },
-    "indirect": {
-        "bakedGI": ("half3", "inputData.bakedGI", "baked diffuse irradiance: lightmap, probes or SH at N"),
-        "occlusion": ("half", "occlusion",
-                      "ambient occlusion for indirect light: Occlusion, or min(Occlusion, SSAO) under SSAO"),
-        "N": ("half3", "inputData.normalWS", "world-space unit normal"),
-        "V": ("half3", "inputData.viewDirectionWS", "world-space unit vector towards the camera"),
-        "positionWS": ("float3", "inputData.positionWS", "world-space position"),
-        "screenUV": ("float2", "inputData.normalizedScreenSpaceUV",
-                     "normalised screen-space UV (GlossyEnvironmentReflection's last argument)"),
-        "tangentToWorld": ("half3x3", "inputData.tangentToWorld", "rows: tangent, bitangent, normal"),
-    },
-}
-#: What each function returns; the generated wrapper's name.
-RETURNS = {"setup": "void", "light": "half3", "indirect": "half3"}
-FUNCTION_NAMES = {"setup": "CL_CustomSetup", "light": "CL_CustomLight", "indirect": "CL_CustomIndirect"}
-
-
-@dataclass(frozen=True)
-class CustomBody:
-    """One of the graph's functions: its body text where it sits in the YAML."""
-
-    kind: str  # setup | light | indirect
-    text: str
-    pos: SourcePos  # where the text starts
-    block: bool  # a YAML block scalar (positions inside it keep their columns)
-    key_pos: SourcePos  # the section's key, for errors about the whole function
-    outputs: tuple[tuple[str, Ty, SourcePos], ...] = ()  # setup only
-
-
-@dataclass(frozen=True)
-class CustomLighting:
-    """The lighting functions a ``model: custom`` graph supplies, with the ports it declares."""
-
-    ports: tuple[PortSpec, ...]  # declared by the graph, after the shared ones
-    port_pos: tuple[tuple[str, SourcePos], ...]
-    setup: CustomBody | None
-    light: CustomBody
-    indirect: CustomBody
-    pos: SourcePos
-
-    def bodies(self) -> list[CustomBody]:
-        return [b for b in (self.setup, self.light, self.indirect) if b is not None]
-
-    @property
-    def outputs(self) -> tuple[tuple[str, Ty, SourcePos], ...]:
-        return self.setup.outputs if self.setup is not None else ()
-
-
-def custom_of(graph: Graph) -> CustomLighting:
-    """The graph's custom lighting, as the loader read it."""
-    if graph.lighting.custom is None:  # a Graph made in code rather than loaded
-        raise CustomLitError("lighting: {model: custom} has no functions", graph.lighting.pos,
-                             "load the graph with customlit.graph.loader, which reads them")
-    return graph.lighting.custom
-
-
-def custom_spec(graph: Graph, custom: CustomLighting):
-    """The graph's own :class:`ModelSpec`: the shared ports and the declared ones. Its title names
-    the include after the graph (``CustomToonLighting.hlsl``), since each custom graph has its own."""
-    return dataclasses.replace(MODELS["custom"], title=f"Custom{graph.name}", ports=shared_ports() + custom.ports)
-
+from customlit.lang.checker import Checker
+from customlit.lang.parser import load_library_module, parse_body, parse_module, string_origin
+from customlit.lang.tree import always_returns, assigns, clone, stmt_exprs, var_refs
 
 # ---- The model module --------------------------------------------------------------------
 
@@ -143,15 +55,12 @@ def _stub(kind: str) -> str:
 
 
 def _parse_body(body: CustomBody) -> list[A.Stmt]:
-    from customlit.lang.parser import parse_body, string_origin
-
     return parse_body(body.text, string_origin(body.pos, body.block))
 
 
 def _function(body: CustomBody, params, outputs, stmts: list[A.Stmt]) -> A.FuncDef:
     """The graph's function: a signature parsed from generated text, with the graph's statements
     (which keep their YAML positions) as its body."""
-    from customlit.lang.parser import parse_module
 
     mod = parse_module(_signature(body.kind, params, outputs) + " " + _stub(body.kind) + "\n", "<custom lighting>")
     f = mod.items[0]
@@ -163,12 +72,9 @@ def _function(body: CustomBody, params, outputs, stmts: list[A.Stmt]) -> A.FuncD
 
 
 def _names_read(stmts: list[A.Stmt]) -> set[str]:
-    from customlit.ir.specialize import _stmt_exprs
-    from customlit.ir.values import walk
-
     names: set[str] = set()
     for s in stmts:
-        for e in _stmt_exprs(s):
+        for e in stmt_exprs(s):
             names |= {n.name for n in walk(e) if isinstance(n, A.Var)}
     return names
 
@@ -176,8 +82,6 @@ def _names_read(stmts: list[A.Stmt]) -> set[str]:
 def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
     """Type-check a body against every name it could read; returns its statements, unchecked, for
     the function that keeps only the names it does read."""
-    from customlit.lang.checker import Checker, _returns
-    from customlit.nodes.custom_function import _assigns
 
     stmts = _parse_body(body)
     names = {name for _ty, name, _arg in params} | {name for name, _ty, _pos in outputs}
@@ -187,7 +91,7 @@ def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
                 if n in names:
                     raise CustomLitError(f"'{n}' is an input of the {body.kind} function", s.pos,
                                          "give the local another name")
-    if RETURNS[body.kind] != "void" and not _returns(stmts):
+    if RETURNS[body.kind] != "void" and not always_returns(stmts):
         raise CustomLitError(f"the {body.kind} function must return a half3 on every path", body.pos,
                              "end its body with 'return ...;'")
     full = _function(body, params, outputs, clone(stmts))
@@ -199,7 +103,7 @@ def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
     except CustomLitError as exc:
         raise _with_hint(exc, body.kind) from None
     for name, _ty, _pos in outputs:
-        if not _assigns(stmts, name):
+        if not assigns(stmts, name):
             raise CustomLitError(f"the setup body never assigns output '{name}'", body.pos, f"add '{name} = ...;'")
     return stmts
 
@@ -207,7 +111,6 @@ def _check_body(body: CustomBody, params, outputs, program) -> list[A.Stmt]:
 def _with_hint(exc: CustomLitError, kind: str) -> CustomLitError:
     """Say why a graph builtin (uv0, time...) is unknown in a lighting function: the functions run
     in the light loop, after the surface, and see only what their ports pass them."""
-    from customlit.nodes.library import BUILTINS
 
     name = exc.message[len("undefined name '"):-1] if exc.message.startswith("undefined name '") else None
     if name in BUILTINS and exc.hint is None:
@@ -223,8 +126,6 @@ def _with_hint(exc: CustomLitError, kind: str) -> CustomLitError:
 def custom_module(custom: CustomLighting, spec, program) -> A.Module:
     """``CL_ModelData`` and the model interface the light loop calls, wrapping the graph's
     functions; checked against ``program`` (the library and the graph's properties)."""
-    from customlit.lang.checker import Checker
-    from customlit.lang.parser import parse_module
 
     for name, pos in custom.port_pos + tuple((n, p) for n, _t, p in custom.outputs):
         if name in program.globals or name in program.functions or name in program.structs:
@@ -262,9 +163,6 @@ def custom_module(custom: CustomLighting, spec, program) -> A.Module:
 
 def add_custom_modules(model, program, library: dict[str, A.Module], fixed: dict[str, bool]) -> None:
     """Append the graph's model module and the light loop to a library checked up to common.hlsl."""
-    from customlit.ir.specialize import specialize_module
-    from customlit.lang.checker import Checker
-    from customlit.lang.parser import load_library_module
 
     library["custom"] = custom_module(model.custom, model.spec, program)
     loop = specialize_module(load_library_module("customlit.lighting", "lightloop.hlsl"), fixed)
@@ -274,7 +172,6 @@ def add_custom_modules(model, program, library: dict[str, A.Module], fixed: dict
 
 def custom_names(library: dict[str, A.Module]) -> set[str]:
     """Every name the custom model's functions read (its properties and their _TexelSize)."""
-    from customlit.lang.tree import var_refs
 
     mod = library.get("custom")
     if mod is None:
@@ -302,5 +199,4 @@ def describe() -> str:
     return "\n".join(lines)
 
 
-__all__ = ["CustomLighting", "CustomBody", "custom_spec", "custom_module", "add_custom_modules", "custom_names",
-           "shared_ports", "INPUTS"]
+__all__ = ["custom_module", "add_custom_modules", "custom_names", "graph_functions", "describe"]

@@ -669,3 +669,18 @@ def variant_count(lines: tuple[KeywordLine, ...] | list[KeywordLine], stage: str
     return prod(
         line.variant_factor for line in lines if stage is None or line.stage is None or line.stage == stage
     )
+
+
+def pipeline_keywords() -> dict[str, list[str]]:
+    """Every keyword URP itself declares or sets, in any pass of any profile (the values of the
+    profiles' lines, including what fog, instancing and include lines expand to), with the
+    profiles that declare it. A graph keyword spelled like one would be declared twice (Unity
+    counts both lines: the variant count doubles) and switched by URP, not by the material."""
+    found: dict[str, list[str]] = {}
+    for prof in PROFILES.values():
+        for pp in prof.passes:
+            for line in pp.keywords:
+                for v in line.values:
+                    if v != "_" and prof.name not in found.setdefault(v, []):
+                        found[v].append(prof.name)
+    return found
