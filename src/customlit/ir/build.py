@@ -210,28 +210,68 @@ def _sanitize(name: str) -> str:
     return "".join(c if c.isalnum() or c == "_" else "_" for c in name)
 
 
+@dataclasses.dataclass
+class BuildState:
+    """What every builder of one build shares by reference: the graph's own :class:`Builder` and
+    each ``SubGraphBuilder`` (``ir/subgraph.py``) that expands a use of a sub-graph into the same
+    IR. What names mean (the graph, its scope, node outputs, the parse cache) is each level's own."""
+
+    model: ResolvedModel
+    program: Program
+    library: dict[str, A.Module]
+    taken_names: set[str]
+    values: dict[str, Value] = dataclasses.field(default_factory=dict)
+    builtins_used: set[str] = dataclasses.field(default_factory=set)
+    functions: dict[str, tuple[A.FuncDef, str]] = dataclasses.field(default_factory=dict)
+    samplers: dict[str, dict] = dataclasses.field(default_factory=dict)
+    inline_samplers: set[str] = dataclasses.field(default_factory=set)
+    sampler_states: dict = dataclasses.field(default_factory=dict)  # inline sampler name -> SamplerState
+    warnings: list[CustomLitWarning] = dataclasses.field(default_factory=list)
+    vertex_ports: dict[str, A.Expr] = dataclasses.field(default_factory=dict)  # VertexOffset/Normal (ir/stages.py)
+    #: ``ir/subgraph.py``'s bookkeeping of the expansion (files read, node count), made on first use.
+    subgraph_expansion: object | None = None
+
+
+class _Shared:
+    """A builder attribute kept in its :class:`BuildState`, so every level of a build reads and
+    writes the same one (``ctx.values``, ``ctx.warnings``... as ``BuildContext`` names them)."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, objtype=None):
+        return self if obj is None else getattr(obj.state, self.name)
+
+    def __set__(self, obj, value) -> None:
+        setattr(obj.state, self.name, value)
+
+
 class Builder:
+    model = _Shared()
+    program = _Shared()
+    library = _Shared()
+    taken_names = _Shared()
+    values = _Shared()
+    builtins_used = _Shared()
+    functions = _Shared()
+    samplers = _Shared()
+    inline_samplers = _Shared()
+    sampler_states = _Shared()
+    warnings = _Shared()
+    vertex_ports = _Shared()
+
     def __init__(self, graph: Graph, profile: str = "urp17"):
         self.graph = graph
-        self.model = resolve_model(graph)
-        program, self.library = checked_library(self.model, profile)
-        self.program = program
+        model = resolve_model(graph)
+        program, library = checked_library(model, profile)
+        self.state = BuildState(model, program, library, set(BUILTINS) | set(graph.properties) | {"IN", "surface"})
         self._declare_properties()
         if self.model.custom is not None:  # the graph's lighting functions may read its properties
             add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
-        self.values: dict[str, Value] = {}
         self.node_outputs: dict[str, dict[str, str]] = {}
-        self.builtins_used: set[str] = set()
-        self.functions: dict[str, tuple[A.FuncDef, str]] = {}
-        self.samplers: dict[str, dict] = {}
-        self.inline_samplers: set[str] = set()
-        self.sampler_states: dict = {}  # inline sampler name -> SamplerState
-        self.taken_names: set[str] = set(BUILTINS) | set(graph.properties) | {"IN", "surface"}
+        self._parsed: dict[tuple, A.Expr] = {}
         # The names expressions may use, kept up to date as values are made (rebuilding it for each
         # expression made building quadratic in the node count).
-        self._parsed: dict[tuple, A.Expr] = {}
-        self.warnings: list[CustomLitWarning] = []
-        self.vertex_ports: dict[str, A.Expr] = {}  # connected VertexOffset/VertexNormal (ir/stages.py)
         self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), "builtin", writable=False)
                                          for name, (t, _e, _d) in BUILTINS.items()}
 

@@ -51,7 +51,7 @@ class SubGraphBuilder(Builder):
                  textures: dict[str, str]):
         # Share the parent's state (the IR under construction, the checked library, the warnings)
         # by reference; replace only what names mean inside the sub-graph.
-        self.__dict__.update(parent.__dict__)
+        self.state = parent.state
         self.texture_inputs = textures  # texture input name -> the using graph's texture property
         nodes = {nid: _bind_textures(n, textures) for nid, n in sub.nodes.items()}
         self.graph = dataclasses.replace(parent.graph, path=sub.path, nodes=nodes)
@@ -115,7 +115,7 @@ def _texture_argument(b: Builder, node: Node, name: str, sub: SubGraph) -> str:
 
 def subgraph_files(b: Builder) -> list[str]:
     """Every sub-graph file the build read, as its errors name it (what ``watch`` also watches)."""
-    state = b.__dict__.get("subgraph_expansion")
+    state = b.state.subgraph_expansion
     return sorted(state.files) if state is not None else []
 
 
@@ -125,9 +125,9 @@ def _chain(b: Builder) -> tuple[tuple[str, str], ...]:
 
 
 def _expansion(b: Builder) -> _Expansion:
-    state = b.__dict__.get("subgraph_expansion")
-    if state is None:  # the root graph: created before any SubGraphBuilder copies its state
-        state = b.__dict__["subgraph_expansion"] = _Expansion({}, len(b.graph.nodes))
+    state = b.state.subgraph_expansion
+    if state is None:  # the root graph's first use of a sub-graph
+        state = b.state.subgraph_expansion = _Expansion({}, len(b.graph.nodes))
     return state
 
 
