@@ -73,7 +73,7 @@ def random_samples(n: int, seed: int = 1) -> dict[str, np.ndarray]:
 
 
 def adversarial_samples() -> dict[str, np.ndarray]:
-    """MODELS.md 'Where methods fail', for cloth: NoH -> 1 with tiny alpha (L = V = N, and 1e-3 /
+    """docs/models.md 'Where models break', for cloth: NoH -> 1 with tiny alpha (L = V = N, and 1e-3 /
     1e-6 off it), alpha -> 0 (smoothness 1 and 0.999), NoL = NoV = 0, L = -V (H undefined), V and L
     below the surface, BaseColor / SheenColor / SubsurfaceColor 0, 1 and denormal, denormal-sized
     vector components, a denormal light colour and zero attenuation."""

@@ -70,7 +70,7 @@ def random_samples(n: int, seed: int = 1) -> dict[str, np.ndarray]:
 
 
 def adversarial_samples() -> dict[str, np.ndarray]:
-    """MODELS.md 'Where methods fail', for hair: L = +-t and V = +-t (and 1e-3, 1e-6 off them),
+    """docs/models.md 'Where models break', for hair: L = +-t and V = +-t (and 1e-3, 1e-6 off them),
     phi = pi (L and V on opposite sides of the strand), cos(theta_d) -> 0 (V -> t, L -> -t),
     NoL = NoV = 0, smoothness 0 and 1 (and 0.999), BaseColor 0, 1 and denormal, denormal-sized
     vector components, a denormal light colour and zero attenuation."""
@@ -203,7 +203,7 @@ def test_probe_is_finite_and_non_negative_on_a_million_samples() -> None:
 
 @pytest.mark.parametrize("kind", ["random", "adversarial"])
 def test_fast_angles_agree_with_reference_angles(kind: str) -> None:
-    """MODELS.md: the fast form gives the same results, within 1e-4 (plus the float32 spread)."""
+    """docs/hair.md: the fast form gives the same results, within 1e-4 (plus the float32 spread)."""
     s = random_samples(100_000, seed=2) if kind == "random" else adversarial_samples()
     fast = customlit.probe(variant(angles="fast"), s).astype(np.float64)
     ref = customlit.probe(variant(angles="reference"), s).astype(np.float64)
@@ -214,7 +214,7 @@ def test_fast_angles_agree_with_reference_angles(kind: str) -> None:
 def test_spirv_fast_has_no_trigonometry_and_fewer_transcendentals() -> None:
     """Counts after spirv-opt -O of setup + one light. The fast path has no Sin/Cos/Asin/Acos/Atan.
     It does have *more* square roots than the reference (each trig-derived cosine becomes a sqrt, and
-    MODELS.md's fast identities need three per light: |Lp||Vp|, cos(theta_d), cos(phi/2)); what it
+    docs/hair.md's fast identities need three per light: |Lp||Vp|, cos(theta_d), cos(phi/2)); what it
     has fewer of is transcendental instructions and instructions overall."""
     fast = ha.spirv_counts(variant(angles="fast"))
     ref = ha.spirv_counts(variant(angles="reference"))

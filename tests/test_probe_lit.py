@@ -29,7 +29,7 @@ def random_samples(n: int, seed: int = 1) -> dict[str, np.ndarray]:
 
 
 def adversarial_samples() -> dict[str, np.ndarray]:
-    """MODELS.md 'Where methods fail', for lit: NoH -> 1 with tiny alpha, alpha -> 0, grazing
+    """docs/models.md 'Where models break', for lit: NoH -> 1 with tiny alpha, alpha -> 0, grazing
     NoL = NoV = 0, L = -V (H degenerate), BaseColor 0 and 1, denormal-sized inputs."""
     z = np.array([0.0, 0.0, 1.0])
     x = np.array([1.0, 0.0, 0.0])

@@ -76,7 +76,7 @@ def test_red_scatters_further_than_green_and_blue_at_high_curvature():
     u = np.array([0.3, 0.4, 0.5])  # N.L = -0.4, -0.2, 0: light past the terminator
     d = ref.direct_integral(u, np.ones_like(u))
     assert (d[:, 0] > d[:, 1]).all() and (d[:, 1] > d[:, 2]).all()
-    # MODELS.md: red at N.L = 0, r = 1 mm is 0.21 with the 1D normalisation (0.08 with 2D).
+    # docs/skin.md: red at N.L = 0, r = 1 mm is 0.21 with the 1D normalisation (0.08 with 2D).
     assert d[2, 0] == pytest.approx(0.206, abs=0.005)
     # The lit side loses what the dark side gains: at N.L = 1 every channel is below Lambert.
     top = ref.direct_integral([1.0], [1.0])[0]

@@ -48,7 +48,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 
 # ---- SPIR-V cost ----------------------------------------------------------------------------------
 
-#: GLSL.std.450 extended instructions counted as trigonometry (MODELS.md: none in angles: fast).
+#: GLSL.std.450 extended instructions counted as trigonometry (docs/hair.md: none in angles: fast).
 TRIG_OPS = ("Sin", "Cos", "Tan", "Asin", "Acos", "Atan", "Atan2")
 #: Square roots: ``Normalize`` hides one inverse square root but is listed separately.
 SQRT_OPS = ("Sqrt", "InverseSqrt")

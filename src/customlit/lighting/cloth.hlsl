@@ -1,6 +1,6 @@
 // Cloth: the "Charlie" sheen (Estevez & Kulla 2017) with Ashikhmin's visibility (Neubelt &
 // Pettineo's form) or the Estevez-Kulla masking, a wrapped diffuse and a subsurface colour
-// (Filament's cloth model, material guide 4.12), exactly as shared/MODELS.md ("Cloth") specifies:
+// (Filament's cloth model, material guide 4.12), exactly as docs/cloth.md specifies:
 // same formulas, clamps and constants as the numpy reference customlit.reference.cloth, which the
 // probe tests hold this code to.
 //
@@ -270,7 +270,7 @@ half3 CL_ModelDirect(CL_ModelData m, CustomLitSurface s, Light light, InputData 
     return max0((diffuse + CL_ClothSheen(m, NoL, NoH)) * radiance);
 }
 
-// SH diffuse with the view-side wrap and tint (MODELS.md), and the reflection probe along
+// SH diffuse with the view-side wrap and tint (docs/cloth.md, "Indirect"), and the reflection probe along
 // reflect(-V, N) times the sheen colour times the cloth directional albedo clamped to [0, 1]
 // (Ashikhmin's albedo exceeds 1 for smooth cloth at grazing angles).
 half3 CL_ModelIndirect(CL_ModelData m, CustomLitSurface s, InputData inputData, half occlusion)

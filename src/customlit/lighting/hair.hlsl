@@ -1,6 +1,6 @@
 // Hair: Karis 2016 ("Physically Based Hair Shading in Unreal"), the approximation of the
 // Marschner / d'Eon fibre model that Unreal's HairShading evaluates, exactly as
-// shared/MODELS.md ("Hair") specifies it: same formulas, guards and constants as the numpy
+// docs/hair.md ("The model, formula by formula") specifies it: same formulas, guards and constants as the numpy
 // reference customlit.reference.hair_karis, which the probe tests hold this code to.
 //
 // Units: URP's. S is the fibre scattering value (it multiplies the light with no N.L and no
@@ -37,7 +37,7 @@ static const float CL_HAIR_ALPHA_TT = 0.035;
 static const float CL_HAIR_ALPHA_TRT = 0.14;
 // Roughness clamp [1/255, 1] (Unreal's ClampedRoughness).
 static const float CL_HAIR_MIN_ROUGHNESS = 0.00392156863;
-// Guards (MODELS.md): lobe width floor, cos(theta_d) floor, colour floor inside pow, and the
+// Guards (docs/hair.md): lobe width floor, cos(theta_d) floor, colour floor inside pow, and the
 // +1e-4 inside the rsqrt of cos(phi) that keeps L = +-t or V = +-t (zero projections) finite.
 static const float CL_HAIR_MIN_WIDTH = 1.0e-4;
 static const float CL_HAIR_MIN_COS_THETA_D = 1.0e-3;
@@ -228,7 +228,7 @@ float CL_HairAzimuthalTT(CL_HairAngles a)
 
 // A_TT = (1 - F(cos(theta_d) sqrt(1 - h^2)))^2 BaseColor^(0.5 sqrt(1 - (h/n')^2) / cos(theta_d)),
 // h = cos(phi/2) (1 + (0.6 - 0.8 cos(phi)) / n'): two Fresnel transmissions and one chord of
-// absorption (MODELS.md's colour-as-absorption form, Unreal's legacy path).
+// absorption (docs/hair.md's colour-as-absorption form, Unreal's legacy path).
 float3 CL_HairAttenuationTT(CL_HairAngles a, float3 baseColor)
 {
     float nPrime = CL_HairModifiedIndex(a.cosThetaD);

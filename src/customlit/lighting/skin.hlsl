@@ -1,6 +1,6 @@
 // Skin: Penner's pre-integrated subsurface scattering (GPU Pro 2, 2011) for the diffuse, URP's
 // GGX for the specular, and deep scattering (Jimenez et al. 2010) through the main light's
-// shadow map. MODELS.md, Skin; docs/skin.md.
+// shadow map. docs/skin.md.
 //
 // Diffuse = BaseColor * LUT(N.L * 0.5 + 0.5, curvature): the table (lighting/skin_lut.py, the
 // model's _SkinLUT texture) holds the light a ring of radius r receives through the skin's

@@ -8,7 +8,7 @@ diffusion profile ``R(d)``, ``d`` the chord length between the two points::
 
 ``R`` is d'Eon & Luebke's sum of six Gaussians (GPU Gems 3 ch. 14) with the **1D**
 normalisation ``1/sqrt(2π v)``: along the ring the kernel is the 2D profile's marginal across
-the other axis, so each Gaussian keeps its weight (MODELS.md, Skin).
+the other axis, so each Gaussian keeps its weight (docs/skin.md, "The pre-integration table").
 
 Texture layout (what the shader and the generator share):
 

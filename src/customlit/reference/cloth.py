@@ -1,5 +1,5 @@
 """Cloth: the Charlie sheen with Ashikhmin's (or the Estevez-Kulla) visibility, a wrapped diffuse
-and a subsurface colour, as specified in ``shared/MODELS.md`` ("Cloth"), written by hand in float64.
+and a subsurface colour, as specified in ``docs/cloth.md``, written by hand in float64.
 
 Sources, restated (no code copied): Estevez and Kulla, "Production Friendly Microfacet Sheen BRDF"
 (SIGGRAPH 2017) for the Charlie distribution and its Lambda fit; Ashikhmin and Premoze,
@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 
 from customlit.reference.vec import FloatArray, as_f64, dot, nan_safe_nonneg, reflect, safe_normalize, saturate
 
-#: Filament's floor on the perceptual roughness of cloth (MODELS.md): alpha >= 0.045^2 = 0.002025.
+#: Filament's floor on the perceptual roughness of cloth (docs/models.md): alpha >= 0.045^2 = 0.002025.
 MIN_PERCEPTUAL_ROUGHNESS = 0.045
 #: Filament's floor on N.V (``MIN_N_DOT_V``): keeps 1/NoV finite at the silhouette.
 MIN_NOV = 1e-4
@@ -36,7 +36,7 @@ MIN_NOV = 1e-4
 MIN_SIN2_H = 0.0078125
 #: Floor of the Ashikhmin denominator 4 (NoL + NoV - NoL NoV): 1/1.532e-5 ~ 65274 keeps V inside fp16.
 MIN_ASHIKHMIN_DENOM = 1.532e-5
-#: Wrap of the diffuse (MODELS.md, Filament's Fd_Wrap(NoL, 0.5)).
+#: Wrap of the diffuse (docs/cloth.md, Filament's Fd_Wrap(NoL, 0.5)).
 WRAP = 0.5
 #: Estevez-Kulla Lambda fit coefficients (a, b, c, d, e), as (value at alpha = 1, value at alpha = 0);
 #: each is interpolated linearly in t = (1 - alpha)^2.
@@ -52,7 +52,7 @@ DIFFUSES = ("wrapped", "lambert")
 
 
 def cloth_alpha(smoothness: ArrayLike) -> FloatArray:
-    """``alpha = max(1 - smoothness, 0.045)^2`` (Filament's clamp, MODELS.md)."""
+    """``alpha = max(1 - smoothness, 0.045)^2`` (Filament's clamp, docs/models.md)."""
     p = np.maximum(1.0 - as_f64(smoothness), MIN_PERCEPTUAL_ROUGHNESS)
     return p * p
 

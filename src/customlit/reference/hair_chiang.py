@@ -15,7 +15,7 @@ pbrt's ``f`` includes a ``1 / |cos theta_i|`` with ``cos theta_i = wi.z`` (the *
 cosine, not the fibre's), so that the renderer's ``f * |wi.z|`` is the fibre scattering function
 ``S = sum_p Mp Ap Np``; ``scattering`` returns that ``S`` directly.  The furnace integrand is
 ``f * |wi.z| = S``.  In URP units a light contributes ``pi * S * lightColor * attenuation`` (the same
-convention as MODELS.md's ``pi * S`` for Karis).
+convention as docs/hair.md's ``pi * S`` for Karis).
 
 Units of the parameters: ``beta_m``, ``beta_n`` in ``[0, 1]`` (pbrt's), ``alpha`` the cuticle tilt in
 **degrees** (pbrt default 2), ``eta = 1.55``, ``sigma_a`` per unit fibre *radius* (pbrt's chord of a

@@ -1,13 +1,13 @@
-"""Karis 2016 hair (Unreal's ``HairShading`` approximation) as specified in ``shared/MODELS.md``.
+"""Karis 2016 hair (Unreal's ``HairShading`` approximation) as specified in ``docs/hair.md``.
 
-This reference follows MODELS.md's formulas, guards and constants (Hair section).  They were checked
+This reference follows docs/hair.md's formulas, guards and constants ("The model").  They were checked
 against Unreal's ``Engine/Shaders/Private/HairBsdf.ush`` (``HairShading``, ``Hair_g``, ``Hair_F``,
 ``KajiyaKayDiffuseAttenuation``); where Unreal differs the docstrings say so (see also the module
 report).  Karis, "Physically Based Hair Shading in Unreal", SIGGRAPH 2016 course notes.
 
 Units: **URP units**.  ``S`` is Unreal's scattering value (it multiplies the light's colour with no
 N.L and no 1/pi, like a BCSDF times cos); the direct light is
-``(pi * S + BaseColor * NoL) * lightColor * attenuation`` (MODELS.md "Sum and output"): ``pi * S``
+``(pi * S + BaseColor * NoL) * lightColor * attenuation`` (docs/hair.md, "Sum"): ``pi * S``
 is the URP-unit form of a physically normalised term and ``BaseColor * NoL`` is URP's Lambert
 (no 1/pi) replacing Unreal's multiple-scattering term.  Micro shadow is *not* applied here; see
 ``micro_shadow``.
@@ -48,7 +48,7 @@ ALPHA_TT = SHIFT
 ALPHA_TRT = 4.0 * SHIFT
 #: Roughness clamp ``[1/255, 1]`` (Unreal's ClampedRoughness, "to prevent NaN with decals").
 MIN_ROUGHNESS = 1.0 / 255.0
-#: Guards from MODELS.md: lobe width floor, cos(theta_d) floor, colour floor inside ``pow``, and the
+#: Guards from docs/hair.md: lobe width floor, cos(theta_d) floor, colour floor inside ``pow``, and the
 #: ``+1e-4`` inside the rsqrt of cos(phi) (the last one is Unreal's).
 MIN_WIDTH = 1e-4
 MIN_COS_THETA_D = 1e-3
@@ -333,7 +333,7 @@ def hair_karis_direct(
     """Direct light of the hair model in URP units -> ``(n, 3)``.
 
     ``diffuse="lambert"``: ``(pi S + BaseColor saturate(N.L)) * lightColor * attenuation``
-    (MODELS.md).  ``diffuse="kajiya"``: ``(pi S + pi KK) * lightColor * attenuation`` with ``KK``
+    (docs/hair.md).  ``diffuse="kajiya"``: ``(pi S + pi KK) * lightColor * attenuation`` with ``KK``
     Unreal's ``KajiyaKayDiffuseAttenuation`` (see ``kajiya_kay_diffuse``).  No micro shadow.
     """
     s = hair_karis_s(T, V, L, base_color, smoothness, lobes, angles=angles, t_sign=t_sign, N=N)

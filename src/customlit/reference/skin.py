@@ -1,7 +1,7 @@
 """Skin reference: the pre-integrated scattering integral, the transmittance T(d), Simon Yeung's
 analytic fit and the whole direct shading, in float64 numpy.
 
-Written from MODELS.md (Skin) and the sources it cites, independently of the generator
+Written from docs/skin.md and the sources it cites, independently of the generator
 (``customlit.lighting.skin_lut``) and of the shading subset: the integral here is evaluated
 point by point over the whole ring with the summed profile, split at the arc ends and at chord
 lengths growing geometrically from the narrowest Gaussian's width, where the generator splits
@@ -11,7 +11,7 @@ Sources: Penner & Borshukov, "Pre-Integrated Skin Shading" (GPU Pro 2, 2011); d'
 GPU Gems 3 ch. 14 (the six-Gaussian profile); Jimenez et al. 2010, "Real-Time Realistic Skin
 Translucency" (T(d)); Simon Yeung, "Pre-Integrated Skin Shading" (blog, 2012: the fit).
 
-Units: URP units (MODELS.md): the diffuse is ``BaseColor · D(u, v) · lightColor · attenuation``
+Units: URP units (docs/models.md): the diffuse is ``BaseColor · D(u, v) · lightColor · attenuation``
 (no 1/π; D already holds the N·L falloff) and the specular is URP's ``DirectBRDFSpecular``.
 """
 
@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 from customlit.reference.lit import initialize_brdf_data
 from customlit.reference.vec import FloatArray, as_f64, dot, safe_normalize, saturate, scalar_column
 
-#: (variance mm², w_R, w_G, w_B): GPU Gems 3 ch. 14, table 14-1 / MODELS.md.
+#: (variance mm², w_R, w_G, w_B): GPU Gems 3 ch. 14, table 14-1 (docs/skin.md).
 PROFILE = np.array([
     [0.0064, 0.233, 0.455, 0.649],
     [0.0484, 0.100, 0.336, 0.344],

@@ -326,7 +326,7 @@ def estimate_curvature(positions: np.ndarray, normals: np.ndarray, indices: np.n
 def curvature_to_color(kappa_per_metre: np.ndarray) -> np.ndarray:
     """The skin curvature map value ``v = clamp(1/r_mm, 0, 1)`` from curvature in 1/m.
 
-    ``1/r`` in mm^-1 is the curvature in 1/m divided by 1000 (MODELS.md, skin: ``v = 1`` means
+    ``1/r`` in mm^-1 is the curvature in 1/m divided by 1000 (docs/skin.md, curvature mapping: ``v = 1`` means
     r = 1 mm, ``v -> 0`` flat). Concave regions have no meaningful radius for the LUT and map to
     their absolute curvature. A 9 cm head gives ~0.011; a 1 cm nose tip ~0.1.
     """
