@@ -7,6 +7,7 @@ validates against these, the IR builder (``ir/custom_model.py``) generates from 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 from customlit.defs.models import MODELS, PortSpec
 from customlit.errors import SourcePos
@@ -55,11 +56,20 @@ RETURNS = {"setup": "void", "light": "half3", "indirect": "half3"}
 FUNCTION_NAMES = {"setup": "CL_CustomSetup", "light": "CL_CustomLight", "indirect": "CL_CustomIndirect"}
 
 
+class FunctionKind(StrEnum):
+    """Which of the graph's lighting functions a body is (its YAML key): a ``StrEnum``, so it keys
+    :data:`INPUTS` and prints in messages as the word."""
+
+    SETUP = "setup"
+    LIGHT = "light"
+    INDIRECT = "indirect"
+
+
 @dataclass(frozen=True)
 class CustomBody:
     """One of the graph's functions: its body text where it sits in the YAML."""
 
-    kind: str  # setup | light | indirect
+    kind: FunctionKind
     text: str
     pos: SourcePos  # where the text starts
     block: bool  # a YAML block scalar (positions inside it keep their columns)

@@ -9,7 +9,7 @@ library is built, where the properties' and the library's names are known.
 
 from __future__ import annotations
 
-from customlit.defs.custom_model import INPUTS, CustomBody, CustomLighting, shared_ports
+from customlit.defs.custom_model import INPUTS, CustomBody, CustomLighting, FunctionKind, shared_ports
 from customlit.defs.models import MODELS, PortSpec
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.schema import Lighting
@@ -138,7 +138,7 @@ def _body(kind: str, y: YNode, taken: dict[str, str]) -> CustomBody:
                "light": "light: {body: 'return BaseColor * light.color * saturate(dot(N, light.direction));'}",
                "indirect": "indirect: {body: 'return bakedGI * BaseColor * occlusion;'}"}[kind]
     if isinstance(y.value, str) and kind != "setup":
-        return CustomBody(kind, y.value, y.pos, y.block, y.pos)
+        return CustomBody(FunctionKind(kind), y.value, y.pos, y.block, y.pos)
     if not y.is_map():
         raise CustomLitError(f"{kind} must be a mapping with a body", y.pos, example)
     check_keys(y, ("outputs", "body") if kind == "setup" else ("body",), f"the {kind} function")
@@ -158,7 +158,7 @@ def _body(kind: str, y: YNode, taken: dict[str, str]) -> CustomBody:
             outputs.append((name, _value_type(ty_node, f"setup output '{name}'"), o.key_pos[name]))
             taken[name] = "a setup output"
         outputs.sort(key=lambda t: t[0])  # never YAML key order
-    return CustomBody(kind, b.value, b.pos, b.block, y.pos, tuple(outputs))
+    return CustomBody(FunctionKind(kind), b.value, b.pos, b.block, y.pos, tuple(outputs))
 
 
 def read_custom_lighting(sections: dict[str, YNode], lit: Lighting, pos: SourcePos,

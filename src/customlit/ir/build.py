@@ -272,7 +272,7 @@ class Builder:
         self._parsed: dict[tuple, A.Expr] = {}
         # The names expressions may use, kept up to date as values are made (rebuilding it for each
         # expression made building quadratic in the node count).
-        self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), "builtin", writable=False)
+        self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), A.NameKind.BUILTIN, writable=False)
                                          for name, (t, _e, _d) in BUILTINS.items()}
 
     # Scope ----------------------------------------------------------------------------------
@@ -289,13 +289,13 @@ class Builder:
                 raise CustomLitError(f"property name '{p.name}' is already used by the URP library", p.pos,
                                      "rename the property")
             if p.is_texture:
-                g[p.name] = Symbol(Ty("Texture2D"), "texture", writable=False)
-                g["sampler" + p.name] = Symbol(Ty("SamplerState"), "texture", writable=False)
-                g[p.name + "_TexelSize"] = Symbol(FLOAT4, "global", writable=False)
+                g[p.name] = Symbol(Ty("Texture2D"), A.NameKind.TEXTURE, writable=False)
+                g["sampler" + p.name] = Symbol(Ty("SamplerState"), A.NameKind.TEXTURE, writable=False)
+                g[p.name + "_TexelSize"] = Symbol(FLOAT4, A.NameKind.GLOBAL, writable=False)
                 if p.scale_offset:
-                    g[p.name + "_ST"] = Symbol(FLOAT4, "global", writable=False)
+                    g[p.name + "_ST"] = Symbol(FLOAT4, A.NameKind.GLOBAL, writable=False)
             else:
-                g[p.name] = Symbol(property_type(p.type), "global", writable=False)
+                g[p.name] = Symbol(property_type(p.type), A.NameKind.GLOBAL, writable=False)
 
     # Expressions ----------------------------------------------------------------------------
     def parse_edge(self, edge: Edge, keep: bool = False) -> A.Expr:
@@ -320,11 +320,11 @@ class Builder:
         if shared is not None:
             return shared
         pos = self.graph.lighting.pos
-        earlier = {name: Symbol(port_types[name], "port", writable=False) for name in ports}
+        earlier = {name: Symbol(port_types[name], A.NameKind.PORT, writable=False) for name in ports}
         e = self.resolve(parse_expression(p.default, string_origin(pos)), extra=earlier)
         for n in walk(e):
             if isinstance(n, A.Var) and n.name in earlier:
-                n.kind = "port"
+                n.kind = A.NameKind.PORT
         e = _substitute_ports(e, ports)
         return Checker(self.program).coerce(e, p.type, pos, p.name)
 
@@ -336,10 +336,10 @@ class Builder:
         out = checker.expr(expr)
         for n in walk(out):
             if isinstance(n, A.Var) and n.name in BUILTINS and (not extra or n.name not in extra):
-                n.kind = "builtin"
+                n.kind = A.NameKind.BUILTIN
                 self.builtins_used.add(n.name)
             elif isinstance(n, A.Var) and n.name in self.values:
-                n.kind = "value"
+                n.kind = A.NameKind.VALUE
         return out
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
@@ -378,7 +378,7 @@ class Builder:
         v = Value(name, ty, expr, pos)
         self.values[name] = v
         if ty != Ty("void"):  # a CustomFunction's call value is a statement, not a name
-            self.scope[name] = Symbol(ty, "value", writable=False)
+            self.scope[name] = Symbol(ty, A.NameKind.VALUE, writable=False)
         return v
 
     def build_node(self, node: Node) -> None:
@@ -426,7 +426,7 @@ class Builder:
 
     def template(self, text: str, inputs: dict[str, A.Expr], node: Node) -> A.Expr:
         expr = parse_expression(text, string_origin(node.type_pos))
-        extra = {name: Symbol(e.ty, "port", writable=False) for name, e in inputs.items()}
+        extra = {name: Symbol(e.ty, A.NameKind.PORT, writable=False) for name, e in inputs.items()}
         typed = self.resolve(expr, extra)
         return _substitute(typed, inputs)
 
@@ -533,7 +533,7 @@ def _topological_order(deps: dict[str, list[tuple[str, SourcePos]]]) -> list[str
 
 def _substitute_ports(e: A.Expr, ports: dict[str, A.Expr]) -> A.Expr:
     """Replace each reference to a port by a copy of that port's (already typed) expression."""
-    if isinstance(e, A.Var) and e.kind == "port":
+    if isinstance(e, A.Var) and e.kind == A.NameKind.PORT:
         return ports[e.name]  # shared: typed trees are never edited in place
     return map_children(e, lambda c: _substitute_ports(c, ports))
 
@@ -570,7 +570,7 @@ def _constant_expr(value, pos: SourcePos) -> A.Expr:
 
 
 def _substitute(e: A.Expr, inputs: dict[str, A.Expr]) -> A.Expr:
-    if isinstance(e, A.Var) and e.name in inputs and e.kind == "port":
+    if isinstance(e, A.Var) and e.name in inputs and e.kind == A.NameKind.PORT:
         return inputs[e.name]  # shared: typed trees are never edited in place
     return map_children(e, lambda c: _substitute(c, inputs))
 

@@ -208,7 +208,7 @@ def _is_trivial(e: A.Expr) -> bool:
 
 
 def _replace_refs(e: A.Expr, subst: dict[str, A.Expr]) -> A.Expr:
-    if isinstance(e, A.Var) and e.kind == "value" and e.name in subst:
+    if isinstance(e, A.Var) and e.kind == A.NameKind.VALUE and e.name in subst:
         return subst[e.name]  # shared: passes build new nodes and never edit one
     return map_children(e, lambda c: _replace_refs(c, subst))
 
@@ -283,7 +283,7 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
         k = key(expr)
         if k in seen:
             ref = A.Var(v.pos, seen[k])
-            ref.kind, ref.ty = "value", v.ty
+            ref.kind, ref.ty = A.NameKind.VALUE, v.ty
             subst[name] = ref
             continue
         seen[k] = name
@@ -293,7 +293,7 @@ def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
     values = {n: v for n, v in kept.items() if n in live}
     used_builtins = set()
     for e in list(ports.values()) + [t for v in values.values() for t in v.trees()]:
-        used_builtins |= {name for name, kind in var_refs(e) if kind == "builtin"}
+        used_builtins |= {name for name, kind in var_refs(e) if kind == A.NameKind.BUILTIN}
     builtins = [b for b in BUILTINS if b in used_builtins]
     called = {v.call.name for v in values.values() if v.call is not None}
     functions = [f for f in ir.functions if f.name in called]

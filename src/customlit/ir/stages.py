@@ -184,7 +184,7 @@ def _fragment_only(e: A.Expr, functions: dict[str, A.FuncDef], program: Program,
     """(what, hint, position) of the first fragment-only thing ``e`` computes, also inside the
     CustomFunction and library functions it calls."""
     for n in walk(e):
-        if isinstance(n, A.Var) and n.kind == "builtin" and n.name in FRAGMENT_ONLY_BUILTINS:
+        if isinstance(n, A.Var) and n.kind == A.NameKind.BUILTIN and n.name in FRAGMENT_ONLY_BUILTINS:
             what, hint = FRAGMENT_ONLY_BUILTINS[n.name]
             return f"{what} ('{n.name}')", hint, n.pos
         if isinstance(n, A.Call):
@@ -279,7 +279,7 @@ def _is_default(port: str, e: A.Expr) -> bool:
     from customlit.ir.passes import const_value
 
     if port == "VertexNormal":
-        return isinstance(e, A.Var) and e.kind == "builtin" and e.name == "normalOS"
+        return isinstance(e, A.Var) and e.kind == A.NameKind.BUILTIN and e.name == "normalOS"
     v = const_value(e)
     return v is not None and not any(float(x) for x in v)
 

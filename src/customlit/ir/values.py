@@ -65,12 +65,12 @@ class SurfaceIR:
 
 
 def value_refs(e: A.Expr) -> set[str]:
-    return {name for name, kind in var_refs(e) if kind == "value"}
+    return {name for name, kind in var_refs(e) if kind == A.NameKind.VALUE}
 
 
 def value_var(v: Value, pos: SourcePos | None = None) -> A.Var:
     out = A.Var(pos, v.name)
-    out.kind = "value"
+    out.kind = A.NameKind.VALUE
     out.ty = v.ty
     return out
 

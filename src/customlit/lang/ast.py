@@ -4,6 +4,7 @@ the IR builds new trees of it for graphs, and both emitters print it."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 from customlit.errors import SourcePos
 from customlit.lang.types import Ty
@@ -22,12 +23,30 @@ class Expr(Node):
     ty: Ty | None = field(default=None, init=False)
 
 
+class NameKind(StrEnum):
+    """What a name refers to: the checker sets it on each ``Var`` from the ``Symbol`` it resolves
+    to, and the IR builder marks graph references (``BUILTIN``, ``PORT``, ``VALUE``). A ``StrEnum``,
+    so a kind prints, compares and hashes as its word ('value'), and structural keys, messages and
+    output read as before."""
+
+    UNRESOLVED = ""  # not yet checked
+    LOCAL = "local"
+    PARAM = "param"
+    GLOBAL = "global"
+    UNIFORM = "uniform"
+    TEXTURE = "texture"
+    EXTERNAL = "external"  # supplied by the environment, e.g. a graph input
+    LOOPVAR = "loopvar"  # the light loop's lightIndex
+    BUILTIN = "builtin"  # a graph builtin (uv0, positionWS...), computed once from IN
+    PORT = "port"  # a master or model port an expression may read (a port default)
+    VALUE = "value"  # an IR value (ir/values.py)
+
+
 @dataclass(eq=False)
 class Var(Expr):
     name: str
-    # What the name refers to, set by the checker: 'local', 'param', 'global', 'texture',
-    # or 'external' (a name supplied by the environment, e.g. a graph input).
-    kind: str = field(default="", init=False)
+    # What the name refers to, set by the checker (and for graph references by the IR builder).
+    kind: NameKind = field(default=NameKind.UNRESOLVED, init=False)
 
 
 @dataclass(eq=False)

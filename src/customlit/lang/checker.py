@@ -37,7 +37,7 @@ SWIZZLE_SETS = ("xyzw", "rgba")
 @dataclass(frozen=True)
 class Symbol:
     ty: Ty
-    kind: str  # 'local', 'param', 'global', 'texture', 'external', 'loopvar'
+    kind: A.NameKind
     const: bool = False
     writable: bool = True
 
@@ -161,13 +161,13 @@ class Checker:
             elif isinstance(item, A.FuncDef):
                 self._declare_function(item, in_pp)
             elif isinstance(item, A.GlobalConst):
-                self._declare_global(item.name, Symbol(self.resolve(item.type_, item.pos), "global", const=True,
-                                                       writable=False), item.pos, in_pp)
+                self._declare_global(item.name, Symbol(self.resolve(item.type_, item.pos), A.NameKind.GLOBAL,
+                                                       const=True, writable=False), item.pos, in_pp)
             elif isinstance(item, A.UniformDecl):
                 self.resolve(item.type_.element, item.pos)
-                self._declare_global(item.name, Symbol(item.type_, "uniform", writable=False), item.pos, in_pp)
+                self._declare_global(item.name, Symbol(item.type_, A.NameKind.UNIFORM, writable=False), item.pos, in_pp)
             elif isinstance(item, A.TextureDecl):
-                self._declare_global(item.name, Symbol(TEXDECL_TYPES[item.macro], "texture", writable=False),
+                self._declare_global(item.name, Symbol(TEXDECL_TYPES[item.macro], A.NameKind.TEXTURE, writable=False),
                                      item.pos, in_pp)
 
     def _declare_global(self, name: str, sym: Symbol, pos, in_pp: bool) -> None:
@@ -206,11 +206,11 @@ class Checker:
     # ------------------------------------------------------------------------------------
     # Functions and statements
     def check_function(self, f: A.FuncDef, externals: dict[str, Ty] | None = None) -> None:
-        scope = {name: Symbol(ty, "external", writable=False) for name, ty in (externals or {}).items()}
+        scope = {name: Symbol(ty, A.NameKind.EXTERNAL, writable=False) for name, ty in (externals or {}).items()}
         for p in f.params:
-            if p.name in scope and scope[p.name].kind == "param":
+            if p.name in scope and scope[p.name].kind == A.NameKind.PARAM:
                 raise _err(f"parameter '{p.name}' is declared twice", p.pos)
-            scope[p.name] = Symbol(p.type_, "param")
+            scope[p.name] = Symbol(p.type_, A.NameKind.PARAM)
         self.scopes = [scope]
         self.ret = f.ret
         self.loop_depth = 0
@@ -269,7 +269,7 @@ class Checker:
                     s.inits[i] = self.coerce(self.expr(init), ty, init.pos, f"initialiser of '{name}'")
                 elif s.const:
                     raise _err(f"const '{name}' needs an initial value", s.pos)
-                self.declare_local(name, Symbol(ty, "local", const=s.const, writable=not s.const), s.pos)
+                self.declare_local(name, Symbol(ty, A.NameKind.LOCAL, const=s.const, writable=not s.const), s.pos)
         elif isinstance(s, A.ExprStmt):
             s.expr = self.expr(s.expr)
             if not isinstance(s.expr, A.Call):
@@ -322,7 +322,7 @@ class Checker:
             raise _err("LIGHT_LOOP_BEGIN needs a local 'InputData inputData' in scope", s.pos,
                        "URP's Forward+ macro reads inputData.normalizedScreenSpaceUV and inputData.positionWS")
         s.count = self.coerce(self.expr(s.count), UINT, s.count.pos, "light count")
-        self.scopes.append({"lightIndex": Symbol(UINT, "loopvar", writable=False)})
+        self.scopes.append({"lightIndex": Symbol(UINT, A.NameKind.LOOPVAR, writable=False)})
         self.loop_depth += 1
         self.block(s.body, new_scope=False)
         self.loop_depth -= 1
@@ -851,7 +851,7 @@ def _const_int(e: A.Expr | None, checker: Checker) -> bool:
         return True
     if isinstance(e, A.Var):
         sym = checker.lookup(e.name)
-        return sym is not None and sym.kind == "global" and sym.const
+        return sym is not None and sym.kind == A.NameKind.GLOBAL and sym.const
     if isinstance(e, A.Call) and e.name in ("min", "max"):
         return all(_const_int(a, checker) for a in e.args)
     return False

@@ -20,7 +20,8 @@ N = TypeVar("N")
 # Field annotations that never hold a child node: skipping them keeps the walk to the few fields
 # that can. Anything not listed is looked at (and filtered by type) at run time.
 _LEAF_ANNOTATIONS = frozenset({
-    "str", "bool", "int", "float", "Ty", "Ty | None", "SourcePos | None", "list[str]", "str | None", "PPCond",
+    "str", "bool", "int", "float", "NameKind", "Ty", "Ty | None", "SourcePos | None", "list[str]", "str | None",
+    "PPCond",
 })
 _CHILD_FIELDS: dict[type, tuple[str, ...]] = {}
 _FROZEN_OF = A.FROZEN_OF

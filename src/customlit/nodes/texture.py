@@ -64,7 +64,7 @@ def build_sample_texture(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
     tex = _texture(ctx, node)
     state = _sample_state(ctx, node)
     samp = state.inline_name if state.explicit else "sampler" + tex
-    ctx.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), "texture", writable=False))
+    ctx.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), A.NameKind.TEXTURE, writable=False))
     if state.explicit:
         ctx.inline_samplers.add(samp)
         ctx.sampler_states[samp] = state

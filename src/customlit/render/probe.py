@@ -86,7 +86,7 @@ def _derived_default(cg: CompiledGraph, name: str, precision: str = "float", lan
 
     spec = cg.spec
     i = next(k for k, p in enumerate(spec.ports) if p.name == name)
-    earlier = {p.name: Symbol(p.type, "port", writable=False) for p in spec.ports[:i]}
+    earlier = {p.name: Symbol(p.type, A.NameKind.PORT, writable=False) for p in spec.ports[:i]}
     expr = parse_expression(spec.ports[i].default, lambda line, col: None)
     if not any(isinstance(n, A.Var) and n.name in earlier for n in walk(expr)):
         return None
