@@ -107,6 +107,10 @@ class ModelSpec:
     #: (CL_ModelAdditionalLightTerm, e.g. skin's spot-light transmittance), called in the
     #: additional-light loop (symbol CL_MODEL_ADDITIONAL_LIGHT_TERM).
     additional_light_term: tuple[str, str] | None = None
+    #: The package the model's own modules are read from (``modules`` other than the shared
+    #: ``common.hlsl`` and ``lightloop.hlsl``): a model is this record plus that one folder, which
+    #: holds its HLSL and, named by its ``textures``' ``make``, its table generators.
+    package: str = "customlit.lighting"
 
     @property
     def include_name(self) -> str:

@@ -96,15 +96,22 @@ _SHARED_MODULES = ("common.hlsl", "lightloop.hlsl")
 _FLOAT_TYPE = re.compile(r"\bfloat(?=[1-4](?:x[1-4])?\b|\b)")
 
 
+def module_package(spec: ModelSpec, name: str) -> str:
+    """Where a model's module is read from: the shared modules from ``lighting/``, the model's own
+    from its folder (``ModelSpec.package``)."""
+    return "customlit.lighting" if name in _SHARED_MODULES else spec.package
+
+
 def _model_module(model: ResolvedModel, name: str) -> A.Module:
     """A lighting module as the model's options declare it: with ``precision: half`` every float
     type the model's own module names becomes half (what a mobile author's half model is), so the
     types, the checker's conversions and the printed HLSL all say half."""
+    package = module_package(model.spec, name)
     if model.options.get("precision") != "half" or name in _SHARED_MODULES:
-        return load_library_module("customlit.lighting", name)
+        return load_library_module(package, name)
     from customlit.lang.parser import library_source, parse_cached
 
-    path, text = library_source("customlit.lighting", name)
+    path, text = library_source(package, name)
     return clone(parse_cached(_FLOAT_TYPE.sub("half", text), path))
 
 
@@ -155,7 +162,7 @@ def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | Non
 
     try:
         parts = [repr(spec), repr(options_key), profile, library_source("customlit.runtime", "preview.hlsl")[1]]
-        parts += [library_source("customlit.lighting", name)[1] for name in spec.modules]
+        parts += [library_source(module_package(spec, name), name)[1] for name in spec.modules]
         parts += [resources.files(package).joinpath(name).read_text(encoding="utf-8")
                   for package, name in _CHECKER_SOURCES]
     except OSError:
