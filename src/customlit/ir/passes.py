@@ -1,5 +1,5 @@
-"""IR passes: constant folding, copy propagation, common-subexpression elimination and
-dead-value elimination, then lowering to the ``CL_Surface`` function a pass calls.
+"""IR passes: constant folding and the values the ports reach (what ``ir/optimizer.py``'s named
+passes are built from), then lowering to the ``CL_Surface`` function a pass calls.
 
 Folding works in float32, the precision both targets compute in, so a folded constant is the
 value the GPU would have produced.
@@ -7,7 +7,6 @@ value the GPU would have produced.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 import struct
@@ -16,7 +15,7 @@ from customlit.defs.nodes import BUILTINS
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
-from customlit.lang.tree import clone, freeze, key, var_refs
+from customlit.lang.tree import clone, freeze
 from customlit.lang.types import Ty
 
 # ---- Constant folding --------------------------------------------------------------------
@@ -200,19 +199,6 @@ def _fold(e: A.Expr) -> A.Expr:
 # ---- Value-level passes ------------------------------------------------------------------
 
 
-def _is_trivial(e: A.Expr) -> bool:
-    """Worth substituting into every user: a constant, a name, or a swizzle of a name."""
-    if isinstance(e, A.Member) and e.swizzle:
-        e = e.base
-    return const_value(e) is not None or isinstance(e, A.Var)
-
-
-def _replace_refs(e: A.Expr, subst: dict[str, A.Expr]) -> A.Expr:
-    if isinstance(e, A.Var) and e.kind == A.NameKind.VALUE and e.name in subst:
-        return subst[e.name]  # shared: passes build new nodes and never edit one
-    return map_children(e, lambda c: _replace_refs(c, subst))
-
-
 def live_values(values: dict[str, Value], ports: dict[str, A.Expr]) -> set[str]:
     """The values the ports reach (a CustomFunction's outputs keep its call, and the call its outputs)."""
     live: set[str] = set()
@@ -233,71 +219,6 @@ def live_values(values: dict[str, Value], ports: dict[str, A.Expr]) -> set[str]:
         for _c, e in v.select or ():
             todo.extend(value_refs(e))
     return live
-
-
-def _reachable(ir: SurfaceIR, ports: dict[str, A.Expr]) -> SurfaceIR:
-    """``ir`` restricted to ``ports`` and the values they reach, sharing (not copying) the trees."""
-    live = live_values(ir.values, ports)
-    values = {n: v for n, v in ir.values.items() if n in live}
-    return SurfaceIR(values, dict(ports), ir.port_types, ir.builtins, ir.functions, ir.samplers)
-
-
-def _fold_select(v: Value, subst: dict[str, A.Expr]) -> Value:
-    """A Keyword value with its branches folded; when they all came out the same, a plain value
-    (``expr``), so the keyword is not tested (nor declared) where it changes nothing."""
-    select = [(c, fold(_replace_refs(e, subst))) for c, e in v.select]
-    first = select[0][1]
-    if all(key(e) == key(first) for _c, e in select[1:]):
-        return dataclasses.replace(v, expr=first, select=None)
-    return dataclasses.replace(v, select=select)
-
-
-def optimize(ir: SurfaceIR, needed_ports: list[str] | None = None) -> SurfaceIR:
-    """Fold, propagate, merge and prune. ``needed_ports``: the master ports a pass reads
-    (None = all); values no needed port reaches are dropped."""
-    ports = {p: e for p, e in ir.ports.items() if needed_ports is None or p in needed_ports}
-    # Only what the ports can reach: the values a pass never reads must not cost it anything.
-    # Nothing below edits a tree or a value; each change builds a new one, sharing the rest.
-    ir = _reachable(ir, ports)
-    subst: dict[str, A.Expr] = {}
-    seen: dict[tuple, str] = {}
-    kept: dict[str, Value] = {}
-    for name, v in ir.values.items():
-        if v.select is not None:
-            v = _fold_select(v, subst)
-            if v.select is not None:
-                kept[name] = v  # never merged with another value: its branches differ per variant
-                continue
-        if v.call is not None:
-            call = _replace_refs(v.call, subst)
-            call = map_children(call, fold)
-            kept[name] = v if call is v.call else dataclasses.replace(v, call=call)
-            continue
-        if v.expr is None:
-            kept[name] = v
-            continue
-        expr = fold(_replace_refs(v.expr, subst))
-        if _is_trivial(expr):
-            subst[name] = expr
-            continue
-        k = key(expr)
-        if k in seen:
-            ref = A.Var(v.pos, seen[k])
-            ref.kind, ref.ty = A.NameKind.VALUE, v.ty
-            subst[name] = ref
-            continue
-        seen[k] = name
-        kept[name] = v if expr is v.expr else dataclasses.replace(v, expr=expr)
-    ports = {p: fold(_replace_refs(e, subst)) for p, e in ports.items()}
-    live = live_values(kept, ports)
-    values = {n: v for n, v in kept.items() if n in live}
-    used_builtins = set()
-    for e in list(ports.values()) + [t for v in values.values() for t in v.trees()]:
-        used_builtins |= {name for name, kind in var_refs(e) if kind == A.NameKind.BUILTIN}
-    builtins = [b for b in BUILTINS if b in used_builtins]
-    called = {v.call.name for v in values.values() if v.call is not None}
-    functions = [f for f in ir.functions if f.name in called]
-    return SurfaceIR(values, ports, ir.port_types, builtins, functions, ir.samplers)
 
 
 # ---- Lowering ----------------------------------------------------------------------------

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError, SourcePos
-from customlit.ir.passes import optimize
+from customlit.ir.optimizer import optimize
 from customlit.ir.values import SurfaceIR, Value, value_refs
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program

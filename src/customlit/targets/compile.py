@@ -17,7 +17,8 @@ from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, build_ir
 from customlit.ir.custom_model import graph_functions
-from customlit.ir.passes import optimize, surface_function
+from customlit.ir.optimizer import optimize
+from customlit.ir.passes import surface_function
 from customlit.ir.stages import VertexStage, compile_vertex_stage
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
