@@ -40,8 +40,6 @@ KNOWN_UPWARD: dict[tuple[str, str], str] = {
     ("customlit.reference.hair_tabulated", "customlit.lighting.textures"): "as above",
     ("customlit.render.hlsl_exec", "customlit.check"):
         "check --execute's renderer takes check's plan; plan belongs in targets (issue 18 item 5)",
-    ("customlit.targets.stripping", "customlit.render.scene"):
-        "scene_profiles reads scenes; the scene reader belongs below targets (issue 18 item 5)",
 }
 KNOWN_CYCLES: list[list[str]] = [
     # preview's renderer and check --execute's HLSL executor share GL helpers both ways (item 5's

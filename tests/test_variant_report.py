@@ -305,7 +305,8 @@ def test_a_kept_keyword_without_what_it_needs_names_both_files(run_cli, write, k
 @pytest.mark.parametrize("graph,scene", PAIRS)
 def test_the_report_agrees_with_the_variant_list_build_writes(graph, scene):
     """``variants --scene`` and ``<Graph>.variants.json`` (targets/stripping.py) count alike."""
-    from customlit.targets.stripping import pass_rules, scene_profiles
+    from customlit.render.scene_profiles import scene_profiles
+    from customlit.targets.stripping import pass_rules
     from customlit.targets.variant_report import graph_report
 
     cg = _graph(graph)

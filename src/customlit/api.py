@@ -301,8 +301,8 @@ def _scene_list(scene: Iterable[PathLike] | PathLike | None) -> list[str]:
 
 def _scene_profiles(scenes: list[str], profile: str, errors: _Errors) -> list[SceneProfile]:
     """Every ``scene`` of a build (each one's error reported), then the check that no two claim
-    one platform (targets/stripping.py)."""
-    from customlit.targets.stripping import scene_profiles
+    one platform (render/scene_profiles.py)."""
+    from customlit.render.scene_profiles import scene_profiles
 
     if not all([_load_scene(s, errors) is not None for s in scenes]):
         return []

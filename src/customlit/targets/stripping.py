@@ -26,12 +26,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from dataclasses import dataclass
 from itertools import product
 
 from customlit.defs.urp import KeywordLine, variant_count
-from customlit.errors import CustomLitError, SourcePos
+from customlit.errors import SourcePos
 from customlit.targets.compile import emitted_passes
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
@@ -61,29 +60,6 @@ class PassRule:
     kept_lines: tuple[KeywordLine, ...]  # the pass's URP lines narrowed to the kept values
     total: int  # variants of the whole pass (URP and material lines)
     kept_total: int
-
-
-def scene_profiles(paths: list[str], profile: str) -> list[SceneProfile]:
-    """Load every ``--scene`` and refuse two that claim one platform (both positions)."""
-    from customlit.render.scene import load_scene
-    from customlit.targets.player import scene_keywords
-
-    out: list[SceneProfile] = []
-    for path in paths:
-        scene = load_scene(path)
-        pos = scene.player.pos or SourcePos(path, 1, 1)
-        prof = SceneProfile(os.path.basename(path), scene.player.platforms, frozenset(scene_keywords(scene, profile)),
-                            pos)
-        for other in out:
-            shared = sorted(set(prof.platforms) & set(other.platforms))
-            if shared or not (prof.platforms or other.platforms):
-                what = f"platform {', '.join(shared)}" if shared else "every platform (no player.platforms)"
-                err = CustomLitError(f"scenes '{other.file}' and '{prof.file}' both strip for {what}", pos,
-                                     "give each --scene its own player.platforms")
-                err.notes.append((f"'{other.file}' claims it here", other.pos))
-                raise err
-        out.append(prof)
-    return out
 
 
 def _urp_lines(cg, pass_name: str, keywords: set[str] | frozenset[str] | None) -> list[KeywordLine]:
