@@ -50,7 +50,7 @@ KNOWN_CYCLES: list[list[str]] = [
 # Imports of the package's own modules (and of the standard library) inside functions: the count
 # may only fall. Most are in cli.py and api.py, which keep `customlit --help` from importing the
 # compiler; hoisting them is left for a merge window (other branches edit those files).
-MAX_UNLISTED_FUNCTION_IMPORTS = 317
+MAX_UNLISTED_FUNCTION_IMPORTS = 313
 
 
 @pytest.fixture(scope="module")

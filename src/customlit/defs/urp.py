@@ -604,6 +604,9 @@ URP17_1 = URPProfile(
 PROFILES: dict[str, URPProfile] = {p.name: p for p in (URP14, URP17, URP17_1)}
 #: What ``--profile`` defaults to (the preview and the probe compile for urp17, whose API the runtime emulates).
 DEFAULT_PROFILE = "urp17"
+#: The profile whose URP API the preview runtime (runtime/preview.hlsl) emulates: what the probe
+#: and the preview compile a graph for.
+PREVIEW_PROFILE = "urp17"
 
 # Keyword values of lines an unlit model does not declare: everything about lights, shadows and
 # baked GI. A profile whose lines bring a new such keyword adds it here.

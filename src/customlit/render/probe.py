@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.emit.glsl import GLSL
 from customlit.emit.glsl_half import ROUND, GLSLHalf, round_helper
 from customlit.emit.printer import Printer
@@ -170,13 +171,13 @@ def _compiled(graph: str | Graph | CompiledGraph) -> tuple[str, CompiledGraph]:
     if isinstance(graph, CompiledGraph):
         cg = graph
     elif isinstance(graph, Graph):
-        cg = compile_graph(graph, "urp17")
+        cg = compile_graph(graph, PREVIEW_PROFILE)
     else:
         from customlit.graph.loader import load_graph
 
         key = f"path:{graph}"
         if key not in _GRAPHS:
-            _GRAPHS[key] = compile_graph(load_graph(str(graph)), "urp17")
+            _GRAPHS[key] = compile_graph(load_graph(str(graph)), PREVIEW_PROFILE)
         return key, _GRAPHS[key]
     key = f"id:{id(cg)}"
     _GRAPHS[key] = cg

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from customlit.defs.features import FEATURES, material_toggles
 from customlit.defs.models import ModelTexture, TextureData
 from customlit.defs.nodes import BUILTINS
+from customlit.defs.urp import DEFAULT_PROFILE
 from customlit.errors import CustomLitError
 from customlit.graph.keywords import material_enums
 from customlit.graph.schema import Graph
@@ -189,7 +190,7 @@ class CompiledGraph:
 
 
 @deep_recursion
-def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
+def compile_graph(graph: Graph, profile: str = DEFAULT_PROFILE) -> CompiledGraph:
     from customlit.targets.variants import check_graph_keywords
 
     check_graph_keywords(graph)
