@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from customlit.defs.nodes import NODES
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
-from customlit.nodes.library import NODES
 from customlit.render.hlsl_exec import spirv_cross
 from customlit.render.surface_probe import WIDTH, surface_probe
 from customlit.targets.compile import compile_graph

@@ -12,6 +12,7 @@ variant at a time, so what is reported is what a local run reports.
 from __future__ import annotations
 
 import os
+import socket
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
@@ -76,7 +77,6 @@ def _reachable(address: str) -> None:
     """Raise (ValueError, OSError) unless ``address`` parses and, for TCP, accepts a connection:
     before a Client exists, since a Client that failed to connect hangs the interpreter's exit
     for its close timeout and prints a traceback there."""
-    import socket
 
     from distributed.comm.addressing import parse_address, parse_host_port  # lazy: see connect()
     from distributed.comm.registry import get_backend

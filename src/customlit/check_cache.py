@@ -22,6 +22,7 @@ from __future__ import annotations
 import os
 import time
 
+from customlit.files import stage_file
 from customlit.lang import diskcache
 
 #: The sub-folder of the compiler cache and the suffix of its entries.
@@ -86,7 +87,6 @@ def write(entries: dict[str, bytes]) -> None:
     folder = result_dir()
     if folder is None or not entries:
         return
-    from customlit.files import stage_file
 
     try:
         os.makedirs(folder, exist_ok=True)

@@ -32,10 +32,10 @@ from customlit import check_cache
 from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
 from customlit.check_batches import run_batches
 from customlit.check_cache import accepted, record
+from customlit.defs.urp import get_profile
 from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
-from customlit.targets.urp_profiles import get_profile
 from customlit.tools import locate, tool_env
 
 #: Changes whenever what a key covers changes (a new key scheme leaves old entries unread).

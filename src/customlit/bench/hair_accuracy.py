@@ -48,7 +48,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 
 # ---- SPIR-V cost ----------------------------------------------------------------------------------
 
-#: GLSL.std.450 extended instructions counted as trigonometry (MODELS.md: none in angles: fast).
+#: GLSL.std.450 extended instructions counted as trigonometry (docs/hair.md: none in angles: fast).
 TRIG_OPS = ("Sin", "Cos", "Tan", "Asin", "Acos", "Atan", "Atan2")
 #: Square roots: ``Normalize`` hides one inverse square root but is listed separately.
 SQRT_OPS = ("Sqrt", "InverseSqrt")
@@ -150,8 +150,8 @@ def spirv_counts(cg: CompiledGraph, indirect: bool = False) -> SpirvCounts:
     The stub's platform functions are simplified stand-ins, so ``indirect=True`` counts are only
     comparable between models, not absolute."""
     from customlit.check import stub_root
+    from customlit.defs.urp import get_profile
     from customlit.targets.urp import include_name, lighting_include
-    from customlit.targets.urp_profiles import get_profile
 
     fields, assigns = [], []
     for p in cg.spec.ports:

@@ -17,7 +17,8 @@ programs with glslang's ES profile.
 
 from __future__ import annotations
 
-from customlit.emit.glsl import GLSL, RESERVED
+from customlit.emit.glsl import GLSL
+from customlit.lang.names import GLSL_RESERVED
 
 #: The lines after ``#version 300 es`` (GLSL ES 3.00 section 4.5.4: the predeclared defaults
 #: cover int, sampler2D and samplerCube only, and a fragment shader has no float default).
@@ -45,4 +46,4 @@ class GLSLES(GLSL):
     def __init__(self, inline_samplers: frozenset[str] = frozenset()):
         super().__init__(inline_samplers)
         self.name = "glsles"
-        self.reserved = frozenset(RESERVED | _ES_RESERVED)
+        self.reserved = frozenset(GLSL_RESERVED | _ES_RESERVED)

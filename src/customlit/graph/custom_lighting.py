@@ -2,19 +2,20 @@
 type, default, range, doc) and its setup, light and indirect functions (body text where it sits,
 the setup's outputs), with every name checked against what the functions' scope already holds.
 
-The result is :class:`customlit.lighting.custom.CustomLighting`, plain data with positions: no
+The result is :class:`customlit.defs.custom_model.CustomLighting`, plain data with positions: no
 YAML node travels past ``graph/``. Parsing and type-checking the bodies happens when the graph's
 library is built, where the properties' and the library's names are known.
 """
 
 from __future__ import annotations
 
+from customlit.defs.custom_model import INPUTS, CustomBody, CustomLighting, FunctionKind, shared_ports
+from customlit.defs.models import MODELS, PortSpec
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.schema import Lighting
 from customlit.graph.yamlpos import YNode, check_keys
+from customlit.lang.names import IDENT, reserved_word
 from customlit.lang.types import Ty, parse_type_name
-from customlit.lighting.custom import INPUTS, CustomBody, CustomLighting, shared_ports
-from customlit.lighting.models import MODELS, PortSpec
 
 _PORT_BASES = ("float", "half")
 
@@ -29,9 +30,8 @@ def _value_type(y: YNode, what: str) -> Ty:
 
 def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> None:
     """Refuse a port or output name that another meaning already has in the functions' scope."""
-    from customlit.graph.loader import IDENT, _reserved_word
+    from customlit.defs.nodes import BUILTINS
     from customlit.lang.builtins import INTRINSICS
-    from customlit.nodes.library import BUILTINS
 
     if not IDENT.match(name):
         raise CustomLitError(f"{what} '{name}' is not an identifier", pos,
@@ -57,7 +57,7 @@ def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> No
     if name in INTRINSICS or parse_type_name(name) is not None or name.startswith("CL_"):
         raise CustomLitError(f"{what} '{name}' is a type, an intrinsic or a library name", pos,
                              "give it another name")
-    if (langs := _reserved_word(name)) is not None:
+    if (langs := reserved_word(name)) is not None:
         raise CustomLitError(f"{what} '{name}' is a reserved word in {langs}", pos, "give it another name")
 
 
@@ -138,7 +138,7 @@ def _body(kind: str, y: YNode, taken: dict[str, str]) -> CustomBody:
                "light": "light: {body: 'return BaseColor * light.color * saturate(dot(N, light.direction));'}",
                "indirect": "indirect: {body: 'return bakedGI * BaseColor * occlusion;'}"}[kind]
     if isinstance(y.value, str) and kind != "setup":
-        return CustomBody(kind, y.value, y.pos, y.block, y.pos)
+        return CustomBody(FunctionKind(kind), y.value, y.pos, y.block, y.pos)
     if not y.is_map():
         raise CustomLitError(f"{kind} must be a mapping with a body", y.pos, example)
     check_keys(y, ("outputs", "body") if kind == "setup" else ("body",), f"the {kind} function")
@@ -158,14 +158,14 @@ def _body(kind: str, y: YNode, taken: dict[str, str]) -> CustomBody:
             outputs.append((name, _value_type(ty_node, f"setup output '{name}'"), o.key_pos[name]))
             taken[name] = "a setup output"
         outputs.sort(key=lambda t: t[0])  # never YAML key order
-    return CustomBody(kind, b.value, b.pos, b.block, y.pos, tuple(outputs))
+    return CustomBody(FunctionKind(kind), b.value, b.pos, b.block, y.pos, tuple(outputs))
 
 
 def read_custom_lighting(sections: dict[str, YNode], lit: Lighting, pos: SourcePos,
                          properties: set[str]) -> CustomLighting:
     """Read ``model: custom``'s sections (structure, names, types, defaults) once the graph's
     properties are known; the bodies are parsed and type-checked when the library is built
-    (``lighting/custom.py``)."""
+    (``ir/custom_model.py``)."""
     if lit.options:
         name = next(iter(lit.options))
         raise CustomLitError(f"lighting model 'custom' has no options (got '{name}')", lit.option_pos.get(name, pos),

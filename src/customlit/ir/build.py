@@ -12,23 +12,26 @@ import functools
 import pickle
 import re
 
+from customlit.defs.features import feature_properties
+from customlit.defs.models import MODELS, ModelSpec, option_ports
+from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Port
+from customlit.defs.urp import DEFAULT_PROFILE
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.params import node_edges
 from customlit.graph.schema import Edge, Graph, Node
+from customlit.ir.custom_model import add_custom_modules
 from customlit.ir.specialize import specialize_module
-from customlit.ir.values import SurfaceIR, Value, map_children, value_refs, walk
+from customlit.ir.values import SurfaceIR, Value, dynamic_type, map_children, value_refs, walk
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
 from customlit.lang.parser import load_library_module, parse_expression, string_origin
 from customlit.lang.tree import clone, freeze
 from customlit.lang.truncation import truncation_warning
 from customlit.lang.types import FLOAT, HALF, INT, Ty, conversion, parse_type_name
-from customlit.lighting.custom import add_custom_modules
-from customlit.lighting.features import feature_properties
-from customlit.lighting.models import MODELS, ModelSpec, option_ports
 from customlit.lighting.resolve import ResolvedModel, resolve_model
-from customlit.nodes.builders import builder_for
-from customlit.nodes.library import BUILTINS, NODES, NodeSpec, Port
+from customlit.nodes.declarative import builder_for
+
+_SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
 
 FLOAT4 = Ty("float", 4)
 
@@ -94,16 +97,23 @@ _SHARED_MODULES = ("common.hlsl", "lightloop.hlsl")
 _FLOAT_TYPE = re.compile(r"\bfloat(?=[1-4](?:x[1-4])?\b|\b)")
 
 
+def module_package(spec: ModelSpec, name: str) -> str:
+    """Where a model's module is read from: the shared modules from ``lighting/``, the model's own
+    from its folder (``ModelSpec.package``)."""
+    return "customlit.lighting" if name in _SHARED_MODULES else spec.package
+
+
 def _model_module(model: ResolvedModel, name: str) -> A.Module:
     """A lighting module as the model's options declare it: with ``precision: half`` every float
     type the model's own module names becomes half (what a mobile author's half model is), so the
     types, the checker's conversions and the printed HLSL all say half."""
+    package = module_package(model.spec, name)
     if model.options.get("precision") != "half" or name in _SHARED_MODULES:
-        return load_library_module("customlit.lighting", name)
-    from customlit.lang.parser import _parse_cached, library_source
+        return load_library_module(package, name)
+    from customlit.lang.parser import library_source, parse_cached
 
-    path, text = library_source("customlit.lighting", name)
-    return clone(_parse_cached(_FLOAT_TYPE.sub("half", text), path))
+    path, text = library_source(package, name)
+    return clone(parse_cached(_FLOAT_TYPE.sub("half", text), path))
 
 
 @functools.lru_cache(maxsize=16)
@@ -138,9 +148,9 @@ def _checked_library(model_name: str, options_key: tuple, profile: str,
 #: disk cache's own key adds the AST, parser, grammar and types).
 _CHECKER_SOURCES = (("customlit.lang", "checker.py"), ("customlit.lang", "builtins.py"),
                     ("customlit.ir", "specialize.py"), ("customlit.ir", "build.py"),
-                    ("customlit.lighting", "features.py"), ("customlit.lighting", "resolve.py"),
-                    ("customlit.lighting", "models.py"), ("customlit.targets", "urp_profiles.py"),
-                    ("customlit.nodes", "library.py"))
+                    ("customlit.defs", "features.py"), ("customlit.lighting", "resolve.py"),
+                    ("customlit.defs", "models.py"), ("customlit.defs", "urp.py"),
+                    ("customlit.defs", "nodes.py"))
 
 
 def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | None:
@@ -153,7 +163,7 @@ def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | Non
 
     try:
         parts = [repr(spec), repr(options_key), profile, library_source("customlit.runtime", "preview.hlsl")[1]]
-        parts += [library_source("customlit.lighting", name)[1] for name in spec.modules]
+        parts += [library_source(module_package(spec, name), name)[1] for name in spec.modules]
         parts += [resources.files(package).joinpath(name).read_text(encoding="utf-8")
                   for package, name in _CHECKER_SOURCES]
     except OSError:
@@ -210,29 +220,69 @@ def _sanitize(name: str) -> str:
     return "".join(c if c.isalnum() or c == "_" else "_" for c in name)
 
 
+@dataclasses.dataclass
+class BuildState:
+    """What every builder of one build shares by reference: the graph's own :class:`Builder` and
+    each ``SubGraphBuilder`` (``ir/subgraph.py``) that expands a use of a sub-graph into the same
+    IR. What names mean (the graph, its scope, node outputs, the parse cache) is each level's own."""
+
+    model: ResolvedModel
+    program: Program
+    library: dict[str, A.Module]
+    taken_names: set[str]
+    values: dict[str, Value] = dataclasses.field(default_factory=dict)
+    builtins_used: set[str] = dataclasses.field(default_factory=set)
+    functions: dict[str, tuple[A.FuncDef, str]] = dataclasses.field(default_factory=dict)
+    samplers: dict[str, dict] = dataclasses.field(default_factory=dict)
+    inline_samplers: set[str] = dataclasses.field(default_factory=set)
+    sampler_states: dict = dataclasses.field(default_factory=dict)  # inline sampler name -> SamplerState
+    warnings: list[CustomLitWarning] = dataclasses.field(default_factory=list)
+    vertex_ports: dict[str, A.Expr] = dataclasses.field(default_factory=dict)  # VertexOffset/Normal (ir/stages.py)
+    #: ``ir/subgraph.py``'s bookkeeping of the expansion (files read, node count), made on first use.
+    subgraph_expansion: object | None = None
+
+
+class _Shared:
+    """A builder attribute kept in its :class:`BuildState`, so every level of a build reads and
+    writes the same one (``ctx.values``, ``ctx.warnings``... as ``BuildContext`` names them)."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, objtype=None):
+        return self if obj is None else getattr(obj.state, self.name)
+
+    def __set__(self, obj, value) -> None:
+        setattr(obj.state, self.name, value)
+
+
 class Builder:
-    def __init__(self, graph: Graph, profile: str = "urp17"):
+    model = _Shared()
+    program = _Shared()
+    library = _Shared()
+    taken_names = _Shared()
+    values = _Shared()
+    builtins_used = _Shared()
+    functions = _Shared()
+    samplers = _Shared()
+    inline_samplers = _Shared()
+    sampler_states = _Shared()
+    warnings = _Shared()
+    vertex_ports = _Shared()
+
+    def __init__(self, graph: Graph, profile: str = DEFAULT_PROFILE):
         self.graph = graph
-        self.model = resolve_model(graph)
-        program, self.library = checked_library(self.model, profile)
-        self.program = program
+        model = resolve_model(graph)
+        program, library = checked_library(model, profile)
+        self.state = BuildState(model, program, library, set(BUILTINS) | set(graph.properties) | {"IN", "surface"})
         self._declare_properties()
         if self.model.custom is not None:  # the graph's lighting functions may read its properties
             add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
-        self.values: dict[str, Value] = {}
         self.node_outputs: dict[str, dict[str, str]] = {}
-        self.builtins_used: set[str] = set()
-        self.functions: dict[str, tuple[A.FuncDef, str]] = {}
-        self.samplers: dict[str, dict] = {}
-        self.inline_samplers: set[str] = set()
-        self.sampler_states: dict = {}  # inline sampler name -> SamplerState
-        self.taken_names: set[str] = set(BUILTINS) | set(graph.properties) | {"IN", "surface"}
+        self._parsed: dict[tuple, A.Expr] = {}
         # The names expressions may use, kept up to date as values are made (rebuilding it for each
         # expression made building quadratic in the node count).
-        self._parsed: dict[tuple, A.Expr] = {}
-        self.warnings: list[CustomLitWarning] = []
-        self.vertex_ports: dict[str, A.Expr] = {}  # connected VertexOffset/VertexNormal (ir/stages.py)
-        self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), "builtin", writable=False)
+        self.scope: dict[str, Symbol] = {name: Symbol(parse_type_name(t), A.NameKind.BUILTIN, writable=False)
                                          for name, (t, _e, _d) in BUILTINS.items()}
 
     # Scope ----------------------------------------------------------------------------------
@@ -249,13 +299,13 @@ class Builder:
                 raise CustomLitError(f"property name '{p.name}' is already used by the URP library", p.pos,
                                      "rename the property")
             if p.is_texture:
-                g[p.name] = Symbol(Ty("Texture2D"), "texture", writable=False)
-                g["sampler" + p.name] = Symbol(Ty("SamplerState"), "texture", writable=False)
-                g[p.name + "_TexelSize"] = Symbol(FLOAT4, "global", writable=False)
+                g[p.name] = Symbol(Ty("Texture2D"), A.NameKind.TEXTURE, writable=False)
+                g["sampler" + p.name] = Symbol(Ty("SamplerState"), A.NameKind.TEXTURE, writable=False)
+                g[p.name + "_TexelSize"] = Symbol(FLOAT4, A.NameKind.GLOBAL, writable=False)
                 if p.scale_offset:
-                    g[p.name + "_ST"] = Symbol(FLOAT4, "global", writable=False)
+                    g[p.name + "_ST"] = Symbol(FLOAT4, A.NameKind.GLOBAL, writable=False)
             else:
-                g[p.name] = Symbol(property_type(p.type, p.precision), "global", writable=False)
+                g[p.name] = Symbol(property_type(p.type, p.precision), A.NameKind.GLOBAL, writable=False)
 
     # Expressions ----------------------------------------------------------------------------
     def parse_edge(self, edge: Edge, keep: bool = False) -> A.Expr:
@@ -280,11 +330,11 @@ class Builder:
         if shared is not None:
             return shared
         pos = self.graph.lighting.pos
-        earlier = {name: Symbol(port_types[name], "port", writable=False) for name in ports}
+        earlier = {name: Symbol(port_types[name], A.NameKind.PORT, writable=False) for name in ports}
         e = self.resolve(parse_expression(p.default, string_origin(pos)), extra=earlier)
         for n in walk(e):
             if isinstance(n, A.Var) and n.name in earlier:
-                n.kind = "port"
+                n.kind = A.NameKind.PORT
         e = _substitute_ports(e, ports)
         return Checker(self.program).coerce(e, p.type, pos, p.name)
 
@@ -296,15 +346,13 @@ class Builder:
         out = checker.expr(expr)
         for n in walk(out):
             if isinstance(n, A.Var) and n.name in BUILTINS and (not extra or n.name not in extra):
-                n.kind = "builtin"
+                n.kind = A.NameKind.BUILTIN
                 self.builtins_used.add(n.name)
             elif isinstance(n, A.Var) and n.name in self.values:
-                n.kind = "value"
+                n.kind = A.NameKind.VALUE
         return out
 
     def _rewrite_refs(self, e: A.Expr) -> A.Expr:
-        from customlit.ir.subgraph import check_output_name, default_output
-
         if isinstance(e, A.Member) and isinstance(e.base, A.Var) and e.base.name in self.node_outputs:
             ports = self.node_outputs[e.base.name]
             if e.name in ports:
@@ -340,7 +388,7 @@ class Builder:
         v = Value(name, ty, expr, pos)
         self.values[name] = v
         if ty != Ty("void"):  # a CustomFunction's call value is a statement, not a name
-            self.scope[name] = Symbol(ty, "value", writable=False)
+            self.scope[name] = Symbol(ty, A.NameKind.VALUE, writable=False)
         return v
 
     def build_node(self, node: Node) -> None:
@@ -375,7 +423,7 @@ class Builder:
 
     def _coerce_ports(self, node: Node, ports: tuple[Port, ...], raw: dict[str, A.Expr]) -> dict[str, A.Expr]:
         dyn = [raw[p.name] for p in ports if p.type == "T"]
-        t_ty = _dynamic_type(dyn, node)
+        t_ty = dynamic_type(dyn, node)
         checker = Checker(self.program)
         out = {}
         for p in ports:
@@ -388,7 +436,7 @@ class Builder:
 
     def template(self, text: str, inputs: dict[str, A.Expr], node: Node) -> A.Expr:
         expr = parse_expression(text, string_origin(node.type_pos))
-        extra = {name: Symbol(e.ty, "port", writable=False) for name, e in inputs.items()}
+        extra = {name: Symbol(e.ty, A.NameKind.PORT, writable=False) for name, e in inputs.items()}
         typed = self.resolve(expr, extra)
         return _substitute(typed, inputs)
 
@@ -450,8 +498,8 @@ class Builder:
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
+        from customlit.ir.custom_model import graph_functions
         from customlit.ir.lint import lint
-        from customlit.lighting.custom import graph_functions
 
         linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
         self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()},
@@ -495,18 +543,30 @@ def _topological_order(deps: dict[str, list[tuple[str, SourcePos]]]) -> list[str
 
 def _substitute_ports(e: A.Expr, ports: dict[str, A.Expr]) -> A.Expr:
     """Replace each reference to a port by a copy of that port's (already typed) expression."""
-    if isinstance(e, A.Var) and e.kind == "port":
+    if isinstance(e, A.Var) and e.kind == A.NameKind.PORT:
         return ports[e.name]  # shared: typed trees are never edited in place
     return map_children(e, lambda c: _substitute_ports(c, ports))
 
 
-def _dynamic_type(exprs: list[A.Expr], node: Node) -> Ty:
-    """Shader Graph's dynamic vector: the smallest vector among the inputs; scalars splat."""
-    dims = [e.ty.rows for e in exprs if e.ty.is_vector]
-    for e in exprs:
-        if not (e.ty.is_scalar or e.ty.is_vector):
-            raise CustomLitError(f"node '{node.id}' takes scalars or vectors, not {e.ty}", e.pos or node.pos)
-    return Ty("float", min(dims)) if dims else FLOAT
+def check_output_name(node: Node, name: str, outputs: dict[str, str], pos: SourcePos | None) -> None:
+    """``use.Foo`` where ``use`` is a SubGraph node: an output it lacks is named as such (other
+    nodes let the checker call it a bad swizzle, which it may be)."""
+    if node.type == "SubGraph" and name not in outputs and not _SWIZZLE.fullmatch(name):
+        raise CustomLitError(f"SubGraph node '{node.id}' has no output '{name}'", pos or node.pos,
+                             did_you_mean(name, outputs) or f"its outputs: {', '.join(sorted(outputs))}")
+
+
+def default_output(node: Node, outputs: dict[str, str], preferred: str, pos: SourcePos | None) -> str:
+    """The value a bare reference to a node means: its ``preferred`` output, or its only one."""
+    if preferred in outputs:
+        return outputs[preferred]
+    if len(outputs) == 1:
+        return next(iter(outputs.values()))
+    if node.type == "SamplerState":
+        raise CustomLitError(f"SamplerState node '{node.id}' is not a value", pos or node.pos,
+                             f"a texture sample takes it: sampler: {node.id}")
+    raise CustomLitError(f"node '{node.id}' has no output '{preferred}'; name the one you mean", pos or node.pos,
+                         ", ".join(f"{node.id}.{o}" for o in sorted(outputs)) or "it has no outputs")
 
 
 def _constant_expr(value, pos: SourcePos) -> A.Expr:
@@ -520,12 +580,12 @@ def _constant_expr(value, pos: SourcePos) -> A.Expr:
 
 
 def _substitute(e: A.Expr, inputs: dict[str, A.Expr]) -> A.Expr:
-    if isinstance(e, A.Var) and e.name in inputs and e.kind == "port":
+    if isinstance(e, A.Var) and e.name in inputs and e.kind == A.NameKind.PORT:
         return inputs[e.name]  # shared: typed trees are never edited in place
     return map_children(e, lambda c: _substitute(c, inputs))
 
 
-def build_ir(graph: Graph, profile: str = "urp17") -> tuple[Builder, SurfaceIR]:
+def build_ir(graph: Graph, profile: str = DEFAULT_PROFILE) -> tuple[Builder, SurfaceIR]:
     b = Builder(graph, profile)
     return b, b.build().freeze()
 

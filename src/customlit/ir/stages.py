@@ -22,8 +22,9 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError, SourcePos
-from customlit.ir.passes import optimize
+from customlit.ir.optimizer import optimize
 from customlit.ir.values import SurfaceIR, Value, value_refs
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program
@@ -31,7 +32,6 @@ from customlit.lang.parser import parse_body
 from customlit.lang.tree import freeze, walk
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.functions import is_shipped
-from customlit.nodes.library import BUILTINS
 
 VERTEX_FUNCTION = "CL_VertexSurface"
 #: The same stage at the previous frame's time, for the motion-vector pass (URP 17+).
@@ -185,7 +185,7 @@ def _fragment_only(e: A.Expr, functions: dict[str, A.FuncDef], program: Program,
     """(what, hint, position) of the first fragment-only thing ``e`` computes, also inside the
     CustomFunction and library functions it calls."""
     for n in walk(e):
-        if isinstance(n, A.Var) and n.kind == "builtin" and n.name in FRAGMENT_ONLY_BUILTINS:
+        if isinstance(n, A.Var) and n.kind == A.NameKind.BUILTIN and n.name in FRAGMENT_ONLY_BUILTINS:
             what, hint = FRAGMENT_ONLY_BUILTINS[n.name]
             return f"{what} ('{n.name}')", hint, n.pos
         if isinstance(n, A.Call):
@@ -221,9 +221,9 @@ def _function_fragment_only(name: str, functions: dict[str, A.FuncDef], program:
 
 
 def _body_exprs(s: A.Stmt) -> Iterator[A.Expr]:
-    from customlit.ir.specialize import _stmt_exprs
+    from customlit.lang.tree import stmt_exprs
 
-    yield from _stmt_exprs(s)
+    yield from stmt_exprs(s)
 
 
 # ---- Lowering -----------------------------------------------------------------------------
@@ -282,7 +282,7 @@ def _is_default(port: str, e: A.Expr) -> bool:
     from customlit.ir.passes import const_value
 
     if port == "VertexNormal":
-        return isinstance(e, A.Var) and e.kind == "builtin" and e.name == "normalOS"
+        return isinstance(e, A.Var) and e.kind == A.NameKind.BUILTIN and e.name == "normalOS"
     v = const_value(e)
     return v is not None and not any(float(x) for x in v)
 

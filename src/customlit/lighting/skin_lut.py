@@ -8,7 +8,7 @@ diffusion profile ``R(d)``, ``d`` the chord length between the two points::
 
 ``R`` is d'Eon & Luebke's sum of six Gaussians (GPU Gems 3 ch. 14) with the **1D**
 normalisation ``1/sqrt(2π v)``: along the ring the kernel is the 2D profile's marginal across
-the other axis, so each Gaussian keeps its weight (MODELS.md, Skin).
+the other axis, so each Gaussian keeps its weight (docs/skin.md, "The pre-integration table").
 
 Texture layout (what the shader and the generator share):
 
@@ -39,8 +39,8 @@ import time
 
 import numpy as np
 
+from customlit.defs.models import TextureData
 from customlit.lighting.lut_args import DEFAULT_SIZE, add_arguments  # noqa: F401 (the command's home)
-from customlit.lighting.models import TextureData
 
 #: d'Eon & Luebke's profile: variances in mm², and the R, G, B weight of each Gaussian.
 PROFILE_VARIANCES = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import dataclasses
 
+from customlit.defs.nodes import NODES, NodeSpec
 from customlit.graph.schema import Node
 from customlit.nodes.declarative import build_declarative
-from customlit.nodes.library import NODES, NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 

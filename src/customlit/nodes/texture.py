@@ -3,6 +3,7 @@ SamplerState node a sample may name."""
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.params import Setting
 from customlit.graph.samplers import SamplerState, state_from_fields
@@ -11,7 +12,6 @@ from customlit.ir.values import value_var
 from customlit.lang import ast as A
 from customlit.lang.checker import Symbol
 from customlit.lang.types import FLOAT, Ty
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 
@@ -64,7 +64,7 @@ def build_sample_texture(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
     tex = _texture(ctx, node)
     state = _sample_state(ctx, node)
     samp = state.inline_name if state.explicit else "sampler" + tex
-    ctx.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), "texture", writable=False))
+    ctx.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), A.NameKind.TEXTURE, writable=False))
     if state.explicit:
         ctx.inline_samplers.add(samp)
         ctx.sampler_states[samp] = state

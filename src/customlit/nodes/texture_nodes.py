@@ -8,6 +8,7 @@ from __future__ import annotations
 import functools
 import re
 
+from customlit.defs.nodes import NodeSpec
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.schema import Node
 from customlit.ir.values import value_var
@@ -16,7 +17,6 @@ from customlit.lang.checker import Symbol
 from customlit.lang.parser import library_source
 from customlit.lang.types import Ty
 from customlit.nodes.functions import define_functions, define_node_functions, parsed_module
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 TEXTURE_FILE = ("customlit.nodes", "shadergraph_textures.hlsl")

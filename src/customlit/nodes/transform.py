@@ -6,9 +6,9 @@ and a tangent-space position is an offset from the surface point (Shader Graph's
 
 from __future__ import annotations
 
+from customlit.defs.nodes import NodeSpec
 from customlit.graph.schema import Node
 from customlit.nodes.functions import define_node_functions
-from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 SPACES = ("object", "world", "view", "tangent", "absolute_world")

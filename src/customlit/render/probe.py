@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.emit.glsl import GLSL
 from customlit.emit.glsl_half import ROUND, GLSLHalf, round_helper
 from customlit.emit.printer import Printer
@@ -87,7 +88,7 @@ def _derived_default(cg: CompiledGraph, name: str, precision: str = "float", lan
 
     spec = cg.spec
     i = next(k for k, p in enumerate(spec.ports) if p.name == name)
-    earlier = {p.name: Symbol(p.type, "port", writable=False) for p in spec.ports[:i]}
+    earlier = {p.name: Symbol(p.type, A.NameKind.PORT, writable=False) for p in spec.ports[:i]}
     expr = parse_expression(spec.ports[i].default, lambda line, col: None)
     if not any(isinstance(n, A.Var) and n.name in earlier for n in walk(expr)):
         return None
@@ -171,13 +172,13 @@ def _compiled(graph: str | Graph | CompiledGraph) -> tuple[str, CompiledGraph]:
     if isinstance(graph, CompiledGraph):
         cg = graph
     elif isinstance(graph, Graph):
-        cg = compile_graph(graph, "urp17")
+        cg = compile_graph(graph, PREVIEW_PROFILE)
     else:
         from customlit.graph.loader import load_graph
 
         key = f"path:{graph}"
         if key not in _GRAPHS:
-            _GRAPHS[key] = compile_graph(load_graph(str(graph)), "urp17")
+            _GRAPHS[key] = compile_graph(load_graph(str(graph)), PREVIEW_PROFILE)
         return key, _GRAPHS[key]
     key = f"id:{id(cg)}"
     _GRAPHS[key] = cg
@@ -416,7 +417,7 @@ def _program(ctx, src: str, language: str = "glsl"):
 
 
 def _set_uniforms(ctx, prog, cg, indirect, sh, env_color, extra, first_unit: int) -> None:
-    from customlit.lighting.features import feature_properties
+    from customlit.defs.features import feature_properties
     from customlit.reference.sh import pack_unity_sh
 
     values: dict[str, object] = {"unity_SpecCube0_HDR": (1.0, 1.0, 1.0, 1.0), "_ScreenParams": (1.0, 1.0, 2.0, 2.0)}

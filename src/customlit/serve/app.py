@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -230,7 +231,6 @@ def view_state(msg: dict) -> ViewState:
 
 
 def _vec3(v) -> bool:
-    import math
 
     return isinstance(v, list) and len(v) == 3 and all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)
 

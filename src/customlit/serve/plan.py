@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from customlit.defs.features import feature_properties
 from customlit.emit.glsl import sampled_uniform
 from customlit.render.context import model_data_texture
 from customlit.render.material import material_settings, settable_properties
@@ -329,7 +330,6 @@ def _background(scene: Scene) -> list[float]:
 def panel(cg: CompiledGraph, keywords: frozenset[str]) -> list[dict]:
     """The parameter panel: every property a material sets, with its range, default and (toggles,
     enums) the state the drawn variant has; ``keywords`` is that variant's."""
-    from customlit.lighting.features import feature_properties
 
     defaults = {fp.name: fp.default for fp in feature_properties()}
     out = []

@@ -11,6 +11,7 @@ import asyncio
 import os
 import socket
 import sys
+import webbrowser
 
 from customlit.errors import CustomLitError, SourcePos
 
@@ -65,7 +66,6 @@ def serve(graphs: list[str], scene: str, host: str = "127.0.0.1", port: int = 87
             if g.error is not None:
                 print(g.error["text"], file=sys.stderr, flush=True)
         if open_browser:
-            import webbrowser
 
             webbrowser.open(f"http://{shown}:{bound}/")
         await serving

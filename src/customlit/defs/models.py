@@ -107,6 +107,10 @@ class ModelSpec:
     #: (CL_ModelAdditionalLightTerm, e.g. skin's spot-light transmittance), called in the
     #: additional-light loop (symbol CL_MODEL_ADDITIONAL_LIGHT_TERM).
     additional_light_term: tuple[str, str] | None = None
+    #: The package the model's own modules are read from (``modules`` other than the shared
+    #: ``common.hlsl`` and ``lightloop.hlsl``): a model is this record plus that one folder, which
+    #: holds its HLSL and, named by its ``textures``' ``make``, its table generators.
+    package: str = "customlit.lighting"
 
     @property
     def include_name(self) -> str:
@@ -286,8 +290,8 @@ MODELS: dict[str, ModelSpec] = {
                          "roughness (customlit.lighting.cloth_dfg)"),
         ),
     ),
-    # The graph supplies the lighting (lighting/custom.py builds each graph's spec from this one:
-    # the shared ports plus those the graph declares, and the model module from its functions).
+    # The graph supplies the lighting (lighting/resolve.py builds each graph's spec from this one:
+    # the shared ports plus those the graph declares; ir/custom_model.py the model module from its functions).
     "custom": ModelSpec(
         name="custom",
         title="Custom",

@@ -604,6 +604,9 @@ URP17_1 = URPProfile(
 PROFILES: dict[str, URPProfile] = {p.name: p for p in (URP14, URP17, URP17_1)}
 #: What ``--profile`` defaults to (the preview and the probe compile for urp17, whose API the runtime emulates).
 DEFAULT_PROFILE = "urp17"
+#: The profile whose URP API the preview runtime (runtime/preview.hlsl) emulates: what the probe
+#: and the preview compile a graph for.
+PREVIEW_PROFILE = "urp17"
 
 # Keyword values of lines an unlit model does not declare: everything about lights, shadows and
 # baked GI. A profile whose lines bring a new such keyword adds it here.
@@ -669,3 +672,18 @@ def variant_count(lines: tuple[KeywordLine, ...] | list[KeywordLine], stage: str
     return prod(
         line.variant_factor for line in lines if stage is None or line.stage is None or line.stage == stage
     )
+
+
+def pipeline_keywords() -> dict[str, list[str]]:
+    """Every keyword URP itself declares or sets, in any pass of any profile (the values of the
+    profiles' lines, including what fog, instancing and include lines expand to), with the
+    profiles that declare it. A graph keyword spelled like one would be declared twice (Unity
+    counts both lines: the variant count doubles) and switched by URP, not by the material."""
+    found: dict[str, list[str]] = {}
+    for prof in PROFILES.values():
+        for pp in prof.passes:
+            for line in pp.keywords:
+                for v in line.values:
+                    if v != "_" and prof.name not in found.setdefault(v, []):
+                        found[v].append(prof.name)
+    return found
