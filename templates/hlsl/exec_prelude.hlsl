@@ -10,6 +10,16 @@
 #define SAMPLE_TEXTURE2D_LOD(t, s, uv, l) t.SampleLevel(s, uv, l)
 #define SAMPLE_TEXTURE2D_SHADOW(t, s, c) t.SampleCmpLevelZero(s, (c).xy, (c).z)
 #define SAMPLE_TEXTURECUBE_LOD(t, s, d, l) t.SampleLevel(s, d, l)
+#define TEXTURE2D_ARRAY(n) Texture2DArray n
+#define TEXTURE3D(n) Texture3D n
+#define SAMPLE_TEXTURECUBE(t, s, d) t.Sample(s, d)
+#define SAMPLE_TEXTURECUBE_BIAS(t, s, d, b) t.SampleBias(s, d, b)
+#define SAMPLE_TEXTURE2D_ARRAY(t, s, uv, i) t.Sample(s, float3(uv, i))
+#define SAMPLE_TEXTURE2D_ARRAY_LOD(t, s, uv, i, l) t.SampleLevel(s, float3(uv, i), l)
+#define SAMPLE_TEXTURE2D_ARRAY_BIAS(t, s, uv, i, b) t.SampleBias(s, float3(uv, i), b)
+#define SAMPLE_TEXTURE2D_ARRAY_GRAD(t, s, uv, i, dx, dy) t.SampleGrad(s, float3(uv, i), dx, dy)
+#define SAMPLE_TEXTURE3D(t, s, uvw) t.Sample(s, uvw)
+#define SAMPLE_TEXTURE3D_LOD(t, s, uvw, l) t.SampleLevel(s, uvw, l)
 // URP's light loop (RealtimeLights.hlsl / Core.hlsl): a walk of the pixel's cluster under
 // Forward+, whose local indices follow the directional lights, skipping Subtractive-baked
 // lights; otherwise the per-object loop over the count.

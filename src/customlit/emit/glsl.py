@@ -17,7 +17,8 @@ from customlit.lang.types import TEXDECL_TYPES, Ty
 
 _SCALAR = {"float": "float", "half": "float", "int": "int", "uint": "uint", "bool": "bool"}
 _VEC_PREFIX = {"float": "vec", "half": "vec", "int": "ivec", "uint": "uvec", "bool": "bvec"}
-_RESOURCES = {"Texture2D": "sampler2D", "Texture2DShadow": "sampler2DShadow", "TextureCube": "samplerCube"}
+_RESOURCES = {"Texture2D": "sampler2D", "Texture2DShadow": "sampler2DShadow", "TextureCube": "samplerCube",
+              "Texture2DArray": "sampler2DArray", "Texture3D": "sampler3D"}
 
 # Names GLSL reserves that are valid HLSL identifiers (GLSL 4.60 keywords and reserved words).
 _RESERVED = frozenset("""
@@ -56,7 +57,18 @@ _CMP = {"<": "lessThan", ">": "greaterThan", "<=": "lessThanEqual", ">=": "great
         "==": "equal", "!=": "notEqual"}
 
 
-_INLINE_SAMPLE = {"SAMPLE_TEXTURE2D": "texture", "SAMPLE_TEXTURE2D_LOD": "textureLod"}
+# The cube, array and volume samples as GLSL spells them (the HLSL macro's texture argument is
+# {0}, its sampler {1}): an array slice is the third coordinate, as D3D's Sample(s, float3(uv, i)).
+_TEXTURE_KIND_SAMPLES = {
+    "SAMPLE_TEXTURECUBE": "texture({0}, {2})", "SAMPLE_TEXTURECUBE_BIAS": "texture({0}, {2}, {3})",
+    "SAMPLE_TEXTURE2D_ARRAY": "texture({0}, vec3({2}, {3}))",
+    "SAMPLE_TEXTURE2D_ARRAY_LOD": "textureLod({0}, vec3({2}, {3}), {4})",
+    "SAMPLE_TEXTURE2D_ARRAY_BIAS": "texture({0}, vec3({2}, {3}), {4})",
+    "SAMPLE_TEXTURE2D_ARRAY_GRAD": "textureGrad({0}, vec3({2}, {3}), {4}, {5})",
+    "SAMPLE_TEXTURE3D": "texture({0}, {2})", "SAMPLE_TEXTURE3D_LOD": "textureLod({0}, {2}, {3})",
+}
+_INLINE_SAMPLE = {"SAMPLE_TEXTURE2D": "texture({0}, {2})", "SAMPLE_TEXTURE2D_LOD": "textureLod({0}, {2}, {3})",
+                  "SAMPLE_TEXTURECUBE_LOD": "textureLod({0}, {2}, {3})", **_TEXTURE_KIND_SAMPLES}
 
 
 def sampled_uniform(texture: str, sampler: str) -> str:
@@ -79,7 +91,7 @@ class GLSL(Dialect):
                 "SAMPLE_TEXTURE2D": "texture({0}, {2})", "SAMPLE_TEXTURE2D_LOD": "textureLod({0}, {2}, {3})",
                 "SAMPLE_TEXTURE2D_SHADOW": "texture({0}, {2})",
                 "SAMPLE_TEXTURECUBE_LOD": "textureLod({0}, {2}, {3})",
-                "SAMPLE_SHADOW_DEPTH_RAW": "textureLod({0}_Raw, {2}, 0.0).r",
+                "SAMPLE_SHADOW_DEPTH_RAW": "textureLod({0}_Raw, {2}, 0.0).r", **_TEXTURE_KIND_SAMPLES,
                 "!vec": "not({0})", "clip": "if ({0} < 0.0) discard",
             },
             helpers={"cl_saturate": _SAT, "cl_max0": _MAX0, "cl_fmod": _FMOD},
@@ -156,10 +168,9 @@ class GLSL(Dialect):
         tex, samp = e.args[0], e.args[1]
         if not (isinstance(tex, A.Var) and isinstance(samp, A.Var)) or samp.name not in self.inline_samplers:
             return None
-        fn = _INLINE_SAMPLE[e.name]
         self.sampled.add((tex.name, samp.name))
-        rest = ", ".join(p.expr(a) for a in e.args[2:])
-        return f"{fn}({sampled_uniform(tex.name, samp.name)}, {rest})", POSTFIX_PREC
+        args = [sampled_uniform(tex.name, samp.name), samp.name, *(p.expr(a) for a in e.args[2:])]
+        return _INLINE_SAMPLE[e.name].format(*args), POSTFIX_PREC
 
     def texture_decl(self, t: A.TextureDecl) -> list[str]:
         if t.macro in ("SAMPLER", "SAMPLER_CMP"):

@@ -14,6 +14,7 @@ from typing import Any
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
+from customlit.graph.gradient import read_gradient
 from customlit.graph.params import edge_from, read_node
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -24,6 +25,7 @@ from customlit.graph.schema import (
     KEYWORD_KINDS,
     KEYWORD_SCOPES,
     KEYWORD_STAGES,
+    KIND_TEXTURE_DEFAULTS,
     LIGHTING_KEYS,
     LIGHTING_TOGGLE_KEYS,
     PROPERTY_KEYS,
@@ -38,6 +40,7 @@ from customlit.graph.schema import (
     Property,
     Surface,
 )
+from customlit.graph.texture_kinds import CUBE_FACES, FLIPBOOK_KINDS, TEXTURE_KINDS
 from customlit.graph.toggles import read_toggles
 from customlit.graph.yamlpos import (
     YNode,
@@ -115,11 +118,13 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
         if ptype == "color" and default is not None and len(prop.default) != 4:
             raise CustomLitError(f"default of color '{name}' must be [r, g, b, a]", default.pos)
         prop.hdr = read_boolean(m["hdr"], "hdr") if "hdr" in m else False
-    elif ptype == "texture2d":
+    elif ptype in TEXTURE_KINDS:
+        allowed = TEXTURE_DEFAULTS if ptype == "texture2d" else KIND_TEXTURE_DEFAULTS
         d = read_string(default, f"default of '{name}'") if default else "white"
-        if d not in TEXTURE_DEFAULTS:
-            raise CustomLitError(f"texture default '{d}' is not one of Unity's", default.pos,
-                                 did_you_mean(d, TEXTURE_DEFAULTS) or f"one of: {', '.join(TEXTURE_DEFAULTS)}")
+        if d not in allowed:
+            raise CustomLitError(f"texture default '{d}' is not one of Unity's" +
+                                 ("" if ptype == "texture2d" else f" for a {ptype}"), default.pos,
+                                 did_you_mean(d, allowed) or f"one of: {', '.join(allowed)}")
         prop.default = d
         prop.scale_offset = read_boolean(m["scale_offset"], "scale_offset") if "scale_offset" in m else False
         if "file" in m:
@@ -130,10 +135,20 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
                                      m["file"].pos, "paths are relative to the graph file")
             verify_image(full, m["file"].pos, "texture file")
             prop.file = rel
+        if ptype != "texture2d":
+            _kind_settings(prop, m)
+    elif ptype == "gradient":
+        prop.gradient = read_gradient(m, kpos, name)
     elif ptype == "toggle":
         prop.default = 1.0 if (default is not None and read_boolean(default, f"default of '{name}'")) else 0.0
         if "keyword" in m:
             prop.keyword = _ident(read_string(m["keyword"], "keyword"), m["keyword"].pos, "keyword")
+    for key, types in (("flipbook", ("texture2darray", "texture3d", "texturecube")),
+                       ("mode", ("gradient",)), ("colors", ("gradient",)), ("alphas", ("gradient",))):
+        if key in m and ptype not in types:
+            raise CustomLitError(f"{key}: on {ptype} property '{name}': it is a setting of "
+                                 f"{'texture2darray and texture3d' if key == 'flipbook' else 'gradient'} properties",
+                                 node.key_pos[key], f"drop {key}")
     if "keyword" in m and ptype != "toggle":
         # Unity switches a keyword only through [Toggle(KW)]: on any other type the keyword would
         # never be set, so the graph's #if branches could not be what the author meant.
@@ -149,6 +164,44 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
             raise CustomLitError("attributes must be a list of inspector attribute names", attrs.pos)
         prop.attributes = tuple(read_string(a, "attribute") for a in attrs.value)
     return prop
+
+
+def _kind_settings(prop: Property, m: dict[str, YNode]) -> None:
+    """A cube, array or volume texture's own settings (graph/texture_kinds.py): no tiling (URP's
+    NAME_ST is a 2D texture's), and an array or volume's ``flipbook: [columns, rows]`` grid."""
+    if prop.scale_offset:
+        raise CustomLitError(f"scale_offset on {prop.type} property '{prop.name}': tiling and offset (NAME_ST) are "
+                             "a 2D texture's", m["scale_offset"].pos, "drop scale_offset")
+    if "flipbook" in m:
+        if prop.type not in FLIPBOOK_KINDS:
+            raise CustomLitError(f"flipbook on {prop.type} property '{prop.name}': only an array or 3D texture is "
+                                 "cut into slices", m["flipbook"].pos, "a cube's file is a strip of 6 faces")
+        cols, rows = read_vector(m["flipbook"], f"flipbook of '{prop.name}'", 2)
+        if cols != int(cols) or rows != int(rows) or cols < 1 or rows < 1:
+            raise CustomLitError(f"flipbook of '{prop.name}' must be two whole numbers >= 1 [columns, rows]",
+                                 m["flipbook"].pos)
+        prop.flipbook = (int(cols), int(rows))
+        if prop.file is not None:
+            _check_grid(prop, m["file"])
+    elif prop.type == "texturecube" and prop.file is not None:
+        _check_grid(prop, m["file"])
+    elif prop.type in FLIPBOOK_KINDS and prop.file is not None:
+        raise CustomLitError(f"{prop.type} property '{prop.name}' names a file but no flipbook: [columns, rows]",
+                             m["file"].pos, "say how the image is cut into slices, e.g. flipbook: [4, 4]")
+
+
+def _check_grid(prop: Property, file_node: YNode) -> None:
+    """The image divides into the property's cells (a cube: six square faces side by side)."""
+    from PIL import Image  # lazy: Pillow is only needed for graphs whose cube/array/3D texture names a file
+
+    with Image.open(os.path.join(os.path.dirname(os.path.abspath(file_node.pos.file)), prop.file)) as im:
+        w, h = im.size
+    cols, rows = prop.flipbook or (CUBE_FACES, 1)
+    if w % cols or h % rows or (prop.type == "texturecube" and w != CUBE_FACES * h):
+        want = "a strip of 6 square faces (width = 6 x height)" if prop.type == "texturecube" else \
+            f"a width divisible by {cols} and a height by {rows}"
+        raise CustomLitError(f"texture file '{prop.file}' is {w} x {h}: {prop.type} property '{prop.name}' needs "
+                             f"{want}", file_node.pos)
 
 
 def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:

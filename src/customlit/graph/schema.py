@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 from customlit.errors import SourcePos
 from customlit.graph.render_state import RENDER_STATE_KEYS, PassState
+from customlit.graph.texture_kinds import TEXTURE_KINDS, TextureKind
 
 if TYPE_CHECKING:
     from customlit.graph.params import ParamValue
@@ -20,13 +21,17 @@ FORMAT_VERSION = 1
 
 # Unity's texture defaults, as ShaderLab spells them.
 TEXTURE_DEFAULTS = ("white", "black", "grey", "gray", "bump", "linearGrey", "red")
-PROPERTY_TYPES = ("float", "range", "color", "vector", "texture2d", "toggle", "int")
+# Cube, array and 3D textures: Unity's plain colours (no normal-map or data defaults).
+KIND_TEXTURE_DEFAULTS = ("white", "black", "grey", "gray")
+PROPERTY_TYPES = ("float", "range", "color", "vector", "texture2d", "toggle", "int", "texturecube", "texture2darray",
+                  "texture3d", "gradient")
 KEYWORD_KINDS = ("shader_feature", "multi_compile")
 KEYWORD_SCOPES = ("local", "global")
 KEYWORD_STAGES = ("all", "vertex", "fragment")
 # The keys each part of a graph may have: the loader's checks and the JSON Schema
 # (graph/json_schema.py) both read them, so an editor's completion is what customlit accepts.
-PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file")
+PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file",
+                 "flipbook", "mode", "colors", "alphas")
 KEYWORD_KEYS = ("kind", "scope", "stage", "default", "entries")
 # model: custom's own sections (graph/custom_lighting.py reads them).
 CUSTOM_LIGHTING_KEYS = ("ports", "setup", "light", "indirect")
@@ -53,10 +58,16 @@ class Property:
     attributes: tuple[str, ...] = ()  # extra inspector attributes, e.g. "NoScaleOffset"
     order: int = 0  # inspector position; ties sort by name, so YAML key order never matters
     file: str | None = None  # textures: an image beside the graph the preview binds and builds copy
+    flipbook: tuple[int, int] | None = None  # array and 3D textures: the file's grid (graph/texture_kinds.py)
+    gradient: Any = None  # gradients: the keys (graph/gradient.py); compile-time constants, no uniform
 
     @property
     def is_texture(self) -> bool:
-        return self.type == "texture2d"
+        return self.type in TEXTURE_KINDS
+
+    @property
+    def texture_kind(self) -> TextureKind:
+        return TEXTURE_KINDS[self.type]
 
 
 @dataclass

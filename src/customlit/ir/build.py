@@ -246,8 +246,10 @@ class Builder:
             if p.name in g:
                 raise CustomLitError(f"property name '{p.name}' is already used by the URP library", p.pos,
                                      "rename the property")
+            if p.type == "gradient":  # compile-time keys the SampleGradient node reads; no uniform
+                continue
             if p.is_texture:
-                g[p.name] = Symbol(Ty("Texture2D"), "texture", writable=False)
+                g[p.name] = Symbol(Ty(p.texture_kind.resource), "texture", writable=False)
                 g["sampler" + p.name] = Symbol(Ty("SamplerState"), "texture", writable=False)
                 g[p.name + "_TexelSize"] = Symbol(FLOAT4, "global", writable=False)
                 if p.scale_offset:

@@ -48,6 +48,9 @@ def lint(graph: Graph, ir: SurfaceIR, spec: ModelSpec, feature_properties: set[s
     for name, prop in sorted(graph.properties.items()):
         if name in feature_properties or prop.keyword:
             continue  # read by a keyword's code, or switches a keyword
+        if prop.type == "gradient" and any(n.type == "SampleGradient" and n.params["gradient"].value == name
+                                           for n in graph.nodes.values()):
+            continue  # compiled into the node's code (its own unused-node warning covers a dead one)
         if not ({name, name + "_ST", name + "_TexelSize"} & names):
             out.append(CustomLitWarning(f"property '{name}' is not read by anything the shader computes", prop.pos,
                                         "use it in an input or delete it"))

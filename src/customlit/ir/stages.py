@@ -48,6 +48,11 @@ FRAGMENT_ONLY_CALLS: dict[str, tuple[str, str]] = {
     "SAMPLE_TEXTURE2D": ("a texture sample without an explicit mip level",
                          "give the SampleTexture2D node 'lod: 0', which samples with SAMPLE_TEXTURE2D_LOD"),
     "SAMPLE_TEXTURE2D_SHADOW": ("a shadow-map comparison sample", "sample the shadow map in the fragment stage"),
+    **{call: ("a texture sample without an explicit mip level", f"give the {node} node 'lod: 0'")
+       for call, node in (("SAMPLE_TEXTURECUBE", "SampleTextureCube"), ("SAMPLE_TEXTURECUBE_BIAS", "SampleTextureCube"),
+                          ("SAMPLE_TEXTURE2D_ARRAY", "SampleTexture2DArray"),
+                          ("SAMPLE_TEXTURE2D_ARRAY_BIAS", "SampleTexture2DArray"),
+                          ("SAMPLE_TEXTURE3D", "SampleTexture3D"))},
 }
 #: Builtins whose value exists only per pixel (they read the fragment's SV_Position).
 FRAGMENT_ONLY_BUILTINS: dict[str, tuple[str, str]] = {

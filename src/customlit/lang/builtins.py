@@ -55,6 +55,16 @@ INTRINSICS: dict[str, list[tuple[str, tuple[str, ...]]]] = {
     "SAMPLE_TEXTURE2D_LOD": [("float4", ("Texture2D", "SamplerState", "float2", "float"))],
     "SAMPLE_TEXTURE2D_SHADOW": [("float", ("Texture2DShadow", "SamplerComparisonState", "float3"))],
     "SAMPLE_TEXTURECUBE_LOD": [("float4", ("TextureCube", "SamplerState", "float3", "float"))],
+    # The cube, array and volume forms core RP's API headers define (D3D11.hlsl and the others).
+    "SAMPLE_TEXTURECUBE": [("float4", ("TextureCube", "SamplerState", "float3"))],
+    "SAMPLE_TEXTURECUBE_BIAS": [("float4", ("TextureCube", "SamplerState", "float3", "float"))],
+    "SAMPLE_TEXTURE2D_ARRAY": [("float4", ("Texture2DArray", "SamplerState", "float2", "float"))],
+    "SAMPLE_TEXTURE2D_ARRAY_LOD": [("float4", ("Texture2DArray", "SamplerState", "float2", "float", "float"))],
+    "SAMPLE_TEXTURE2D_ARRAY_BIAS": [("float4", ("Texture2DArray", "SamplerState", "float2", "float", "float"))],
+    "SAMPLE_TEXTURE2D_ARRAY_GRAD": [("float4", ("Texture2DArray", "SamplerState", "float2", "float", "float2",
+                                                "float2"))],
+    "SAMPLE_TEXTURE3D": [("float4", ("Texture3D", "SamplerState", "float3"))],
+    "SAMPLE_TEXTURE3D_LOD": [("float4", ("Texture3D", "SamplerState", "float3", "float"))],
     # Raw depth of a shadow map (no comparison): one function so a platform fallback is one change.
     "SAMPLE_SHADOW_DEPTH_RAW": [("float", ("Texture2DShadow", "SamplerState", "float2"))],
 }

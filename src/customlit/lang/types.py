@@ -14,7 +14,8 @@ from dataclasses import dataclass
 SCALARS = ("bool", "int", "uint", "half", "float")
 # HLSL promotes to the "largest" operand type in this order (bool < int < uint < half < float).
 RANK = {b: i for i, b in enumerate(SCALARS)}
-RESOURCES = ("Texture2D", "Texture2DShadow", "TextureCube", "SamplerState", "SamplerComparisonState")
+RESOURCES = ("Texture2D", "Texture2DShadow", "TextureCube", "Texture2DArray", "Texture3D", "SamplerState",
+             "SamplerComparisonState")
 
 
 @dataclass(frozen=True)
@@ -112,6 +113,8 @@ TEXDECL_TYPES = {
     "TEXTURE2D": Ty("Texture2D"),
     "TEXTURE2D_SHADOW": Ty("Texture2DShadow"),
     "TEXTURECUBE": Ty("TextureCube"),
+    "TEXTURE2D_ARRAY": Ty("Texture2DArray"),
+    "TEXTURE3D": Ty("Texture3D"),
     "SAMPLER": Ty("SamplerState"),
     "SAMPLER_CMP": Ty("SamplerComparisonState"),
 }

@@ -7,7 +7,16 @@ builder makes for each node.
 from __future__ import annotations
 
 # Imported for their @node_builder registrations.
-from customlit.nodes import custom_function, geometry, keyword, subgraph, swizzle, texture, values  # noqa: F401
+from customlit.nodes import (  # noqa: F401
+    custom_function,
+    geometry,
+    keyword,
+    subgraph,
+    swizzle,
+    texture,
+    texture_kinds,
+    values,
+)
 from customlit.nodes.declarative import build_declarative
 from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import NodeBuild, build_function

@@ -121,6 +121,45 @@ def _binary(name: str, expr: str, doc: str) -> NodeSpec:
 
 SPACES = "object|world|view|tangent"
 
+_SAMPLE_OUTPUTS = (Output("RGBA", "float4", ""), Output("RGB", "float3", ""), Output("R", "float", ""),
+                   Output("G", "float", ""), Output("B", "float", ""), Output("A", "float", ""))
+_SAMPLER_DOC = ("an inline sampler state (linear_clamp, point_repeat, ...) or a SamplerState node's id; without "
+                "it the texture's own sampler")
+
+
+def texture_kind_specs() -> tuple[NodeSpec, ...]:
+    """The cube, array and volume samples (``nodes/texture_kinds.py`` builds them) and
+    SampleGradient: each with the mip forms URP's macros have for it (``lod``, ``bias``, ``ddx`` and
+    ``ddy``; at most one form per node). Shader Graph's names: Sample Cubemap, Sample Texture 2D
+    Array, Sample Texture 3D, Sample Gradient."""
+
+    def sample(name: str, kind: str, coord: Port, forms: tuple[str, ...], doc: str,
+               extra: tuple[Port, ...] = ()) -> NodeSpec:
+        return NodeSpec(name, doc, inputs=(coord, *extra), outputs=_SAMPLE_OUTPUTS,
+                        params=(Param("texture", f"property:{kind}", missing="input 'texture'",
+                                      hint=f"add 'texture: <a {kind} property>'"),
+                                Param("sampler", "sampler", None, doc=_SAMPLER_DOC),
+                                *(Param(f, "value", None) for f in forms)), category="texture")
+
+    return (
+        sample("SampleTextureCube", "texturecube", Port("dir", "float3", "normalWS"), ("lod", "bias"),
+               "Samples a cube texture in a direction (Shader Graph's Sample Cubemap); lod: or bias: pick the "
+               "mip (SAMPLE_TEXTURECUBE_LOD / _BIAS)."),
+        sample("SampleTexture2DArray", "texture2darray", Port("uv", "float2", "uv0"), ("lod", "bias", "ddx", "ddy"),
+               "Samples one slice of a 2D array texture (Shader Graph's Sample Texture 2D Array); lod:, bias: or "
+               "ddx: and ddy: pick the mip (SAMPLE_TEXTURE2D_ARRAY_LOD / _BIAS / _GRAD).",
+               (Port("index", "float", "0.0"),)),
+        sample("SampleTexture3D", "texture3d", Port("uv", "float3", "float3(uv0, 0.0)"), ("lod",),
+               "Samples a volume texture (Shader Graph's Sample Texture 3D); lod: picks the mip "
+               "(SAMPLE_TEXTURE3D_LOD)."),
+        NodeSpec("SampleGradient", "Evaluates a gradient property at time (Shader Graph's Sample Gradient, "
+                 "Unity_SampleGradient): its keys are compiled in.",
+                 inputs=(Port("time", "float"),), outputs=(Output("Out", "float4", ""),),
+                 params=(Param("gradient", "property:gradient", missing="input 'gradient'",
+                               hint="add 'gradient: <a gradient property>'"),), category="texture"),
+    )
+
+
 NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
     # ---- Values ---------------------------------------------------------------------------
     NodeSpec("Property", "The value of a material property.",
@@ -161,6 +200,7 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
                            "a SamplerState node's id; without it the texture's own sampler"),
                      Param("lod", "value", None)),
              category="texture"),
+    *texture_kind_specs(),
     NodeSpec("SamplerState", "A sampler state (Shader Graph's Sampler State node) that SampleTexture2D nodes name "
              "with sampler: <id>: filter point|linear|trilinear, wrap (or wrap_u/wrap_v) "
              "repeat|clamp|mirror|mirror_once, aniso 2|4|8|16. Emitted as Unity's inline sampler state.",

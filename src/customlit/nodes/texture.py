@@ -15,16 +15,29 @@ from customlit.nodes.library import NodeSpec
 from customlit.nodes.registry import BuildContext, node_builder
 
 
-def _texture(ctx: BuildContext, node: Node) -> str:
+def _texture(ctx: BuildContext, node: Node, kind: str = "texture2d") -> str:
     p = node.params["texture"]
     name = p.value
     prop = ctx.graph.properties.get(name)
     if prop is None:
-        textures = [k for k, v in ctx.graph.properties.items() if v.is_texture]
+        textures = [k for k, v in ctx.graph.properties.items() if v.type == kind]
         raise CustomLitError(f"undefined property '{name}'", p.pos, did_you_mean(str(name), textures))
-    if not prop.is_texture:
-        raise CustomLitError(f"'{name}' is a {prop.type} property, not a texture2d", p.pos)
+    if prop.type != kind:
+        hint = f"sample it with a {prop.texture_kind.sample_node} node" if prop.is_texture else None
+        raise CustomLitError(f"'{name}' is a {prop.type} property, not a {kind}", p.pos, hint)
     return name
+
+
+def sampler_binding(ctx: BuildContext, node: Node, tex: str) -> str:
+    """The sampler a sample of ``tex`` reads: the node's inline state (declared once per
+    graph), else the texture's own ``sampler<tex>``."""
+    state = _sample_state(ctx, node)
+    samp = state.inline_name if state.explicit else "sampler" + tex
+    ctx.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), "texture", writable=False))
+    if state.explicit:
+        ctx.inline_samplers.add(samp)
+        ctx.sampler_states[samp] = state
+    return samp
 
 
 def _sample_state(ctx: BuildContext, node: Node) -> SamplerState:
@@ -62,12 +75,7 @@ def build_sample_texture(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
     it, the texture's own sampler."""
     inputs = ctx.node_inputs(node, spec)
     tex = _texture(ctx, node)
-    state = _sample_state(ctx, node)
-    samp = state.inline_name if state.explicit else "sampler" + tex
-    ctx.program.globals.setdefault(samp, Symbol(Ty("SamplerState"), "texture", writable=False))
-    if state.explicit:
-        ctx.inline_samplers.add(samp)
-        ctx.sampler_states[samp] = state
+    samp = sampler_binding(ctx, node, tex)
     if "lod" in node.params:
         lod = ctx.edge(node.params["lod"], FLOAT, "lod")
         text = f"SAMPLE_TEXTURE2D_LOD({tex}, {samp}, uv, lod)"

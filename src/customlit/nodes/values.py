@@ -15,8 +15,11 @@ def build_property(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
     name = param.value
     if name not in ctx.graph.properties:
         raise CustomLitError(f"undefined property '{name}'", param.pos, did_you_mean(str(name), ctx.graph.properties))
-    if ctx.graph.properties[name].is_texture:
-        raise CustomLitError(f"'{name}' is a texture; sample it with a SampleTexture2D node", param.pos)
+    prop = ctx.graph.properties[name]
+    if prop.is_texture:
+        raise CustomLitError(f"'{name}' is a texture; sample it with a {prop.texture_kind.sample_node} node", param.pos)
+    if prop.type == "gradient":
+        raise CustomLitError(f"'{name}' is a gradient; read it with a SampleGradient node", param.pos)
     _single_value(ctx, node, ctx.resolve(A.Var(param.pos, name)))
 
 

@@ -225,7 +225,7 @@ def material_hlsl(cg) -> list[str]:
     hlsl = HLSL()
     out = [f"{hlsl.type_name(parse_type_name(t))} {name};" for t, name in cg.uniforms()]
     for t in cg.textures():
-        out += [f"TEXTURE2D({t});", f"SAMPLER(sampler{t});"]
+        out += [f"{cg.graph.properties[t].texture_kind.macro}({t});", f"SAMPLER(sampler{t});"]
     out += [f"SAMPLER({s});" for s in sorted(cg.builder.inline_samplers)]
     return out
 

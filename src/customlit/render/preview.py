@@ -35,6 +35,7 @@ from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
+from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
@@ -336,7 +337,11 @@ class Renderer:
         material = self._materials.get(id(cg))
         path = material.textures.get(name) if material is not None else None
         path = path or getattr(prop, "file", None)
-        key = (path, prop.default, state["filter"], state["wrap"], os.path.dirname(cg.graph.path))
+        key = (path, prop.default, state["filter"], state["wrap"], os.path.dirname(cg.graph.path), prop.type,
+               prop.flipbook)
+        if key not in self._textures and prop.type != "texture2d":
+            full = os.path.join(os.path.dirname(cg.graph.path), path) if path else None
+            self._textures[key] = kind_texture(self.ctx, prop, full, UNITY_TEXTURE_DEFAULTS[prop.default], state)
         if key not in self._textures:
             if path:
                 tex = load_texture(self.ctx, os.path.join(os.path.dirname(cg.graph.path), path), prop)
@@ -1434,7 +1439,8 @@ def procedural_lightmap(res: int, sh: dict[str, tuple]) -> tuple[np.ndarray, np.
 
 def texel_size(tex) -> tuple[float, float, float, float]:
     """Unity's ``NAME_TexelSize`` of a texture: (1/width, 1/height, width, height)."""
-    return (1.0 / tex.width, 1.0 / tex.height, float(tex.width), float(tex.height))
+    w, h = tex.size[:2]  # a cube's, an array's or a volume's size starts with its width and height too
+    return (1.0 / w, 1.0 / h, float(w), float(h))
 
 
 def load_texture(ctx, path: str, prop) -> object:

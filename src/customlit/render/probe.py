@@ -37,6 +37,7 @@ from customlit.emit.printer import Printer
 from customlit.errors import CustomLitError
 from customlit.graph.schema import Graph
 from customlit.lang.types import Ty
+from customlit.render.texture_kinds import kind_texture
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
@@ -381,7 +382,10 @@ def _bind_graph_textures(ctx, prog, cg: CompiledGraph, first_unit: int, files: d
         state = cg.builder.samplers.get(name, {"filter": "linear", "wrap": "repeat"})
         path = os.path.join(os.path.dirname(cg.graph.path), prop.file) if prop.file else None
         path = (files or {}).get(name, path)
-        key = (id(ctx), path, prop.default, tuple(prop.attributes), state["filter"], state["wrap"])
+        key = (id(ctx), path, prop.default, tuple(prop.attributes), state["filter"], state["wrap"], prop.type,
+               prop.flipbook)
+        if key not in _GRAPH_TEXTURES and prop.type != "texture2d":
+            _GRAPH_TEXTURES[key] = kind_texture(ctx, prop, path, UNITY_TEXTURE_DEFAULTS[prop.default], state)
         if key not in _GRAPH_TEXTURES:
             if path is not None:
                 tex = load_texture(ctx, path, prop)

@@ -120,6 +120,8 @@ class CompiledGraph:
         out: list[tuple[str, str]] = []
         used = self.referenced_names()
         for p in sorted(self.graph.properties.values(), key=lambda p: p.name):
+            if p.type == "gradient":  # compiled in as constants (graph/gradient.py)
+                continue
             if p.is_texture:
                 # Unity fills NAME_ST and NAME_TexelSize only when declared; declare what is read
                 # (and _ST whenever the inspector shows tiling, so materials keep their values).

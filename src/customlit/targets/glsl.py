@@ -47,9 +47,10 @@ def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str =
     surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, pass_name)])
     dialect = (GLSLHalf if precision == "half" else GLSL)(frozenset(cg.builder.inline_samplers))
     library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], set(_IDENT.findall(body)), dialect)
-    uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform sampler2D {t};" for t in cg.textures()]
+    kinds = {t: cg.graph.properties[t].texture_kind.glsl for t in cg.textures()}
+    uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform {kinds[t]} {t};" for t in cg.textures()]
     # A binding per texture and inline sampler state the printed code reads (nodes' or bodies').
-    uniforms += [f"uniform sampler2D {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
+    uniforms += [f"uniform {kinds.get(t, 'sampler2D')} {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
     # Material uniforms go before the library: the light loop reads feature properties.
     return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "",
                       *library.lines(lambda name: f"// ---- {name} ----")])

@@ -143,6 +143,8 @@ class TextureSettings:
     # Block compression is fine for art; a data table (a LUT read at exact coordinates) would be
     # quantised to 5-6 bits per channel by it, so model data textures import uncompressed.
     compressed: bool = True
+    shape: int = 1  # TextureImporterShape (graph/texture_kinds.py): 1 2D, 2 Cube, 4 2DArray, 8 3D
+    flipbook: tuple[int, int] | None = None  # array and 3D: the image's (columns, rows) of slices
 
 
 @dataclass(frozen=True)
@@ -158,7 +160,7 @@ def texture_settings(cg, prop: Property) -> TextureSettings:
     state = cg.builder.samplers.get(prop.name, {"filter": "linear", "wrap": "repeat"})
     normal = prop.name in normal_unpacked_textures(cg)
     return TextureSettings(srgb=texture_is_srgb(prop) and not normal, normal_map=normal, wrap=state["wrap"],
-                           filter=state["filter"])
+                           filter=state["filter"], shape=prop.texture_kind.shape, flipbook=prop.flipbook)
 
 
 def shipped_textures(cg) -> list[ShippedTexture]:
@@ -281,7 +283,8 @@ def texture_meta(rel_path: str, s: TextureSettings, namespace: str) -> str:
         "  alphaUsage: 1",
         "  alphaIsTransparency: 0",
         f"  textureType: {_TEXTURE_TYPE['normal' if s.normal_map else 'default']}",
-        "  textureShape: 1",
+        f"  textureShape: {s.shape}",
+        *_flipbook_lines(s),
         "  singleChannelComponent: 0",
         "  maxTextureSizeSet: 0",
         "  compressionQualitySet: 0",
@@ -311,6 +314,15 @@ def texture_meta(rel_path: str, s: TextureSettings, namespace: str) -> str:
         "  assetBundleVariant: ",
     ]
     return "\n".join(lines) + "\n"
+
+
+def _flipbook_lines(s: TextureSettings) -> list[str]:
+    """An array or volume texture's grid: Unity cuts the image into ``columns x rows`` slices,
+    left to right, then top to bottom (only written for those shapes, so a 2D .meta is unchanged)."""
+    if s.flipbook is None:
+        return []
+    cols, rows = s.flipbook
+    return [f"  flipbookRows: {rows}", f"  flipbookColumns: {cols}"]
 
 
 def meta_files(cg, shader_name: str, include_name: str, shipped: list[ShippedTexture],

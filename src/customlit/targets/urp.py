@@ -103,12 +103,12 @@ def property_line(p: Property, normal_map: bool = False) -> str:
     with a ``bump`` default must not get it (the fix Unity offers would re-encode it)."""
     label = p.label.replace('"', "'")
     attrs = list(p.attributes)
-    if p.type == "texture2d":
+    if p.is_texture:
         if not p.scale_offset and "NoScaleOffset" not in attrs:
             attrs.insert(0, "NoScaleOffset")
         if normal_map and "Normal" not in attrs:
             attrs.append("Normal")
-        decl = f'{p.name}("{label}", 2D) = "{p.default}" {{}}'
+        decl = f'{p.name}("{label}", {p.texture_kind.shaderlab}) = "{p.default}" {{}}'
     elif p.type in ("color", "vector"):
         if p.hdr:
             attrs.insert(0, "HDR")
@@ -129,7 +129,8 @@ def _properties(cg: CompiledGraph) -> list[str]:
     """The graph's properties, then a [Toggle(KW)] switch for each material keyword that has none
     (Unity turns a keyword on only through a material property: without it a new material has
     it off whatever the graph's default), then what the library's feature keywords read."""
-    props = sorted(cg.graph.properties.values(), key=lambda p: (p.order, p.name))
+    # A gradient is compiled in (graph/gradient.py): Unity has no material property for one.
+    props = sorted((p for p in cg.graph.properties.values() if p.type != "gradient"), key=lambda p: (p.order, p.name))
     normal_maps = normal_unpacked_textures(cg)
     lines = [property_line(p, p.name in normal_maps) for p in props]
     for t in material_toggles(cg.graph):
@@ -251,7 +252,8 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
         not cg.graph.surface.receive_shadows else []
     material = env.get_template("urp/_material.j2").render(
         uniforms=cg.uniforms() + [("float4", f"{t.name}_TexelSize") for t in cg.model.textures()],
-        textures=cg.textures() + [t.name for t in cg.model.textures()],
+        textures=[(cg.graph.properties[t].texture_kind.macro, t) for t in cg.textures()] +
+        [("TEXTURE2D", t.name) for t in cg.model.textures()],
         inline_samplers=sorted(cg.builder.inline_samplers),
         include=include_name(cg), surface=_surface_text(cg, spec.name), defines=defines, early_defines=early,
         extra_includes=extra_includes)
