@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from customlit.graph.gradient import GRADIENT_MODES, MAX_KEYS
 from customlit.graph.samplers import SAMPLER_ANISO, SAMPLER_KEYS
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -27,6 +28,7 @@ from customlit.graph.schema import (
     KEYWORD_KINDS,
     KEYWORD_SCOPES,
     KEYWORD_STAGES,
+    KIND_TEXTURE_DEFAULTS,
     LIGHTING_KEYS,
     PROPERTY_KEYS,
     PROPERTY_TYPES,
@@ -283,6 +285,8 @@ PROPERTY_DEFAULTS: dict[str, Schema] = {
     "vector": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
     "texture2d": {"enum": list(TEXTURE_DEFAULTS)},
     "toggle": _onoff("on for a new material"),
+    **{t: {"enum": list(KIND_TEXTURE_DEFAULTS)} for t in ("texturecube", "texture2darray", "texture3d")},
+    "gradient": False,  # a gradient's value is its keys (colors, alphas)
 }
 
 
@@ -299,6 +303,15 @@ def _property() -> Schema:
         "attributes": {"type": "array", "items": {"type": "string"}, "description": "extra inspector attributes"},
         "order": {"type": "integer", "description": "inspector position (ties sorted by name)"},
         "file": {"type": "string", "description": "textures: an image beside the graph that builds ship"},
+        "flipbook": {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 2, "maxItems": 2,
+                     "description": "texture2darray/texture3d: the file's [columns, rows] of slices"},
+        "mode": _choice(GRADIENT_MODES),
+        "colors": {"type": "array", "minItems": 1, "maxItems": MAX_KEYS,
+                   "items": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
+                   "description": "gradients: colour keys [r, g, b, time]"},
+        "alphas": {"type": "array", "minItems": 1, "maxItems": MAX_KEYS,
+                   "items": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
+                   "description": "gradients: alpha keys [alpha, time]"},
     })
     rules = [{"if": {"properties": {"type": {"const": t}}, "required": ["type"]},
               "then": {"properties": {"default": PROPERTY_DEFAULTS[t]}}} for t in PROPERTY_TYPES]

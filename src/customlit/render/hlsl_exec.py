@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.emit.glsl import sampled_uniform
 from customlit.errors import CustomLitError
 from customlit.tools import tool
 
@@ -194,11 +195,16 @@ def glsl_names(glsl: str, combined: tuple[tuple[str, str, str], ...]) -> dict[st
     shadowed = {img for ty, img, _s in combined if ty.endswith("Shadow")}
     for ty, img, smp in combined:
         name = img + "_Raw" if img in shadowed and not ty.endswith("Shadow") else img
+        if _INLINE_SAMPLER.match(smp):  # a sample's inline state: bound as the GLSL target's pair uniform
+            name = sampled_uniform(img, smp)
         names.setdefault(name, []).append(f"SPIRV_Cross_Combined{img}{smp}")
     return names
 
 
 _PROGRAMS: dict[tuple[int, str, str], MappedProgram] = {}
+#: Unity's inline sampler names as graph/samplers.py writes them (``sampler_point_clamp``): the
+#: preview binds a texture read through one with a GL sampler object of that state.
+_INLINE_SAMPLER = re.compile(r"^sampler_(point|linear|trilinear)_")
 
 
 def _digest(text: str) -> str:
