@@ -212,7 +212,8 @@ inputs:
     shader = urp_output(cg).shader
     for line in ('[NoScaleOffset][Linear] _Cube("Cube", Cube) = "white" {}',
                  '[NoScaleOffset][Linear] _Arr("Arr", 2DArray) = "white" {}',
-                 '[NoScaleOffset][Linear] _Vol("Vol", 3D) = "white" {}', "TEXTURECUBE(_Cube);", "TEXTURE2D_ARRAY(_Arr);",
+                 '[NoScaleOffset][Linear] _Vol("Vol", 3D) = "white" {}', "TEXTURECUBE(_Cube);",
+                 "TEXTURE2D_ARRAY(_Arr);",
                  "TEXTURE3D(_Vol);", "SAMPLE_TEXTURECUBE_BIAS(_Cube, sampler_Cube, normalWS, 0.5)",
                  "SAMPLE_TEXTURE2D_ARRAY_GRAD(_Arr, sampler_Arr, uv0, 1.0, float2(0.5, 0.0), float2(0.0, 0.25))",
                  "SAMPLE_TEXTURE2D_ARRAY_BIAS(_Arr, sampler_Arr, uv0, 2.0, 1.0)",
