@@ -306,6 +306,8 @@ def _property() -> Schema:
         "flipbook": {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 2, "maxItems": 2,
                      "description": "texture2darray/texture3d: the file's [columns, rows] of slices"},
         "mode": _choice(GRADIENT_MODES),
+        "instanced": {"type": "boolean", "description": "numbers, colours, vectors: per instance (GPU instancing "
+                      "buffer and DOTS block), the SRP Batcher cbuffer keeps it too"},
         "colors": {"type": "array", "minItems": 1, "maxItems": MAX_KEYS,
                    "items": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
                    "description": "gradients: colour keys [r, g, b, time]"},

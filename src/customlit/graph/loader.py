@@ -15,6 +15,7 @@ from typing import Any
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
 from customlit.graph.gradient import read_gradient
+from customlit.graph.instancing import INSTANCEABLE_TYPES
 from customlit.graph.params import edge_from, read_node
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -149,6 +150,13 @@ def _property(name: str, node: YNode, kpos: SourcePos) -> Property:
             raise CustomLitError(f"{key}: on {ptype} property '{name}': it is a setting of "
                                  f"{'texture2darray and texture3d' if key == 'flipbook' else 'gradient'} properties",
                                  node.key_pos[key], f"drop {key}")
+    if "instanced" in m:
+        prop.instanced = read_boolean(m["instanced"], "instanced")
+        if prop.instanced and (ptype not in INSTANCEABLE_TYPES or prop.keyword):
+            what = "a toggle that switches a keyword" if prop.keyword else f"a {ptype} property"
+            raise CustomLitError(f"instanced: on '{name}': {what} cannot vary per instance", node.key_pos["instanced"],
+                                 "Unity instances numbers, colours and vectors (float, range, int, color, vector, "
+                                 "toggle without keyword); drop instanced")
     if "keyword" in m and ptype != "toggle":
         # Unity switches a keyword only through [Toggle(KW)]: on any other type the keyword would
         # never be set, so the graph's #if branches could not be what the author meant.

@@ -31,7 +31,7 @@ KEYWORD_STAGES = ("all", "vertex", "fragment")
 # The keys each part of a graph may have: the loader's checks and the JSON Schema
 # (graph/json_schema.py) both read them, so an editor's completion is what customlit accepts.
 PROPERTY_KEYS = ("type", "default", "label", "range", "keyword", "scale_offset", "hdr", "attributes", "order", "file",
-                 "flipbook", "mode", "colors", "alphas")
+                 "flipbook", "mode", "colors", "alphas", "instanced")
 KEYWORD_KEYS = ("kind", "scope", "stage", "default", "entries")
 # model: custom's own sections (graph/custom_lighting.py reads them).
 CUSTOM_LIGHTING_KEYS = ("ports", "setup", "light", "indirect")
@@ -60,6 +60,7 @@ class Property:
     file: str | None = None  # textures: an image beside the graph the preview binds and builds copy
     flipbook: tuple[int, int] | None = None  # array and 3D textures: the file's grid (graph/texture_kinds.py)
     gradient: Any = None  # gradients: the keys (graph/gradient.py); compile-time constants, no uniform
+    instanced: bool = False  # per-instance: GPU-instancing buffer and DOTS block (targets/instancing.py)
 
     @property
     def is_texture(self) -> bool:

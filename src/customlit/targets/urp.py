@@ -24,6 +24,7 @@ from customlit.targets.compile import (
     flips_back_faces,
     vertex_functions,
 )
+from customlit.targets.instancing import instanced_properties, instancing_lines
 from customlit.targets.library import LibraryText, graph_target_modules, print_library
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment
@@ -250,8 +251,10 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
     # URP Lit's Receive Shadows toggle, compiled in: Shadows.hlsl then derives no shadow sampling.
     early = ["_RECEIVE_SHADOWS_OFF"] if spec.light_mode == "UniversalForwardOnly" and \
         not cg.graph.surface.receive_shadows else []
+    uniforms = cg.uniforms()
     material = env.get_template("urp/_material.j2").render(
-        uniforms=cg.uniforms() + [("float4", f"{t.name}_TexelSize") for t in cg.model.textures()],
+        uniforms=uniforms + [("float4", f"{t.name}_TexelSize") for t in cg.model.textures()],
+        instancing=instancing_lines(instanced_properties(cg.graph, uniforms)),
         textures=[(cg.graph.properties[t].texture_kind.macro, t) for t in cg.textures()] +
         [("TEXTURE2D", t.name) for t in cg.model.textures()],
         inline_samplers=sorted(cg.builder.inline_samplers),

@@ -42,10 +42,15 @@
 #define UNITY_TRANSFER_VERTEX_OUTPUT_STEREO(input, output)
 #define UNITY_SETUP_STEREO_EYE_INDEX_POST_VERTEX(input)
 
-// Per-instance property buffers (non-array form; enough for compile checks).
-#define UNITY_INSTANCING_BUFFER_START(buf)      CBUFFER_START(UnityInstancing_##buf)
-#define UNITY_INSTANCING_BUFFER_END(arr)        CBUFFER_END
+// Per-instance property buffers, in core RP's array form: a cbuffer holding an array of one
+// struct per instance, read at unity_InstanceID (so a property may also be a UnityPerMaterial
+// member of the same name, as Shader Graph's per-instance properties are).
+#define UNITY_INSTANCED_ARRAY_SIZE              500
+#define UNITY_INSTANCING_BUFFER_START(buf)      CBUFFER_START(UnityInstancing_##buf) struct {
+#define UNITY_INSTANCING_BUFFER_END(arr)        } arr##Array[UNITY_INSTANCED_ARRAY_SIZE]; CBUFFER_END
 #define UNITY_DEFINE_INSTANCED_PROP(type, var)  type var;
-#define UNITY_ACCESS_INSTANCED_PROP(arr, var)   var
+#define UNITY_ACCESS_INSTANCED_PROP(arr, var)   arr##Array[unity_InstanceID].var
+
+#include "Packages/com.unity.render-pipelines.core/ShaderLibrary/UnityDOTSInstancing.hlsl"
 
 #endif // CUSTOMLIT_STUB_UNITY_INSTANCING_INCLUDED
