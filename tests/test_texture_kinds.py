@@ -310,3 +310,22 @@ def test_what_cannot_be_meant_is_a_positioned_error(run_cli, write, tmp_path, pr
     assert message in err, err
     assert err.startswith(str(g) + ":"), err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("setting, message", [
+    ("_Blend=1", "a gradient's keys are compiled into the shader"),
+    ("_Cube={arr}", "the image for texturecube property '_Cube' is 8 x 8, not a strip of 6 square faces"),
+])
+def test_preview_set_refuses_a_gradient_and_an_image_of_the_wrong_layout(run_cli, write, tmp_path, setting, message):
+    _images(tmp_path)
+    g = write("s.yaml", HEAD + """nodes:
+  c: {type: SampleTextureCube, texture: _Cube}
+  b: {type: SampleGradient, gradient: _Blend, time: uv0.x}
+inputs:
+  BaseColor: "c.RGB + b.Out.xyz"
+""")
+    code, _, err = run_cli("preview", g, "--scene", ROOT / "scenes" / "sphere.yaml", "--size", "32", "32",
+                           "--set", setting.format(arr=tmp_path / "arr.png"), "--out", tmp_path / "p.png")
+    assert code == 2 and "Traceback" not in err, err
+    assert message in err, err
+    assert not (tmp_path / "p.png").exists()

@@ -165,7 +165,10 @@ def _apply(out: MaterialSettings, prop: _Settable, raw) -> None:
         out.values[prop.name] = float(prop.entries.index(entry))
         for e in prop.entries:
             out.keywords[prop.enum_keyword.entry_keyword(e)] = e == entry
-    else:  # texture2d
+    elif prop.type == "gradient":
+        raise CustomLitError(f"--set {prop.name}: a gradient's keys are compiled into the shader, as Shader "
+                             "Graph's are; no material sets them", _CLI, "edit the keys in the graph")
+    else:  # a texture of any kind (graph/texture_kinds.py)
         out.textures[prop.name] = _image(prop, raw)
 
 

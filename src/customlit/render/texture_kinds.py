@@ -42,10 +42,14 @@ def _image(path: str, prop: Property) -> np.ndarray:
 def slices(img: np.ndarray, prop: Property) -> np.ndarray:
     """(n, h, w, 4): the faces of a cube strip, or an array's or volume's grid cells in slice order
     (flipped to GL rows, bottom first)."""
-    if prop.type == "texturecube":
-        h = img.shape[0]
-        return np.stack([img[:, i * h:(i + 1) * h] for i in range(CUBE_FACES)])
+    h, w = img.shape[:2]
     cols, rows = prop.flipbook or (1, 1)
+    if (prop.type == "texturecube" and w != CUBE_FACES * h) or w % cols or h % rows:
+        # The graph's own file is checked when it is loaded; this is an image --set gives.
+        want = "a strip of 6 square faces" if prop.type == "texturecube" else f"a {cols} x {rows} grid of slices"
+        raise CustomLitError(f"the image for {prop.type} property '{prop.name}' is {w} x {h}, not {want}", prop.pos)
+    if prop.type == "texturecube":
+        return np.stack([img[:, i * h:(i + 1) * h] for i in range(CUBE_FACES)])
     ch, cw = img.shape[0] // rows, img.shape[1] // cols
     cells = [img[r * ch:(r + 1) * ch, c * cw:(c + 1) * cw][::-1] for r in range(rows) for c in range(cols)]
     return np.stack(cells)
