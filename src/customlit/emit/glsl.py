@@ -92,6 +92,8 @@ class GLSL(Dialect):
                 "SAMPLE_TEXTURE2D_SHADOW": "texture({0}, {2})",
                 "SAMPLE_TEXTURECUBE_LOD": "textureLod({0}, {2}, {3})",
                 "SAMPLE_SHADOW_DEPTH_RAW": "textureLod({0}_Raw, {2}, 0.0).r", **_TEXTURE_KIND_SAMPLES,
+                "SampleSceneColor": "cl_SampleSceneColor({0})", "SampleSceneDepth": "cl_SampleSceneDepth({0})",
+                "Linear01Depth": "(1.0 / ({1}.x * {0} + {1}.y))", "LinearEyeDepth": "(1.0 / ({1}.z * {0} + {1}.w))",
                 "!vec": "not({0})", "clip": "if ({0} < 0.0) discard",
             },
             helpers={"cl_saturate": _SAT, "cl_max0": _MAX0, "cl_fmod": _FMOD},

@@ -48,6 +48,8 @@ FRAGMENT_ONLY_CALLS: dict[str, tuple[str, str]] = {
     "SAMPLE_TEXTURE2D": ("a texture sample without an explicit mip level",
                          "give the SampleTexture2D node 'lod: 0', which samples with SAMPLE_TEXTURE2D_LOD"),
     "SAMPLE_TEXTURE2D_SHADOW": ("a shadow-map comparison sample", "sample the shadow map in the fragment stage"),
+    "SampleSceneColor": ("the scene colour", "URP copies it for the fragment stage of transparent surfaces"),
+    "SampleSceneDepth": ("the scene depth", "URP copies it for the fragment stage of transparent surfaces"),
     **{call: ("a texture sample without an explicit mip level", f"give the {node} node 'lod: 0'")
        for call, node in (("SAMPLE_TEXTURECUBE", "SampleTextureCube"), ("SAMPLE_TEXTURECUBE_BIAS", "SampleTextureCube"),
                           ("SAMPLE_TEXTURE2D_ARRAY", "SampleTexture2DArray"),

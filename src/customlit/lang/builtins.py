@@ -65,6 +65,12 @@ INTRINSICS: dict[str, list[tuple[str, tuple[str, ...]]]] = {
                                                 "float2"))],
     "SAMPLE_TEXTURE3D": [("float4", ("Texture3D", "SamplerState", "float3"))],
     "SAMPLE_TEXTURE3D_LOD": [("float4", ("Texture3D", "SamplerState", "float3", "float"))],
+    # URP's scene colour and depth (DeclareOpaqueTexture.hlsl, DeclareDepthTexture.hlsl) and core's
+    # depth linearisation (Common.hlsl); targets/scene_textures.py says where they may be read.
+    "SampleSceneColor": [("float3", ("float2",))],
+    "SampleSceneDepth": [("float", ("float2",))],
+    "Linear01Depth": [("float", ("float", "float4"))],
+    "LinearEyeDepth": [("float", ("float", "float4"))],
     # Raw depth of a shadow map (no comparison): one function so a platform fallback is one change.
     "SAMPLE_SHADOW_DEPTH_RAW": [("float", ("Texture2DShadow", "SamplerState", "float2"))],
 }

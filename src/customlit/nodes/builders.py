@@ -11,6 +11,7 @@ from customlit.nodes import (  # noqa: F401
     custom_function,
     geometry,
     keyword,
+    scene,
     subgraph,
     swizzle,
     texture,

@@ -201,6 +201,15 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
                      Param("lod", "value", None)),
              category="texture"),
     *texture_kind_specs(),
+    NodeSpec("SceneColor", "The colour of what is behind a transparent surface (Shader Graph's Scene Color, URP's "
+             "SampleSceneColor of _CameraOpaqueTexture): only in a transparent surface's colour pass.",
+             inputs=(Port("uv", "float2", "screenPosition"),), outputs=(Output("Out", "float3", ""),),
+             category="texture"),
+    NodeSpec("SceneDepth", "The depth of what is behind a transparent surface (Shader Graph's Scene Depth, URP's "
+             "SampleSceneDepth of _CameraDepthTexture): raw, linear01 (0 at the camera, 1 at the far plane) or eye "
+             "(view-space units); only in a transparent surface's colour pass.",
+             inputs=(Port("uv", "float2", "screenPosition"),), outputs=(Output("Out", "float", ""),),
+             params=(Param("mode", "choice:linear01|raw|eye", "linear01"),), category="texture"),
     NodeSpec("SamplerState", "A sampler state (Shader Graph's Sampler State node) that SampleTexture2D nodes name "
              "with sampler: <id>: filter point|linear|trilinear, wrap (or wrap_u/wrap_v) "
              "repeat|clamp|mirror|mirror_once, aniso 2|4|8|16. Emitted as Unity's inline sampler state.",

@@ -30,6 +30,8 @@ import numpy as np
 
 from customlit.emit.glsl import sampled_uniform
 from customlit.errors import CustomLitError
+from customlit.targets.scene_textures import SCENE_CALLS
+from customlit.targets.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.tools import tool
 
 LANGUAGES = ("glsl", "hlsl")
@@ -233,7 +235,7 @@ def material_hlsl(cg) -> list[str]:
     for t in cg.textures():
         out += [f"{cg.graph.properties[t].texture_kind.macro}({t});", f"SAMPLER(sampler{t});"]
     out += [f"SAMPLER({s});" for s in sorted(cg.builder.inline_samplers)]
-    return out
+    return out + scene_hlsl_declarations(cg)
 
 
 def hlsl_source(cg, roots, keywords, body: str) -> str:
@@ -292,6 +294,9 @@ def pass_source(cg, pass_name: str, keywords: frozenset[str]) -> tuple[str, dict
     files = {f"{_URP_LIBRARY}/Core.hlsl": core, f"{_URP_LIBRARY}/Lighting.hlsl": "",
              f"{_URP_LIBRARY}/LODCrossFade.hlsl": _LOD_CROSS_FADE, f"{_URP_LIBRARY}/MetaInput.hlsl": "",
              include_name(cg): lighting_include(cg)}
+    scene = "\n".join(scene_hlsl_declarations(cg)) + "\n"  # both includes: one stand-in, guarded once
+    for _call, (_what, _tex, inc) in SCENE_CALLS.items():
+        files[inc] = "#ifndef CL_EXEC_SCENE\n#define CL_EXEC_SCENE\n" + scene + "#endif\n"
     return "\n".join([*defines, pass_body(cg, spec)]) + "\n", files
 
 

@@ -39,6 +39,7 @@ from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
+from customlit.targets.scene_textures import pass_scene_reads
 from customlit.targets.variants import pass_variant
 
 # Pipeline (global) keywords the preview runtime implements; anything else a scene asks for is
@@ -441,6 +442,9 @@ class Renderer:
         set_("_ScreenParams", (float(w), float(h), 1.0 + 1.0 / w, 1.0 + 1.0 / h))
         cam = self.scene.camera
         set_("_ProjectionParams", (1.0, float(cam.near), float(cam.far), 1.0 / float(cam.far)))
+        # Unity's for a [0, 1] depth buffer that is not reversed (GL): Linear01Depth, LinearEyeDepth.
+        ratio = float(cam.far) / float(cam.near)
+        set_("_ZBufferParams", (1.0 - ratio, ratio, (1.0 - ratio) / float(cam.far), ratio / float(cam.far)))
         t = self.time
         set_("_Time", (t / 20.0, t, 2.0 * t, 3.0 * t))
         tp = t - 1.0 / 60.0 if self.previous_time is None else float(self.previous_time)
@@ -799,7 +803,11 @@ class Renderer:
         # URP's ScreenSpaceShadowsPostPass switches back to the shadow-map keywords before the
         # transparent queue.
         transparent_keywords = screen_shadow_post_keywords(self.scene, keywords)
+        self._scene_copy = None
+        copy_scene = any(pass_scene_reads(g.passes["ForwardLit"]) for g, _m, _a in items)
         for g, mesh, albedo in draw_order(items, cam_pos):
+            if copy_scene and self._scene_copy is None and g.graph.surface.transparent:
+                self._scene_copy = self._copy_scene(fbo)
             _cull(ctx, g.graph.surface.cull)
             _blend(ctx, fbo, g.graph.surface)
             gl_state.apply_forward_state(ctx, fbo, g.graph.surface)
@@ -810,6 +818,10 @@ class Renderer:
             gl_state.reset(ctx, fbo)
         if stencil is not None:
             gl_state.release_renderbuffer(stencil)
+        if self._scene_copy is not None:
+            for obj in self._scene_copy:
+                obj.release()
+            self._scene_copy = None
         ctx.disable(ctx.CULL_FACE | ctx.BLEND)
         fbo.depth_mask = True
         ctx.finish()
@@ -964,6 +976,24 @@ class Renderer:
         cam = self.scene.camera
         return fbo, colors, depth, cam.view_matrix(), cam.projection_matrix(w / h)
 
+    def _copy_scene(self, fbo) -> tuple:
+        """URP's CopyColor and CopyDepth after the opaque queue: the camera target's colour and
+        depth so far, as the transparent surfaces' ``_CameraOpaqueTexture`` and
+        ``_CameraDepthTexture`` (bilinear colour, point depth, as URP samples them). Returns the
+        textures and their framebuffer (released after the frame)."""
+        ctx = self.ctx
+        color = ctx.texture(self.size, 4, dtype="f4")
+        depth = ctx.depth_texture(self.size)
+        target = ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+        ctx.copy_framebuffer(target, fbo)
+        color.filter = (ctx.LINEAR, ctx.LINEAR)
+        color.repeat_x = color.repeat_y = False
+        depth.compare_func = ""  # read the depth value, not a comparison
+        depth.filter = (ctx.NEAREST, ctx.NEAREST)
+        depth.repeat_x = depth.repeat_y = False
+        fbo.use()
+        return color, depth, target
+
     def _draw_lit(self, prog, cg: CompiledGraph, mesh: Mesh, albedo, view, proj, main_sm, atlas,
                   keywords: frozenset[str] = frozenset()) -> None:
         """One mesh with everything a forward-style program (compiled for ``keywords``) reads bound."""
@@ -974,6 +1004,9 @@ class Renderer:
         unit = self._bind(prog, "unity_SpecCube0", cubes[0], unit)
         unit = self._bind(prog, "unity_SpecCube1", cubes[1], unit)
         unit = self._bind(prog, "_GlossyEnvironmentCubeMap", self.cube, unit)
+        if getattr(self, "_scene_copy", None) is not None:  # drawn after the opaques: the copies
+            unit = self._bind(prog, "_CameraOpaqueTexture", self._scene_copy[0], unit)
+            unit = self._bind(prog, "_CameraDepthTexture", self._scene_copy[1], unit)
         set_ = _setter(prog)
         if self.ssao is not None:
             unit = self._bind(prog, "_ScreenSpaceOcclusionTexture", self.ssao[0], unit)

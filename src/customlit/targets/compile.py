@@ -25,6 +25,7 @@ from customlit.lighting.models import ModelTexture, TextureData
 from customlit.lighting.resolve import ResolvedModel
 from customlit.limits import deep_recursion
 from customlit.nodes.library import BUILTINS
+from customlit.targets.scene_textures import check_scene_reads
 
 
 @dataclass(frozen=True)
@@ -221,6 +222,7 @@ def compile_graph(graph: Graph, profile: str = "urp17") -> CompiledGraph:
                 ps = cg.passes[spec.name]
                 cg.passes[spec.name] = dataclasses.replace(ps, keywords=ps.keywords | lighting_keywords)
     _check_fragment_keywords(graph, cg)
+    check_scene_reads(cg)
     cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
     if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
         moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])

@@ -14,6 +14,7 @@ from customlit.lang import ast as A
 from customlit.limits import deep_recursion
 from customlit.targets.compile import CompiledGraph, emitted_passes, flips_back_faces, vertex_functions
 from customlit.targets.library import glsl_uniforms, graph_target_modules, print_library
+from customlit.targets.scene_textures import glsl_declarations as scene_glsl_declarations
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment, template_text
 
@@ -51,6 +52,7 @@ def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str =
     uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform {kinds[t]} {t};" for t in cg.textures()]
     # A binding per texture and inline sampler state the printed code reads (nodes' or bodies').
     uniforms += [f"uniform {kinds.get(t, 'sampler2D')} {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
+    uniforms += scene_glsl_declarations(ps)
     # Material uniforms go before the library: the light loop reads feature properties.
     return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "",
                       *library.lines(lambda name: f"// ---- {name} ----")])

@@ -26,6 +26,8 @@ from customlit.targets.compile import (
 )
 from customlit.targets.instancing import instanced_properties, instancing_lines
 from customlit.targets.library import LibraryText, graph_target_modules, print_library
+from customlit.targets.scene_textures import urp_defines as scene_urp_defines
+from customlit.targets.scene_textures import urp_includes as scene_urp_includes
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment
 from customlit.targets.unity_meta import normal_unpacked_textures
@@ -245,7 +247,10 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
     if spec.light_mode == "MotionVectors":
         extra_includes.append(f"{_URP}/ShaderLibrary/MotionVectorsCommon.hlsl")
     extra_includes.append(f"{_URP}/ShaderLibrary/LODCrossFade.hlsl")
+    extra_includes += scene_urp_includes(ps)
+    defines_scene = scene_urp_defines(ps)
     defines = ["CL_NORMAL_TS"] if ps.uses_normal_ts and spec.lit else []
+    defines += defines_scene
     if spec.light_mode == "UniversalForwardOnly" and cg.graph.surface.blend == "premultiply":
         defines.append("CL_ALPHA_PREMULTIPLY")  # Blend One OneMinusSrcAlpha needs the colour x alpha
     # URP Lit's Receive Shadows toggle, compiled in: Shadows.hlsl then derives no shadow sampling.
