@@ -3,7 +3,7 @@
 customlit_scene: 1
 mesh: {type: plane, size: 4, subdivisions: 8}
 ground: {type: plane, size: 8, translate: [0, -0.35, 0], rotate: [6, 0, 0], albedo: [0.62, 0.5, 0.32]}
-camera: {position: [0, 2.0, 3.6], target: [0, -0.2, 0], fov: 40}
+camera: {position: [0, 2.0, 3.6], target: [0, -0.2, 0], fov: 40, near: 1.0, far: 12}  # a tight depth range: depth fade reads the depth buffer
 lights:
   - type: directional
     intensity: 2.0

@@ -166,7 +166,8 @@ def test_probe_cli_language_hlsl(run_cli, tmp_path):
 SIZE = (64, 64)
 # Each sample graph under the scene it is meant for; lit also under the light-loop, lightmap
 # and shadow scenes.
-SCENE_OF = {"cloth.yaml": "cloth", "foliage.yaml": "foliage", "hair.yaml": "hair", "skin.yaml": "skin"}
+SCENE_OF = {"cloth.yaml": "cloth", "foliage.yaml": "foliage", "hair.yaml": "hair", "skin.yaml": "skin",
+            "water.yaml": "water"}
 PREVIEWS = [(g, SCENE_OF.get(g, "sphere")) for g in GRAPHS] + [("lit.yaml", s) for s in
                                                                ("lights", "lightmap", "shadow_test")]
 SHADOW_KEYWORDS = {"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_MAIN_LIGHT_SHADOWS_SCREEN",
