@@ -20,6 +20,7 @@ from typing import Any
 
 from customlit.defs.models import MODELS, ModelSpec, OptionSpec
 from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Param
+from customlit.graph.gradient import GRADIENT_MODES, MAX_KEYS
 from customlit.graph.samplers import SAMPLER_ANISO, SAMPLER_KEYS
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -29,6 +30,7 @@ from customlit.graph.schema import (
     KEYWORD_KINDS,
     KEYWORD_SCOPES,
     KEYWORD_STAGES,
+    KIND_TEXTURE_DEFAULTS,
     LIGHTING_KEYS,
     PROPERTY_KEYS,
     PROPERTY_TYPES,
@@ -283,6 +285,8 @@ PROPERTY_DEFAULTS: dict[str, Schema] = {
     "vector": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
     "texture2d": {"enum": list(TEXTURE_DEFAULTS)},
     "toggle": _onoff("on for a new material"),
+    **{t: {"enum": list(KIND_TEXTURE_DEFAULTS)} for t in ("texturecube", "texture2darray", "texture3d")},
+    "gradient": False,  # a gradient's value is its keys (colors, alphas)
 }
 
 
@@ -301,6 +305,17 @@ def _property() -> Schema:
         "file": {"type": "string", "description": "textures: an image beside the graph that builds ship"},
         "precision": {"enum": ["float", "half"],
                       "description": "float, range, color, vector: half declares the cbuffer member half"},
+        "flipbook": {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 2, "maxItems": 2,
+                     "description": "texture2darray/texture3d: the file's [columns, rows] of slices"},
+        "mode": _choice(GRADIENT_MODES),
+        "instanced": {"type": "boolean", "description": "numbers, colours, vectors: per instance (GPU instancing "
+                      "buffer and DOTS block), the SRP Batcher cbuffer keeps it too"},
+        "colors": {"type": "array", "minItems": 1, "maxItems": MAX_KEYS,
+                   "items": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
+                   "description": "gradients: colour keys [r, g, b, time]"},
+        "alphas": {"type": "array", "minItems": 1, "maxItems": MAX_KEYS,
+                   "items": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2},
+                   "description": "gradients: alpha keys [alpha, time]"},
     })
     rules = [{"if": {"properties": {"type": {"const": t}}, "required": ["type"]},
               "then": {"properties": {"default": PROPERTY_DEFAULTS[t]}}} for t in PROPERTY_TYPES]

@@ -28,7 +28,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.emit.glsl import sampled_uniform
 from customlit.errors import CustomLitError
+from customlit.targets.scene_textures import SCENE_CALLS
+from customlit.targets.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.tools import tool
 
 LANGUAGES = ("glsl", "hlsl")
@@ -194,11 +197,16 @@ def glsl_names(glsl: str, combined: tuple[tuple[str, str, str], ...]) -> dict[st
     shadowed = {img for ty, img, _s in combined if ty.endswith("Shadow")}
     for ty, img, smp in combined:
         name = img + "_Raw" if img in shadowed and not ty.endswith("Shadow") else img
+        if _INLINE_SAMPLER.match(smp):  # a sample's inline state: bound as the GLSL target's pair uniform
+            name = sampled_uniform(img, smp)
         names.setdefault(name, []).append(f"SPIRV_Cross_Combined{img}{smp}")
     return names
 
 
 _PROGRAMS: dict[tuple[int, str, str], MappedProgram] = {}
+#: Unity's inline sampler names as graph/samplers.py writes them (``sampler_point_clamp``): the
+#: preview binds a texture read through one with a GL sampler object of that state.
+_INLINE_SAMPLER = re.compile(r"^sampler_(point|linear|trilinear)_")
 
 
 def _digest(text: str) -> str:
@@ -225,9 +233,9 @@ def material_hlsl(cg) -> list[str]:
     hlsl = HLSL()
     out = [f"{hlsl.type_name(parse_type_name(t))} {name};" for t, name in cg.uniforms()]
     for t in cg.textures():
-        out += [f"TEXTURE2D({t});", f"SAMPLER(sampler{t});"]
+        out += [f"{cg.graph.properties[t].texture_kind.macro}({t});", f"SAMPLER(sampler{t});"]
     out += [f"SAMPLER({s});" for s in sorted(cg.builder.inline_samplers)]
-    return out
+    return out + scene_hlsl_declarations(cg)
 
 
 def hlsl_source(cg, roots, keywords, body: str) -> str:
@@ -286,6 +294,9 @@ def pass_source(cg, pass_name: str, keywords: frozenset[str]) -> tuple[str, dict
     files = {f"{_URP_LIBRARY}/Core.hlsl": core, f"{_URP_LIBRARY}/Lighting.hlsl": "",
              f"{_URP_LIBRARY}/LODCrossFade.hlsl": _LOD_CROSS_FADE, f"{_URP_LIBRARY}/MetaInput.hlsl": "",
              include_name(cg): lighting_include(cg)}
+    scene = "\n".join(scene_hlsl_declarations(cg)) + "\n"  # both includes: one stand-in, guarded once
+    for _call, (_what, _tex, inc) in SCENE_CALLS.items():
+        files[inc] = "#ifndef CL_EXEC_SCENE\n#define CL_EXEC_SCENE\n" + scene + "#endif\n"
     return "\n".join([*defines, pass_body(cg, spec)]) + "\n", files
 
 

@@ -28,6 +28,7 @@ from customlit.lang.tree import freeze, var_refs
 from customlit.lighting.resolve import ResolvedModel
 from customlit.limits import deep_recursion
 from customlit.nodes import builders  # noqa: F401  (registers every node implementation for the IR builder)
+from customlit.targets.scene_textures import check_scene_reads
 
 
 @dataclass(frozen=True)
@@ -123,6 +124,8 @@ class CompiledGraph:
         out: list[tuple[str, str]] = []
         used = self.referenced_names()
         for p in sorted(self.graph.properties.values(), key=lambda p: p.name):
+            if p.type == "gradient":  # compiled in as constants (graph/gradient.py)
+                continue
             if p.is_texture:
                 # Unity fills NAME_ST and NAME_TexelSize only when declared; declare what is read
                 # (and _ST whenever the inspector shows tiling, so materials keep their values).
@@ -222,6 +225,7 @@ def compile_graph(graph: Graph, profile: str = DEFAULT_PROFILE) -> CompiledGraph
                 ps = cg.passes[spec.name]
                 cg.passes[spec.name] = dataclasses.replace(ps, keywords=ps.keywords | lighting_keywords)
     _check_fragment_keywords(graph, cg)
+    check_scene_reads(cg)
     cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
     if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
         moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])

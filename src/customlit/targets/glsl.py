@@ -15,6 +15,7 @@ from customlit.lang import ast as A
 from customlit.limits import deep_recursion
 from customlit.targets.compile import CompiledGraph, emitted_passes, flips_back_faces, vertex_functions
 from customlit.targets.library import glsl_uniforms, graph_target_modules, print_library
+from customlit.targets.scene_textures import glsl_declarations as scene_glsl_declarations
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment, template_text
 
@@ -54,9 +55,11 @@ def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str =
     dialect_class = GLSLES if language == "glsles" else GLSLHalf if precision == "half" else GLSL
     dialect = dialect_class(frozenset(cg.builder.inline_samplers))
     library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], set(_IDENT.findall(body)), dialect)
-    uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform sampler2D {t};" for t in cg.textures()]
+    kinds = {t: cg.graph.properties[t].texture_kind.glsl for t in cg.textures()}
+    uniforms = glsl_uniforms(cg.uniforms()) + [f"uniform {kinds[t]} {t};" for t in cg.textures()]
     # A binding per texture and inline sampler state the printed code reads (nodes' or bodies').
-    uniforms += [f"uniform sampler2D {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
+    uniforms += [f"uniform {kinds.get(t, 'sampler2D')} {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
+    uniforms += scene_glsl_declarations(ps)
     # Material uniforms go before the library: the light loop reads feature properties.
     return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "",
                       *library.lines(lambda name: f"// ---- {name} ----")])
