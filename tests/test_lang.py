@@ -35,7 +35,8 @@ def test_implicit_conversions_become_explicit_in_glsl():
     out = glsl(src)
     assert "vec3 b = vec3(a);" in out
     assert "float s = float(i);" in out
-    assert "return b * vec3(s) + vec3(1.0);" in out
+    # A float beside a vector needs no splat in GLSL (one OpVectorTimesScalar, not a construct).
+    assert "return b * s + 1.0;" in out
     assert "float3 b = a.xyz;" in hlsl(src)  # truncation printed as a swizzle, no warning
 
 

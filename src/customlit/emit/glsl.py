@@ -10,7 +10,7 @@ HLSL) reads a column of the transpose.
 
 from __future__ import annotations
 
-from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, Dialect, Printer
+from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, PRECEDENCE, Dialect, Printer
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
 from customlit.lang.types import TEXDECL_TYPES, Ty
@@ -33,7 +33,7 @@ hvec3 hvec4 fvec2 fvec3 fvec4 sampler2DRect sampler3DRect sampler2DRectShadow
 RESERVED = _RESERVED
 
 _SAT = """
-float cl_saturate(float x) { return x >= 0.0 ? min(x, 1.0) : 0.0; }
+float cl_saturate(float x) { float m = min(x, 1.0); return x >= 0.0 ? m : 0.0; }
 vec2 cl_saturate(vec2 x) { return mix(vec2(0.0), min(x, vec2(1.0)), greaterThanEqual(x, vec2(0.0))); }
 vec3 cl_saturate(vec3 x) { return mix(vec3(0.0), min(x, vec3(1.0)), greaterThanEqual(x, vec3(0.0))); }
 vec4 cl_saturate(vec4 x) { return mix(vec4(0.0), min(x, vec4(1.0)), greaterThanEqual(x, vec4(0.0))); }
@@ -62,6 +62,24 @@ _INLINE_SAMPLE = {"SAMPLE_TEXTURE2D": "texture", "SAMPLE_TEXTURE2D_LOD": "textur
 def sampled_uniform(texture: str, sampler: str) -> str:
     """The ``sampler2D`` uniform of one texture read through one inline sampler state."""
     return f"{texture}_{sampler}"
+
+
+_SCALAR_OPERAND = ("+", "-", "*", "/")
+
+
+def _splat_scalar(e: A.Expr) -> A.Expr | None:
+    """The scalar a vector splat repeats (``float3(s)`` or an implicit float -> float3), when the
+    splat changes nothing but the shape (same base type, so no conversion or half rounding)."""
+    if isinstance(e, A.Cast):
+        operand = e.operand
+    elif isinstance(e, A.Construct) and len(e.args) == 1:
+        operand = e.args[0]
+    else:
+        return None
+    ty = e.type_
+    if not ty.is_vector or operand.ty is None or not operand.ty.is_scalar:
+        return None
+    return operand if operand.ty.base == ty.base and ty.base in ("float", "half") else None
 
 
 class GLSL(Dialect):
@@ -121,8 +139,12 @@ class GLSL(Dialect):
         return f"{self.type_name(e.ty)}({p.expr(e.base)})", POSTFIX_PREC
 
     def construct(self, p: Printer, e: A.Construct) -> tuple[str, int]:
-        args = ", ".join(p.expr(a) for a in e.args)
         ty = e.type_
+        if len(e.args) == 1 and not ty.is_matrix and self.type_name(e.args[0].ty) == self.type_name(ty):
+            # float3(v) of a half3 or float3 v is v itself in GLSL: glslang would spend an extract per
+            # component and a construct on the copy, which spirv-opt keeps.
+            return p._expr(e.args[0])
+        args = ", ".join(p.expr(a) for a in e.args)
         if ty.is_matrix and not (len(e.args) == 1 and e.args[0].ty.is_scalar):
             # HLSL lists rows: build the transpose column by column, then transpose it.
             inner = f"mat{ty.rows}" if ty.rows == ty.cols else f"mat{ty.rows}x{ty.cols}"
@@ -138,6 +160,15 @@ class GLSL(Dialect):
             return f"{_CMP[e.op]}({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
         if e.op == "*" and e.left.ty.is_matrix:
             return f"matrixCompMult({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
+        if e.op in _SCALAR_OPERAND and (_splat_scalar(e.left) or _splat_scalar(e.right)):
+            # GLSL's arithmetic takes a scalar beside a vector: vec3(s) * v would cost glslang a
+            # composite construct and a vector multiply where s * v is one OpVectorTimesScalar.
+            left = _splat_scalar(e.left) or e.left
+            right = _splat_scalar(e.right) or e.right
+            if left.ty.is_scalar and right.ty.is_scalar:
+                return None
+            prec = PRECEDENCE[e.op]
+            return f"{p.expr(left, prec)} {e.op} {p.expr(right, prec + 1)}", prec
         return None
 
     def index(self, p: Printer, e: A.Index) -> tuple[str, int]:
