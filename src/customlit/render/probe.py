@@ -163,6 +163,13 @@ def _program_source(graph_key: str, indirect: bool, keywords: frozenset[str],
     return src, tuple(textures), layout
 
 
+def probe_program_source(graph, indirect: bool = False, keywords=()) -> str:
+    """The fragment program :func:`probe` draws for ``graph`` with its ports at their defaults (the
+    program the bench counts and tests compare with hand-written code)."""
+    key, cg = _compiled(graph)
+    return _program_source(key, indirect, frozenset(keywords), frozenset(_derived_ports(cg)))[0]
+
+
 _GRAPHS: dict[str, CompiledGraph] = {}
 
 
