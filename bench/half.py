@@ -1,6 +1,6 @@
 """Benchmark: what half precision costs in accuracy and buys in speed, per model and option set.
 
-    python bench/half.py [--quick]
+    python -m bench.half [--quick]
 
 Accuracy: each model's probe in emulated half (``precision="half"``: every value the HLSL declares
 half rounded to binary16 after each operation) against its float probe, on the random (10^5) and
@@ -11,7 +11,7 @@ inputs and return value, the model's own declarations); "precision: half" declar
 internals half too.
 
 Speed: the lighting include compiled as Unity gets it (glslang's HLSL front end, the URP stub,
-``spirv-opt -O``; customlit.bench.hair_accuracy.spirv_counts), with URP's half spelled min16float as
+``spirv-opt -O``; customlit.measure.model_cost.spirv_counts), with URP's half spelled min16float as
 a mobile compile treats it, so glslang marks every half value RelaxedPrecision: the instruction count
 and the share of them that are RelaxedPrecision (what a mobile GPU may run at fp16 rate).
 
@@ -28,6 +28,9 @@ import sys
 import tempfile
 
 import numpy as np
+
+from customlit.measure import model_cost
+from customlit.measure.skin import spirv_counts as skin_cost
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
@@ -122,12 +125,10 @@ _MIN16 = ("half", "half2", "half3", "half4", "half2x2", "half3x3", "half4x4")
 
 def spirv(model: str, precision: str, options: dict) -> tuple[int, int]:
     """(instructions after -O, of them RelaxedPrecision) of the model's one-light cost shader."""
-    from customlit.bench import hair_accuracy, skin_accuracy
-
     cg = graph(model, precision, options)
     # Skin's cost shader is its own (the model's main-light term needs the shadow keywords).
-    count = (lambda g: skin_accuracy.spirv_counts(g, False)) if model == "skin" else hair_accuracy.spirv_counts
-    # hair_accuracy.spirv_counts runs glslang; spell half min16float through its defines by
+    count = (lambda g: skin_cost(g, False)) if model == "skin" else model_cost.spirv_counts
+    # model_cost.spirv_counts runs glslang; spell half min16float through its defines by
     # wrapping the tool, and keep the disassembly to count the decorations.
     seen: dict[str, str] = {}
     real_run = subprocess.run

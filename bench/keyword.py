@@ -5,7 +5,7 @@ stub, ``spirv-opt -O``), one row per graph-keyword variant with URP's lines off,
 A Keyword branch is compiled only into its own variants: with _DETAIL off the bump pattern's
 sines and the normal's normalisation are not in the program at all.
 
-    python bench/keyword.py
+    python -m bench.keyword
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
 def fragment_instructions(cg, pass_name: str, keywords: frozenset[str]) -> int:
-    from customlit.bench.hair_accuracy import count_spirv
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.measure.spirv import optimized_counts
     from customlit.targets.urp import urp_output
     from customlit.targets.urp_profiles import get_profile
     from customlit.tools import tool as _tool
@@ -33,14 +33,12 @@ def fragment_instructions(cg, pass_name: str, keywords: frozenset[str]) -> int:
         src = os.path.join(tmp, f"{pass_name}.hlsl")
         with open(src, "w", encoding="utf-8") as f:
             f.write(hlsl_pass_sources(out.shader)[pass_name])
-        spv, opt = os.path.join(tmp, "out.spv"), os.path.join(tmp, "opt.spv")
+        spv = os.path.join(tmp, "out.spv")
         version = get_profile(cg.profile).stub_version
         defines = [f"-D{k}=1" for k in sorted(keywords)] + [f"-DCUSTOMLIT_URP_VERSION={version}"]
         subprocess.run([_tool("glslangValidator"), "-D", "-V", "-S", "frag", "-e", "frag", f"-I{stub_root()}",
                         f"-I{tmp}", *defines, src, "-o", spv], check=True, capture_output=True)
-        subprocess.run([_tool("spirv-opt"), "-O", spv, "-o", opt], check=True, capture_output=True)
-        dis = subprocess.run([_tool("spirv-dis"), opt], check=True, capture_output=True, text=True).stdout
-    return count_spirv(dis).total
+        return optimized_counts(spv, tmp).total
 
 
 def main() -> int:

@@ -1,14 +1,14 @@
 """Benchmark: the SPIR-V cost of graphs/toon.yaml (a custom lighting model) against lit, and its
 variant counts, per URP profile.
 
-    python bench/toon.py
+    python -m bench.toon
 
-See customlit.bench.toon_cost.
+See bench/toon_cost.py.
 """
 
 from __future__ import annotations
 
-from customlit.bench.toon_cost import main
+from bench.toon_cost import main
 
 if __name__ == "__main__":
     main()

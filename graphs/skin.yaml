@@ -6,7 +6,7 @@
 # Curvature (v: 1/r per mm, 1 = a 1 mm sphere) comes from the mesh's vertex colour r, which the
 # scene's meshes carry (render/meshes.py), or, with _CurvatureFromMap = 1, from a baked curvature
 # map: the shipped one is the head blob's own curvature in its UV0 layout
-# (python -m customlit.bench.skin_curvature), stored normalised, v / _CurvatureMapRange.
+# (python -m tools.skin_curvature), stored normalised, v / _CurvatureMapRange.
 # _CurvatureScale then exaggerates or calms the effect, as Penner's curvature scale does.
 customlit: 1
 shader: CustomLit/Skin

@@ -1,7 +1,7 @@
 # A toon model written in the graph (lighting: {model: custom}): diffuse from a ramp texture,
 # a banded Blinn-Phong specular and a rim light, inside the shared light loop (every shadow,
 # Forward+, light-layer and lightmap variant of lit). The ramp is textures/toon_ramp.png
-# (python -m customlit.bench.toon_ramp writes it); reference/toon.py is the same maths in numpy.
+# (python -m tools.toon_ramp writes it); reference/toon.py is the same maths in numpy.
 customlit: 1
 shader: CustomLit/Toon
 lighting:

@@ -447,7 +447,7 @@ def test_cloth_preview_sheen_and_subsurface_regions():
 def test_weave_textures_are_reproducible(tmp_path) -> None:
     from PIL import Image
 
-    from customlit.bench.cloth_texture import write_pngs
+    from tools.cloth_texture import write_pngs
 
     for path in write_pngs(str(tmp_path)):
         name = path.rsplit("/", 1)[-1]
@@ -477,9 +477,9 @@ def test_build_ships_the_weave_and_the_albedo_table(tmp_path) -> None:
 def test_option_sets_compile_as_hlsl(options: dict) -> None:
     """Every option set's include, direct and indirect, through glslang's HLSL front end against the URP
     stub (and spirv-opt): the Estevez-Kulla path costs transcendentals, Ashikhmin's none beyond D's pow."""
-    from customlit.bench import hair_accuracy as ha
+    from customlit.measure.model_cost import spirv_counts
 
-    counts = ha.spirv_counts(variant(**options), indirect=True)
+    counts = spirv_counts(variant(**options), indirect=True)
     assert counts.trig == 0
     pows = counts.ext.get("Pow", 0)
     assert (pows >= 5) if options["visibility"] == "charlie" else (pows <= 2), counts.ext

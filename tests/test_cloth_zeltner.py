@@ -322,9 +322,9 @@ def test_zeltner_ships_no_table_and_the_default_header_is_unchanged() -> None:
 
 @pytest.mark.parametrize("diffuse", DIFFUSES)
 def test_zeltner_compiles_as_hlsl_without_trig(diffuse: str) -> None:
-    from customlit.bench import hair_accuracy as ha
+    from customlit.measure.model_cost import spirv_counts
 
-    counts = ha.spirv_counts(zeltner(diffuse=diffuse), indirect=True)
+    counts = spirv_counts(zeltner(diffuse=diffuse), indirect=True)
     assert counts.trig == 0 and counts.ext.get("Pow", 0) == 0, counts.ext
 
 
@@ -357,7 +357,7 @@ def test_documented_albedo_maxima() -> None:
 
 
 def test_pareto_front() -> None:
-    from customlit.bench.cloth_accuracy import pareto_front
+    from customlit.measure.pareto import pareto_front
 
     pts = [(1.0, 0.6), (1.4, 3e-7), (1.6, 7e-6), (1.05, 0.6), (2.0, 1e-8), (1.0, 0.7)]
     assert pareto_front(pts) == [0, 1, 4]

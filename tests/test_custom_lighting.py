@@ -101,7 +101,7 @@ def test_the_reference_is_not_the_probe_of_something_else():
 
 
 def test_ramp_png_is_reproducible():
-    from customlit.bench.toon_ramp import HEIGHT, WIDTH, png_bytes
+    from tools.toon_ramp import HEIGHT, WIDTH, png_bytes
 
     assert png_bytes() == (ROOT / "textures" / "toon_ramp.png").read_bytes()
     assert load_ramp(RAMP).shape == (WIDTH, 3) and HEIGHT >= 1
@@ -395,11 +395,11 @@ def test_a_compiler_error_in_a_lighting_function_points_at_its_yaml_line():
 def test_preview_sets_texel_size_of_graph_textures_as_unity_does():
     """Unity fills NAME_TexelSize = (1/w, 1/h, w, h) for a texture property; the toon's light
     function reads it to stay on the ramp's texel centres, so the preview must set it too."""
-    from customlit.bench.toon_ramp import HEIGHT, WIDTH
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
     from customlit.targets.compile import compile_graph
+    from tools.toon_ramp import HEIGHT, WIDTH
 
     scene = load_scene(str(ROOT / "scenes" / "sphere.yaml"))
     cg = compile_graph(load_graph(TOON))

@@ -23,8 +23,9 @@ import pytest
 
 import customlit
 from conftest import ROOT
-from customlit.bench import hair_accuracy as ha
 from customlit.graph.loader import load_graph, load_graph_text
+from customlit.measure import hair as ha
+from customlit.measure.model_cost import spirv_counts
 from customlit.reference import hair_chiang as hc
 from customlit.reference import hair_karis as hk
 from customlit.reference.sh import project_sh9
@@ -216,8 +217,8 @@ def test_spirv_fast_has_no_trigonometry_and_fewer_transcendentals() -> None:
     It does have *more* square roots than the reference (each trig-derived cosine becomes a sqrt, and
     MODELS.md's fast identities need three per light: |Lp||Vp|, cos(theta_d), cos(phi/2)); what it
     has fewer of is transcendental instructions and instructions overall."""
-    fast = ha.spirv_counts(variant(angles="fast"))
-    ref = ha.spirv_counts(variant(angles="reference"))
+    fast = spirv_counts(variant(angles="fast"))
+    ref = spirv_counts(variant(angles="reference"))
     assert fast.trig == 0, fast.ext
     assert ref.ext.get("Asin", 0) >= 2 and ref.ext.get("Acos", 0) >= 1, ref.ext
     assert fast.trig + fast.sqrt < ref.trig + ref.sqrt, (fast.ext, ref.ext)
@@ -235,7 +236,7 @@ def test_spirv_fast_has_no_trigonometry_and_fewer_transcendentals() -> None:
 def test_option_variants_compile_as_hlsl(options: dict) -> None:
     """Every lobe subset (the full set is compiled above) through glslang's HLSL front end against
     the URP stub, the indirect term included."""
-    counts = ha.spirv_counts(variant(**options), indirect=True)
+    counts = spirv_counts(variant(**options), indirect=True)
     assert counts.total > 0
     if options.get("angles", "fast") == "fast":
         assert counts.trig == 0
@@ -417,7 +418,7 @@ def test_fitted_roughness_mapping_is_current() -> None:
 def test_packed_texture_is_reproducible(tmp_path) -> None:
     from PIL import Image
 
-    from customlit.bench.hair_texture import write_png
+    from tools.hair_texture import write_png
 
     shipped = ROOT / "textures" / "hair_normal_ao.png"
     assert write_png(str(tmp_path / "t.png")) and (tmp_path / "t.png").read_bytes() == shipped.read_bytes()

@@ -17,7 +17,8 @@ import pytest
 from test_hair import adversarial_samples, assert_matches, float32_spread, random_samples, variant
 
 import customlit
-from customlit.bench import hair_accuracy as ha
+from customlit.measure import hair as ha
+from customlit.measure.model_cost import spirv_counts
 from customlit.reference import hair_karis as hk
 from customlit.reference import hair_tabulated as ht
 from customlit.reference.sh import project_sh9
@@ -75,12 +76,12 @@ def test_finite_and_non_negative_on_a_million_samples() -> None:
 
 
 def test_spirv_has_no_trigonometry_and_stays_within_the_cost_bar() -> None:
-    default = ha.spirv_counts(variant())
+    default = spirv_counts(variant())
     for angles in ("fast", "normal"):
-        counts = ha.spirv_counts(variant(fit="tabulated", angles=angles))
+        counts = spirv_counts(variant(fit="tabulated", angles=angles))
         assert counts.trig == 0, counts.ext
         assert counts.total <= 1.3 * default.total, (counts.total, default.total)
-    assert ha.spirv_counts(variant(angles="normal")).trig == 0
+    assert spirv_counts(variant(angles="normal")).trig == 0
 
 
 def test_table_is_regenerated_byte_for_byte() -> None:
@@ -178,7 +179,7 @@ def test_build_ships_the_table_with_data_import_settings(tmp_path) -> None:
     meta = (tex.parent / (tex.name + ".meta")).read_text()
     for line in ("enableMipMap: 0", "sRGBTexture: 0", "filterMode: 1", "wrapU: 1", "wrapV: 1"):
         assert line in meta, (line, meta)
-    assert ha.spirv_counts(variant(fit="tabulated"), indirect=True).trig == 0
+    assert spirv_counts(variant(fit="tabulated"), indirect=True).trig == 0
 
 
 def test_the_shader_s_table_bounds_hold_the_generated_table() -> None:

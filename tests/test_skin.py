@@ -257,7 +257,7 @@ def test_graph_ships_lut_and_curvature_map(run_cli, tmp_path):
 def test_shipped_curvature_map_is_the_head_blobs_curvature():
     from PIL import Image
 
-    from customlit.bench import skin_curvature as sc
+    from tools import skin_curvature as sc
 
     with Image.open(ROOT / "textures" / "skin_curvature.png") as im:
         stored = np.asarray(im, dtype=np.float64) / 255.0

@@ -17,8 +17,9 @@ import tempfile
 import numpy as np
 import pytest
 
+from bench import skin_flicker as sf
 from conftest import ROOT
-from customlit.bench import skin_accuracy as sa
+from customlit.measure import skin as sa
 from customlit.reference import skin as ref
 from customlit.targets.urp_profiles import PROFILES
 
@@ -187,8 +188,8 @@ def test_bias_controls_cut_16bit_flicker_at_least_fourfold():
     the scene's 2048² map, URP caster bias 0; the ratio is what the chart reports for that row
     (4.2x measured; at 1024² it is only 1.3x, see docs/skin.md)."""
     res = 2048
-    at_zero = sa.flicker(res, 16, 0.0, 0.0)
-    at_default = sa.flicker(res, 16, None, None)
+    at_zero = sf.flicker(res, 16, 0.0, 0.0)
+    at_default = sf.flicker(res, 16, None, None)
     assert at_zero > 0
     assert at_zero / at_default >= 4.0, (at_zero, at_default)
 

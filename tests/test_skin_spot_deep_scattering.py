@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from test_skin_deep_scattering import SKIN, _raw_shadow_reads, _unit
 
-from customlit.bench import skin_accuracy as sa
+from customlit.measure import skin as sa
 from customlit.reference import skin as ref
 from customlit.render.preview import TEXTURE_FROM_CLIP
 from customlit.render.transforms import look_at, perspective

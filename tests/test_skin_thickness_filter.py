@@ -12,7 +12,8 @@ import functools
 import numpy as np
 import pytest
 
-from customlit.bench import skin_accuracy as sa
+from bench import skin_flicker as sf
+from customlit.measure import skin as sa
 
 FILTERS = sa.FILTERS
 NO_BIAS = {"_DSBias": 0.0, "_DSNormalBias": 0.0}
@@ -20,7 +21,7 @@ NO_BIAS = {"_DSBias": 0.0, "_DSNormalBias": 0.0}
 
 @functools.cache
 def graph(filter: str):
-    return sa.flicker_graph(None, None, filter)
+    return sf.flicker_graph(None, None, filter)
 
 
 def _tent_weight(i: np.ndarray, f: np.ndarray, w: float) -> np.ndarray:
@@ -181,10 +182,10 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
 
     from test_skin_deep_scattering import _raw_shadow_reads
 
-    from customlit.bench.hair_accuracy import _tool
     from customlit.check import hlsl_pass_sources, stub_root
     from customlit.targets.urp import urp_output
     from customlit.targets.urp_profiles import get_profile
+    from customlit.tools import tool as _tool
 
     cg = graph(filter)
     out = urp_output(cg)
@@ -211,7 +212,7 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
 def _scene_flicker(filter: str, sequence: str, resolution: int = 1024, frames: int = 16):
     """The chart's measurement at a reduced size (16-bit depth, the scene's own caster bias, 16
     frames of 112² pixels), which shows the same ordering as the full one."""
-    return sa.per_object_flicker(resolution, 16, filter, sequence, frames=frames, size=(112, 112))
+    return sf.per_object_flicker(resolution, 16, filter, sequence, frames=frames, size=(112, 112))
 
 
 def test_ear_energy_barely_changes_with_the_map_resolution():
@@ -273,11 +274,11 @@ def test_unbiased_ear_energy_matches_the_ray_cast_chords():
     within 12 % at 1024² and 2048² (measured: analytic 0.085; tent 0.076 and 0.081, bilinear 0.082
     and 0.086, point 0.082 and 0.087). The default biases raise it about 4x (docs/skin.md)."""
     size = (112, 112)
-    analytic, ear = sa.ear_energy_analytic(size)
+    analytic, ear = sf.ear_energy_analytic(size)
     assert ear.sum() > 50 and analytic > 0.02
     for f in ("point", "bilinear", "tent"):
         for res in (1024, 2048):
-            terms, _t, _c = sa.transmitted_frames(res, 16, 0.0, 0.0, 1, size, caster_bias=(0.0, 0.0),
+            terms, _t, _c = sf.transmitted_frames(res, 16, 0.0, 0.0, 1, size, caster_bias=(0.0, 0.0),
                                                   offsets=np.zeros((1, 2)), filter=f)
             got = float(terms[0][ear].mean())
             assert abs(got - analytic) < 0.12 * analytic, (f, res, got, analytic)

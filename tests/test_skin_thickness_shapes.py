@@ -1,5 +1,5 @@
 """The shadow-map thickness against closed-form chords: a sphere and a tilted slab lit from
-behind (bench ``skin_accuracy.sphere_case``/``slab_case``), every filter, with and without the
+behind (bench ``customlit.measure.skin.sphere_case``/``slab_case``), every filter, with and without the
 receiver biases: the recovered thickness is within one texel's depth over the filter's reach
 (plus the configured bias) everywhere on the lit range (docs/skin.md, Thickness against
 analytic shapes)."""
@@ -11,7 +11,7 @@ import functools
 import numpy as np
 import pytest
 
-from customlit.bench import skin_accuracy as sa
+from customlit.measure import skin as sa
 
 BIASES = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
 

@@ -17,8 +17,8 @@ import pytest
 from test_skin_deep_scattering import _raw_shadow_reads, _synthetic, _unit
 
 from conftest import ROOT
-from customlit.bench import skin_accuracy as sa
 from customlit.errors import CustomLitError
+from customlit.measure import skin as sa
 from customlit.reference import skin as ref
 
 SKIN = ROOT / "graphs" / "skin.yaml"

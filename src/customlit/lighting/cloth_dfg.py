@@ -150,10 +150,10 @@ if __name__ == "__main__":
 
 
 # ---- env: fit ---------------------------------------------------------------------------------
-#: Polynomial degree in y of each fit coefficient, per visibility (customlit.bench.cloth_fit).
+#: Polynomial degree in y of each fit coefficient, per visibility (tools/cloth_fit.py in the repository).
 FIT_DEGREE = {"ashikhmin": 3, "charlie": 4}
 #: E ~ exp(a(y) NoV + b(y)) + c(y) + d(y) NoV; rows a, b, c, d, coefficients highest power of y first,
-#: as ``python -m customlit.bench.cloth_fit`` prints them (and lighting/cloth.hlsl holds them).
+#: as ``python -m tools.cloth_fit`` prints them (and lighting/cloth.hlsl holds them).
 FIT_COEFFS: dict[str, tuple[tuple[float, ...], ...]] = {
     "ashikhmin": ((11.9924, -52.9266, 59.785, -26.3992), (0.587824, -2.34557, -1.76314, 1.83046),
                   (-0.550031, 0.486103, 0.5552, -0.0577981), (-1.21602, 3.12202, -2.29041, 0.0751690)),

@@ -25,7 +25,7 @@ TILTS = (-2.0 * ALPHA, ALPHA, 4.0 * ALPHA)
 #: ``D(beta_n)`` of Chiang 2016 eq. 9 at beta_n = 0.3: sigma_a = (ln c / D)^2.
 CHIANG_D_03 = 5.969 - 0.215 * 0.3 + 2.532 * 0.09 - 10.73 * 0.027 + 5.574 * 0.0081 + 0.245 * 0.00243
 #: sqrt(v0) = r^2 (c0 + c1 r + c2 r^2 + c3 r^3): the width-matched roughness mapping, fitted
-#: (``customlit.bench.hair_accuracy.fit_std_polynomial``); floored at MIN_STD.
+#: (``customlit.measure.hair``); floored at MIN_STD.
 STD_COEFFS = (1.3495834, 1.0102444, -1.6094460, 0.2579700)
 MIN_STD = 1e-4
 #: ``I0(a) e^-a ~ (1 + c1 a + c0 a^2)^(-1/4) (1 + c2 a) / (1 + c3 a)`` with ``c0 = 4 pi^2 (c2 / c3)^4`` (the

@@ -1,16 +1,17 @@
 """What ``graphs/toon.yaml`` (a custom model) costs over ``lit``: SPIR-V instructions after
 ``spirv-opt -O`` of the setup and one light, and with the indirect term
-(``hair_accuracy.spirv_counts``: HLSL through glslang against the URP stub, the include as Unity
+(``customlit.measure.model_cost.spirv_counts``: HLSL through glslang against the URP stub, the include as Unity
 gets it), per URP profile, with the variant counts ``customlit variants`` reports.
 
-    python bench/toon.py
+    python -m bench.toon
 """
 
 from __future__ import annotations
 
 import os
 
-from customlit.bench.hair_accuracy import ROOT, spirv_counts
+from bench.harness import ROOT
+from customlit.measure.model_cost import spirv_counts
 from customlit.targets.urp_profiles import PROFILES
 
 

@@ -5,7 +5,7 @@
 * **Time**: llvmpipe seconds of the preview's shadow pass and forward pass under
   scenes/foliage.yaml, both graphs rendered alternately in one run (best of ``repeats``).
 
-``python -m customlit.bench.vertex_cost`` prints the table; ratios are foliage / still.
+``python -m bench.vertex_cost`` prints the table; ratios are foliage / still.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from customlit.graph.loader import load_graph, load_graph_text
 from customlit.targets.compile import CompiledGraph, compile_graph, profile_passes
 from customlit.targets.glsl import glsl_programs
 
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def still_text(text: str) -> str:

@@ -1,6 +1,6 @@
 """The packed hair normal/AO map shipped as ``textures/hair_normal_ao.png``, generated procedurally.
 
-    python -m customlit.bench.hair_texture [--out textures/hair_normal_ao.png] [--size 256]
+    python -m tools.hair_texture [--out textures/hair_normal_ao.png] [--size 256]
 
 Layout (linear data, 8-bit RGB; a graph reads it with a ``bump`` default, so no sRGB decode):
 
@@ -23,7 +23,7 @@ import os
 
 import numpy as np
 
-from customlit.bench.images import TEXTURES_DIR, write_png8
+from tools.images import TEXTURES_DIR, write_png8
 
 #: Strands across V per texture tile (the card's width).
 STRANDS = 48

@@ -1,6 +1,6 @@
 """The detail normal map of ``graphs/detail_rim.yaml`` (a pebbled, leather-like grain), generated.
 
-    python -m customlit.bench.detail_texture [--out-dir textures] [--size 128]
+    python -m tools.detail_texture [--out-dir textures] [--size 128]
 
 One file, ``textures/detail_pebble_normal.png``: an 8-bit RGB tangent-space normal map
 (``0.5 + 0.5 n``, x along +U, y along +V), tiling in U and V, read through ``UnpackNormalScale``
@@ -20,7 +20,7 @@ import os
 
 import numpy as np
 
-from customlit.bench.images import TEXTURES_DIR, write_png8
+from tools.images import TEXTURES_DIR, write_png8
 
 #: Cells per side of the tile and the seed of their jitter.
 CELLS = 8

@@ -1,6 +1,6 @@
 """The woven-fabric maps of ``graphs/cloth.yaml``, generated procedurally.
 
-    python -m customlit.bench.cloth_texture [--out-dir textures] [--size 256]
+    python -m tools.cloth_texture [--out-dir textures] [--size 256]
 
 Two files (8-bit RGB PNGs; a fixed seed and no timestamps make them byte-for-byte reproducible):
 
@@ -26,7 +26,7 @@ import os
 
 import numpy as np
 
-from customlit.bench.images import TEXTURES_DIR, write_png8
+from tools.images import TEXTURES_DIR, write_png8
 
 #: Crossings per tile in each direction.
 THREADS = 16

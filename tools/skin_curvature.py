@@ -1,7 +1,7 @@
 """The skin curvature map shipped as ``textures/skin_curvature.png``: the head blob's curvature
 (``render.meshes.head_blob``, the mesh ``scenes/skin.yaml`` shows) baked into its UV0 layout.
 
-    python -m customlit.bench.skin_curvature [--out textures/skin_curvature.png] [--size 256 128]
+    python -m tools.skin_curvature [--out textures/skin_curvature.png] [--size 256 128]
 
 Like a curvature map baked in Substance Painter it is greyscale in [0, 1], normalised: a texel
 holds ``v / MAP_RANGE`` (v = 1/r per mm, the mesh's vertex-colour curvature), so 8 bits resolve
@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 
-from customlit.bench.images import TEXTURES_DIR, write_png8
+from tools.images import TEXTURES_DIR, write_png8
 
 #: The curvature (1/r per mm) stored as 1.0: r = 8 mm, above the head blob's tightest bumps.
 MAP_RANGE = 0.125

@@ -1,6 +1,6 @@
 """The analytic fit of the cloth environment albedo (``env: fit``), fitted to the exact E(NoV, alpha).
 
-    python -m customlit.bench.cloth_fit
+    python -m tools.cloth_fit
 
 prints the coefficients that ``lighting/cloth.hlsl`` (``CL_ClothEnvironmentAlbedo``, env: fit) and
 ``customlit.lighting.cloth_dfg.FIT_COEFFS`` hold, with the fit's error.

@@ -1,4 +1,4 @@
-"""Writing the benchmarks' images: the generated sample textures and the charts.
+"""Writing the generated sample textures (the asset generators in tools/).
 
 Every generator and chart goes through ``customlit/files.py``'s atomic writer, so an interrupted
 run never leaves half a PNG in ``textures/`` or ``docs/``, and a new file gets the umask's mode
@@ -14,8 +14,7 @@ import os
 import numpy as np
 
 #: The repository's textures/ folder, where the sample graphs' generated maps live.
-TEXTURES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(
-    os.path.abspath(__file__))))), "textures")
+TEXTURES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "textures")
 
 
 def png8_bytes(data: np.ndarray, mode: str) -> bytes:
@@ -35,15 +34,3 @@ def write_png8(path: str, data: np.ndarray, mode: str = "RGB") -> str:
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     write_file_atomically(path, png8_bytes(data, mode))
     return path
-
-
-def save_figure(fig, path: str, dpi: int = 110) -> None:
-    """Save a matplotlib figure as a PNG atomically and close it."""
-    import matplotlib.pyplot as plt
-
-    from customlit.files import write_file_atomically
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
-    plt.close(fig)
-    write_file_atomically(path, buf.getvalue())

@@ -1,6 +1,6 @@
 """The ramp texture of ``graphs/toon.yaml``, generated so that it can be rebuilt byte for byte.
 
-    python -m customlit.bench.toon_ramp [--out textures/toon_ramp.png]
+    python -m tools.toon_ramp [--out textures/toon_ramp.png]
 
 An 8-bit sRGB PNG, :data:`WIDTH` x :data:`HEIGHT` (every row the same): texel ``i`` holds the
 colour of the band its centre ``(i + 0.5) / WIDTH`` falls in (:data:`BANDS`). The toon model
@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 
-from customlit.bench.images import TEXTURES_DIR, png8_bytes
+from tools.images import TEXTURES_DIR, png8_bytes
 
 WIDTH = 64
 HEIGHT = 4
