@@ -23,7 +23,7 @@ def test_wheel_contains_templates_and_library(tmp_path):
 
 
 # Packages only the tests and the benchmarks use: none may be needed to import customlit or to build.
-NOT_RUNTIME = ("pytest", "_pytest", "hypothesis", "jsonschema", "matplotlib", "MaterialX")
+NOT_RUNTIME = ("pytest", "_pytest", "hypothesis", "jsonschema", "matplotlib", "MaterialX", "tqdm")
 
 
 def _readme_commands() -> list[str]:
@@ -84,3 +84,26 @@ sys.exit(main(['build', {str(ROOT / 'graphs' / 'lit.yaml')!r}, '--out', {str(tmp
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "out" / "Lit.shader").is_file()
+
+
+def test_the_wheel_holds_the_product_only():
+    """The measurements that rewrite the project's docs and the generators of textures/ live in the
+    repository's bench/ and tools/, outside the package: no module under src/customlit climbs from
+    its own file to the checkout's docs/ or textures/ (issue 18); the package ships the instruments
+    (customlit.measure) and the ``customlit bench`` command, not the doc regenerators."""
+    import re
+
+    import tomllib
+
+    climb = re.compile(r"(dirname\(.*){3,}|parents\[[2-9]\]")
+    offenders = []
+    for path in (ROOT / "src" / "customlit").rglob("*.py"):
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if "__file__" in line and (climb.search(line) or re.search(r"[\"'](docs|textures)[\"']", line)):
+                offenders.append(f"{path.relative_to(ROOT)}:{n}")
+    # render/scene.py's bundled_scenes (the sample scenes, for tests) is the one known climb left.
+    assert offenders == ["src/customlit/render/scene.py:1054"], offenders
+    packages = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["setuptools"]["packages"]
+    assert "customlit.measure" in packages and "customlit.bench" in packages
+    assert not (ROOT / "src" / "customlit" / "bench" / "hair_accuracy.py").exists()
+    assert (ROOT / "tools" / "toon_ramp.py").is_file() and (ROOT / "bench" / "harness.py").is_file()

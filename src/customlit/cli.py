@@ -1,4 +1,4 @@
-"""The ``customlit`` command: build, check, variants, schema, preview, watch, probe, lut and cache.
+"""The ``customlit`` command: build, check, variants, schema, preview, watch, probe, lut, cache and bench.
 
 ``build``, ``check`` and ``variants`` are thin layers over the public API (:mod:`customlit.api`):
 this module parses options, prints results (text, ``--json``, ``--junit``) and maps outcomes to
@@ -416,6 +416,12 @@ def cmd_cache(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench(args) -> int:
+    from customlit.bench.command import bench_command
+
+    return bench_command(args)
+
+
 def cmd_lut(args) -> int:
     from customlit.lighting.skin_lut import lut_command
 
@@ -584,6 +590,13 @@ def parser() -> argparse.ArgumentParser:
     q.add_argument("--language", choices=("glsl", "hlsl"), default="glsl",
                    help="run the GLSL emitter's code (default) or the shipped HLSL (through SPIR-V and SPIRV-Cross)")
     q.set_defaults(func=cmd_probe)
+
+    m = sub.add_parser("bench", help="measure speed against accuracy for every model and option set, your graphs, "
+                                     "codegen, check, preview and probe (report.md, results.json, charts)")
+    from customlit.bench.command import add_arguments as bench_arguments
+
+    bench_arguments(m)
+    m.set_defaults(func=cmd_bench)
     return ap
 
 

@@ -107,6 +107,9 @@ class ModelSpec:
     #: (CL_ModelAdditionalLightTerm, e.g. skin's spot-light transmittance), called in the
     #: additional-light loop (symbol CL_MODEL_ADDITIONAL_LIGHT_TERM).
     additional_light_term: tuple[str, str] | None = None
+    #: ``module:function`` measuring an option set against the model's ground truth
+    #: (customlit.measure.accuracy): what ``customlit bench`` charts cost against; None: cost only.
+    accuracy: str | None = None
 
     @property
     def include_name(self) -> str:
@@ -164,6 +167,7 @@ MODELS: dict[str, ModelSpec] = {
         ),
         modules=("common.hlsl", "lit.hlsl", "lightloop.hlsl"),
         options=(PRECISION,),
+        accuracy="customlit.measure.lit:accuracy",
     ),
     "hair": ModelSpec(
         name="hair",
@@ -201,6 +205,7 @@ MODELS: dict[str, ModelSpec] = {
                          "Chiang's h-averaged azimuthal terms: x = sin(phi / 2), y = |sin(theta_o)| "
                          "(customlit.lighting.hair_table); linear 16-bit RGBA, bilinear, clamp, no mipmaps"),
         ),
+        accuracy="customlit.measure.hair:accuracy",
     ),
     "skin": ModelSpec(
         name="skin",
@@ -249,6 +254,7 @@ MODELS: dict[str, ModelSpec] = {
         ),
         main_light_term=True,
         additional_light_term=("deep_lights", "additional"),
+        accuracy="customlit.measure.skin:accuracy",
     ),
     "cloth": ModelSpec(
         name="cloth",
@@ -285,6 +291,7 @@ MODELS: dict[str, ModelSpec] = {
                          "directional albedo of the sheen, R Ashikhmin, G Charlie, x sqrt(NoV), y perceptual "
                          "roughness (customlit.lighting.cloth_dfg)"),
         ),
+        accuracy="customlit.measure.cloth:accuracy",
     ),
     # The graph supplies the lighting (lighting/custom.py builds each graph's spec from this one:
     # the shared ports plus those the graph declares, and the model module from its functions).
