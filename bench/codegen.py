@@ -1,6 +1,6 @@
 """Benchmark: code generation speed, cold and warm, beside MaterialX's GLSL generator.
 
-    python bench/codegen.py [--repeat N]
+    python bench/codegen.py [--repeat N]      (or python -m bench.codegen)
 
 * cold: ``customlit build graphs/lit.yaml`` in a fresh process, as a user runs it: once with an
   empty compiler cache (``CUSTOMLIT_CACHE_DIR``, the first build on a machine) and then warm-cache
@@ -28,6 +28,8 @@ import tempfile
 import time
 from collections.abc import Callable
 
+from customlit.bench.throughput import materialx_generator
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -54,35 +56,6 @@ def cold_build(graphs: list[str], repeat: int) -> list[tuple[str, float, float]]
                     cpus.append(_child_cpu() - c)
             rows.append((label, statistics.median(walls), statistics.median(cpus)))
     return rows
-
-
-def materialx_generator() -> Callable[[], object] | None:
-    """A function generating one standard_surface GLSL variant, or None without MaterialX."""
-    try:
-        import MaterialX as mx
-        from MaterialX import PyMaterialXGenGlsl as mx_glsl
-        from MaterialX import PyMaterialXGenShader as mx_gen
-    except ImportError:
-        return None
-    search = mx.getDefaultDataSearchPath()
-    stdlib = mx.createDocument()
-    mx.loadLibraries(mx.getDefaultDataLibraryFolders(), search, stdlib)
-    doc = mx.createDocument()
-    doc.importLibrary(stdlib)
-    shader = doc.addNode("standard_surface", "SR_default", "surfaceshader")
-    shader.setInputValue("base_color", mx.Color3(0.8, 0.8, 0.8))
-    material = doc.addMaterialNode("M_default", shader)
-    valid, message = doc.validate()
-    if not valid:
-        raise RuntimeError(f"the standard_surface document does not validate: {message}")
-    generator = mx_glsl.GlslShaderGenerator.create()
-    context = mx_gen.GenContext(generator)
-    context.registerSourceCodeSearchPath(search)
-
-    def generate(keep=(stdlib, doc)):  # the elements live only while their documents do
-        return generator.generate("M_default", material, context).getSourceCode("pixel")
-
-    return generate
 
 
 def timed(fn: Callable[[], object], clock: Callable[[], float]) -> float:

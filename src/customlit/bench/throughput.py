@@ -74,6 +74,9 @@ def materialx_generator() -> Callable[[], object] | None:
     shader = doc.addNode("standard_surface", "SR_default", "surfaceshader")
     shader.setInputValue("base_color", mx.Color3(0.8, 0.8, 0.8))
     material = doc.addMaterialNode("M_default", shader)
+    valid, message = doc.validate()
+    if not valid:
+        raise RuntimeError(f"the standard_surface document does not validate: {message}")
     generator = mx_glsl.GlslShaderGenerator.create()
     context = mx_gen.GenContext(generator)
     context.registerSourceCodeSearchPath(search)
