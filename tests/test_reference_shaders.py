@@ -13,10 +13,6 @@ from customlit.measure.spirv import glsl_fragment_counts
 
 REFERENCES = ROOT / "bench" / "reference_shaders"
 LIMIT = 1.05
-#: hair: the probe hands the model URP's row-major tangent frame, transpose(mat3(T, cross(N, T), N)),
-#: and the model reads its row 0 back; spirv-opt folds neither transpose, so the frame's cross
-#: product and both transposes stay (1.06x). The hand-written shader reads T directly.
-OVER = {"hair": "the probe's tangent frame: two transposes and a cross product spirv-opt keeps"}
 MODELS = ["lit", "hair", "cloth", "skin", "unlit"]
 
 
@@ -24,17 +20,9 @@ def test_every_shipped_sample_model_has_a_reference():
     assert sorted(p.stem for p in REFERENCES.glob("*.frag")) == sorted(MODELS)
 
 
-@pytest.mark.parametrize("model", [pytest.param(m, marks=pytest.mark.xfail(reason=OVER[m], strict=True))
-                                   if m in OVER else m for m in MODELS])
+@pytest.mark.parametrize("model", MODELS)
 def test_generated_probe_program_is_as_cheap_as_hand_written(model):
     generated = probe_counts(str(ROOT / "graphs" / f"{model}.yaml"))
     hand = glsl_fragment_counts((REFERENCES / f"{model}.frag").read_text(encoding="utf-8"))
-    assert generated.texture >= hand.texture > 0 or model == "unlit"
+    assert generated.texture >= hand.texture > 0
     assert generated.total <= LIMIT * hand.total, (model, generated.split(), hand.split())
-
-
-def test_hair_stays_within_its_measured_gap():
-    """The hair gap is the tangent frame only: it must not grow past what that costs."""
-    generated = probe_counts(str(ROOT / "graphs" / "hair.yaml"))
-    hand = glsl_fragment_counts((REFERENCES / "hair.frag").read_text(encoding="utf-8"))
-    assert generated.total <= hand.total + 13, (generated.split(), hand.split())

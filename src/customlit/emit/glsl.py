@@ -82,6 +82,19 @@ def _splat_scalar(e: A.Expr) -> A.Expr | None:
     return operand if operand.ty.base == ty.base and ty.base in ("float", "half") else None
 
 
+def _plain(e: A.Expr) -> bool:
+    """A variable, a member of one or a literal: cheap and safe to print more than once."""
+    while isinstance(e, A.Member) and not e.swizzle:
+        e = e.base
+    return isinstance(e, (A.Var, A.IntLit, A.FloatLit))
+
+
+def _plain_rows(args: list[A.Expr], ty: Ty) -> bool:
+    """A matrix constructor's arguments are its rows, each a plain vector of the row's width."""
+    return len(args) == ty.rows and all(a.ty is not None and a.ty.is_vector and a.ty.rows == ty.cols and _plain(a)
+                                        for a in args)
+
+
 class GLSL(Dialect):
     def __init__(self, inline_samplers: frozenset[str] = frozenset()):
         """``inline_samplers``: the graph's inline sampler names (``sampler_linear_clamp``): a
@@ -145,6 +158,11 @@ class GLSL(Dialect):
             # component and a construct on the copy, which spirv-opt keeps.
             return p._expr(e.args[0])
         args = ", ".join(p.expr(a) for a in e.args)
+        if ty.is_matrix and _plain_rows(e.args, ty):
+            # HLSL lists rows; GLSL fills columns: component j of every row makes column j. From
+            # the rows' components, so a row read back (index below) folds to the row itself.
+            comps = [f"{p.expr(row, POSTFIX_PREC)}.{'xyzw'[j]}" for j in range(ty.cols) for row in e.args]
+            return f"{self.type_name(ty)}({', '.join(comps)})", POSTFIX_PREC
         if ty.is_matrix and not (len(e.args) == 1 and e.args[0].ty.is_scalar):
             # HLSL lists rows: build the transpose column by column, then transpose it.
             inner = f"mat{ty.rows}" if ty.rows == ty.cols else f"mat{ty.rows}x{ty.cols}"
@@ -172,6 +190,12 @@ class GLSL(Dialect):
         return None
 
     def index(self, p: Printer, e: A.Index) -> tuple[str, int]:
+        if e.base.ty.is_matrix and _plain(e.base) and _plain(e.index):
+            # Row i of an HLSL matrix is component i of each GLSL column: extracts spirv-opt folds
+            # through a constructor, where transpose(m)[i] keeps an OpTranspose.
+            base, i = p.expr(e.base, POSTFIX_PREC), p.expr(e.index)
+            row = ", ".join(f"{base}[{j}][{i}]" for j in range(e.base.ty.cols))
+            return f"{_VEC_PREFIX[e.base.ty.base]}{e.base.ty.cols}({row})", POSTFIX_PREC
         if e.base.ty.is_matrix:
             return f"transpose({p.expr(e.base)})[{p.expr(e.index)}]", POSTFIX_PREC
         return super().index(p, e)
