@@ -88,7 +88,9 @@ def scale_chart(doc: dict, path: str) -> None:
     g, v = doc["scale"]["graph_size"], doc["scale"]["variant_count"]
     fig, axes = plt.subplots(1, 2, figsize=(6.4, 2.6))
     axes[0].loglog(g["nodes"], g["codegen_s"], "o-", label=f"codegen (slope {_s(g['codegen_slope'])})")
-    axes[0].loglog(g["nodes"], g["check_s"], "s-", label=f"check (slope {_s(g['check_slope'])})")
+    checked = [(n, c) for n, c in zip(g["nodes"], g["check_s"], strict=True) if c is not None]
+    axes[0].loglog([n for n, _ in checked], [c for _, c in checked], "s-",
+                   label=f"check (slope {_s(g['check_slope'])})")
     axes[0].set_xlabel("graph nodes", fontsize=7)
     axes[0].set_ylabel("seconds", fontsize=7)
     axes[1].loglog(v["variants"], v["check_s"], "s-", label=f"check (slope {_s(v['check_slope'])})")

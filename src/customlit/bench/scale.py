@@ -21,6 +21,9 @@ from customlit.targets.urp import urp_output
 
 SIZES, QUICK_SIZES = (10, 100, 1000, 10000), (10, 30)
 KEYWORDS, QUICK_KEYWORDS = (0, 1, 2, 3, 4), (0, 1)
+#: The largest chain ``check`` is timed on: the 10,000-node chain (one expression 10,000 deep once
+#: inlined) crashed the process (a segmentation fault) in check on llvmpipe; codegen is timed to 10,000.
+CHECK_MAX_NODES = 1000
 
 
 def chain_graph(n: int, keywords: int = 0) -> str:
@@ -80,9 +83,12 @@ def graph_size(quick: bool, quiet: bool = False) -> dict:
         for n in steps(sizes, "scale: graph size", quiet=quiet):
             text = chain_graph(n)
             codegen_s.append(codegen_seconds(text))
-            check_s.append(check_seconds(text, "default", tmp)[0])  # one variant per pass: size, not variants
-    return {"nodes": list(sizes), "codegen_s": codegen_s, "check_s": check_s,
-            "codegen_slope": slope(list(sizes), codegen_s), "check_slope": slope(list(sizes), check_s)}
+            # One variant per pass: this measures size, not variants.
+            check_s.append(check_seconds(text, "default", tmp)[0] if n <= CHECK_MAX_NODES else None)
+    checked = [(n, c) for n, c in zip(sizes, check_s, strict=True) if c is not None]
+    return {"nodes": list(sizes), "codegen_s": codegen_s, "check_s": check_s, "check_max_nodes": CHECK_MAX_NODES,
+            "codegen_slope": slope(list(sizes), codegen_s),
+            "check_slope": slope([n for n, _ in checked], [c for _, c in checked])}
 
 
 def variant_count(quick: bool, quiet: bool = False) -> dict:
