@@ -1,6 +1,6 @@
 """The SPIR-V cost of the heavier Shader Graph nodes (issue 23): each node's surface function,
 as the HLSL emitter prints it, compiled by glslang's HLSL front end, optimised with
-``spirv-opt -O`` and counted as the other cost tables count (``customlit.bench.hair_accuracy``'s
+``spirv-opt -O`` and counted as the other cost tables count (``customlit.measure.spirv``'s
 ``count_spirv``: instructions inside functions, labels excluded), less the same program with a
 constant colour. Run: ``python bench/nodes.py`` (needs glslangValidator, spirv-opt, spirv-dis)."""
 
@@ -11,7 +11,7 @@ import subprocess
 import sys
 import tempfile
 
-from customlit.bench.hair_accuracy import count_spirv
+from customlit.measure.spirv import count_spirv
 from customlit.render.surface_probe import surface_program
 from customlit.tools import tool
 

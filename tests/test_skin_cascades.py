@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from test_skin_deep_scattering import SCENE
 
-from customlit.bench import skin_accuracy as sa
+from bench import skin_flicker as sf
 
 #: Splits whose seam (the first cascade sphere, as URP selects) crosses the ear shell.
 SEAMS = {2: (0.258,), 4: (0.1, 0.2435, 0.6)}
@@ -35,7 +35,7 @@ def cascaded_frame(cascades: int, filter: str = "bilinear", receiver_bias: bool 
     shadow = dataclasses.replace(main.shadow, cascades=cascades, cascade_splits=SEAMS[cascades])
     scene.lights[scene.lights.index(main)] = dataclasses.replace(main, shadow=shadow)
     r = Renderer(scene, size)
-    cg = sa.flicker_graph(None, None, filter, shadow.bias)
+    cg = sf.flicker_graph(None, None, filter, shadow.bias)
     if not receiver_bias:
         r.set_material(cg, material_settings(cg, None, NO_RECEIVER_BIAS, tool="preview", emulated=frozenset()))
     kws = frozenset(scene_keywords(scene) | {"_DEEP_SCATTERING"})

@@ -40,9 +40,11 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("targets", ("targets", "runtime")),
     ("render", ("render",)),
     ("check", ("check", "check_batches", "check_cache", "check_distinct", "manifest")),
+    ("measure", ("measure",)),
     ("serve", ("serve",)),
-    ("cli", ("cli", "api", "junit", "__main__", "")),
+    ("api", ("api", "junit", "")),
     ("bench", ("bench",)),
+    ("cli", ("cli", "__main__")),
 )
 
 # Third-party packages a function may import lazily, each with why it is not imported at the
@@ -61,6 +63,8 @@ LAZY_THIRD_PARTY: dict[str, str] = {
     "uvicorn": "only customlit serve runs a web server; an optional extra",
     "watchfiles": "only customlit serve watches files; an optional extra",
     "threadpoolctl": "only the preview's tone map pins BLAS to one thread; build and check never load BLAS",
+    "MaterialX": "only customlit bench times MaterialX's generator beside ours; an optional extra",
+    "tqdm": "only customlit bench draws progress bars, and plain lines do without it; an optional extra",
     "PIL": "image files only where a preview is written",
     "cmeel": "optional: where the PyPI glslang/spirv-tools wheels put their binaries, looked up once",
 }

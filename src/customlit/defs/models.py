@@ -111,6 +111,9 @@ class ModelSpec:
     #: ``common.hlsl`` and ``lightloop.hlsl``): a model is this record plus that one folder, which
     #: holds its HLSL and, named by its ``textures``' ``make``, its table generators.
     package: str = "customlit.lighting"
+    #: ``module:function`` measuring an option set against the model's ground truth
+    #: (customlit.measure.accuracy): what ``customlit bench`` charts cost against; None: cost only.
+    accuracy: str | None = None
 
     @property
     def include_name(self) -> str:
@@ -168,6 +171,7 @@ MODELS: dict[str, ModelSpec] = {
         ),
         modules=("common.hlsl", "lit.hlsl", "lightloop.hlsl"),
         options=(PRECISION,),
+        accuracy="customlit.measure.lit:accuracy",
     ),
     "hair": ModelSpec(
         name="hair",
@@ -205,6 +209,7 @@ MODELS: dict[str, ModelSpec] = {
                          "Chiang's h-averaged azimuthal terms: x = sin(phi / 2), y = |sin(theta_o)| "
                          "(customlit.lighting.hair_table); linear 16-bit RGBA, bilinear, clamp, no mipmaps"),
         ),
+        accuracy="customlit.measure.hair:accuracy",
     ),
     "skin": ModelSpec(
         name="skin",
@@ -253,6 +258,7 @@ MODELS: dict[str, ModelSpec] = {
         ),
         main_light_term=True,
         additional_light_term=("deep_lights", "additional"),
+        accuracy="customlit.measure.skin:accuracy",
     ),
     "cloth": ModelSpec(
         name="cloth",
@@ -289,6 +295,7 @@ MODELS: dict[str, ModelSpec] = {
                          "directional albedo of the sheen, R Ashikhmin, G Charlie, x sqrt(NoV), y perceptual "
                          "roughness (customlit.lighting.cloth_dfg)"),
         ),
+        accuracy="customlit.measure.cloth:accuracy",
     ),
     # The graph supplies the lighting (lighting/resolve.py builds each graph's spec from this one:
     # the shared ports plus those the graph declares; ir/custom_model.py the model module from its functions).

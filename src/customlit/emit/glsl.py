@@ -16,7 +16,7 @@ differ on shadowed pixels; ``v * transpose(M)`` (``transpose`` is exact) sums as
 
 from __future__ import annotations
 
-from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, UNARY_PREC, Dialect, Printer
+from customlit.emit.printer import ATOM_PREC, POSTFIX_PREC, PRECEDENCE, UNARY_PREC, Dialect, Printer
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
 from customlit.lang.names import GLSL_RESERVED
@@ -29,7 +29,7 @@ _RESOURCES = {"Texture2D": "sampler2D", "Texture2DShadow": "sampler2DShadow", "T
 
 
 _SAT = """
-float cl_saturate(float x) { return x >= 0.0 ? min(x, 1.0) : 0.0; }
+float cl_saturate(float x) { float m = min(x, 1.0); return x >= 0.0 ? m : 0.0; }
 vec2 cl_saturate(vec2 x) { return mix(vec2(0.0), min(x, vec2(1.0)), greaterThanEqual(x, vec2(0.0))); }
 vec3 cl_saturate(vec3 x) { return mix(vec3(0.0), min(x, vec3(1.0)), greaterThanEqual(x, vec3(0.0))); }
 vec4 cl_saturate(vec4 x) { return mix(vec4(0.0), min(x, vec4(1.0)), greaterThanEqual(x, vec4(0.0))); }
@@ -69,6 +69,37 @@ _INLINE_SAMPLE = {"SAMPLE_TEXTURE2D": "texture({0}, {2})", "SAMPLE_TEXTURE2D_LOD
 def sampled_uniform(texture: str, sampler: str) -> str:
     """The ``sampler2D`` uniform of one texture read through one inline sampler state."""
     return f"{texture}_{sampler}"
+
+
+_SCALAR_OPERAND = ("+", "-", "*", "/")
+
+
+def _splat_scalar(e: A.Expr) -> A.Expr | None:
+    """The scalar a vector splat repeats (``float3(s)`` or an implicit float -> float3), when the
+    splat changes nothing but the shape (same base type, so no conversion or half rounding)."""
+    if isinstance(e, A.Cast):
+        operand = e.operand
+    elif isinstance(e, A.Construct) and len(e.args) == 1:
+        operand = e.args[0]
+    else:
+        return None
+    ty = e.type_
+    if not ty.is_vector or operand.ty is None or not operand.ty.is_scalar:
+        return None
+    return operand if operand.ty.base == ty.base and ty.base in ("float", "half") else None
+
+
+def _plain(e: A.Expr) -> bool:
+    """A variable, a member of one or a literal: cheap and safe to print more than once."""
+    while isinstance(e, A.Member) and not e.swizzle:
+        e = e.base
+    return isinstance(e, (A.Var, A.IntLit, A.FloatLit))
+
+
+def _plain_rows(args: list[A.Expr], ty: Ty) -> bool:
+    """A matrix constructor's arguments are its rows, each a plain vector of the row's width."""
+    return len(args) == ty.rows and all(a.ty is not None and a.ty.is_vector and a.ty.rows == ty.cols and _plain(a)
+                                        for a in args)
 
 
 class GLSL(Dialect):
@@ -130,8 +161,17 @@ class GLSL(Dialect):
         return f"{self.type_name(e.ty)}({p.expr(e.base)})", POSTFIX_PREC
 
     def construct(self, p: Printer, e: A.Construct) -> tuple[str, int]:
-        args = ", ".join(p.expr(a) for a in e.args)
         ty = e.type_
+        if len(e.args) == 1 and not ty.is_matrix and self.type_name(e.args[0].ty) == self.type_name(ty):
+            # float3(v) of a half3 or float3 v is v itself in GLSL: glslang would spend an extract per
+            # component and a construct on the copy, which spirv-opt keeps.
+            return p._expr(e.args[0])
+        args = ", ".join(p.expr(a) for a in e.args)
+        if ty.is_matrix and _plain_rows(e.args, ty):
+            # HLSL lists rows; GLSL fills columns: component j of every row makes column j. From
+            # the rows' components, so a row read back (index below) folds to the row itself.
+            comps = [f"{p.expr(row, POSTFIX_PREC)}.{'xyzw'[j]}" for j in range(ty.cols) for row in e.args]
+            return f"{self.type_name(ty)}({', '.join(comps)})", POSTFIX_PREC
         if ty.is_matrix and not (len(e.args) == 1 and e.args[0].ty.is_scalar):
             # HLSL lists rows: build the transpose column by column, then transpose it.
             inner = f"mat{ty.rows}" if ty.rows == ty.cols else f"mat{ty.rows}x{ty.cols}"
@@ -147,6 +187,15 @@ class GLSL(Dialect):
             return f"{_CMP[e.op]}({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
         if e.op == "*" and e.left.ty.is_matrix:
             return f"matrixCompMult({p.expr(e.left)}, {p.expr(e.right)})", POSTFIX_PREC
+        if e.op in _SCALAR_OPERAND and (_splat_scalar(e.left) or _splat_scalar(e.right)):
+            # GLSL's arithmetic takes a scalar beside a vector: vec3(s) * v would cost glslang a
+            # composite construct and a vector multiply where s * v is one OpVectorTimesScalar.
+            left = _splat_scalar(e.left) or e.left
+            right = _splat_scalar(e.right) or e.right
+            if left.ty.is_scalar and right.ty.is_scalar:
+                return None
+            prec = PRECEDENCE[e.op]
+            return f"{p.expr(left, prec)} {e.op} {p.expr(right, prec + 1)}", prec
         return None
 
     def intrinsic_call(self, p: Printer, e: A.Call) -> tuple[str, int] | None:
@@ -163,6 +212,12 @@ class GLSL(Dialect):
         return f"(transpose({tb}) * {p.expr(a, UNARY_PREC)})", ATOM_PREC
 
     def index(self, p: Printer, e: A.Index) -> tuple[str, int]:
+        if e.base.ty.is_matrix and _plain(e.base) and _plain(e.index):
+            # Row i of an HLSL matrix is component i of each GLSL column: extracts spirv-opt folds
+            # through a constructor, where transpose(m)[i] keeps an OpTranspose.
+            base, i = p.expr(e.base, POSTFIX_PREC), p.expr(e.index)
+            row = ", ".join(f"{base}[{j}][{i}]" for j in range(e.base.ty.cols))
+            return f"{_VEC_PREFIX[e.base.ty.base]}{e.base.ty.cols}({row})", POSTFIX_PREC
         if e.base.ty.is_matrix:
             return f"transpose({p.expr(e.base)})[{p.expr(e.index)}]", POSTFIX_PREC
         return super().index(p, e)

@@ -1,6 +1,6 @@
 // Shader Graph's node functions, in the shading subset, as Unity's Shader Graph node docs give
 // their generated code (the noise nodes with the LegacySine hash). A node spec names the ones
-// it calls in extra["functions"] (nodes/library.py); nodes/functions.py defines those and what
+// it calls in extra["functions"] (defs/nodes.py); nodes/functions.py defines those and what
 // they call in the graph, once however many nodes use them.
 
 float2 SG_Rotate(float2 UV, float2 Center, float Rotation)

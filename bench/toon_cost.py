@@ -1,17 +1,18 @@
 """What ``graphs/toon.yaml`` (a custom model) costs over ``lit``: SPIR-V instructions after
 ``spirv-opt -O`` of the setup and one light, and with the indirect term
-(``hair_accuracy.spirv_counts``: HLSL through glslang against the URP stub, the include as Unity
+(``customlit.measure.model_cost.spirv_counts``: HLSL through glslang against the URP stub, the include as Unity
 gets it), per URP profile, with the variant counts ``customlit variants`` reports.
 
-    python bench/toon.py
+    python -m bench.toon
 """
 
 from __future__ import annotations
 
 import os
 
-from customlit.bench.hair_accuracy import ROOT, spirv_counts
+from bench.harness import ROOT
 from customlit.defs.urp import PROFILES
+from customlit.measure.model_cost import spirv_counts
 
 
 def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
