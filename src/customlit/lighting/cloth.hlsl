@@ -191,7 +191,7 @@ float CL_ClothEnvironmentAlbedo(float NoV, float perceptualRoughness)
     return t / (1.0 - t);
 }
 #else
-// The fit (customlit.bench.cloth_fit): E ~ exp(a NoV + b) + c + d NoV, with a..d polynomials in the
+// The fit (tools/cloth_fit.py): E ~ exp(a NoV + b) + c + d NoV, with a..d polynomials in the
 // log roughness y (Horner form, highest power first). The exponential is the grazing peak of smooth
 // cloth, the linear part the slow fall-off of rough cloth. Max error of saturate(E) against the exact
 // albedo: 0.026 (Ashikhmin), 0.12 (Charlie; docs/cloth.md).

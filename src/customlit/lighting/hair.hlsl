@@ -87,7 +87,7 @@ struct CL_HairAngles
 
 #if defined(CL_HAIR_ANGLES_REFERENCE)
 // The angles themselves. Drivers implement asin/acos as short polynomials (Mesa llvmpipe:
-// 3.9e-4 rad / 1.6e-4 rad worst error, measured by customlit.bench.hair_accuracy), which would
+// 3.9e-4 rad / 1.6e-4 rad worst error, measured by customlit.measure.hair), which would
 // make 'reference' less accurate than 'fast'. One Newton step against sin/cos (accurate to 6e-8
 // there) brings them to ~1e-6 rad; the floor keeps the step finite at |x| = 1.
 float CL_HairAsin(float x)
