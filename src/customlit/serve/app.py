@@ -6,7 +6,8 @@ Routes (nothing else is served; none takes a file path, so there is no path to t
 * ``/api/session``: the graphs, the scene's camera and lights, the tone map's constants;
 * ``/program/<id>``, ``/resource/<id>``, ``/mesh/<id>``: what a plan names, by content hash
   (only ids a plan of this session produced);
-* ``/ws``: the page sends ``view`` (camera, lights, panel values, size) and ``write_defaults``;
+* ``/ws``: the page sends ``view`` (camera, lights, panel values, the model's options, size) and
+  ``write_defaults`` (values and options);
   the server answers with ``plan`` or a positioned ``error``, and pushes a new plan (or the error)
   whenever a watched file (graphs, their sub-graphs and textures, the scene) changes.
 
@@ -32,6 +33,7 @@ from customlit.ir.subgraph import subgraph_files
 from customlit.render.material import material_settings
 from customlit.render.scene import bundled_scenes, load_scene
 from customlit.render.tonemap import aces_constants
+from customlit.serve.options import OptionValue, compile_with_options, model_spec, option_panel, page_options
 from customlit.serve.plan import PlanBuilder, ViewState, camera_json, panel
 from customlit.serve.yaml_defaults import write_defaults
 from customlit.targets.compile import CompiledGraph, compile_graph
@@ -57,13 +59,25 @@ class GraphState:
     path: str
     compiled: CompiledGraph | None = None
     error: dict | None = None
+    #: The graph compiled under option sets the page chose (serve/options.py), until it reloads.
+    with_options: dict[tuple, CompiledGraph] = field(default_factory=dict)
 
     def load(self) -> None:
+        self.with_options.clear()
         try:
             self.compiled = compile_graph(load_graph(self.path), "urp17")
             self.error = None
         except CustomLitError as exc:
             self.error = error_json(exc)
+
+    def compiled_for(self, options: dict[str, OptionValue]) -> CompiledGraph:
+        """The graph as drawn with the page's option choices (the file's compile without any)."""
+        if not options:
+            return self.compiled
+        key = tuple(options.items())
+        if key not in self.with_options:
+            self.with_options[key] = compile_with_options(self.path, options)
+        return self.with_options[key]
 
     def texture_choices(self) -> list[str]:
         """The image files a texture slot may take: those in the graph's folder and in the folders
@@ -168,19 +182,22 @@ class Session:
             raise ValueError(f"'scene' must be an index below {len(self.scenes)}")
         view = view_state(msg)
         view.values = g.resolved_values(view.values)
+        options = page_options(model_spec(g.compiled), msg.get("options"))
         t0 = time.perf_counter()
         try:
+            cg = g.compiled_for(options)
             builder = self.builder(scene)
-            plan = builder.plan(g.compiled, view)
-            settings = material_settings(g.compiled, {}, dict(view.values))
+            plan = builder.plan(cg, view)
+            settings = material_settings(cg, {}, dict(view.values))
         except CustomLitError as exc:
-            return {**error_json(exc), "graph": index}
-        plan["model"] = {"model": g.compiled.graph.lighting.model,
-                         **{k: list(v) if isinstance(v, tuple) else v for k, v in g.compiled.model.options.items()}}
+            return {**error_json(exc), "graph": index, "options": options}
+        plan["model"] = {"model": cg.graph.lighting.model,
+                         **{k: list(v) if isinstance(v, tuple) else v for k, v in cg.model.options.items()}}
         plan["resources"] = {rid: builder.resources[rid].meta for d in plan["draws"]
                              for rid in d["textures"].values() if rid in builder.resources}
         return {"type": "plan", "graph": index, "seq": msg.get("seq"), "plan": plan, "scene": self.scene_info(scene),
-                "panel": panel(g.compiled, frozenset(plan["keywords"])), "keyword_overrides": settings.keywords,
+                "panel": panel(cg, frozenset(plan["keywords"])), "keyword_overrides": settings.keywords,
+                "options": option_panel(g.compiled, cg),
                 "textures": g.texture_choices(),
                 "plan_ms": round((time.perf_counter() - t0) * 1000.0, 1)}
 
@@ -192,6 +209,7 @@ class Session:
         g = self.graphs[index]
         if g.compiled is None:
             raise ValueError("the graph does not compile: fix it before writing defaults")
+        options = page_options(model_spec(g.compiled), msg.get("options"))
         settings = material_settings(g.compiled, {}, {k: str(v) for k, v in values.items()})
         props = g.compiled.graph.properties
         out: dict = {}
@@ -201,8 +219,9 @@ class Session:
                 continue  # features and toggles the graph does not declare have no default to edit
             out[name] = [float(x) for x in v][: len(p.default)] if isinstance(v, (list, tuple)) else \
                 bool(v) if p.type == "toggle" else int(v) if p.type == "int" else float(v)
-        write_defaults(g.path, out)
-        return {"type": "written", "graph": index, "file": os.path.basename(g.path), "properties": sorted(out)}
+        write_defaults(g.path, out, options)
+        return {"type": "written", "graph": index, "file": os.path.basename(g.path), "properties": sorted(out),
+                "options": list(options)}
 
 
 def view_state(msg: dict) -> ViewState:

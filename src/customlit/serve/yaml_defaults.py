@@ -1,15 +1,20 @@
-""""Copy values to YAML": the page's panel values written back as property defaults.
+""""Copy values to YAML": the page's panel values written back as property defaults, and its
+choices of the lighting model's options as ``lighting: {options: ...}``.
 
 The edit is positioned, not a re-dump: PyYAML's composer gives each ``default:`` value its exact
 start and end offsets in the file, and only those characters are replaced, so comments, key
 order, alignment and quoting everywhere else stay byte for byte what the author wrote. A
 property without a ``default:`` gets one appended to its mapping (before a flow mapping's ``}``,
-or as a new line of a block mapping). The file is replaced atomically (files.py), so an editor or
+or as a new line of a block mapping). An option is edited the same way: its value replaced, or the
+option added to ``options:`` (and ``options:`` to ``lighting:`` when the graph has none), in a
+block mapping as a new entry before the mapping's first key, so a trailing comment stays on its
+line. The file is replaced atomically (files.py), so an editor or
 the watcher never reads half of it.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 
@@ -19,6 +24,7 @@ from customlit.errors import CustomLitError, SourcePos
 from customlit.files import write_file_atomically
 
 Value = float | int | bool | Sequence[float]
+Option = str | Sequence[str]
 
 
 def format_value(value: Value) -> str:
@@ -44,12 +50,54 @@ def _find(mapping: yaml.MappingNode, key: str) -> tuple[yaml.Node, yaml.Node] | 
     return None
 
 
-def _edits(text: str, path: str, values: Mapping[str, Value]) -> list[tuple[int, int, str]]:
+def format_option(value: Option) -> str:
+    """An option value as plain YAML (``zeltner``, ``[R, TT]``); quoted where YAML would read the
+    plain text as something other than that string."""
+    if not isinstance(value, str):
+        return "[" + ", ".join(format_option(v) for v in value) + "]"
+    return value if yaml.safe_load(value) == value and value.strip() == value else json.dumps(value)
+
+
+def _add_entry(mapping: yaml.MappingNode, entry: str) -> tuple[int, int, str]:
+    """An edit adding ``entry`` (``key: value``) to ``mapping``: before a flow mapping's ``}``, or
+    as a line of its own before a block mapping's first key."""
+    if mapping.flow_style:
+        close = mapping.end_mark.index - 1
+        return close, close, (", " if mapping.value else "") + entry
+    first = mapping.value[0][0].start_mark
+    return first.index, first.index, f"{entry}\n{' ' * first.column}"
+
+
+def _option_edits(root: yaml.Node, path: str, options: Mapping[str, Option]) -> list[tuple[int, int, str]]:
+    lighting = _find(root, "lighting") if isinstance(root, yaml.MappingNode) else None
+    if lighting is None or not isinstance(lighting[1], yaml.MappingNode):
+        raise CustomLitError("the graph has no lighting: mapping to write options into", SourcePos(path, 1, 1))
+    found = _find(lighting[1], "options")
+    if found is None:
+        entries = ", ".join(f"{k}: {format_option(v)}" for k, v in options.items())
+        return [_add_entry(lighting[1], f"options: {{{entries}}}")]
+    if not isinstance(found[1], yaml.MappingNode):
+        raise CustomLitError("lighting options: is not a mapping to write options into",
+                             SourcePos(path, found[1].start_mark.line + 1, found[1].start_mark.column + 1))
+    edits = []
+    for name, value in options.items():
+        entry = _find(found[1], name)
+        if entry is None:
+            edits.append(_add_entry(found[1], f"{name}: {format_option(value)}"))
+        else:
+            edits.append((entry[1].start_mark.index, entry[1].end_mark.index, format_option(value)))
+    return edits
+
+
+def _edits(text: str, path: str, values: Mapping[str, Value],
+           options: Mapping[str, Option] | None = None) -> list[tuple[int, int, str]]:
     root = yaml.compose(text)
+    edits = _option_edits(root, path, options) if options else []
+    if not values:
+        return sorted(edits, reverse=True)
     props = _find(root, "properties") if isinstance(root, yaml.MappingNode) else None
     if props is None or not isinstance(props[1], yaml.MappingNode):
         raise CustomLitError("the graph has no properties: mapping to write defaults into", SourcePos(path, 1, 1))
-    edits = []
     for name, value in values.items():
         found = _find(props[1], name)
         if found is None or not isinstance(found[1], yaml.MappingNode):
@@ -70,11 +118,12 @@ def _edits(text: str, path: str, values: Mapping[str, Value]) -> list[tuple[int,
     return sorted(edits, reverse=True)
 
 
-def write_defaults(path: str, values: Mapping[str, Value]) -> str:
-    """Set each property's ``default:`` in the graph file at ``path``; returns the new text."""
+def write_defaults(path: str, values: Mapping[str, Value], options: Mapping[str, Option] | None = None) -> str:
+    """Set each property's ``default:`` (and each of ``options`` under ``lighting: {options:}``) in
+    the graph file at ``path``, in one atomic replacement; returns the new text."""
     with open(path, encoding="utf-8") as f:
         text = f.read()
-    for start, end, new in _edits(text, path, values):
+    for start, end, new in _edits(text, path, values, options):
         text = text[:start] + new + text[end:]
     write_file_atomically(path, text)
     return text

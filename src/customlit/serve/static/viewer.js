@@ -536,7 +536,7 @@ hook.benchmark = (n) => {
 let session = null;
 let socket = null;
 const view = { type: "view", graph: 0, scene: 0, camera: null, light_direction: null, light_scale: [], values: {},
-               size: [SIZE, SIZE], seq: 0 };
+               options: {}, size: [SIZE, SIZE], seq: 0 };
 let inFlight = false;
 let pending = false;
 let savedAt = null;
@@ -578,7 +578,7 @@ async function onPlan(msg) {
   statusEl.textContent = `${session.graphs[msg.graph]} · ${msg.plan.draws.length} draws · plan ${msg.plan_ms} ms` +
     ` · variant [${msg.plan.keywords.join(" ")}]`;
   buildPanel(msg.panel, msg.textures);
-  document.getElementById("model").textContent = msg.plan.model ? JSON.stringify(msg.plan.model) : "";
+  buildOptions(msg.plan.model ? msg.plan.model.model : "", msg.options || []);
   document.getElementById("notes").textContent = msg.plan.not_drawn.length ?
     "not drawn by the page: " + msg.plan.not_drawn.join(", ") : "";
   hook.ready = true;
@@ -656,6 +656,47 @@ function buildPanel(items, textures) {
       const t = document.createElement("span");
       t.className = "note"; t.textContent = `${item.type}: ${item.default}`;
       label.append(t);
+    }
+    root.append(label);
+  }
+}
+
+// The lighting model's options: a choice per option (checkboxes for a set such as hair lobes).
+// A change asks for the graph compiled with it; the file changes only with "Copy values to YAML".
+let optionsKey = "";
+function buildOptions(model, items) {
+  const key = JSON.stringify([model, items]);
+  if (key === optionsKey) return;
+  optionsKey = key;
+  const root = document.getElementById("model");
+  root.textContent = "";
+  const title = document.createElement("label");
+  title.innerHTML = '<span class="name">model</span>';
+  title.append(model);
+  root.append(title);
+  for (const item of items) {
+    const label = document.createElement("label");
+    label.title = item.doc;
+    const name = document.createElement("span");
+    name.className = "name"; name.textContent = item.name;
+    label.appendChild(name);
+    const set = (v) => { view.options[item.name] = v; requestPlan(); };
+    if (item.multi) {
+      const boxes = item.choices.map((c) => {
+        const cb = document.createElement("input");
+        cb.type = "checkbox"; cb.checked = item.value.includes(c); cb.dataset.option = item.name; cb.dataset.value = c;
+        const l = document.createElement("span"); l.textContent = c;
+        label.append(cb, l);
+        return cb;
+      });
+      for (const cb of boxes) cb.onchange = () => set(boxes.filter((b) => b.checked).map((b) => b.dataset.value));
+    } else {
+      const sel = document.createElement("select");
+      sel.dataset.option = item.name;
+      for (const c of item.choices) { const o = document.createElement("option"); o.textContent = c; sel.append(o); }
+      sel.value = item.value;
+      sel.onchange = () => set(sel.value);
+      label.append(sel);
     }
     root.append(label);
   }
@@ -754,7 +795,10 @@ async function start() {
   defaults = placeholders();
   const sel = document.getElementById("graph");
   session.graphs.forEach((g, i) => { const o = document.createElement("option"); o.value = i; o.textContent = g; sel.append(o); });
-  sel.onchange = () => { view.graph = parseInt(sel.value, 10); view.values = {}; panelKey = ""; requestPlan(); };
+  sel.onchange = () => {
+    Object.assign(view, { graph: parseInt(sel.value, 10), values: {}, options: {} });
+    panelKey = ""; requestPlan();
+  };
   const scenes = document.getElementById("scene");
   session.scenes.forEach((name, i) => { const o = document.createElement("option"); o.value = i; o.textContent = name; scenes.append(o); });
   scenes.onchange = () => {
@@ -763,7 +807,8 @@ async function start() {
   };
   buildLights(session);
   setupOrbit();
-  document.getElementById("write").onclick = () => send({ type: "write_defaults", graph: view.graph, values: view.values });
+  document.getElementById("write").onclick = () => send({ type: "write_defaults", graph: view.graph, values: view.values,
+                                                                      options: view.options });
   socket = new WebSocket(`ws://${location.host}/ws`);
   socket.onopen = () => requestPlan();
   socket.onmessage = async (ev) => {
@@ -772,7 +817,9 @@ async function start() {
     const answered = !msg.reload && msg.type !== "written" && msg.for !== "write_defaults";
     if (msg.type === "plan") await onPlan(msg);
     else if (msg.type === "error") showError(msg);
-    else if (msg.type === "written") statusEl.textContent = `wrote ${msg.properties.join(", ")} to ${msg.file}`;
+    else if (msg.type === "written") {
+      statusEl.textContent = `wrote ${[...msg.properties, ...msg.options.map((o) => `option ${o}`)].join(", ")} to ${msg.file}`;
+    }
     if (answered) {
       inFlight = false;
       if (pending) { pending = false; requestPlan(); }
