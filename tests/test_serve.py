@@ -20,7 +20,8 @@ from websockets.sync.client import connect  # noqa: E402
 
 from customlit.errors import CustomLitError  # noqa: E402
 from customlit.serve.app import Session, create_app  # noqa: E402
-from customlit.serve.yaml_defaults import format_value, write_defaults  # noqa: E402
+from customlit.serve.options import page_options  # noqa: E402
+from customlit.serve.yaml_defaults import format_option, format_value, write_defaults  # noqa: E402
 
 LIT = os.path.join(ROOT, "graphs", "lit.yaml")
 SCENE = os.path.join(ROOT, "scenes", "shadow_test.yaml")
@@ -69,7 +70,13 @@ MALFORMED = ["not json", "[1, 2]", "null", '{"type": "launch_missiles"}', '{"no_
              '{"type": "view", "light_direction": [0, 0, 0]}', '{"type": "view", "light_scale": [-1]}',
              '{"type": "view", "values": {"_Metallic": [1, 2]}}', '{"type": "view", "values": {"_Nope": "1"}}',
              '{"type": "view", "values": {"_Metallic": "abc"}}', '{"type": "write_defaults", "values": 3}',
-             '{"type": "write_defaults", "graph": 0, "values": {"_BaseColor": "red"}}', "{" * 5000]
+             '{"type": "write_defaults", "graph": 0, "values": {"_BaseColor": "red"}}', "{" * 5000,
+             # the lighting model's options: lit has only precision (float, half)
+             '{"type": "view", "options": "half"}', '{"type": "view", "options": {"fit": "karis"}}',
+             '{"type": "view", "options": {"precision": "double"}}', '{"type": "view", "options": {"precision": 1}}',
+             '{"type": "view", "options": {"precision": ["half"]}}',
+             '{"type": "write_defaults", "graph": 0, "values": {}, "options": {"precision": "double"}}',
+             '{"type": "write_defaults", "graph": 0, "values": {}, "options": {"nope": "half"}}']
 
 
 @pytest.fixture(scope="module")
@@ -202,3 +209,119 @@ def test_texture_slots_take_only_the_graphs_textures(server):
             answer = json.loads(ws.recv(timeout=60))
             assert answer["type"] == "error" and "not one of the graph's textures" in answer["message"]
     assert all(not c.startswith("/") for c in choices)
+
+
+# ---- the lighting model's options ---------------------------------------------------------------
+def _plan(ws, msg: dict) -> dict:
+    ws.send(json.dumps({"type": "view", "size": [32, 32], **msg}))
+    return json.loads(ws.recv(timeout=120))
+
+
+def test_an_option_from_the_page_compiles_the_graph_with_it(server):
+    url, graph = server
+    before = graph.read_text()
+    with connect(url.replace("http", "ws") + "ws", max_size=None) as ws:
+        plain = _plan(ws, {})
+        half = _plan(ws, {"options": {"precision": "half"}})
+        again = _plan(ws, {"options": {"precision": "float"}})
+    assert plain["type"] == half["type"] == again["type"] == "plan", (half, again)
+    assert plain["plan"]["model"] == {"model": "lit", "precision": "float"}
+    assert half["plan"]["model"] == {"model": "lit", "precision": "half"}
+    option = {o["name"]: o for o in half["options"]}["precision"]
+    assert option["value"] == "half" and option["graph"] == "float" and option["choices"] == ["float", "half"]
+    # GLSL has no half: lit's half compile draws the same GLSL ES programs (skin's options do not, below)
+    assert [d["program"] for d in again["plan"]["draws"]] == [d["program"] for d in plain["plan"]["draws"]]
+    assert graph.read_text() == before  # the page's choice is not written until Copy values to YAML
+
+
+SKIN_BAKED = """\
+customlit: 1
+shader: Test/SkinBaked
+lighting: {model: skin, options: {thickness: baked}}  # deep scattering from the Thickness port
+properties:
+  _BaseColor: {order: 0, type: color, default: [0.8, 0.57, 0.47, 1]}
+inputs:
+  BaseColor: _BaseColor.rgb
+  Thickness: 4.0
+"""
+
+
+def test_an_option_set_that_does_not_compile_is_a_positioned_error_and_writes_back(tmp_path):
+    graph = tmp_path / "skin_baked.yaml"
+    graph.write_text(SKIN_BAKED)
+    with running_server([str(graph)], SCENE) as url, connect(url.replace("http", "ws") + "ws", max_size=None) as ws:
+        # thickness: shadow has no Thickness port, which the graph connects (line 8)
+        err = _plan(ws, {"options": {"thickness": "shadow"}})
+        assert err["type"] == "error" and (err["line"], err["col"]) == (8, 3), err
+        assert err["file"].endswith("skin_baked.yaml") and "thickness: baked or combined" in err["message"]
+        plain = _plan(ws, {})
+        ok = _plan(ws, {"options": {"thickness": "combined", "filter": "tent"}})
+        assert ok["type"] == "plan" and ok["plan"]["model"]["thickness"] == "combined", ok
+        forward = [d["program"] for d in ok["plan"]["draws"] if d["pass"] == "ForwardLit"]
+        assert forward[0] not in {d["program"] for d in plain["plan"]["draws"]}  # the combined read's code
+        ws.send(json.dumps({"type": "write_defaults", "graph": 0, "values": {"_BaseColor": "0.5,0.5,0.5,1"},
+                            "options": {"thickness": "combined", "filter": "tent"}}))
+        written = json.loads(ws.recv(timeout=60))
+    assert written["type"] == "written" and written["options"] == ["thickness", "filter"], written
+    assert graph.read_text() == SKIN_BAKED.replace(
+        "options: {thickness: baked}}", "options: {thickness: combined, filter: tent}}").replace(
+        "default: [0.8, 0.57, 0.47, 1]", "default: [0.5, 0.5, 0.5, 1.0]")
+
+
+OPTIONED = """\
+customlit: 1
+shader: Test/Hair
+lighting:
+  model: hair   # Karis
+  options:
+    # the lobes S sums
+    lobes: [R, TRT]
+    angles: reference   # exact angles
+properties:
+  _BaseColor: {type: color, default: [0.3, 0.17, 0.08, 1]}
+inputs:
+  BaseColor: _BaseColor.rgb
+"""
+
+
+def test_write_back_of_options_keeps_comments_and_order(tmp_path):
+    from customlit.graph.loader import load_graph
+
+    path = tmp_path / "hair.yaml"
+    path.write_text(OPTIONED)
+    text = write_defaults(str(path), {}, {"angles": "fast", "lobes": ("R", "TT", "TRT"), "fit": "tabulated"})
+    assert text == OPTIONED.replace("lobes: [R, TRT]", "lobes: [R, TT, TRT]").replace(
+        "angles: reference", "angles: fast").replace("  options:\n", "  options:\n    fit: tabulated\n")
+    options = load_graph(str(path)).lighting.options
+    assert options == {"fit": "tabulated", "lobes": ["R", "TT", "TRT"], "angles": "fast"}
+    # a graph with no options: gets the mapping (flow style in a flow mapping, a line in a block one)
+    flow = tmp_path / "cloth.yaml"
+    shutil.copy(os.path.join(ROOT, "graphs", "cloth.yaml"), flow)
+    original = flow.read_text()
+    assert write_defaults(str(flow), {}, {"sheen": "zeltner"}) == original.replace(
+        "lighting: {model: cloth}", "lighting: {model: cloth, options: {sheen: zeltner}}")
+    block = tmp_path / "block.yaml"
+    block.write_text(OPTIONED.replace("  options:\n    # the lobes S sums\n    lobes: [R, TRT]\n"
+                                      "    angles: reference   # exact angles\n", ""))
+    assert write_defaults(str(block), {}, {"fit": "tabulated"}) == OPTIONED.replace(
+        "  model: hair   # Karis\n  options:\n    # the lobes S sums\n    lobes: [R, TRT]\n"
+        "    angles: reference   # exact angles\n", "  options: {fit: tabulated}\n  model: hair   # Karis\n")
+    assert load_graph(str(block)).lighting.options == {"fit": "tabulated"}
+
+
+def test_page_options_are_checked_against_the_model():
+    from customlit.defs.models import MODELS
+
+    hair = MODELS["hair"]
+    assert page_options(hair, {"lobes": ["TRT", "R"], "fit": "tabulated"}) == {"fit": "tabulated",
+                                                                             "lobes": ("R", "TRT")}
+    assert page_options(MODELS["skin"], {"lut": "33x16"}) == {"lut": "33x16"}  # the option's size pattern
+    for bad, match in (({"lobes": []}, "non-empty list"), ({"lobes": ["XX"]}, "non-empty list"),
+                       ({"fit": "chiang"}, "one of karis, tabulated"), ({"sheen": "zeltner"}, "unknown option"),
+                       ([1], "must map")):
+        with pytest.raises(ValueError, match=match):
+            page_options(hair, bad)
+    with pytest.raises(ValueError, match="its options: none"):
+        page_options(MODELS["custom"], {"precision": "half"})
+    assert format_option("zeltner") == "zeltner" and format_option(["R", "TT"]) == "[R, TT]"
+    assert format_option("on") == '"on"'  # YAML would read a plain on as true

@@ -7,8 +7,8 @@ order, alignment and quoting everywhere else stay byte for byte what the author 
 property without a ``default:`` gets one appended to its mapping (before a flow mapping's ``}``,
 or as a new line of a block mapping). An option is edited the same way: its value replaced, or the
 option added to ``options:`` (and ``options:`` to ``lighting:`` when the graph has none), in a
-block mapping as a new entry before the mapping's first key, so a trailing comment stays on its
-line. The file is replaced atomically (files.py), so an editor or
+block mapping as a new first line below the mapping's key, so the comments above the entries
+already there stay with them. The file is replaced atomically (files.py), so an editor or
 the watcher never reads half of it.
 """
 
@@ -58,24 +58,25 @@ def format_option(value: Option) -> str:
     return value if yaml.safe_load(value) == value and value.strip() == value else json.dumps(value)
 
 
-def _add_entry(mapping: yaml.MappingNode, entry: str) -> tuple[int, int, str]:
-    """An edit adding ``entry`` (``key: value``) to ``mapping``: before a flow mapping's ``}``, or
-    as a line of its own before a block mapping's first key."""
+def _add_entry(text: str, key: yaml.Node, mapping: yaml.MappingNode, entry: str) -> tuple[int, int, str]:
+    """An edit adding ``entry`` (``key: value``) to ``mapping`` (the value of ``key``): before a
+    flow mapping's ``}``, or in a block mapping as its first line, right below the key's line (so
+    comments above the other entries stay with them)."""
     if mapping.flow_style:
         close = mapping.end_mark.index - 1
         return close, close, (", " if mapping.value else "") + entry
-    first = mapping.value[0][0].start_mark
-    return first.index, first.index, f"{entry}\n{' ' * first.column}"
+    below = text.index("\n", key.end_mark.index) + 1
+    return below, below, f"{' ' * mapping.value[0][0].start_mark.column}{entry}\n"
 
 
-def _option_edits(root: yaml.Node, path: str, options: Mapping[str, Option]) -> list[tuple[int, int, str]]:
+def _option_edits(text: str, root: yaml.Node, path: str, options: Mapping[str, Option]) -> list[tuple[int, int, str]]:
     lighting = _find(root, "lighting") if isinstance(root, yaml.MappingNode) else None
     if lighting is None or not isinstance(lighting[1], yaml.MappingNode):
         raise CustomLitError("the graph has no lighting: mapping to write options into", SourcePos(path, 1, 1))
     found = _find(lighting[1], "options")
     if found is None:
         entries = ", ".join(f"{k}: {format_option(v)}" for k, v in options.items())
-        return [_add_entry(lighting[1], f"options: {{{entries}}}")]
+        return [_add_entry(text, *lighting, f"options: {{{entries}}}")]
     if not isinstance(found[1], yaml.MappingNode):
         raise CustomLitError("lighting options: is not a mapping to write options into",
                              SourcePos(path, found[1].start_mark.line + 1, found[1].start_mark.column + 1))
@@ -83,7 +84,7 @@ def _option_edits(root: yaml.Node, path: str, options: Mapping[str, Option]) -> 
     for name, value in options.items():
         entry = _find(found[1], name)
         if entry is None:
-            edits.append(_add_entry(found[1], f"{name}: {format_option(value)}"))
+            edits.append(_add_entry(text, *found, f"{name}: {format_option(value)}"))
         else:
             edits.append((entry[1].start_mark.index, entry[1].end_mark.index, format_option(value)))
     return edits
@@ -92,7 +93,7 @@ def _option_edits(root: yaml.Node, path: str, options: Mapping[str, Option]) -> 
 def _edits(text: str, path: str, values: Mapping[str, Value],
            options: Mapping[str, Option] | None = None) -> list[tuple[int, int, str]]:
     root = yaml.compose(text)
-    edits = _option_edits(root, path, options) if options else []
+    edits = _option_edits(text, root, path, options) if options else []
     if not values:
         return sorted(edits, reverse=True)
     props = _find(root, "properties") if isinstance(root, yaml.MappingNode) else None
