@@ -304,3 +304,41 @@ def test_orbit_and_light_direction_match_a_scene_with_that_camera_and_light(page
     assert differing(got, ref) <= BUDGET
     default = preview(os.path.join(ROOT, "graphs", "lit.yaml"), os.path.join(ROOT, "scenes", "shadow_test.yaml"))
     assert differing(got, default) > 0.05  # the view did move
+
+
+def test_a_model_option_recompiles_and_copies_to_yaml(browser, tmp_path):
+    """Cloth's ``sheen`` chosen on the page draws what the preview of the graph with that option
+    draws; Copy values to YAML then writes it as ``lighting: {options: ...}``."""
+    folder = tmp_path / "graphs"
+    folder.mkdir()
+    os.symlink(os.path.join(ROOT, "textures"), tmp_path / "textures")  # the graph's ../textures/ files
+    graph = folder / "cloth.yaml"
+    original = open(os.path.join(ROOT, "graphs", "cloth.yaml")).read()
+    graph.write_text(original)
+    zeltner = folder / "zeltner.yaml"  # the reference: the option written by hand
+    zeltner.write_text(original.replace("lighting: {model: cloth}",
+                                        "lighting: {model: cloth, options: {sheen: zeltner}}"))
+    scene = os.path.join(ROOT, "scenes", "cloth.yaml")
+    with running_server([str(graph)], scene) as url:
+        page = open_page(browser, url)
+        before = canvas(page)
+        assert page.locator("select[data-option=sheen]").input_value() == "charlie"
+        n = page.evaluate("window.__customlit.plans")
+        page.select_option("select[data-option=sheen]", "zeltner")
+        wait_plan(page, n)
+        assert page.evaluate("window.__customlit.plan.model.sheen") == "zeltner"
+        assert page.evaluate("window.__customlit.errors") == []
+        after = canvas(page)
+        assert graph.read_text() == original  # only Copy values to YAML writes the file
+        page.get_by_role("button", name="Copy values to YAML").click()
+        deadline = time.monotonic() + 30
+        while "sheen: zeltner" not in graph.read_text() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        page.close()
+    ref = preview(str(zeltner), scene)
+    frac = differing(after, ref)
+    print(f"\ncloth sheen: zeltner: {frac * 100:.3f} % of pixels differ by > 2/255 from the preview, "
+          f"{differing(after, before) * 100:.1f} % changed from charlie")
+    assert differing(after, before) > 0.01  # the sheen changed
+    assert frac <= MIP_BUDGET  # cloth minifies its albedo file (module docstring)
+    assert graph.read_text() == zeltner.read_text()
