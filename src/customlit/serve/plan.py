@@ -166,7 +166,9 @@ class PlanBuilder:
         self.programs: dict[str, dict] = {}  # program id -> {vertex, fragment}
         self.resources: dict[str, Resource] = {}
         self.meshes: dict[str, bytes] = {}
-        self._program_ids: dict[tuple, str] = {}
+        #: (id(cg), pass, keywords) -> (cg, program id): the graph is kept so that its id is not
+        #: reused by a later compile (a reload, an option set) while the entry stands.
+        self._program_ids: dict[tuple, tuple[CompiledGraph, str]] = {}
 
     def renderer(self, size: tuple[int, int]) -> PlanRenderer:
         if size not in self._renderers:
@@ -219,13 +221,14 @@ class PlanBuilder:
 
     def _program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]) -> str:
         key = (id(cg), pass_name, keywords)
-        if key not in self._program_ids:
+        known = self._program_ids.get(key)
+        if known is None or known[0] is not cg:
             p = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name, language="glsles")[pass_name]
             pid = hashlib.sha256((p.vertex + "\0" + p.fragment).encode()).hexdigest()[:24]
             self.programs[pid] = {"vertex": p.vertex, "fragment": p.fragment, "pass": pass_name,
                                   "keywords": sorted(keywords)}
-            self._program_ids[key] = pid
-        return self._program_ids[key]
+            self._program_ids[key] = (cg, pid)
+        return self._program_ids[key][1]
 
     def _mesh(self, mesh: Mesh) -> str:
         vertices = np.ascontiguousarray(mesh.interleaved(), dtype="<f4").tobytes()
