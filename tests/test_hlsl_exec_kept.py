@@ -8,7 +8,9 @@ keyword states the kept variants contain (each variant under the first scene tha
 
 from __future__ import annotations
 
+import concurrent.futures
 import itertools
+import multiprocessing
 
 import pytest
 
@@ -59,9 +61,8 @@ def test_pairwise_cover_holds_every_pair():
         set().union(*(_states(v, frozenset("ABC")) for v in vs))
 
 
-@pytest.fixture(scope="module")
-def renderers():
-    """(scene, GLSL renderer, HLSL renderer) per scene, shared by the graphs drawn under it."""
+def _renderers():
+    """(scene, GLSL renderer, HLSL renderer) per scene, shared by the variants drawn under it."""
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
 
@@ -91,17 +92,31 @@ def _kept(cg, renderers) -> tuple[dict[frozenset[str], str], set[str]]:
     return first, own
 
 
-@pytest.mark.parametrize("graph", GRAPHS)
-def test_hlsl_and_glsl_agree_on_the_kept_variants(request, renderers, graph):
+def _worst(graph: str, every: bool) -> tuple[int, list[tuple]]:
+    """(kept variant count, (max relative difference, differing pixels, scene, keywords) per
+    executed variant) of one graph."""
+    renderers = _renderers()
     cg = probe_module._compiled(str(ROOT / "graphs" / graph))[1]
     first, own = _kept(cg, renderers)
-    assert first, graph
-    every = request.config.getoption("--every-variant", default=False)
     chosen = list(first) if every else pairwise_cover(list(first))
     worst = []
     for kws in chosen:
         _scene, pair = renderers(first[kws])
         max_rel, _identical, differing = compare_frames(*render_forward_variant(pair, cg, kws, own))
         worst.append((max_rel, differing, first[kws], " ".join(sorted(kws)) or "default"))
+    return len(first), worst
+
+
+@pytest.mark.parametrize("graph", GRAPHS)
+def test_hlsl_and_glsl_agree_on_the_kept_variants(request, graph):
+    # Each graph draws in a process of its own: llvmpipe keeps every linked program's machine
+    # code in the process's one GL context (about 8-15 MB each, even once released), and a
+    # graph's hundred-odd variants in two languages would otherwise stay in the suite's memory.
+    every = request.config.getoption("--every-variant", default=False)
+    spawn = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=1, mp_context=spawn) as pool:
+        kept, worst = pool.submit(_worst, graph, every).result()
+    assert kept, graph
+    chosen = worst
     bad = [w for w in worst if w[0] > REL]
     assert not bad, f"{graph}: {len(bad)} of {len(chosen)} kept variants beyond {REL:g}: {sorted(bad)[-3:]}"

@@ -32,6 +32,13 @@ def fullscreen_triangle(prog):
     return _TRIANGLES[id(prog)]
 
 
+def forget_triangle(prog) -> None:
+    """Drop (and release) the cached triangle of a program about to be released."""
+    vao = _TRIANGLES.pop(id(prog), None)
+    if vao is not None:
+        vao.release()
+
+
 def renderer_name() -> str:
     return gl_context().info.get("GL_RENDERER", "unknown")
 

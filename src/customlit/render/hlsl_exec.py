@@ -345,6 +345,12 @@ def _stage_glsl(glsl: str, tag: str) -> str:
 _PASS_PROGRAMS: dict[tuple, MappedProgram] = {}
 
 
+def forget_pass_programs(ctx) -> None:
+    """Forget the cached programs of ``ctx`` (their renderer releases them)."""
+    for key in [k for k in _PASS_PROGRAMS if k[0] == id(ctx)]:
+        del _PASS_PROGRAMS[key]
+
+
 def pass_program(ctx, cg, pass_name: str, keywords: frozenset[str]) -> MappedProgram:
     """The linked program of the shipped HLSL of one pass variant (vertex and fragment)."""
     source, files = pass_source(cg, pass_name, keywords)
@@ -431,6 +437,7 @@ def render_forward_variant(renderers, cg, kws, own: set[str]) -> list[np.ndarray
     for r in renderers:
         r.set_material(cg, material_settings(cg, overrides, {}))
         frames.append(r.render(cg, frozenset(kws - own), overrides).hdr)
+        r.release_programs()  # one variant's programs are not drawn again (Renderer.release_programs)
     return frames
 
 

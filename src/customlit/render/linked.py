@@ -22,6 +22,10 @@ class LinkedPrograms:
     def __init__(self) -> None:
         self._by_text: OrderedDict[tuple[str, str], object] = OrderedDict()
 
+    def programs(self) -> list[object]:
+        """The programs linked and still cached (for a renderer releasing them)."""
+        return list(self._by_text.values())
+
     def program(self, ctx, source) -> object:
         """The program of ``source`` (a ``GLSLProgram``): linked now, or the one linked before."""
         text = (source.vertex, source.fragment)

@@ -401,6 +401,27 @@ class Renderer:
         self._program_graphs[key] = cg  # an id() is reused once its graph is freed: check it is this one
         return self._programs[key]
 
+    def release_programs(self) -> None:
+        """Release every program this renderer has linked. A run that draws many variants
+        (``check --execute``, the tests that draw every kept variant) links a program per
+        variant and pass, and llvmpipe keeps each one's machine code: about 15 MB for a forward
+        pass, so 800 variants in two languages would take tens of gigabytes. Releasing between
+        variants keeps such a run's memory flat; the next draw links what it needs again."""
+        from customlit.render.context import forget_triangle
+        from customlit.render.hlsl_exec import forget_pass_programs
+
+        released: set[int] = set()
+        for prog in [*self._programs.values(), *self._linked.programs()]:
+            gl = getattr(prog, "program", prog)
+            if id(gl) not in released:
+                released.add(id(gl))
+                forget_triangle(gl)
+                gl.release()
+        self._programs.clear()
+        self._program_graphs.clear()
+        self._linked = LinkedPrograms()
+        forget_pass_programs(self.ctx)
+
     # ---- uniforms --------------------------------------------------------------------------
     def material_uniforms(self, prog, cg: CompiledGraph, first_unit: int, base_color=None) -> int:
         self.ctx.clear_samplers()  # the last draw's inline sampler states (render/samplers.py)
