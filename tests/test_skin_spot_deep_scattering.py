@@ -31,12 +31,14 @@ CLEAR_FROM = 56  # slice columns from here on hold no caster
 
 
 @functools.cache
-def skin_spots(extra: str = ""):
+def skin_spots(filter: str = "point"):
+    """The sample skin graph with ``deep_lights: additional`` under ``filter`` (the point read
+    unless a test names a filter: the tests of the linearisation compare single texels)."""
     from customlit.graph.loader import load_graph_text
     from customlit.targets.compile import compile_graph
 
-    text = open(SKIN).read().replace("lighting: {model: skin}",
-                                     f"lighting: {{model: skin, options: {{deep_lights: additional{extra}}}}}")
+    text = open(SKIN).read().replace(
+        "lighting: {model: skin}", f"lighting: {{model: skin, options: {{deep_lights: additional, filter: {filter}}}}}")
     return compile_graph(load_graph_text(text, SKIN), "urp17")
 
 
@@ -233,15 +235,17 @@ def forward_spirv(cg, defines: list[str]) -> str:
         return subprocess.run(["spirv-dis", spv], capture_output=True, text=True, check=True).stdout
 
 
-def test_spirv_reads_the_atlas_only_with_the_option_keyword_and_shadows():
+@pytest.mark.parametrize("filter", sa.FILTERS)
+def test_spirv_reads_the_atlas_only_with_the_option_keyword_and_shadows(filter):
     from test_skin_deep_scattering import skin
 
     lights = ["-D_ADDITIONAL_LIGHTS=1", "-D_ADDITIONAL_LIGHT_SHADOWS=1"]
     on = ["-D_DEEP_SCATTERING=1"]
-    assert _atlas_raw_reads(forward_spirv(skin_spots(), lights + on)) >= 1
-    assert _atlas_raw_reads(forward_spirv(skin_spots(), lights)) == 0  # keyword off
-    assert _atlas_raw_reads(forward_spirv(skin_spots(), ["-D_ADDITIONAL_LIGHTS=1"] + on)) == 0  # no shadows
-    assert _atlas_raw_reads(forward_spirv(skin(), lights + on)) == 0  # deep_lights: main
+    assert _atlas_raw_reads(forward_spirv(skin_spots(filter), lights + on)) >= 1
+    assert _atlas_raw_reads(forward_spirv(skin_spots(filter), lights)) == 0  # keyword off
+    assert _atlas_raw_reads(forward_spirv(skin_spots(filter), ["-D_ADDITIONAL_LIGHTS=1"] + on)) == 0  # no shadows
+    if filter == "point":
+        assert _atlas_raw_reads(forward_spirv(skin(), lights + on)) == 0  # deep_lights: main
 
 
 def test_preview_spot_behind_the_ear_transmits():
@@ -271,3 +275,156 @@ def test_preview_spot_behind_the_ear_transmits():
     assert diff.min() > -1e-6  # only adds light
     assert diff[..., 0].max() > 0.02 and diff[..., 0].sum() > diff[..., 2].sum()
     assert math.isfinite(float(diff.sum()))
+
+
+# ---- The filters (filter: bilinear | tent | poisson) on spot and point lights ----------------------
+
+def _tent_weight(i, f, w: float = 2.5):
+    def cdf(x):
+        a = np.clip(x, -w, w)
+        return np.where(a <= 0, (a + w) ** 2 / (2 * w * w), 1 - (w - a) ** 2 / (2 * w * w))
+    return cdf(i + 0.5 - f) - cdf(i - 0.5 - f)
+
+
+def reference_filtered(raw: np.ndarray, mats, P, L, filter: str, tiles, clamp: bool = True):
+    """(thickness, coverage) in float64 of the bilinear and tent filters through perspective slices:
+    per sample its slice matrix and tile (first column, first row, last column, last row, texels);
+    every tap's depth linearised along the ray toward the light, t = (d w.p - z.p) / (z.L - d w.L),
+    the thickness averaged over the taps with a caster and renormalised; ``clamp``: taps held in
+    the tile (off: what an unclamped read would average, for the border test)."""
+    h, w = raw.shape
+    taps = range(0, 2) if filter == "bilinear" else range(-2, 4)
+    out = np.zeros((len(P), 2))
+    for k in range(len(P)):
+        m = np.asarray(mats[k], np.float64)
+        c = m @ np.append(P[k], 1.0)
+        zl, wl = m[2, :3] @ L[k], m[3, :3] @ L[k]
+        t = c[:2] / c[3] * [w, h] - 0.5
+        base = np.floor(t)
+        f = t - base
+        x0, y0, x1, y1 = tiles[k] if clamp else (0, 0, w - 1, h - 1)
+        num = den = tot = 0.0
+        for j in taps:
+            for i in taps:
+                if filter == "bilinear":
+                    wgt = (f[0] if i else 1 - f[0]) * (f[1] if j else 1 - f[1])
+                else:
+                    wgt = float(_tent_weight(i, f[0]) * _tent_weight(j, f[1]))
+                x = int(np.clip(base[0] + i, x0, x1))
+                y = int(np.clip(base[1] + j, y0, y1))
+                d = float(raw[y, x])
+                tot += wgt
+                if abs(d - 1.0) > 1e-7:
+                    num += wgt * max((d * c[3] - c[2]) / (zl - d * wl), 0.0)
+                    den += wgt
+        out[k] = (num / den, den / tot) if den > 0 else (-1.0, 0.0)
+    return out
+
+
+def slice_points(u, v, depth):
+    """World points at slice uv (u, v in 0..1 of the spot's slice) and view depth ``depth``."""
+    view, proj, _m = spot_slice()
+    x, y = (2.0 * u - 1.0) / proj[0, 0], (2.0 * v - 1.0) / proj[1, 1]
+    rays = np.stack([x, y, -np.ones_like(x)], axis=-1) @ view[:3, :3]
+    return LIGHT + rays * depth[:, None]
+
+
+def filtered_samples(n: int, seed: int, u_range=(0.0, 1.0)):
+    """Receivers at random sub-texel positions of the slice (``u_range`` of its width), 0..12 mm
+    (view depth) behind the caster plane."""
+    rng = np.random.default_rng(seed)
+    u, v = rng.uniform(*u_range, n), rng.uniform(0.02, 0.98, n)
+    n_, p0 = _unit([0.3, 0.2, 1.0]), np.array([0.0, 0.0, 1.0])
+    ray_pts = slice_points(u, v, np.ones(n))
+    rays = ray_pts - LIGHT  # unit view depth
+    depth = (n_ @ (p0 - LIGHT)) / (rays @ n_) + rng.uniform(0.0, 0.012, n)
+    P = LIGHT + rays * depth[:, None]
+    L = _unit(LIGHT - P)
+    Ng = _unit(-L + rng.normal(scale=0.4, size=(n, 3)))
+    return P, Ng, L, rng.uniform(0.2, 1.0, n)
+
+
+SPOT_TILE = (SLICE, 0, ATLAS - 1, SLICE - 1)
+
+
+def _term_reference(want, L, Ng, att):
+    valid = want[:, 0] >= 0
+    n = int(valid.sum())
+    full = ref.deep_scattering(np.ones(3), want[valid, 0] * 1000.0, L[valid], Ng[valid], np.ones(3), att[valid],
+                               np.ones(n))
+    return valid, full * np.minimum(4.0 * want[valid, 1:2], 1.0)
+
+
+@pytest.mark.parametrize("filter", ["bilinear", "tent"])
+def test_filtered_spot_matches_the_linearised_reference(filter):
+    """The filtered spot read against numpy's: every tap linearised with the light's near/far (the
+    slice's rows), averaged over the taps with a caster, the term faded with the coverage; the
+    slice's clear columns (CLEAR_FROM on) make a rim."""
+    P, Ng, L, att = filtered_samples(1024, 21)
+    got, thick = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas(), spot_slice()[2],
+                                                        spot_angle=FOV)
+    m = spot_slice()[2]
+    want = reference_filtered(atlas(), [m] * len(P), P, L, filter, [SPOT_TILE] * len(P))
+    assert ((thick < 0) == (want[:, 0] < 0)).all()
+    valid, term = _term_reference(want, L, Ng, att)
+    assert valid.sum() > 700 and (~valid).sum() > 20
+    # float32 perspective depth at 1 m from the light, as the point read's 1e-5.
+    assert np.abs(thick[valid] - want[valid, 0]).max() < 1e-5
+    # The thickness error times T's slope (<= ~7 per mm): measured 4.7e-4 (bilinear), 2.4e-4 (tent).
+    assert np.abs(got[valid] - term).max() < 5e-3
+    assert (got[~valid] == 0.0).all()
+    assert ((want[:, 1] > 0.0) & (want[:, 1] < 1.0)).sum() > 10  # lookups on the rim, partly covered
+
+
+def test_filtered_taps_stay_in_the_spots_tile():
+    """A neighbouring slice (the atlas's left half) holds a caster much nearer the light: lookups
+    within the filter's reach of the slice's left edge average only their own tile's texels, as
+    the clamped reference; the unclamped average would differ by millimetres."""
+    raw = atlas()
+    raw[:, :SLICE] = 0.2  # another light's caster, just in front of its near plane
+    P, Ng, L, att = filtered_samples(512, 22, u_range=(0.0, 3.0 / SLICE))
+    m = spot_slice()[2]
+    for filter in ("bilinear", "tent", "poisson"):
+        _got, thick = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, raw, m,
+                                                             spot_angle=FOV)
+        _same, own = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas(), m,
+                                                            spot_angle=FOV)
+        assert np.abs(thick - own).max() < 1e-7, filter  # the neighbour's texels never count
+        if filter == "poisson":
+            continue
+        want = reference_filtered(raw, [m] * len(P), P, L, filter, [SPOT_TILE] * len(P))
+        leak = reference_filtered(raw, [m] * len(P), P, L, filter, [SPOT_TILE] * len(P), clamp=False)
+        assert np.abs(thick - want[:, 0]).max() < 1e-5
+        assert np.abs(leak[:, 0] - want[:, 0]).max() > 0.01  # the test would see a leak
+
+
+@pytest.mark.parametrize("filter", ["bilinear", "tent"])
+def test_filtered_point_light_matches_the_linearised_reference(filter):
+    """Six 90° cube faces: each sample's taps linearised with its face's rows and clamped into
+    its face's tile."""
+    atlas_, mats, P, Ng, L, att, _want_point, face = point_scene(1024, 23)
+    rng = np.random.default_rng(24)
+    P = P + rng.uniform(-0.01, 0.01, P.shape)  # off the texel centres
+    L = _unit(LIGHT - P)
+    got, thick = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas_, mats,
+                                                        shadow_params=(1.0, 0.0, 1.0, 0.0))
+    tiles = [((k % 3) * FACE, (k // 3) * FACE, (k % 3 + 1) * FACE - 1, (k // 3 + 1) * FACE - 1) for k in range(6)]
+    want = reference_filtered(atlas_, [mats[k] for k in face], P, L, filter, [tiles[k] for k in face])
+    valid, term = _term_reference(want, L, Ng, att)
+    assert valid.mean() > 0.9 and ((thick < 0) == (want[:, 0] < 0)).all()
+    assert np.abs(thick[valid] - want[valid, 0]).max() < 1e-5
+    assert np.abs(got[valid] - term).max() < 5e-3 and got[:, 0].max() > 0.1  # measured 1.4e-3
+
+
+def test_poisson_spot_reads_a_caster_at_one_view_depth():
+    """The rotated Poisson taps (hashed per position, no numpy twin) on a caster at one view depth
+    (z = 1, every texel the same raw depth): each tap's linearised thickness along the pixel's ray
+    is then the same, (z_pixel - 1) / cos, so the average is that whatever taps it takes."""
+    raw = atlas()
+    raw[:, SLICE:] = FAR * (1.0 - NEAR) / (1.0 * (FAR - NEAR))
+    P, Ng, L, att = filtered_samples(512, 25, u_range=(0.1, 0.9))
+    _g, thick = sa.evaluate_additional_deep_scattering(skin_spots("poisson"), P, Ng, L, att, raw, spot_slice()[2],
+                                                       spot_angle=FOV)
+    want = ((P - LIGHT) @ AXIS - linearised(raw[0, SLICE:SLICE + 1])[0]) / (-(L @ AXIS))
+    assert (want > 0).mean() > 0.5
+    assert np.abs(thick - np.maximum(want, 0.0)).max() < 1e-5

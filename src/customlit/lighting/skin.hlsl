@@ -107,9 +107,12 @@ float3 CL_SkinTransmittance(float d)
          + float3(0.078, 0.000, 0.000) * exp(-d2 / CL_SKIN_V5);
 }
 
-#if defined(_DEEP_SCATTERING) && defined(MAIN_LIGHT_CALCULATE_SHADOWS)
+#if defined(_DEEP_SCATTERING)
 // A shadow-map texel holding the clear value has no caster: below this distance from it.
 static const float CL_SKIN_NO_CASTER_EPS = 1.0e-7;
+#endif
+
+#if defined(_DEEP_SCATTERING) && defined(MAIN_LIGHT_CALCULATE_SHADOWS)
 
 // The one place the shadow map is read raw (a platform fallback changes only this function).
 // D3D11, Vulkan and Metal sample a depth texture with a plain sampler; GL binds compare mode per
@@ -160,7 +163,48 @@ float CL_SkinShadowThickness(float3 positionWS, float3 Ng, float3 L)
     return (inMap && inRange && caster) ? max(behind, 0.0) / max(zScale, 1.0e-8) : -1.0;
 }
 
-#if !defined(CL_SKIN_FILTER_POINT)
+#endif
+
+// ---- Deep scattering from additional spot lights (deep_lights: additional) -----------------------
+// (The atlas's raw read comes before the filters, which read both maps; the term comes after.)
+
+#if defined(_DEEP_SCATTERING) && defined(CL_SKIN_DEEP_LIGHTS_ADDITIONAL) && defined(ADDITIONAL_LIGHT_CALCULATE_SHADOWS)
+// A texel of the atlas holding the clear value has no caster (as CL_SKIN_NO_CASTER_EPS).
+static const float CL_SKIN_ATLAS_NO_CASTER_EPS = 1.0e-7;
+
+// The additional-light atlas read raw, with CL_SkinShadowDepthRaw's platform rule: GL-family
+// targets get the clear value (no transmission from spots there).
+float CL_SkinAdditionalShadowDepthRaw(float2 uv)
+{
+    #if defined(SHADER_API_GLES3) || defined(SHADER_API_GLCORE)
+    return UNITY_RAW_FAR_CLIP_VALUE;
+    #else
+    return SAMPLE_SHADOW_DEPTH_RAW(_AdditionalLightsShadowmapTexture, sampler_PointClamp, uv);
+    #endif
+}
+
+// Row i of a matrix (the subset indexes elements).
+float4 CL_SkinMatrixRow(float4x4 m, int i)
+{
+    return float4(m[i][0], m[i][1], m[i][2], m[i][3]);
+}
+
+// The point a spot or cube-face read compares, its biases in shadow texels at the pixel's
+// distance (the slice's texel grows with it), as the main light's point read: the normal bias
+// into the surface (-Ng), the depth bias toward the light.
+float3 CL_SkinPerspectiveBiasedPoint(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L)
+{
+    float4 xRow = CL_SkinMatrixRow(worldToShadow, 0);
+    float4 wRow = CL_SkinMatrixRow(worldToShadow, 3);
+    float4 c0 = mul(worldToShadow, float4(positionWS, 1.0));
+    // |grad u| = |x - u w| / w.p (u = x.p / w.p): shadow-map u per world unit at the pixel.
+    float3 gradU = (xRow.xyz - wRow.xyz * (c0.x / max(c0.w, 1.0e-8))) / max(c0.w, 1.0e-8);
+    float texel = _AdditionalShadowmapSize.x / max(length(gradU), 1.0e-8);
+    return positionWS - Ng * (_DSNormalBias * texel) + L * (_DSBias * texel);
+}
+#endif
+
+#if defined(_DEEP_SCATTERING) && !defined(CL_SKIN_FILTER_POINT) && (defined(MAIN_LIGHT_CALCULATE_SHADOWS) || (defined(CL_SKIN_DEEP_LIGHTS_ADDITIONAL) && defined(ADDITIONAL_LIGHT_CALCULATE_SHADOWS)))
 // ---- Filtered thickness (option filter: bilinear | tent | poisson) ----------------------------
 // A silhouette, as the light sees it, is where a point read flips between a caster and the clear
 // value under sub-texel light motion. The filters read raw depths around the lookup and average
@@ -177,21 +221,60 @@ float CL_SkinShadowFade(float coverage)
     return saturate(CL_SKIN_COVERAGE_FADE * coverage);
 }
 
-// The thickness one raw texel gives the biased lookup c (world units, 0 in front of the caster),
-// or -1 where the texel holds the clear value.
-float CL_SkinShadowTexelThickness(float3 c, float2 uv, float zScale)
+// The raw depth of one texel of the map a filter reads: CL_SKIN_MAP_MAIN, the main light's map;
+// CL_SKIN_MAP_ADDITIONAL, the additional-light atlas. The map is a constant at every call, so the
+// compiler keeps one read.
+static const int CL_SKIN_MAP_MAIN = 0;
+static const int CL_SKIN_MAP_ADDITIONAL = 1;
+
+float CL_SkinFilterDepthRaw(int map, float2 uv)
 {
-    float mapDepth = CL_SkinShadowDepthRaw(uv);
-    float behind = (c.z - mapDepth) * (2.0 * UNITY_RAW_FAR_CLIP_VALUE - 1.0);
+    #if defined(CL_SKIN_DEEP_LIGHTS_ADDITIONAL) && defined(ADDITIONAL_LIGHT_CALCULATE_SHADOWS)
+    if (map == CL_SKIN_MAP_ADDITIONAL)
+    {
+        return CL_SkinAdditionalShadowDepthRaw(uv);
+    }
+    #endif
+    #if defined(MAIN_LIGHT_CALCULATE_SHADOWS)
+    return CL_SkinShadowDepthRaw(uv);
+    #else
+    return UNITY_RAW_FAR_CLIP_VALUE;
+    #endif
+}
+
+// The thickness one raw texel gives the lookup (world units, 0 in front of the caster), or -1
+// where the texel holds the clear value. lin linearises the map's depth d along the ray from the
+// compared point q toward the light, q + tL: lin = (z.q, w.q, z.L, w.L) with z and w the light
+// matrix's depth and w rows, and the caster at t = (d w.q - z.q) / (z.L - d w.L). An orthographic
+// map (the main light's) has w = (0, 0, 0, 1): lin = (z.q, 1, z.L, 0), t = (d - z.q) / z.L; a
+// perspective slice's depth is linearised with its own near and far planes, which those rows hold.
+float CL_SkinShadowTexelThickness(float4 lin, int map, float2 uv)
+{
+    float mapDepth = CL_SkinFilterDepthRaw(map, uv);
     bool caster = abs(mapDepth - UNITY_RAW_FAR_CLIP_VALUE) > CL_SKIN_NO_CASTER_EPS;
-    return caster ? max(behind, 0.0) / max(zScale, 1.0e-8) : -1.0;
+    float t;
+    if (map == CL_SKIN_MAP_MAIN)
+    {
+        // Orthographic (z.L never 0): the w terms are constants the compiler cannot drop itself.
+        t = (mapDepth - lin.x) / lin.z;
+    }
+    else
+    {
+        float denominator = lin.z - mapDepth * lin.w;
+        caster = caster && abs(denominator) > 1.0e-12;
+        t = (mapDepth * lin.y - lin.x) / (caster ? denominator : 1.0);
+    }
+    return caster ? max(t, 0.0) : -1.0;
 }
 
 // One weighted tap into the running sums: x = sum of w * thickness over casters, y = their
-// weight, z = the weight of every tap (casters or not).
-float3 CL_SkinShadowTap(float3 sums, float3 c, float2 uv, float zScale, float w)
+// weight, z = the weight of every tap (casters or not). An atlas tap is clamped into the lookup's
+// tile (tile = its first and last texel centres, uv), so a lookup near a slice's edge never reads
+// the neighbouring light's slice; the main light's map is clamped at its edges by the sampler.
+float3 CL_SkinShadowTap(float3 sums, float4 lin, int map, float4 tile, float2 uv, float w)
 {
-    float t = CL_SkinShadowTexelThickness(c, uv, zScale);
+    float2 at = map == CL_SKIN_MAP_MAIN ? uv : clamp(uv, tile.xy, tile.zw);
+    float t = CL_SkinShadowTexelThickness(lin, map, at);
     return t >= 0.0 ? sums + float3(w * t, w, w) : sums + float3(0.0, 0.0, w);
 }
 
@@ -210,26 +293,27 @@ float CL_SkinTentWeight(float i, float f, float w)
     return CL_SkinTentCdf(i + 0.5 - f, w) - CL_SkinTentCdf(i - 0.5 - f, w);
 }
 
-// The sums over the filter's taps around the lookup c (shadow uv in c.xy).
-float3 CL_SkinShadowFilterSums(float3 c, float3 positionWS, float zScale)
+// The sums over the filter's taps around the lookup uv, in map (size: (1/w, 1/h, w, h) of the
+// whole texture; tile: CL_SkinShadowTap's clamp). One loop for both maps: the main light's and
+// every spot's and point light's read average the same taps with the same weights.
+float3 CL_SkinShadowFilterSums(float2 uv, float4 lin, float3 positionWS, int map, float4 size, float4 tile)
 {
-    float2 size = _MainLightShadowmapSize.zw;
-    float2 inv = _MainLightShadowmapSize.xy;
+    float2 inv = size.xy;
     float3 sums = float3(0.0, 0.0, 0.0);
     #if defined(CL_SKIN_FILTER_BILINEAR)
     // The 4 texels a bilinear fetch would blend, with its weights.
-    float2 t = c.xy * size - 0.5;
+    float2 t = uv * size.zw - 0.5;
     float2 base = floor(t);
     float2 f = t - base;
     float2 uv0 = (base + 0.5) * inv;
-    sums = CL_SkinShadowTap(sums, c, uv0, zScale, (1.0 - f.x) * (1.0 - f.y));
-    sums = CL_SkinShadowTap(sums, c, uv0 + float2(inv.x, 0.0), zScale, f.x * (1.0 - f.y));
-    sums = CL_SkinShadowTap(sums, c, uv0 + float2(0.0, inv.y), zScale, (1.0 - f.x) * f.y);
-    sums = CL_SkinShadowTap(sums, c, uv0 + inv, zScale, f.x * f.y);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv0, (1.0 - f.x) * (1.0 - f.y));
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv0 + float2(inv.x, 0.0), f.x * (1.0 - f.y));
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv0 + float2(0.0, inv.y), (1.0 - f.x) * f.y);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv0 + inv, f.x * f.y);
     #elif defined(CL_SKIN_FILTER_TENT)
     // URP's 5-texel soft-shadow tent (its medium quality) over the 6x6 texels it covers, each
     // texel weighted by the tent's area on it.
-    float2 t = c.xy * size - 0.5;
+    float2 t = uv * size.zw - 0.5;
     float2 base = floor(t);
     float2 f = t - base;
     for (int j = -2; j < 4; j++)
@@ -237,8 +321,8 @@ float3 CL_SkinShadowFilterSums(float3 c, float3 positionWS, float zScale)
         float wv = CL_SkinTentWeight(float(j), f.y, 2.5);
         for (int i = -2; i < 4; i++)
         {
-            float2 uv = (base + float2(float(i), float(j)) + 0.5) * inv;
-            sums = CL_SkinShadowTap(sums, c, uv, zScale, CL_SkinTentWeight(float(i), f.x, 2.5) * wv);
+            float2 at = (base + float2(float(i), float(j)) + 0.5) * inv;
+            sums = CL_SkinShadowTap(sums, lin, map, tile, at, CL_SkinTentWeight(float(i), f.x, 2.5) * wv);
         }
     }
     #else
@@ -248,17 +332,21 @@ float3 CL_SkinShadowFilterSums(float3 c, float3 positionWS, float zScale)
                                        float3(19.19, 47.77, 31.33)) * 53.93);
     float2 r = float2(cos(angle), sin(angle)) * 1.5;
     float2x2 rot = float2x2(r.x, -r.y, r.y, r.x);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(-0.9420, -0.3990)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(0.9456, -0.7689)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(-0.0942, -0.9294)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(0.3450, 0.2939)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(-0.9159, 0.4577)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(-0.8154, -0.8791)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(-0.3828, 0.2768)) * inv, zScale, 1.0);
-    sums = CL_SkinShadowTap(sums, c, c.xy + mul(rot, float2(0.9748, 0.7565)) * inv, zScale, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(-0.9420, -0.3990)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(0.9456, -0.7689)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(-0.0942, -0.9294)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(0.3450, 0.2939)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(-0.9159, 0.4577)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(-0.8154, -0.8791)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(-0.3828, 0.2768)) * inv, 1.0);
+    sums = CL_SkinShadowTap(sums, lin, map, tile, uv + mul(rot, float2(0.9748, 0.7565)) * inv, 1.0);
     #endif
     return sums;
 }
+#endif
+
+#if defined(_DEEP_SCATTERING) && defined(MAIN_LIGHT_CALCULATE_SHADOWS)
+#if !defined(CL_SKIN_FILTER_POINT)
 
 // The receiver's biases under a filter, resolution-independent: _DSNormalBias along -Ng and
 // _DSBias in texels of a CL_SKIN_BIAS_REFERENCE_TEXELS-wide map of the pixel's cascade, a fixed
@@ -340,7 +428,11 @@ float2 CL_SkinShadowThicknessFiltered(float3 positionWS, float3 Ng, float3 L)
     float zScale = length(zRow);
     bool inMap = c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0;
     bool inRange = c.z > 0.0 && c.z < 1.0 && zScale > 0.0;
-    float3 sums = CL_SkinShadowFilterSums(c, positionWS, zScale);
+    // The orthographic map's linearisation (CL_SkinShadowTexelThickness): depth grows away from
+    // the light unless UNITY_REVERSED_Z (2 far - 1 is the direction's sign), zScale per world unit.
+    float4 lin = float4(c.z, 1.0, -(2.0 * UNITY_RAW_FAR_CLIP_VALUE - 1.0) * max(zScale, 1.0e-8), 0.0);
+    float3 sums = CL_SkinShadowFilterSums(c.xy, lin, positionWS, CL_SKIN_MAP_MAIN, _MainLightShadowmapSize,
+                                          float4(0.0, 0.0, 1.0, 1.0));
     bool found = inMap && inRange && sums.y > 0.0;
     return found ? float2(sums.x / sums.y, sums.y / max(sums.z, 1.0e-8)) : float2(-1.0, 0.0);
 }
@@ -425,28 +517,7 @@ half3 CL_SkinDeepScattering(CustomLitSurface s, Light light, InputData inputData
 }
 #endif
 
-// ---- Deep scattering from additional spot lights (deep_lights: additional) -----------------------
-
 #if defined(_DEEP_SCATTERING) && defined(CL_SKIN_DEEP_LIGHTS_ADDITIONAL) && defined(ADDITIONAL_LIGHT_CALCULATE_SHADOWS)
-// A texel of the atlas holding the clear value has no caster (as CL_SKIN_NO_CASTER_EPS).
-static const float CL_SKIN_ATLAS_NO_CASTER_EPS = 1.0e-7;
-
-// The additional-light atlas read raw, with CL_SkinShadowDepthRaw's platform rule: GL-family
-// targets get the clear value (no transmission from spots there).
-float CL_SkinAdditionalShadowDepthRaw(float2 uv)
-{
-    #if defined(SHADER_API_GLES3) || defined(SHADER_API_GLCORE)
-    return UNITY_RAW_FAR_CLIP_VALUE;
-    #else
-    return SAMPLE_SHADOW_DEPTH_RAW(_AdditionalLightsShadowmapTexture, sampler_PointClamp, uv);
-    #endif
-}
-
-// Row i of a matrix (the subset indexes elements).
-float4 CL_SkinMatrixRow(float4x4 m, int i)
-{
-    return float4(m[i][0], m[i][1], m[i][2], m[i][3]);
-}
 
 // Thickness in world units through a spot light's perspective slice, or -1 where the slice holds
 // nothing usable (behind the light, beyond its depth range, no caster). A perspective depth is
@@ -457,14 +528,9 @@ float4 CL_SkinMatrixRow(float4x4 m, int i)
 // shadow texels at the pixel's distance (the slice's texel grows with it), as the main light's.
 float CL_SkinPerspectiveShadowThickness(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L)
 {
-    float4 xRow = CL_SkinMatrixRow(worldToShadow, 0);
     float4 zRow = CL_SkinMatrixRow(worldToShadow, 2);
     float4 wRow = CL_SkinMatrixRow(worldToShadow, 3);
-    float4 c0 = mul(worldToShadow, float4(positionWS, 1.0));
-    // |grad u| = |x - u w| / w.p (u = x.p / w.p): shadow-map u per world unit at the pixel.
-    float3 gradU = (xRow.xyz - wRow.xyz * (c0.x / max(c0.w, 1.0e-8))) / max(c0.w, 1.0e-8);
-    float texel = _AdditionalShadowmapSize.x / max(length(gradU), 1.0e-8);
-    float3 p = positionWS - Ng * (_DSNormalBias * texel) + L * (_DSBias * texel);
+    float3 p = CL_SkinPerspectiveBiasedPoint(worldToShadow, positionWS, Ng, L);
     float4 c = mul(worldToShadow, float4(p, 1.0));
     float w = max(c.w, 1.0e-8);
     float z = c.z / w;
@@ -478,28 +544,93 @@ float CL_SkinPerspectiveShadowThickness(float4x4 worldToShadow, float3 positionW
     return (inRange && caster) ? max(t, 0.0) : -1.0;
 }
 
-// A spot or point light's transmitted term, as the main light's (thickness: shadow): T from its
-// own shadow slice (a point light's cube face), faded with URP's additional-light shadow fade.
-// Lights without shadows transmit nothing.
-half3 CL_SkinAdditionalDeepScattering(CustomLitSurface s, Light light, uint lightIndex, InputData inputData)
+#if !defined(CL_SKIN_FILTER_POINT)
+// tan of half a spot's cone, from URP's spot attenuation (z = 1 / (cos inner - cos outer),
+// w = -cos outer z): URP renders a spot's slice with the cone's full angle as its field of view.
+float CL_SkinSpotTanHalfAngle(int perObjectLightIndex)
 {
-    int perObjectLightIndex = GetPerObjectLightIndex(lightIndex);
+    // (URP's structured light buffer, USE_STRUCTURED_BUFFER_FOR_LIGHT_DATA, is a GL-family option,
+    // where the atlas's raw read has nothing anyway.)
+    float4 attenuation = _AdditionalLightsAttenuation[perObjectLightIndex];
+    float cosOuter = clamp(-attenuation.w / max(attenuation.z, 1.0e-8), 1.0e-4, 1.0);
+    return sqrt(max(1.0 - cosOuter * cosOuter, 0.0)) / cosOuter;
+}
+
+// The first and last texel centres (uv) of the atlas tile a slice's matrix maps its frustum to.
+// URP passes no tile rectangles, so they come from the matrix: its x and w rows are a u0 w + a x'
+// with x' the view's x axis, orthogonal to w's direction, so the tile's centre u0 is x's share
+// along w and its half-width the rest's length over w's, times tan of half the field of view
+// (a cube face's 90°: 1; URP widens a face's field of view a little for its filters, which puts
+// the true edge slightly outside this one, never inside). Same for v.
+float4 CL_SkinSliceTile(float4x4 worldToShadow, float tanHalfFov)
+{
+    float3 xRow = CL_SkinMatrixRow(worldToShadow, 0).xyz;
+    float3 yRow = CL_SkinMatrixRow(worldToShadow, 1).xyz;
+    float3 wRow = CL_SkinMatrixRow(worldToShadow, 3).xyz;
+    float ww = max(dot(wRow, wRow), 1.0e-16);
+    float2 centre = float2(dot(xRow, wRow), dot(yRow, wRow)) / ww;
+    float2 extent = float2(length(xRow - centre.x * wRow), length(yRow - centre.y * wRow)) * (tanHalfFov * rsqrt(ww));
+    float2 inset = 0.5 * _AdditionalShadowmapSize.xy;
+    return float4(centre - extent + inset, centre + extent - inset);
+}
+
+// (thickness in world units or -1, coverage 0..1): CL_SkinPerspectiveShadowThickness under the
+// graph's filter, through the main light's tap loop (CL_SkinShadowFilterSums), every tap
+// linearised with the slice's own rows and clamped into the slice's tile.
+float2 CL_SkinPerspectiveShadowThicknessFiltered(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L,
+                                                 float tanHalfFov)
+{
+    float3 p = CL_SkinPerspectiveBiasedPoint(worldToShadow, positionWS, Ng, L);
+    float4 c = mul(worldToShadow, float4(p, 1.0));
+    float w = max(c.w, 1.0e-8);
+    float z = c.z / w;
+    float4 lin = float4(c.z, c.w, dot(CL_SkinMatrixRow(worldToShadow, 2).xyz, L),
+                        dot(CL_SkinMatrixRow(worldToShadow, 3).xyz, L));
+    float4 tile = CL_SkinSliceTile(worldToShadow, tanHalfFov);
+    float3 sums = CL_SkinShadowFilterSums(c.xy / w, lin, positionWS, CL_SKIN_MAP_ADDITIONAL, _AdditionalShadowmapSize,
+                                          tile);
+    bool found = c.w > 0.0 && z > 0.0 && z < 1.0 && sums.y > 0.0;
+    return found ? float2(sums.x / sums.y, sums.y / max(sums.z, 1.0e-8)) : float2(-1.0, 0.0);
+}
+#endif
+
+// (thickness in world units or -1, coverage 0..1) of additional light perObjectLightIndex's read
+// under the graph's filter: its slice (a point light's cube face: the one the pixel lies in, as
+// URP's AdditionalLightRealtimeShadow picks it; the ray toward the light stays in that face), or
+// -1 for a light without shadows. The point read's coverage is 1.
+float2 CL_SkinAdditionalThickness(int perObjectLightIndex, float3 positionWS, float3 Ng, float3 L)
+{
     half4 params = GetAdditionalLightShadowParams(perObjectLightIndex);
     int slice = (int)params.w;
     if (slice < 0)
     {
-        return half3(0.0, 0.0, 0.0);
+        return float2(-1.0, 0.0);
     }
+    bool isPoint = params.z > 0.5;
+    slice += isPoint ? (int)CubeMapFaceID(-L) : 0;
+    #if defined(CL_SKIN_FILTER_POINT)
+    return float2(CL_SkinPerspectiveShadowThickness(_AdditionalLightsWorldToShadow[slice], positionWS, Ng, L), 1.0);
+    #else
+    float tanHalfFov = isPoint ? 1.0 : CL_SkinSpotTanHalfAngle(perObjectLightIndex);
+    return CL_SkinPerspectiveShadowThicknessFiltered(_AdditionalLightsWorldToShadow[slice], positionWS, Ng, L,
+                                                     tanHalfFov);
+    #endif
+}
+
+// A spot or point light's transmitted term, as the main light's (thickness: shadow): T from its
+// own shadow slice (a point light's cube face) under the graph's filter, faded with the filter's
+// coverage and URP's additional-light shadow fade. Lights without shadows transmit nothing.
+half3 CL_SkinAdditionalDeepScattering(CustomLitSurface s, Light light, uint lightIndex, InputData inputData)
+{
     float3 Ng = SafeNormalize(float3(inputData.tangentToWorld[2]));
     float3 L = light.direction;
-    if (params.z > 0.5)
-    {
-        // A point light: six cube-face slices from the first, the face the pixel lies in (as URP's
-        // AdditionalLightRealtimeShadow picks it); the ray toward the light stays in that face.
-        slice += (int)CubeMapFaceID(-L);
-    }
-    float thickness = CL_SkinPerspectiveShadowThickness(_AdditionalLightsWorldToShadow[slice], inputData.positionWS, Ng, L);
-    float3 T = thickness >= 0.0 ? CL_SkinTransmittance(thickness * _DSThicknessScale) : float3(0.0, 0.0, 0.0);
+    float2 read = CL_SkinAdditionalThickness(GetPerObjectLightIndex(lightIndex), inputData.positionWS, Ng, L);
+    #if defined(CL_SKIN_FILTER_POINT)
+    float coverageFade = 1.0;
+    #else
+    float coverageFade = CL_SkinShadowFade(read.y);
+    #endif
+    float3 T = read.x >= 0.0 ? CL_SkinTransmittance(read.x * _DSThicknessScale) * coverageFade : float3(0.0, 0.0, 0.0);
     float wrap = saturate(0.3 + dot(L, -Ng));
     float fade = 1.0 - GetAdditionalLightShadowFade(inputData.positionWS);
     return s.BaseColor * T * (wrap * fade * light.distanceAttenuation * _DSStrength) * light.color;

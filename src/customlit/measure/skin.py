@@ -407,11 +407,8 @@ void main()
     light.shadowAttenuation = 1.0;
     light.layerMask = 0xFFFFFFFFu;
     vec3 Ngn = SafeNormalize(transpose(inputData.tangentToWorld)[2]);
-    vec4 params = _AdditionalShadowParams[0];
-    int slice = int(params.w) + (params.z > 0.5 ? int(CubeMapFaceID(-Lc.xyz)) : 0);
     outValue = vec4(CL_SkinAdditionalDeepScattering(s, light, 0u, inputData),
-                    slice >= 0 ? CL_SkinPerspectiveShadowThickness(_AdditionalLightsWorldToShadow[max(slice, 0)], P,
-                                                                   Ngn, Lc.xyz) : -1.0);
+                    CL_SkinAdditionalThickness(0, P, Ngn, Lc.xyz).x);
 }
 """
 
@@ -419,15 +416,18 @@ void main()
 def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray, normal: np.ndarray, light: np.ndarray,
                                   distance_attenuation: np.ndarray, atlas: np.ndarray, world_to_shadow: np.ndarray,
                                   shadow_params=(1.0, 0.0, 0.0, 0.0), uniforms: dict | None = None,
-                                  defines: tuple[str, ...] = ()) -> tuple[np.ndarray, np.ndarray]:
+                                  defines: tuple[str, ...] = (),
+                                  spot_angle: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The model's CL_SkinAdditionalDeepScattering (a ``deep_lights: additional`` graph) for
     additional light 0, on the GPU, against a raw additional-light atlas (h, w) float32 (row 0 = v
     of 0) and the slices' world-to-atlas matrices (one (4, 4), or a list: a point light's six cube
     faces): -> (transmitted (n, 3), thickness (n,) world units or -1). ``shadow_params``: URP's
-    _AdditionalShadowParams[0] (strength, soft, is point, first slice or -1)."""
+    _AdditionalShadowParams[0] (strength, soft, is point, first slice or -1). ``spot_angle``: the
+    spot's full cone (degrees), the slice's field of view, which a filter's tile clamp reads from
+    URP's spot attenuation (_AdditionalLightsAttenuation[0].zw, inner cone 0.8 of the outer); the
+    thickness column is the read the term used, filtered where the graph filters."""
     library = print_library(target_modules(cg.library, "glsl"),
-                            {"CL_SkinAdditionalDeepScattering", "CL_SkinPerspectiveShadowThickness", "SafeNormalize",
-                             "CubeMapFaceID"}, GLSL())
+                            {"CL_SkinAdditionalDeepScattering", "CL_SkinAdditionalThickness", "SafeNormalize"}, GLSL())
     src = "\n".join(["#version 330 core", "#define _ADDITIONAL_LIGHTS", "#define _ADDITIONAL_LIGHT_SHADOWS",
                      "#define _DEEP_SCATTERING", *(f"#define {d}" for d in defines),
                      template_text("glsl/urp_defines.glsl"), *glsl_uniforms(cg.uniforms()), *library.lines(),
@@ -472,6 +472,7 @@ def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray,
                 prog[name].value = value
         slices = np.asarray(world_to_shadow, np.float64).reshape(-1, 4, 4)
         for name, rows in (("_AdditionalShadowParams", [shadow_params]),
+                           ("_AdditionalLightsAttenuation", [spot_attenuation(spot_angle)]),
                            ("_AdditionalLightsWorldToShadow", [m.T for m in slices])):
             if name not in prog:  # optimised out (the GL-family read has no slice)
                 continue
@@ -488,6 +489,17 @@ def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray,
         for t in (*texs, raw, out_tex, fbo):
             t.release()
     return out[:, :3], out[:, 3]
+
+
+def spot_attenuation(spot_angle: float | None) -> tuple[float, float, float, float]:
+    """URP's _AdditionalLightsAttenuation with a spot's angle terms (z = 1 / (cos inner - cos
+    outer), w = -cos outer z; inner cone 0.8 of the outer), or a point light's (0, 1)."""
+    if spot_angle is None:
+        return (0.0, 0.0, 0.0, 1.0)
+    cos_outer = float(np.cos(np.radians(spot_angle) / 2.0))
+    cos_inner = float(np.cos(np.radians(0.8 * spot_angle) / 2.0))
+    z = 1.0 / max(cos_inner - cos_outer, 1.0e-3)
+    return (0.0, 0.0, z, -cos_outer * z)
 
 
 # ---- Thickness against analytic shapes ------------------------------------------------------------
