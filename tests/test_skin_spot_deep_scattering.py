@@ -248,9 +248,11 @@ def test_spirv_reads_the_atlas_only_with_the_option_keyword_and_shadows(filter):
         assert _atlas_raw_reads(forward_spirv(skin(), lights + on)) == 0  # deep_lights: main
 
 
-def test_preview_spot_behind_the_ear_transmits():
+@pytest.mark.parametrize("filter", ["point", "bilinear"])
+def test_preview_spot_behind_the_ear_transmits(filter):
     """scenes/skin.yaml with its key spot moved behind the ear and casting shadows: the ear's
-    transmitted red is larger with deep_lights: additional than with the main light alone."""
+    transmitted red is larger with deep_lights: additional than with the main light alone, under
+    the point read and the default filter (the preview's own atlas, tiles and spot attenuation)."""
     import dataclasses
 
     from test_skin_deep_scattering import SCENE, skin
@@ -268,7 +270,8 @@ def test_preview_spot_behind_the_ear_transmits():
     kws = frozenset(scene_keywords(scene) | {"_DEEP_SCATTERING"})
     assert "_ADDITIONAL_LIGHT_SHADOWS" in kws
     frames = {}
-    for name, cg in (("main", skin()), ("spots", skin_spots())):
+    main_only = skin() if filter == "bilinear" else sf_graph(filter)
+    for name, cg in (("main", main_only), ("spots", skin_spots(filter))):
         img = Renderer(scene, (96, 96)).render(cg, kws).hdr
         frames[name] = img
     diff = frames["spots"] - frames["main"]
@@ -398,6 +401,36 @@ def test_filtered_taps_stay_in_the_spots_tile():
         assert np.abs(leak[:, 0] - want[:, 0]).max() > 0.01  # the test would see a leak
 
 
+@pytest.mark.parametrize("filter", sa.FILTERS[1:])
+def test_filtered_point_faces_never_read_a_neighbouring_face(filter):
+    """Each cube face's samples against an atlas whose other five tiles hold a caster at the near
+    plane: the thickness is what the unmodified atlas gives, to the bit."""
+    atlas_, mats, P, Ng, L, att, _want, face = point_scene(1536, 26)
+    rng = np.random.default_rng(27)
+    P = P + rng.uniform(-0.02, 0.02, P.shape)  # some lookups within a texel or two of the face's edge
+    L = _unit(LIGHT - P)
+    params = (1.0, 0.0, 1.0, 0.0)
+    _g, own = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas_, mats,
+                                                     shadow_params=params)
+    for k in range(6):
+        cx, cy = k % 3, k // 3
+        other = np.full_like(atlas_, 0.05)
+        other[cy * FACE:(cy + 1) * FACE, cx * FACE:(cx + 1) * FACE] = atlas_[cy * FACE:(cy + 1) * FACE,
+                                                                             cx * FACE:(cx + 1) * FACE]
+        _g, thick = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, other, mats,
+                                                           shadow_params=params)
+        mine = face_of(L) == k
+        assert mine.sum() > 100
+        assert np.abs(thick[mine] - own[mine]).max() < 1e-7, (filter, k)
+
+
+def face_of(L: np.ndarray) -> np.ndarray:
+    """CubeMapFaceID(-L) in numpy: the major axis of the light-to-pixel direction."""
+    d = -L
+    axis = np.argmax(np.abs(d), axis=1)
+    return 2 * axis + (d[np.arange(len(d)), axis] < 0)
+
+
 @pytest.mark.parametrize("filter", ["bilinear", "tent"])
 def test_filtered_point_light_matches_the_linearised_reference(filter):
     """Six 90° cube faces: each sample's taps linearised with its face's rows and clamped into
@@ -428,3 +461,13 @@ def test_poisson_spot_reads_a_caster_at_one_view_depth():
     want = ((P - LIGHT) @ AXIS - linearised(raw[0, SLICE:SLICE + 1])[0]) / (-(L @ AXIS))
     assert (want > 0).mean() > 0.5
     assert np.abs(thick - np.maximum(want, 0.0)).max() < 1e-5
+
+
+def sf_graph(filter: str):
+    """The sample skin graph (deep_lights: main) under ``filter``."""
+    from customlit.graph.loader import load_graph_text
+    from customlit.targets.compile import compile_graph
+
+    text = open(SKIN).read().replace("lighting: {model: skin}",
+                                     f"lighting: {{model: skin, options: {{filter: {filter}}}}}")
+    return compile_graph(load_graph_text(text, SKIN), "urp17")

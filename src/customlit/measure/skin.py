@@ -35,6 +35,7 @@ from customlit.measure.accuracy import Accuracy
 from customlit.measure.spirv import SpirvCounts, optimized_counts
 from customlit.measure.variants import model_graph
 from customlit.reference import skin as ref
+from customlit.reference.attenuation import light_params
 from customlit.render.context import fullscreen_triangle, gl_context
 from customlit.targets.compile import CompiledGraph
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
@@ -424,7 +425,7 @@ def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray,
     faces): -> (transmitted (n, 3), thickness (n,) world units or -1). ``shadow_params``: URP's
     _AdditionalShadowParams[0] (strength, soft, is point, first slice or -1). ``spot_angle``: the
     spot's full cone (degrees), the slice's field of view, which a filter's tile clamp reads from
-    URP's spot attenuation (_AdditionalLightsAttenuation[0].zw, inner cone 0.8 of the outer); the
+    URP's spot attenuation (_AdditionalLightsAttenuation[0].zw); the
     thickness column is the read the term used, filtered where the graph filters."""
     library = print_library(target_modules(cg.library, "glsl"),
                             {"CL_SkinAdditionalDeepScattering", "CL_SkinAdditionalThickness", "SafeNormalize"}, GLSL())
@@ -491,15 +492,13 @@ def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray,
     return out[:, :3], out[:, 3]
 
 
-def spot_attenuation(spot_angle: float | None) -> tuple[float, float, float, float]:
-    """URP's _AdditionalLightsAttenuation with a spot's angle terms (z = 1 / (cos inner - cos
-    outer), w = -cos outer z; inner cone 0.8 of the outer), or a point light's (0, 1)."""
+def spot_attenuation(spot_angle: float | None) -> tuple[float, ...]:
+    """URP's packed _AdditionalLightsAttenuation of the evaluator's light 0 (reference.attenuation's
+    light_params): a spot of ``spot_angle`` (its default inner cone), or a point light (None).
+    Only the angle terms (zw) are read: the evaluator gives each sample its distance attenuation."""
     if spot_angle is None:
-        return (0.0, 0.0, 0.0, 1.0)
-    cos_outer = float(np.cos(np.radians(spot_angle) / 2.0))
-    cos_inner = float(np.cos(np.radians(0.8 * spot_angle) / 2.0))
-    z = 1.0 / max(cos_inner - cos_outer, 1.0e-3)
-    return (0.0, 0.0, z, -cos_outer * z)
+        return tuple(float(x) for x in light_params(light_range=1.0, light_type="point"))
+    return tuple(float(x) for x in light_params(light_range=1.0, spot_angle=spot_angle))
 
 
 # ---- Thickness against analytic shapes ------------------------------------------------------------
