@@ -471,3 +471,16 @@ def sf_graph(filter: str):
     text = open(SKIN).read().replace("lighting: {model: skin}",
                                      f"lighting: {{model: skin, options: {{filter: {filter}}}}}")
     return compile_graph(load_graph_text(text, SKIN), "urp17")
+
+
+def test_each_filter_reads_the_atlas_with_its_own_taps():
+    """The additional term's SPIR-V holds the filter's reads (besides the LUT's): one for point,
+    four for bilinear, the tent's rolled loop one, eight Poisson taps: the spot path takes the
+    graph's filter, not the point read."""
+    from customlit.measure.variants import model_graph
+
+    costs = {}
+    for f in sa.FILTERS:
+        cg = model_graph("skin", {"lut": "65x32", "filter": f, "deep_lights": "additional"}, sa._EXTRA)
+        costs[f] = sa.spirv_counts(cg, deep=False, spot=True).texture - sa.spirv_counts(cg, deep=False).texture
+    assert costs == {"point": 1, "bilinear": 4, "tent": 1, "poisson": 8}

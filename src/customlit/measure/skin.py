@@ -223,6 +223,17 @@ def spirv_counts(cg: CompiledGraph, deep: bool, spot: bool = False) -> SpirvCoun
         return optimized_counts(spv, tmp)
 
 
+def additional_light_costs() -> dict[str, tuple[int, int, int]]:
+    """Per filter: SPIR-V instructions of setup + one light, + a spot or point light's transmitted
+    term (a ``deep_lights: additional`` graph), and + the main light's, for docs/skin.md's table."""
+    out = {}
+    for f in FILTERS:
+        cg = model_graph("skin", {"lut": "65x32", "filter": f, "deep_lights": "additional"}, _EXTRA)
+        out[f] = (spirv_counts(cg, deep=False).total, spirv_counts(cg, deep=False, spot=True).total,
+                  spirv_counts(cg, deep=True).total)
+    return out
+
+
 KERNEL_SIZE = 256
 
 def kernel_source(cg: CompiledGraph, deep: bool) -> str:
