@@ -244,6 +244,12 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
              params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry"),
     NodeSpec("ViewDirection", "The unit vector towards the camera.", outputs=(Output("Out", "float3", ""),),
              params=(Param("space", f"choice:{SPACES}", "world"),), category="geometry"),
+    NodeSpec("CustomInterpolator", "A custom interpolator's value in the fragment stage (Shader Graph's Custom "
+             "Interpolator node): what the graph's interpolators: entry of that name computed per vertex, "
+             "interpolated across the triangle; its type is the entry's.",
+             outputs=(Output("Out", "T", ""),),
+             params=(Param("name", "identifier", missing="'name'", hint="e.g. name: sway, declared under "
+                           "interpolators:"),), category="geometry"),
     NodeSpec("VertexColor", "The vertex colour.", outputs=(Output("Out", "float4", "vertexColor"),),
              category="geometry"),
     NodeSpec("Time", "Time in seconds and its sine and cosine.",

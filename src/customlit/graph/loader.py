@@ -17,6 +17,7 @@ from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
 from customlit.graph.gradient import read_gradient
 from customlit.graph.instancing import INSTANCEABLE_TYPES
+from customlit.graph.interpolators import read_interpolators
 from customlit.graph.params import edge_from, read_node
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -61,7 +62,8 @@ from customlit.graph.yamlpos import (
 from customlit.lang.names import IDENT, reserved_word
 from customlit.limits import MAX_NODES
 
-TOP_KEYS = ("customlit", "shader", "name", "lighting", "properties", "keywords", "nodes", "inputs", "surface")
+TOP_KEYS = ("customlit", "shader", "name", "lighting", "properties", "keywords", "nodes", "inputs", "interpolators",
+            "surface")
 
 
 def _ident(name: str, pos: SourcePos, what: str) -> str:
@@ -450,8 +452,11 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
             inputs[k] = edge_from(v, f"input '{k}'")
             input_pos[k] = m["inputs"].key_pos[k]
     surface = _surface(m["surface"]) if "surface" in m else Surface()
-    return Graph(path, shader, name, lighting, properties, keywords, nodes, inputs, input_pos, surface,
-                 shader_pos=m["shader"].pos if "shader" in m else root.pos)
+    graph = Graph(path, shader, name, lighting, properties, keywords, nodes, inputs, input_pos, surface,
+                  shader_pos=m["shader"].pos if "shader" in m else root.pos)
+    if "interpolators" in m:
+        graph.interpolators = read_interpolators(m["interpolators"])
+    return graph
 
 
 def load_graph(path: str) -> Graph:

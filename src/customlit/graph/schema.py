@@ -220,3 +220,5 @@ class Graph:
     #: Where the shader path comes from (the ``shader:`` value, or the top of the file for the
     #: default path): ``build`` names both graphs when two claim one Unity shader name.
     shader_pos: SourcePos | None = None
+    #: Custom interpolators (graph/interpolators.py), name -> Interpolator, in declaration order.
+    interpolators: dict[str, Any] = field(default_factory=dict)

@@ -238,6 +238,7 @@ class BuildState:
     sampler_states: dict = dataclasses.field(default_factory=dict)  # inline sampler name -> SamplerState
     warnings: list[CustomLitWarning] = dataclasses.field(default_factory=list)
     vertex_ports: dict[str, A.Expr] = dataclasses.field(default_factory=dict)  # VertexOffset/Normal (ir/stages.py)
+    interpolators: dict[str, A.Expr] = dataclasses.field(default_factory=dict)  # custom interpolators' values
     #: ``ir/subgraph.py``'s bookkeeping of the expansion (files read, node count), made on first use.
     subgraph_expansion: object | None = None
 
@@ -269,6 +270,7 @@ class Builder:
     sampler_states = _Shared()
     warnings = _Shared()
     vertex_ports = _Shared()
+    interpolators = _Shared()
 
     def __init__(self, graph: Graph, profile: str = DEFAULT_PROFILE):
         self.graph = graph
@@ -494,16 +496,18 @@ class Builder:
                 ports[p.name] = self.edge(g.inputs[p.name], p.type, f"input '{p.name}'")
             else:
                 ports[p.name] = self.port_default(p, ports, port_types)
-        from customlit.ir.stages import vertex_port_exprs
+        from customlit.ir.stages import interpolator_exprs, interpolator_ports, vertex_port_exprs
 
         self.vertex_ports = vertex_port_exprs(self, g)  # compiled by ir/stages.py
+        self.interpolators = interpolator_exprs(self, g)
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.custom_model import graph_functions
         from customlit.ir.lint import lint
 
-        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
+        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports, **interpolator_ports(self.interpolators)},
+                           port_types, builtins, ir.functions, ir.samplers)
         self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()},
                                   tuple(graph_functions(self.library))))
         self.warnings.extend(g.surface.warnings)  # render state that builds but draws wrongly (loader)

@@ -20,7 +20,7 @@ is byte-identical to a compiler without this module.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError, SourcePos
@@ -32,6 +32,7 @@ from customlit.lang.parser import parse_body
 from customlit.lang.tree import freeze, walk
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.functions import is_shipped
+from customlit.nodes.interpolator import INTERPOLATOR_PREFIX
 
 VERTEX_FUNCTION = "CL_VertexSurface"
 #: The same stage at the previous frame's time, for the motion-vector pass (URP 17+).
@@ -62,6 +63,12 @@ FRAGMENT_ONLY_BUILTINS: dict[str, tuple[str, str]] = {
     "screenPosition": ("the screen position", "the vertex stage has no pixel yet; compute it from positionWS "
                        "and the view-projection matrix if you need it there"),
 }
+
+#: Custom interpolators enter the vertex stage as ports under this prefix (``@sway``), a name no
+#: master port can have, so they are optimised and checked with the vertex ports.
+INTERPOLATOR_PORT = "@"
+#: The out parameter of CL_VertexSurface that returns an interpolator's value.
+INTERPOLATOR_OUT = "clOut_"
 
 # The CustomLitFragment fields the vertex stage fills from the attributes (the rest are zero).
 # ``cl*`` are the parameters of CL_VertexSurface; the pass glue passes its attributes.
@@ -98,6 +105,8 @@ class VertexStage:
     # CL_VertexSurfacePrevious: the stage at the previous frame's time; None when the stage
     # reads no time (the previous frame then moved the vertex exactly as this one).
     previous: A.FuncDef | None = None
+    # Custom interpolators (name, type), in declaration order: out parameters after the attributes.
+    interpolators: list[tuple[str, Ty]] = field(default_factory=list)
 
     @property
     def previous_name(self) -> str:
@@ -119,6 +128,23 @@ def vertex_port_exprs(builder, graph) -> dict[str, A.Expr]:
         if p.name in graph.inputs:
             out[p.name] = builder.edge(graph.inputs[p.name], p.type, f"input '{p.name}'")
     return out
+
+
+def interpolator_exprs(builder, graph) -> dict[str, A.Expr]:
+    """The typed values of the graph's custom interpolators, converted to their declared types."""
+    return {name: builder.edge(i.value, parse_type_name(i.type), f"interpolator '{name}'")
+            for name, i in graph.interpolators.items()}
+
+
+def interpolator_ports(exprs: dict[str, A.Expr]) -> dict[str, A.Expr]:
+    """The interpolators as vertex-stage ports (``@name``)."""
+    return {INTERPOLATOR_PORT + name: e for name, e in exprs.items()}
+
+
+def _port_phrase(port: str) -> str:
+    if port.startswith(INTERPOLATOR_PORT):
+        return f"the custom interpolator '{port[len(INTERPOLATOR_PORT):]}'"
+    return f"the vertex port '{port}'"
 
 
 # ---- Fragment-only values -----------------------------------------------------------------
@@ -173,9 +199,10 @@ def _raise(port: str, value: Value | None, path: list[str], found: tuple[str, st
         path = path[:-1]
         name = path[-1]
     via = f" through {' -> '.join(repr(p) for p in path)}" if path else ""
-    subject = f"value '{name}'" if name is not None else f"input '{port}'"
-    err = CustomLitError(f"{subject} reads {what}, which only the fragment stage has, and it feeds the vertex "
-                         f"port '{port}'{via}", pos or fallback, hint)
+    subject = f"value '{name}'" if name is not None else (
+        f"interpolator '{port[1:]}'" if port.startswith(INTERPOLATOR_PORT) else f"input '{port}'")
+    err = CustomLitError(f"{subject} reads {what}, which only the fragment stage has, and it feeds "
+                         f"{_port_phrase(port)}{via}", pos or fallback, hint)
     # Inside a sub-graph file the chain leaves it through the nodes that use it: name each one
     # where the file changes, as the sub-graph's own errors do.
     file = (pos or fallback).file if (pos or fallback) is not None else None
@@ -192,6 +219,10 @@ def _fragment_only(e: A.Expr, functions: dict[str, A.FuncDef], program: Program,
     """(what, hint, position) of the first fragment-only thing ``e`` computes, also inside the
     CustomFunction and library functions it calls."""
     for n in walk(e):
+        if isinstance(n, A.Var) and n.kind == A.NameKind.GLOBAL and n.name.startswith(INTERPOLATOR_PREFIX):
+            return (f"the custom interpolator '{n.name[len(INTERPOLATOR_PREFIX):]}' (a CustomInterpolator node)",
+                    "an interpolator carries a vertex value to the fragment stage; in the vertex stage read "
+                    "the nodes of its value directly", n.pos)
         if isinstance(n, A.Var) and n.kind == A.NameKind.BUILTIN and n.name in FRAGMENT_ONLY_BUILTINS:
             what, hint = FRAGMENT_ONLY_BUILTINS[n.name]
             return f"{what} ('{n.name}')", hint, n.pos
@@ -236,19 +267,23 @@ def _body_exprs(s: A.Stmt) -> Iterator[A.Expr]:
 # ---- Lowering -----------------------------------------------------------------------------
 
 
-def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr]) -> VertexStage | None:
-    """The vertex stage for the connected vertex ports, or None when the graph connects none."""
-    if not ports:
+def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr],
+                         interpolators: dict[str, A.Expr] | None = None) -> VertexStage | None:
+    """The vertex stage for the connected vertex ports and the custom interpolators, or None when
+    the graph has neither."""
+    interp = interpolator_ports(interpolators or {})
+    if not ports and not interp:
         return None
     spec = builder.model.spec
-    order = [p.name for p in spec.vertex_ports if p.name in ports]
-    vir = SurfaceIR(ir.values, {p: ports[p] for p in order}, {p.name: p.type for p in spec.vertex_ports},
+    order = [p.name for p in spec.vertex_ports if p.name in ports] + list(interp)
+    types = {p.name: p.type for p in spec.vertex_ports} | {k: e.ty for k, e in interp.items()}
+    vir = SurfaceIR(ir.values, {**{p: ports[p] for p in order if p in ports}, **interp}, types,
                     ir.builtins, ir.functions, ir.samplers)
     check_vertex_values(vir, vir.ports, builder.program)
     opt = optimize(vir, order)
     # A port that folds to its default changes nothing: no vertex stage for it (a graph that
     # writes VertexOffset: [0, 0, 0] compiles exactly as one that leaves it out).
-    kept = [p for p in order if not _is_default(p, opt.ports[p])]
+    kept = [p for p in order if p in interp or not _is_default(p, opt.ports[p])]
     if not kept:
         return None
     if kept != order:
@@ -266,7 +301,9 @@ def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr]) -> Ve
         Checker(builder.program).check_function(previous)
         previous = freeze(previous)
     # Checked, so frozen, like the passes' surface functions: the targets share the trees.
-    return VertexStage(order, freeze(func), list(opt.functions), opt.builtins, fields, opt.freeze(), previous)
+    declared = [(p[len(INTERPOLATOR_PORT):], interp[p].ty) for p in order if p in interp]
+    return VertexStage([p for p in order if p not in interp], freeze(func), list(opt.functions), opt.builtins,
+                       fields, opt.freeze(), previous, declared)
 
 
 def _warn_constant_zero_normal(builder, e: A.Expr) -> None:
@@ -356,8 +393,12 @@ def _vertex_function(ir: SurfaceIR, order: list[str], fields: list[str], program
         stmts.append(A.Assign(None, position, "+=", ir.ports["VertexOffset"]))
     if "VertexNormal" in order:
         stmts.extend(_safe_vertex_normal(ir.ports["VertexNormal"], normal))
+    outs = [(p[len(INTERPOLATOR_PORT):], ir.ports[p]) for p in order if p.startswith(INTERPOLATOR_PORT)]
+    for interp, e in outs:
+        stmts.append(A.Assign(None, A.Var(None, INTERPOLATOR_OUT + interp), "=", e))
     float3, float4 = Ty("float", 3), Ty("float", 4)
     params = [A.Param("inout", float3, "clPositionOS"), A.Param("inout", float3, "clNormalOS"),
               A.Param("in", float4, "clTangentOS")]
     params += [A.Param("in", float4, p) for f, p, _u, _g in ATTRIBUTE_ARGS if f in fields]
+    params += [A.Param("out", e.ty, INTERPOLATOR_OUT + interp) for interp, e in outs]
     return A.FuncDef(None, Ty("void"), name, params, A.Block(None, stmts))

@@ -12,6 +12,7 @@ from customlit.nodes import (  # noqa: F401
     custom_function,
     forms,
     geometry,
+    interpolator,
     keyword,
     scene,
     subgraph,

@@ -28,6 +28,15 @@ from customlit.lang.tree import freeze, var_refs
 from customlit.lighting.resolve import ResolvedModel
 from customlit.limits import deep_recursion
 from customlit.nodes import builders  # noqa: F401  (registers every node implementation for the IR builder)
+from customlit.targets.interpolators import (
+    Packed,
+    check_limit,
+    first_slot,
+    pack,
+    read_interpolators,
+    template_context,
+    unread_warnings,
+)
 from customlit.targets.scene_textures import check_scene_reads
 
 
@@ -100,6 +109,13 @@ class CompiledGraph:
     passes: dict[str, PassSurface] = field(default_factory=dict)
     features: list[str] = field(default_factory=list)  # feature keywords the graph declares
     vertex: VertexStage | None = None  # VertexOffset/VertexNormal, when the graph connects one
+    # Pass name -> (first custom TEXCOORD, the interpolators it carries packed): targets/interpolators.py
+    interpolator_packing: dict[str, tuple[int, list[Packed]]] = field(default_factory=dict)
+
+    def interpolator_context(self, pass_name: str) -> dict:
+        """The custom-interpolator template variables of one pass (empty lists without any)."""
+        start, packed = self.interpolator_packing.get(pass_name, (0, []))
+        return template_context(self.vertex.interpolators if self.vertex else [], packed, start)
 
     @property
     def warnings(self):
@@ -226,13 +242,29 @@ def compile_graph(graph: Graph, profile: str = DEFAULT_PROFILE) -> CompiledGraph
                 cg.passes[spec.name] = dataclasses.replace(ps, keywords=ps.keywords | lighting_keywords)
     _check_fragment_keywords(graph, cg)
     check_scene_reads(cg)
-    cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports)
+    cg.vertex = compile_vertex_stage(builder, ir, builder.vertex_ports, builder.interpolators)
+    if cg.vertex is not None and cg.vertex.interpolators:
+        _pack_interpolators(cg)
     if cg.vertex is not None:  # every pass runs the vertex stage: it declares what that tests too
         moved = tested_keywords([cg.vertex.function, *cg.vertex.custom_functions])
         _check_vertex_keywords(graph, moved)
         for name, ps in cg.passes.items():
             cg.passes[name] = dataclasses.replace(ps, keywords=ps.keywords | moved)
     return cg
+
+
+def _pack_interpolators(cg: CompiledGraph) -> None:
+    """Each pass carries the interpolators its surface reads, packed after its own varyings,
+    within the interpolator limit."""
+    read: set[str] = set()
+    for name, ps in cg.passes.items():
+        uv_count = sum(f"uv{i}" in builtin_fields(ps.builtins) for i in range(4))
+        start = first_slot(uv_count, name == MOTION_VECTORS.name)
+        packed = pack(cg.vertex.interpolators, read_interpolators([ps.function, *ps.custom_functions]))
+        check_limit(cg.graph, name, packed, start)
+        cg.interpolator_packing[name] = (start, packed)
+        read |= {p.name for p in packed}
+    cg.builder.warnings.extend(unread_warnings(cg.graph, read))
 
 
 def _check_pass_overrides(graph: Graph, profile: str, builder: Builder) -> None:

@@ -60,16 +60,20 @@ def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str =
     # A binding per texture and inline sampler state the printed code reads (nodes' or bodies').
     uniforms += [f"uniform {kinds.get(t, 'sampler2D')} {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
     uniforms += scene_glsl_declarations(ps)
+    # The fragment's reads of custom interpolators: globals the fragment input fills from the varyings.
+    uniforms += [f"{ty} {name};" for _s, _m, name, _t, ty, _l in cg.interpolator_context(pass_name)["interp_packed"]]
     # Material uniforms go before the library: the light loop reads feature properties.
     return "\n".join(["// ---- material properties (UnityPerMaterial) ----", *uniforms, "",
                       *library.lines(lambda name: f"// ---- {name} ----")])
 
 
-def vertex_context(cg: CompiledGraph) -> dict[str, object]:
+def vertex_context(cg: CompiledGraph, pass_name: str = "ForwardLit") -> dict[str, object]:
     """The vertex-stage template variables (``templates/glsl/_vertex_common.j2``): whether the
-    graph has one and the attributes ``CL_VertexSurface`` takes after position, normal, tangent."""
+    graph has one, the attributes ``CL_VertexSurface`` takes after position, normal, tangent, and
+    the custom interpolators the pass carries (targets/interpolators.py)."""
     return {"vertex_stage": cg.vertex is not None, "vertex_args": cg.vertex.glsl_args() if cg.vertex else [],
-            "previous_vertex_function": cg.vertex.previous_name if cg.vertex else ""}
+            "previous_vertex_function": cg.vertex.previous_name if cg.vertex else "",
+            **cg.interpolator_context(pass_name)}
 
 
 #: The keywords from which URP's Shadows.hlsl derives shadow sampling, which it ignores under
@@ -110,7 +114,7 @@ def glsl_programs(cg: CompiledGraph, keywords: dict[str, set[str]] | None = None
             defines.append("CL_REAL_IS_HALF")
         ctx = {"alpha_clip": cg.graph.surface.alpha_clip, "normal_ts": ps.uses_normal_ts,
                "has_emission": cg.spec.port("Emission") is not None, "two_sided": flips_back_faces(cg, spec),
-               **vertex_context(cg)}
+               **vertex_context(cg, spec.name)}
         vbody = env.get_template(f"glsl/{spec.template}.vert.j2").render(**ctx)
         fbody = env.get_template(f"glsl/{spec.template}.frag.j2").render(**ctx)
         src = os.path.basename(cg.graph.path)

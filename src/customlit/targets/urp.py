@@ -225,7 +225,10 @@ def _output_sh(cg: CompiledGraph) -> str:
 def _surface_text(cg: CompiledGraph, pass_name: str) -> str:
     ps = cg.passes[pass_name]
     p = Printer(HLSL())
-    lines = []
+    # The fragment's reads of custom interpolators: globals CL_FragmentInput fills (templates/urp/_io.j2).
+    lines = [f"static {ty} {name};" for _s, _m, name, ty, _g, _l in cg.interpolator_context(pass_name)["interp_packed"]]
+    if lines:
+        lines.append("")
     for f in ps.custom_functions:
         lines.extend(p.item(f))
         lines.append("")
@@ -273,7 +276,8 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
         motion_vectors=spec.light_mode == "MotionVectors",
         output_sh=_output_sh(cg), probe_occlusion=get_profile(cg.profile).probe_occlusion,
         has_emission=cg.spec.port("Emission") is not None,
-        meta_position="UnityMetaVertexPosition(input.positionOS.xyz, input.texcoord1.xy, input.texcoord2.xy)")
+        meta_position="UnityMetaVertexPosition(input.positionOS.xyz, input.texcoord1.xy, input.texcoord2.xy)",
+        **cg.interpolator_context(spec.name))
     text = material.rstrip() + "\n\n" + body.strip() + "\n"
     return "\n".join(("            " + line) if line.strip() else "" for line in text.splitlines())
 
