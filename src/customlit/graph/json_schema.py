@@ -21,6 +21,7 @@ from typing import Any
 from customlit.defs.models import MODELS, ModelSpec, OptionSpec
 from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Param
 from customlit.graph.gradient import GRADIENT_MODES, MAX_KEYS
+from customlit.graph.interpolators import INTERPOLATOR_TYPES
 from customlit.graph.samplers import SAMPLER_ANISO, SAMPLER_KEYS
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -397,6 +398,13 @@ def _graph() -> Schema:
         "nodes": _ref("nodes"),
         "inputs": {"type": "object", "description": "the lighting model's master ports -> values",
                    "additionalProperties": _ref("edge")},
+        "interpolators": {"type": "object", "propertyNames": {"pattern": IDENT},
+                          "description": "custom interpolators: values the vertex stage computes and "
+                                         "CustomInterpolator nodes read per pixel",
+                          "additionalProperties": {"type": "object", "required": ["type", "value"],
+                                                   "additionalProperties": False,
+                                                   "properties": {"type": {"enum": list(INTERPOLATOR_TYPES)},
+                                                                  "value": _ref("edge")}}},
         "surface": _ref("surface"),
     })
     return {"type": "object", "required": ["customlit", "lighting"], "additionalProperties": False,
