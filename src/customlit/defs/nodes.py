@@ -396,17 +396,25 @@ NODES: dict[str, NodeSpec] = {spec.name: spec for spec in (
     NodeSpec("MainLightDirection", "Shader Graph's Main Light Direction: the direction the main light shines "
              "in (from the light, world space).", outputs=(Output("Direction", "float3", "-_MainLightPosition.xyz"),),
              category="input"),
-    NodeSpec("Camera", "Shader Graph's Camera: world position, forward direction, clip planes and the z-buffer "
-             "sign (_ProjectionParams.x).",
+    NodeSpec("Camera", "Shader Graph's Camera: world position, forward direction, clip planes, the z-buffer "
+             "sign (_ProjectionParams.x), and unity_OrthoParams: Orthographic (1 for an orthographic camera, "
+             "else 0), Width and Height (the orthographic half-extents, orthographic size x aspect and size).",
              outputs=(Output("Position", "float3", "_WorldSpaceCameraPos"),
                       Output("Direction", "float3", "-unity_MatrixV[2].xyz"),
                       Output("NearPlane", "float", "_ProjectionParams.y"),
                       Output("FarPlane", "float", "_ProjectionParams.z"),
-                      Output("ZBufferSign", "float", "_ProjectionParams.x")), category="input"),
+                      Output("ZBufferSign", "float", "_ProjectionParams.x"),
+                      Output("Orthographic", "float", "unity_OrthoParams.w"),
+                      Output("Width", "float", "unity_OrthoParams.x"),
+                      Output("Height", "float", "unity_OrthoParams.y")), category="input"),
     NodeSpec("Object", "Shader Graph's Object: the object's world position and scale (the lengths of the "
-             "object-to-world matrix's columns).",
+             "object-to-world matrix's columns), and the renderer's world-space bounding box "
+             "(unity_RendererBounds_Min/Max): WorldBoundsMin, WorldBoundsMax, BoundsSize.",
              outputs=(Output("Position", "float3", "SG_ObjectPosition()"),
-                      Output("Scale", "float3", "SG_ObjectScale()")),
+                      Output("Scale", "float3", "SG_ObjectScale()"),
+                      Output("WorldBoundsMin", "float3", "unity_RendererBounds_Min.xyz"),
+                      Output("WorldBoundsMax", "float3", "unity_RendererBounds_Max.xyz"),
+                      Output("BoundsSize", "float3", "unity_RendererBounds_Max.xyz - unity_RendererBounds_Min.xyz")),
              category="input", extra={"functions": ("SG_ObjectPosition", "SG_ObjectScale")}),
     NodeSpec("ScreenPosition", "Shader Graph's Screen Position (mode: default, raw, center, tiled, pixel).",
              outputs=(Output("Out", "float4", ""),),

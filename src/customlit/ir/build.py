@@ -30,6 +30,7 @@ from customlit.lang.truncation import truncation_warning
 from customlit.lang.types import FLOAT, HALF, INT, Ty, conversion, parse_type_name
 from customlit.lighting.resolve import ResolvedModel, resolve_model
 from customlit.nodes.declarative import builder_for
+from customlit.nodes.runtime_globals import declare_runtime_globals
 
 _SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
 
@@ -278,6 +279,7 @@ class Builder:
         program, library = checked_library(model, profile)
         self.state = BuildState(model, program, library, set(BUILTINS) | set(graph.properties) | {"IN", "surface"})
         self._declare_properties()
+        declare_runtime_globals(self.program)  # unity_OrthoParams, unity_RendererBounds_*: nodes/runtime_globals.py
         if self.model.custom is not None:  # the graph's lighting functions may read its properties
             add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
         self.node_outputs: dict[str, dict[str, str]] = {}

@@ -30,6 +30,7 @@ import numpy as np
 
 from customlit.emit.glsl import sampled_uniform
 from customlit.errors import CustomLitError
+from customlit.nodes.runtime_globals import hlsl_declarations as runtime_hlsl_declarations
 from customlit.targets.scene_textures import SCENE_CALLS
 from customlit.targets.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.tools import tool
@@ -235,7 +236,7 @@ def material_hlsl(cg) -> list[str]:
     for t in cg.textures():
         out += [f"{cg.graph.properties[t].texture_kind.macro}({t});", f"SAMPLER(sampler{t});"]
     out += [f"SAMPLER({s});" for s in sorted(cg.builder.inline_samplers)]
-    return out + scene_hlsl_declarations(cg)
+    return out + scene_hlsl_declarations(cg) + runtime_hlsl_declarations(cg.referenced_names())
 
 
 def hlsl_source(cg, roots, keywords, body: str) -> str:
@@ -277,6 +278,7 @@ def runtime_core(cg) -> str:
     library = print_library([runtime], {f.name for f in module_functions(runtime.items)}, HLSL())
     return "\n".join(["#ifndef CUSTOMLIT_EXEC_CORE", "#define CUSTOMLIT_EXEC_CORE",
                       template_text("glsl/urp_defines.glsl"), prelude(), template_text("hlsl/exec_core.hlsl"),
+                      *runtime_hlsl_declarations(cg.referenced_names()),  # URP's UnityInput.hlsl has them
                       *library.lines(), "#endif"]) + "\n"
 
 

@@ -366,6 +366,8 @@ class Renderer:
         return self._textures[key]
 
     def _vao(self, prog, mesh: Mesh):
+        if "unity_RendererBounds_Min" in prog or "unity_RendererBounds_Max" in prog:
+            set_renderer_bounds(prog, mesh)
         key = id(mesh)
         if key not in self._vbos:
             vbo = self.ctx.buffer(np.ascontiguousarray(mesh.interleaved(), dtype="f4").tobytes())
@@ -447,6 +449,9 @@ class Renderer:
         set_("_ScreenParams", (float(w), float(h), 1.0 + 1.0 / w, 1.0 + 1.0 / h))
         cam = self.scene.camera
         set_("_ProjectionParams", (1.0, float(cam.near), float(cam.far), 1.0 / float(cam.far)))
+        # URP's ScriptableRenderer: (orthographicSize * aspect, orthographicSize, 0, isOrthographic);
+        # the preview's camera is a perspective one with Unity's default orthographic size.
+        set_("unity_OrthoParams", (ORTHOGRAPHIC_SIZE * w / h, ORTHOGRAPHIC_SIZE, 0.0, 0.0))
         # Unity's for a [0, 1] depth buffer that is not reversed (GL): Linear01Depth, LinearEyeDepth.
         ratio = float(cam.far) / float(cam.near)
         set_("_ZBufferParams", (1.0 - ratio, ratio, (1.0 - ratio) / float(cam.far), ratio / float(cam.far)))
@@ -1152,6 +1157,19 @@ def _sky_program(ctx):
           "void main() { vec4 w = invViewProj * vec4(ndc, 1.0, 1.0); vec3 d = normalize(w.xyz / w.w);\n"
           "  o = vec4(textureLod(sky, d, 0.0).rgb, 1.0); }")
     return ctx.program(vertex_shader=vs, fragment_shader=fs)
+
+
+#: Unity's default Camera.orthographicSize, what unity_OrthoParams.xy derive from (the Camera node).
+ORTHOGRAPHIC_SIZE = 5.0
+
+
+def set_renderer_bounds(prog, mesh: Mesh) -> None:
+    """unity_RendererBounds_Min/Max for the mesh drawn next: its world-space box (the preview
+    draws meshes in world space, under an identity object-to-world)."""
+    set_ = _setter(prog)
+    lo, hi = mesh.positions.min(axis=0), mesh.positions.max(axis=0)
+    set_("unity_RendererBounds_Min", (*(float(x) for x in lo), 0.0))
+    set_("unity_RendererBounds_Max", (*(float(x) for x in hi), 0.0))
 
 
 def _setter(prog):

@@ -13,6 +13,7 @@ from customlit.emit.glsl_half import GLSLHalf
 from customlit.emit.glsles import GLSLES, PRECISION_HEADER
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
+from customlit.nodes.runtime_globals import glsl_declarations as runtime_glsl_declarations
 from customlit.targets.compile import CompiledGraph, emitted_passes, flips_back_faces, vertex_functions
 from customlit.targets.library import glsl_uniforms, graph_target_modules, print_library
 from customlit.targets.scene_textures import glsl_declarations as scene_glsl_declarations
@@ -60,6 +61,7 @@ def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str =
     # A binding per texture and inline sampler state the printed code reads (nodes' or bodies').
     uniforms += [f"uniform {kinds.get(t, 'sampler2D')} {sampled_uniform(t, s)};" for t, s in sorted(dialect.sampled)]
     uniforms += scene_glsl_declarations(ps)
+    uniforms += runtime_glsl_declarations(cg.referenced_names())
     # The fragment's reads of custom interpolators: globals the fragment input fills from the varyings.
     uniforms += [f"{ty} {name};" for _s, _m, name, _t, ty, _l in cg.interpolator_context(pass_name)["interp_packed"]]
     # Material uniforms go before the library: the light loop reads feature properties.
