@@ -158,3 +158,19 @@ def test_an_unread_interpolator_is_a_warning(run_cli, write, tmp_path):
     code, _out, err = run_cli("build", path, "--out", tmp_path / "out", "--werror")
     assert code == 2
     assert "unread.yaml:4:3: warning: interpolator 'wave' is declared but no CustomInterpolator node reads it" in err
+
+
+@pytest.mark.parametrize("language", ["glsl", "hlsl"])
+def test_the_surface_probe_takes_interpolators_as_samples(write, language):
+    from customlit.graph.loader import load_graph
+    from customlit.render.hlsl_exec import spirv_cross
+    from customlit.render.surface_probe import surface_probe
+
+    if language == "hlsl" and spirv_cross() is None:
+        pytest.skip("spirv-cross is not installed")
+    graph = load_graph(str(write("interp.yaml", LINEAR)))
+    rng = np.random.default_rng(23)
+    wave, height = rng.uniform(-2.0, 2.0, (300, 3)), rng.uniform(-2.0, 2.0, (300, 1))
+    got = surface_probe(graph, {"wave": wave, "height": height}, port="BaseColor", language=language)
+    want = wave * height
+    assert np.abs(got - want).max() <= 1e-5 * np.abs(want).max()

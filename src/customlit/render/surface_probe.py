@@ -9,7 +9,9 @@ GLSL emitter's code or, with ``language="hlsl"``, the HLSL emitter's (glslang + 
 
 Sample keys are ``CustomLitFragment`` fields: ``positionWS`` (n, 3), ``normalWS`` (n, 3),
 ``tangentWS`` (n, 4), ``uv0`` … ``uv3`` (n, 2 or 4), ``color`` (n, 4) and ``positionCS`` (n, 4:
-pixel coordinates, depth and w; default: the probe texel's own ``gl_FragCoord``). A graph wires
+pixel coordinates, depth and w; default: the probe texel's own ``gl_FragCoord``), and the name of
+each custom interpolator the surface reads (n, its components; default zero), standing for what
+the vertex stage passed (``interpolators:``). A graph wires
 its nodes' inputs to the builtins that read them (``uv0``, ``vertexColor``, ``positionWS``), so
 each sample row is one set of node inputs. ``uniforms`` sets the runtime's globals (the camera,
 the object matrices, ``_ScreenParams``), ``material`` the properties, as ``--set`` does.
@@ -22,6 +24,7 @@ import numpy as np
 from customlit.emit.hlsl import HLSL
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
+from customlit.nodes.interpolator import interpolator_global
 from customlit.render.hlsl_exec import check_language, material_hlsl, prelude
 from customlit.render.material import material_settings
 from customlit.render.probe import WIDTH, _bind_graph_textures, _compiled, _material_values, _program, material_keywords
@@ -70,9 +73,27 @@ def _out_expr(cg: CompiledGraph, port: str, language: str) -> tuple[str, int]:
     return (f"{vec}4(s.{port}, {pad})" if dim < 4 else f"{vec}4(s.{port})"), dim
 
 
-def _body(textures: list[str], fields: list[tuple[str, str]], out: str, language: str) -> str:
+def _body(textures: list[str], fields: list[tuple[str, str]], out: str, language: str,
+          interps: list[tuple[str, str]] = ()) -> str:
     env = environment()
-    return env.get_template(f"{language}/surface_probe.frag.j2").render(textures=textures, fields=fields, out=out)
+    return env.get_template(f"{language}/surface_probe.frag.j2").render(textures=textures, fields=fields, out=out,
+                                                                         interps=list(interps))
+
+
+def _interp_texture(name: str) -> str:
+    return f"probeInterp_{name}"
+
+
+def _interpolators(cg: CompiledGraph) -> dict[str, int]:
+    """The custom interpolators the probed pass's surface reads -> their component counts: sample
+    keys, each filling the global a CustomInterpolator node reads (targets/interpolators.py)."""
+    _start, packed = cg.interpolator_packing.get(_PASS, (0, []))
+    return {p.name: len(p.mask) for p in packed}
+
+
+def _interp_exprs(cg: CompiledGraph) -> list[tuple[str, str]]:
+    return [(interpolator_global(name), f"d_{_interp_texture(name)}.{'xyzw'[:dim]}")
+            for name, dim in _interpolators(cg).items()]
 
 
 def _field_exprs(given: set[str], language: str) -> list[tuple[str, str]]:
@@ -98,7 +119,8 @@ def _hlsl_source(cg: CompiledGraph, body: str, defines: list[str]) -> str:
     surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, _PASS)])
     library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], {"CL_Surface"}, HLSL())
     lines = [f"#define {d}" for d in defines]
-    return "\n".join([*lines, template_text("glsl/urp_defines.glsl"), prelude(), *material_hlsl(cg),
+    statics = [f"static {ty} {name};" for _s, _m, name, ty, _g, _l in cg.interpolator_context(_PASS)["interp_packed"]]
+    return "\n".join([*lines, template_text("glsl/urp_defines.glsl"), prelude(), *material_hlsl(cg), *statics,
                       *library.lines(), body])
 
 
@@ -110,13 +132,13 @@ def surface_program(graph, port: str = "BaseColor", language: str = "glsl", samp
     out_expr, _dim = _out_expr(cg, port, language)
     settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
     defines = sorted(material_keywords(cg, settings) | set(surface_defines(cg, _PASS)))
-    textures = [_field_texture(name) for name in FIELDS]
-    body = _body(textures, _field_exprs(set(samples), language), out_expr, language)
+    textures = [_field_texture(name) for name in FIELDS] + [_interp_texture(name) for name in _interpolators(cg)]
+    body = _body(textures, _field_exprs(set(samples), language), out_expr, language, _interp_exprs(cg))
     return _hlsl_source(cg, body, defines) if language == "hlsl" else _glsl_source(cg, body, defines)
 
 
-def _column(samples: dict, name: str, n: int) -> np.ndarray:
-    dim, default = FIELDS[name]
+def _column(samples: dict, name: str, n: int, spec: tuple[int, tuple[float, ...]] | None = None) -> np.ndarray:
+    dim, default = spec or FIELDS[name]
     full = np.zeros((n, 4), dtype=np.float32)
     if name not in samples:
         full[:, :dim] = default
@@ -139,14 +161,16 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
     from customlit.render.context import gl_context  # moderngl: imported only to draw
 
     check_language(language)
-    unknown = sorted(set(samples) - set(FIELDS))
+    _key, cg = _compiled(graph)
+    interps = _interpolators(cg)
+    unknown = sorted(set(samples) - set(FIELDS) - set(interps))
     if unknown:
-        raise CustomLitError(f"surface probe: unknown sample key '{unknown[0]}' (expected: {', '.join(FIELDS)})")
+        raise CustomLitError(f"surface probe: unknown sample key '{unknown[0]}' (expected: "
+                             f"{', '.join([*FIELDS, *interps])})")
     lengths = {int(np.shape(v)[0]) for v in samples.values()}
     if len(lengths) != 1:
         raise CustomLitError("surface probe: every sample needs the same number of rows")
     n = lengths.pop()
-    _key, cg = _compiled(graph)
     _out, dim = _out_expr(cg, port, language)
     settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
     src = surface_program(graph, port, language, frozenset(samples), material, variant)
@@ -156,16 +180,19 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
     size = (WIDTH, height)
     texs = []
     try:
-        for unit, name in enumerate(FIELDS):
+        columns = [(_field_texture(name), _column(samples, name, n)) for name in FIELDS]
+        columns += [(_interp_texture(name), _column(samples, name, n, (dim, (0.0,) * dim)))
+                    for name, dim in interps.items()]
+        for unit, (uniform, column) in enumerate(columns):
             data = np.zeros((WIDTH * height, 4), dtype=np.float32)
-            data[:n] = _column(samples, name, n)
+            data[:n] = column
             tex = ctx.texture(size, 4, data.tobytes(), dtype="f4")
             tex.filter = (ctx.NEAREST, ctx.NEAREST)
             texs.append(tex)
             tex.use(unit)
-            if _field_texture(name) in prog:
-                prog[_field_texture(name)].value = unit
-        _bind_graph_textures(ctx, prog, cg, len(FIELDS), settings.textures)
+            if uniform in prog:
+                prog[uniform].value = unit
+        _bind_graph_textures(ctx, prog, cg, len(columns), settings.textures)
         values = {**DEFAULT_UNIFORMS, **_material_values(cg, settings), **(uniforms or {})}
         for name, value in values.items():
             if name in prog:
