@@ -174,3 +174,29 @@ def test_the_surface_probe_takes_interpolators_as_samples(write, language):
     got = surface_probe(graph, {"wave": wave, "height": height}, port="BaseColor", language=language)
     want = wave * height
     assert np.abs(got - want).max() <= 1e-5 * np.abs(want).max()
+
+
+def test_alpha_clipping_carries_them_in_every_pass_after_each_pass_s_own_slots(write):
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+    from customlit.targets.urp import pass_body
+
+    text = """
+customlit: 1
+lighting: {model: lit}
+surface: {alpha_clip: true}
+interpolators:
+  a: {type: float, value: uv0.x}
+  b: {type: float2, value: uv0.xy}
+nodes:
+  ra: {type: CustomInterpolator, name: a}
+  rb: {type: CustomInterpolator, name: b}
+inputs: {BaseColor: [1, 1, 1], Alpha: "ra + rb.y", AlphaClip: 0.5}
+"""
+    cg = compile_graph(load_graph(str(write("clip.yaml", text))), "urp17")
+    assert "MotionVectors" in cg.passes
+    for name, ps in cg.passes.items():
+        body = pass_body(cg, ps.spec)
+        slot = 14 if name == "MotionVectors" else 8  # after the motion vectors' two positions
+        assert f"float4 clInterp0 : TEXCOORD{slot};" in body, name
+        assert "input.clInterp0.x;" in body and "input.clInterp0.yz;" in body  # a and b share a slot
