@@ -30,6 +30,7 @@ from customlit.lang.truncation import truncation_warning
 from customlit.lang.types import FLOAT, HALF, INT, Ty, conversion, parse_type_name
 from customlit.lighting.resolve import ResolvedModel, resolve_model
 from customlit.nodes.declarative import builder_for
+from customlit.nodes.runtime_globals import declare_runtime_globals
 
 _SWIZZLE = re.compile(r"[xyzw]{1,4}|[rgba]{1,4}")
 
@@ -238,6 +239,7 @@ class BuildState:
     sampler_states: dict = dataclasses.field(default_factory=dict)  # inline sampler name -> SamplerState
     warnings: list[CustomLitWarning] = dataclasses.field(default_factory=list)
     vertex_ports: dict[str, A.Expr] = dataclasses.field(default_factory=dict)  # VertexOffset/Normal (ir/stages.py)
+    interpolators: dict[str, A.Expr] = dataclasses.field(default_factory=dict)  # custom interpolators' values
     #: ``ir/subgraph.py``'s bookkeeping of the expansion (files read, node count), made on first use.
     subgraph_expansion: object | None = None
 
@@ -269,6 +271,7 @@ class Builder:
     sampler_states = _Shared()
     warnings = _Shared()
     vertex_ports = _Shared()
+    interpolators = _Shared()
 
     def __init__(self, graph: Graph, profile: str = DEFAULT_PROFILE):
         self.graph = graph
@@ -276,6 +279,7 @@ class Builder:
         program, library = checked_library(model, profile)
         self.state = BuildState(model, program, library, set(BUILTINS) | set(graph.properties) | {"IN", "surface"})
         self._declare_properties()
+        declare_runtime_globals(self.program)  # unity_OrthoParams, unity_RendererBounds_*: nodes/runtime_globals.py
         if self.model.custom is not None:  # the graph's lighting functions may read its properties
             add_custom_modules(self.model, self.program, self.library, self.model.fixed_symbols(profile))
         self.node_outputs: dict[str, dict[str, str]] = {}
@@ -494,16 +498,18 @@ class Builder:
                 ports[p.name] = self.edge(g.inputs[p.name], p.type, f"input '{p.name}'")
             else:
                 ports[p.name] = self.port_default(p, ports, port_types)
-        from customlit.ir.stages import vertex_port_exprs
+        from customlit.ir.stages import interpolator_exprs, interpolator_ports, vertex_port_exprs
 
         self.vertex_ports = vertex_port_exprs(self, g)  # compiled by ir/stages.py
+        self.interpolators = interpolator_exprs(self, g)
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
         from customlit.ir.custom_model import graph_functions
         from customlit.ir.lint import lint
 
-        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports}, port_types, builtins, ir.functions, ir.samplers)
+        linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports, **interpolator_ports(self.interpolators)},
+                           port_types, builtins, ir.functions, ir.samplers)
         self.warnings.extend(lint(g, linted, spec, {p.name for p in feature_properties()},
                                   tuple(graph_functions(self.library))))
         self.warnings.extend(g.surface.warnings)  # render state that builds but draws wrongly (loader)
