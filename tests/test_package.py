@@ -103,8 +103,7 @@ def test_the_wheel_holds_the_product_only():
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             if "__file__" in line and (climb.search(line) or re.search(r"[\"'](docs|textures)[\"']", line)):
                 offenders.append(f"{path.relative_to(ROOT)}:{n}")
-    # render/scene.py's bundled_scenes (the sample scenes, for tests) is the one known climb left.
-    assert offenders == ["src/customlit/render/scene.py:1054"], offenders
+    assert not offenders, offenders
     packages = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["setuptools"]["packages"]
     assert "customlit.measure" in packages and "customlit.bench" in packages
     assert not (ROOT / "src" / "customlit" / "bench" / "hair_accuracy.py").exists()

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import ROOT
 from customlit.errors import CustomLitError
 from customlit.render import environment as E
 from customlit.render import meshes as M
@@ -253,11 +254,12 @@ EXPECTED_FEATURES = {
     "cloth": {"_MAIN_LIGHT_SHADOWS", "_SHADOWS_SOFT", "_ADDITIONAL_LIGHTS"},
     "skin": {"_MAIN_LIGHT_SHADOWS", "_ADDITIONAL_LIGHTS"},
     "foliage": {"_MAIN_LIGHT_SHADOWS"},
+    "water": {"_MAIN_LIGHT_SHADOWS", "_SHADOWS_SOFT"},
 }
 
 
 def test_every_bundled_scene_loads() -> None:
-    paths = bundled_scenes()
+    paths = bundled_scenes(ROOT / "scenes")
     assert {p.stem for p in paths} == set(EXPECTED_FEATURES)
     for p in paths:
         scene = load_scene(p)
@@ -272,7 +274,7 @@ def test_every_bundled_scene_loads() -> None:
 
 
 def test_skin_scene_builds_both_meshes() -> None:
-    scene = load_scene(next(p for p in bundled_scenes() if p.stem == "skin"))
+    scene = load_scene(next(p for p in bundled_scenes(ROOT / "scenes") if p.stem == "skin"))
     head, ear = scene.meshes()
     assert ear.positions[:, 0].min() > head.positions[:, 0].max()  # the ear shell sits beside the head
     assert scene.main_light is not None and scene.main_light.casts_shadows

@@ -1083,7 +1083,7 @@ def scene_from_yaml(root: YNode, path: str) -> Scene:
                  exposure, background, time, player, rendering_path, probes, ssao)
 
 
-def bundled_scenes(folder: str | Path | None = None) -> list[Path]:
-    """The ``scenes/*.yaml`` files shipped with the project (sorted), for tests and the CLI."""
-    root = Path(folder) if folder is not None else Path(__file__).resolve().parents[3] / "scenes"
-    return sorted(root.glob("*.yaml"))
+def bundled_scenes(folder: str | Path) -> list[Path]:
+    """The scene files of ``folder`` (sorted): the scenes beside one, as ``serve`` offers them.
+    The caller names the folder; the package never looks for a checkout beside itself."""
+    return sorted(Path(folder).glob("*.yaml"))
