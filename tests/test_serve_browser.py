@@ -46,8 +46,13 @@ CHROMIUM_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--u
                   "--ignore-gpu-blocklist", "--disable-gpu-sandbox"]
 #: Each sample graph under the scene made for it (the plain ones under the shadow test).
 SCENES = {"shadow_test.yaml": ["lit", "rim", "detail_rim", "toon", "unlit", "keyword"], "cloth.yaml": ["cloth"],
-          "hair.yaml": ["hair"], "skin.yaml": ["skin"], "foliage.yaml": ["foliage"]}
+          "hair.yaml": ["hair"], "skin.yaml": ["skin"], "foliage.yaml": ["foliage"],
+          # the environment background; lightmap and shadowmask under it
+          "sphere.yaml": ["lit", "toon"], "lightmap.yaml": ["lit"]}
 GRAPHS = [(g, scene, i) for scene, gs in SCENES.items() for i, g in enumerate(gs)]
+#: A graph's name, with its scene's for a graph under a second scene (lit-sphere).
+GRAPH_IDS = [g if [x for x, _s, _i in GRAPHS[:k]].count(g) == 0 else f"{g}-{scene.removesuffix('.yaml')}"
+             for k, (g, scene, _i) in enumerate(GRAPHS)]
 
 
 def chromium() -> str:
@@ -125,12 +130,13 @@ def differing(a: np.ndarray, b: np.ndarray) -> float:
     return float((np.abs(a - b).max(axis=2) > 2).mean())
 
 
-@pytest.mark.parametrize(("graph", "scene", "index"), GRAPHS, ids=[g for g, _s, _i in GRAPHS])
+@pytest.mark.parametrize(("graph", "scene", "index"), GRAPHS, ids=GRAPH_IDS)
 def test_page_draws_what_preview_renders(pages, graph, scene, index):
     page = pages(scene)
     show(page, {"graph": index, "values": {}})
     assert page.evaluate("window.__customlit.errors") == []
     assert page.evaluate("window.__customlit.lastError") is None
+    assert page.evaluate("window.__customlit.plan.not_drawn") == []  # every feature the scene uses
     got = canvas(page)
     ref = preview(os.path.join(ROOT, "graphs", f"{graph}.yaml"), os.path.join(ROOT, "scenes", scene))
     frac = differing(got, ref)

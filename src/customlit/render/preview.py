@@ -1051,8 +1051,7 @@ class Renderer:
             ctx.clear(*[float(c) for c in bg], 1.0, depth=1.0)
             return
         prog = _sky_program(ctx)
-        inv = np.linalg.inv(proj @ np.diag([1.0, 1.0, 1.0, 1.0]) @ _rotation_only(view))
-        prog["invViewProj"].write(_mat_bytes(inv))
+        prog["invViewProj"].write(_mat_bytes(sky_inverse_view_projection(view, proj)))
         ctx.clear_samplers()
         self.cube.use(0)
         prog["sky"].value = 0
@@ -1143,13 +1142,31 @@ def _rotation_only(view: np.ndarray) -> np.ndarray:
     return r
 
 
-@functools.lru_cache(maxsize=4)
-def _sky_program(ctx):
-    vs = ("#version 330 core\nin vec2 p; out vec2 ndc;\n"
-          "void main() { ndc = p; gl_Position = vec4(p, 1.0, 1.0); }")
-    fs = ("#version 330 core\nin vec2 ndc; uniform mat4 invViewProj; uniform samplerCube sky; out vec4 o;\n"
+def sky_inverse_view_projection(view: np.ndarray, proj: np.ndarray) -> np.ndarray:
+    """Clip space to world directions for the ``environment`` background: the camera's rotation
+    only, so the sky stays at infinity."""
+    return np.linalg.inv(proj @ np.diag([1.0, 1.0, 1.0, 1.0]) @ _rotation_only(view))
+
+
+#: The first lines of the sky program per language (GLSL ES 3.00 needs a float precision).
+_SKY_HEADERS = {"glsl": "#version 330 core\n", "glsles": "#version 300 es\nprecision highp float;\n"}
+
+
+def sky_shader(language: str = "glsl") -> tuple[str, str]:
+    """The ``environment`` background's vertex and fragment text (a full-screen triangle with
+    ``in vec2 p`` reading the prefiltered cube's mip 0 along each pixel's view ray), so that
+    ``serve``'s page draws the sky with the preview's own program."""
+    head = _SKY_HEADERS[language]
+    vs = head + "in vec2 p; out vec2 ndc;\nvoid main() { ndc = p; gl_Position = vec4(p, 1.0, 1.0); }"
+    fs = (head + "in vec2 ndc; uniform mat4 invViewProj; uniform samplerCube sky; out vec4 o;\n"
           "void main() { vec4 w = invViewProj * vec4(ndc, 1.0, 1.0); vec3 d = normalize(w.xyz / w.w);\n"
           "  o = vec4(textureLod(sky, d, 0.0).rgb, 1.0); }")
+    return vs, fs
+
+
+@functools.lru_cache(maxsize=4)
+def _sky_program(ctx):
+    vs, fs = sky_shader("glsl")
     return ctx.program(vertex_shader=vs, fragment_shader=fs)
 
 

@@ -27,7 +27,7 @@ from customlit.emit.glsl import sampled_uniform
 from customlit.render.context import model_data_texture
 from customlit.render.material import material_settings, settable_properties
 from customlit.render.meshes import Mesh
-from customlit.render.preview import ATTRIBUTES, Renderer, scene_keywords
+from customlit.render.preview import ATTRIBUTES, Renderer, scene_keywords, sky_inverse_view_projection, sky_shader
 from customlit.render.scene import Camera, Scene
 from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
@@ -37,7 +37,9 @@ from customlit.targets.glsl import glsl_programs
 PAGE_FEATURES = frozenset({"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_ADDITIONAL_LIGHTS",
                            "_ADDITIONAL_LIGHT_SHADOWS", "_SHADOWS_SOFT", "_SHADOWS_SOFT_LOW",
                            "_SHADOWS_SOFT_MEDIUM", "_SHADOWS_SOFT_HIGH", "FOG_LINEAR", "FOG_EXP", "FOG_EXP2",
-                           "_ADDITIONAL_LIGHTS_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP"})
+                           "_ADDITIONAL_LIGHTS_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP",
+                           "LIGHTMAP_ON", "SHADOWS_SHADOWMASK", "LIGHTMAP_SHADOW_MIXING", "DIRLIGHTMAP_COMBINED",
+                           "_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING", "_REFLECTION_PROBE_BOX_PROJECTION"})
 
 #: GL enum values (identical in WebGL2) of the sampling states the renderer uses.
 _GL = {"NEAREST": 0x2600, "LINEAR": 0x2601, "REPEAT": 0x2901, "CLAMP_TO_EDGE": 0x812F,
@@ -143,12 +145,18 @@ class PlanRenderer(Renderer):
         super().__init__(scene, size)
         self.draws: list[_Draw] = []
         self.atlas_size: tuple[int, int] | None = None
+        #: The ``environment`` background's clip-to-world matrix for this frame, or None.
+        self.sky: np.ndarray | None = None
 
     def program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]):
         return _RecordedUniforms(super().program(cg, pass_name, keywords), (cg, pass_name, keywords))
 
     def _vao(self, prog, mesh: Mesh):
         return _DrawRecorder(self, prog, mesh)
+
+    def _background(self, view, proj) -> None:
+        super()._background(view, proj)
+        self.sky = sky_inverse_view_projection(view, proj) if self.scene.background == "environment" else None
 
     def additional_shadows(self, cg, keywords, overrides=None):
         atlas = super().additional_shadows(cg, keywords, overrides)
@@ -186,6 +194,8 @@ class PlanBuilder:
         r.draws = []
         frame = r.render(cg, keywords, settings.keywords)
         draws = [self._draw(r, d) for d in r.draws]
+        if r.sky is not None:  # drawn first into the camera target, as the renderer does
+            draws.insert(0, self._sky_draw(r))
         main = r.scene.main_light
         shadow = None
         if frame.main_shadow is not None:
@@ -198,9 +208,20 @@ class PlanBuilder:
             {"size": list(r.atlas_size)},
             "draws": [d for d in draws if d is not None],
             "keywords": sorted(frame.keywords),
-            "not_drawn": sorted((wanted - keywords) | ({"environment background"}
-                                                       if r.scene.background == "environment" else set())),
+            "not_drawn": sorted(wanted - keywords),
         }
+
+    def _sky_draw(self, r: PlanRenderer) -> dict:
+        """The ``environment`` background: the renderer's sky program over the whole target,
+        with no depth test or write, reading the prefiltered cube."""
+        vertex, fragment = sky_shader("glsles")
+        pid = hashlib.sha256((vertex + "\0" + fragment).encode()).hexdigest()[:24]
+        self.programs.setdefault(pid, {"vertex": vertex, "fragment": fragment, "pass": "Sky", "keywords": []})
+        inverse = np.asarray(r.sky, dtype=np.float64).T.astype("f4")  # column-major, as GL uploads it
+        return {"program": pid, "pass": "Sky", "target": "forward", "mesh": None, "fullscreen": True,
+                "viewport": [0, 0, *r.size], "cull": "off", "blend": None, "zwrite": False, "depth_test": False,
+                "uniforms": {"invViewProj": [float(x) for x in inverse.ravel()]},
+                "textures": {"sky": self._cube(r)}}
 
     # ---- per draw --------------------------------------------------------------------------
     def _draw(self, r: PlanRenderer, d: _Draw) -> dict | None:
@@ -253,9 +274,13 @@ class PlanBuilder:
         for tex, data in cg.model_textures():
             if tex.name in prog:
                 out[tex.name] = self._gl_resource(model_data_texture(r.ctx, data))
-        for name in ("unity_SpecCube0", "unity_SpecCube1", "_GlossyEnvironmentCubeMap"):
+        for name, tint in zip(("unity_SpecCube0", "unity_SpecCube1", "_GlossyEnvironmentCubeMap"),
+                              _probe_tints(r.scene), strict=True):
             if name in prog:
-                out[name] = self._cube(r)
+                out[name] = self._cube(r, tint)
+        for name, tex in _scene_textures(r).items():
+            if name in prog:
+                out[name] = self._gl_resource(tex)
         for name, shadow in (("_MainLightShadowmapTexture", "shadow:main"),
                              ("_AdditionalLightsShadowmapTexture", "shadow:additional")):
             if name in prog:
@@ -287,13 +312,32 @@ class PlanBuilder:
         self.resources.setdefault(res.id, res)
         return res.id
 
-    def _cube(self, r: PlanRenderer) -> str:
-        faces = r.env_faces
+    def _cube(self, r: PlanRenderer, tint: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> str:
+        """The prefiltered environment cube, times a reflection probe's ``tint`` (each probe's
+        capture is the environment tinted, as the renderer builds its probe cubes)."""
+        faces = r.env_faces if tuple(tint) == (1.0, 1.0, 1.0) else [f * np.asarray(tint) for f in r.env_faces]
         data = b"".join(np.ascontiguousarray(level, dtype="<f4").tobytes() for level in faces)
         res = Resource(data, {"kind": "cube", "size": int(faces[0].shape[1]), "levels": len(faces),
                               "components": 3})
         self.resources.setdefault(res.id, res)
         return res.id
+
+
+def _probe_tints(scene: Scene) -> list[tuple[float, float, float]]:
+    """The tints of the cubes the renderer binds as unity_SpecCube0 and 1 (the scene's probes,
+    the plain environment for a slot without one) and of _GlossyEnvironmentCubeMap."""
+    probes = scene.reflection_probes.probes if scene.reflection_probes is not None else ()
+    tints = [tuple(p.tint) for p in probes][:2]
+    return tints + [(1.0, 1.0, 1.0)] * (3 - len(tints))
+
+
+def _scene_textures(r: PlanRenderer) -> dict[str, object]:
+    """The scene's own textures the renderer binds by name: lightmap, shadowmask and lightmap
+    direction, the main light's cookie and the additional lights' cookie atlas (absent: None)."""
+    main_cookie = r.cookies["main"][0] if r.cookies["main"] is not None else None
+    named = {"unity_Lightmap": r.lightmap, "unity_ShadowMask": r.shadowmask, "unity_LightmapInd": r.lightmap_direction,
+             "_MainLightCookieTexture": main_cookie, "_AdditionalLightsCookieAtlasTexture": r.cookies["atlas"]}
+    return {name: tex for name, tex in named.items() if tex is not None}
 
 
 def _state_filters(name: str, mipmapped: bool) -> tuple[int, int]:

@@ -408,7 +408,7 @@ async function prepare(plan) {
   const progs = {};
   for (const d of plan.draws) progs[d.program] = await programFor(d.program);
   const ms = {};
-  for (const d of plan.draws) ms[d.mesh] = await mesh(d.mesh, plan.attributes);
+  for (const d of plan.draws) if (d.mesh) ms[d.mesh] = await mesh(d.mesh, plan.attributes);
   const res = {};
   for (const d of plan.draws) {
     for (const id of Object.values(d.textures)) {
@@ -451,17 +451,42 @@ function bindTextures(prog, d, shadows) {
   return unit;
 }
 
+// A full-screen triangle for a program whose only attribute is "in vec2 p" (the sky), per program.
+const fullscreenVaos = new Map();
+function fullscreenVao(prog) {
+  if (!fullscreenVaos.has(prog)) {
+    const v = gl.createVertexArray();
+    gl.bindVertexArray(v);
+    const vbo = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, vbo);
+    gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 3, -1, -1, 3]), gl.STATIC_DRAW);
+    const loc = gl.getAttribLocation(prog.program, "p");
+    gl.enableVertexAttribArray(loc);
+    gl.vertexAttribPointer(loc, 2, gl.FLOAT, false, 0, 0);
+    gl.bindVertexArray(null);
+    fullscreenVaos.set(prog, v);
+  }
+  return fullscreenVaos.get(prog);
+}
+
 function drawOne(d, shadows) {
   const prog = prepared.progs[d.program];
-  const m = prepared.meshes[d.mesh];
   gl.useProgram(prog.program);
   setUniforms(prog, d.uniforms);
   const units = bindTextures(prog, d, shadows);
   cull(d.cull);
   gl.viewport(...d.viewport);
-  gl.bindVertexArray(vao(m, prog, prepared.plan.attributes));
-  gl.drawElements(gl.TRIANGLES, m.count, gl.UNSIGNED_INT, 0);
+  if (d.depth_test === false) gl.disable(gl.DEPTH_TEST);
+  if (d.fullscreen) {
+    gl.bindVertexArray(fullscreenVao(prog));
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+  } else {
+    const m = prepared.meshes[d.mesh];
+    gl.bindVertexArray(vao(m, prog, prepared.plan.attributes));
+    gl.drawElements(gl.TRIANGLES, m.count, gl.UNSIGNED_INT, 0);
+  }
   gl.bindVertexArray(null);
+  if (d.depth_test === false) gl.enable(gl.DEPTH_TEST);
   for (let i = 0; i < units; i++) gl.bindSampler(i, null);
 }
 
