@@ -126,6 +126,13 @@ def preview(graph: str, scene: str, material: dict | None = None) -> np.ndarray:
     return apply_tonemap(frame.hdr, s.tonemap, s.exposure).astype(np.int16)
 
 
+def preview_without(graph: str, scene: str, keyword: str) -> np.ndarray:
+    """The preview with one pipeline keyword of the scene turned off (``--variant KEYWORD=off``)."""
+    s = load_scene(scene)
+    frame = render_graph(graph, scene, (SIZE, SIZE), overrides={keyword: False})
+    return apply_tonemap(frame.hdr, s.tonemap, s.exposure).astype(np.int16)
+
+
 def differing(a: np.ndarray, b: np.ndarray) -> float:
     return float((np.abs(a - b).max(axis=2) > 2).mean())
 
@@ -348,3 +355,49 @@ def test_a_model_option_recompiles_and_copies_to_yaml(browser, tmp_path):
     assert differing(after, before) > 0.01  # the sheen changed
     assert frac <= MIP_BUDGET  # cloth minifies its albedo file (module docstring)
     assert graph.read_text() == zeltner.read_text()
+
+
+def cookie(path, dark: int) -> None:
+    """A smooth cookie, from ``dark`` to white and back once per tile across each axis. Smooth
+    as a cookie usually is: a hard-edged one (a quadrant at 40/255 beside white) puts 0.63 % of
+    the pixels over 2/255, from the two rasterisers' bilinear weights (GL lets each choose their
+    precision) where the far ground minifies its edges."""
+    y, x = np.mgrid[0:16, 0:16] + 0.5
+    v = 0.5 + 0.5 * np.cos(2 * np.pi * x / 16) * np.cos(2 * np.pi * y / 16)
+    img = np.full((16, 16, 4), 255, dtype=np.uint8)
+    img[..., :3] = (dark + (255 - dark) * v)[..., None].round().astype(np.uint8)
+    Image.fromarray(img, "RGBA").save(path)
+
+
+def test_cookies_and_probe_blending_are_drawn(browser, tmp_path):
+    """A scene with a main-light cookie, a spot light's cookie (the atlas) and two blended,
+    box-projected reflection probes (one tinted): the page draws all of them (nothing listed
+    as not drawn) and matches the preview; each feature changes the preview's pixels, so the
+    comparison would see one the page left out."""
+    cookie(tmp_path / "sun.png", 40)
+    cookie(tmp_path / "spot.png", 90)
+    text = open(os.path.join(ROOT, "scenes", "sphere.yaml")).read()
+    text = text.replace("    shadows: soft\n", "    shadows: soft\n    cookie: {path: sun.png, size: [1.5, 1.5]}\n", 1)
+    spot = ("  - {type: spot, color: [0.5, 0.7, 1.0], intensity: 10, position: [1.5, 1.8, 1.5],"
+            " direction: [-1.5, -2.8, -1.5], range: 8, spot_angle: 50, cookie: {path: spot.png}}\n")
+    text = text.replace("lights:\n", "lights:\n" + spot, 1)
+    text += ("reflection_probes:\n  blending: true\n  box_projection: true\n  probes:\n"
+             "    - {position: [0, 0.5, 0], box_size: [4, 3, 4], blend_distance: 1.0, box_projection: true}\n"
+             "    - {position: [2.5, 0.5, 0], box_size: [3, 3, 3], blend_distance: 0.6, tint: [0.2, 0.9, 0.4]}\n")
+    scene = tmp_path / "features.yaml"
+    scene.write_text(text)
+    graph = os.path.join(ROOT, "graphs", "lit.yaml")
+    with running_server([graph], str(scene)) as url:
+        page = open_page(browser, url)
+        plan = page.evaluate("window.__customlit.plan")
+        got = canvas(page)
+        page.close()
+    assert plan["not_drawn"] == []
+    assert {"_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING", "_REFLECTION_PROBE_BOX_PROJECTION"} <= set(plan["keywords"])
+    ref = preview(graph, str(scene))
+    frac = differing(got, ref)
+    print(f"\nlit under cookies and probes: {frac * 100:.3f} % of pixels differ by > 2/255")
+    # Each feature moves more pixels than the budget: a page leaving one out would fail.
+    for off in ("_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING"):
+        assert differing(ref, preview_without(graph, str(scene), off)) > 2 * BUDGET, off
+    assert frac <= BUDGET
