@@ -325,3 +325,55 @@ def test_page_options_are_checked_against_the_model():
         page_options(MODELS["custom"], {"precision": "half"})
     assert format_option("zeltner") == "zeltner" and format_option(["R", "TT"]) == "[R, TT]"
     assert format_option("on") == '"on"'  # YAML would read a plain on as true
+
+
+# ---- what the plan carries for the scene's own features -------------------------------------------
+def _plan_builder(scene_text: str, tmp_path):
+    from customlit.render.scene import load_scene
+    from customlit.serve.plan import PlanBuilder
+
+    path = tmp_path / "scene.yaml"
+    path.write_text(scene_text)
+    return PlanBuilder(load_scene(str(path)))
+
+
+def _lit():
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+
+    return compile_graph(load_graph(LIT), "urp17")
+
+
+def test_a_plan_draws_the_sky_first_and_binds_the_lightmaps(tmp_path):
+    from customlit.serve.plan import ViewState
+
+    builder = _plan_builder(open(os.path.join(ROOT, "scenes", "lightmap.yaml")).read(), tmp_path)
+    plan = builder.plan(_lit(), ViewState(size=(32, 32)))
+    sky = plan["draws"][0]
+    assert sky["pass"] == "Sky" and sky["fullscreen"] and sky["depth_test"] is False
+    assert builder.programs[sky["program"]]["fragment"].startswith("#version 300 es")
+    assert builder.resources[sky["textures"]["sky"]].meta["kind"] == "cube"
+    assert len(sky["uniforms"]["invViewProj"]) == 16
+    forward = [d for d in plan["draws"] if d["pass"] == "ForwardLit"]
+    assert {"LIGHTMAP_ON", "SHADOWS_SHADOWMASK"} <= set(plan["keywords"]) and plan["not_drawn"] == []
+    for d in forward:
+        assert {"unity_Lightmap", "unity_ShadowMask"} <= set(d["textures"])
+        assert builder.resources[d["textures"]["unity_Lightmap"]].meta["width"] == 256
+
+
+def test_computed_textures_are_kept_for_the_last_two_plans_only(tmp_path):
+    """SSAO's texture is the preview's, per view: a long orbit must not keep every one."""
+    from customlit.serve.plan import ViewState
+
+    text = open(os.path.join(ROOT, "scenes", "sphere.yaml")).read() + "ssao: {radius: 0.4}\n"
+    builder = _plan_builder(text, tmp_path)
+    cg = _lit()
+    ids = []
+    for k in range(4):
+        camera = {"position": [0.3 * k, 0.9, 4.4], "target": [0, -0.15, 0], "fov": 35}
+        plan = builder.plan(cg, ViewState(camera=camera, size=(32, 32)))
+        (rid,) = {d["textures"]["_ScreenSpaceOcclusionTexture"] for d in plan["draws"] if d["pass"] == "ForwardLit"}
+        ids.append(rid)
+        assert builder.resources[rid].meta["components"] == 1 and plan["not_drawn"] == []
+    assert len(set(ids)) == 4  # each view has its own occlusion
+    assert [rid in builder.resources for rid in ids] == [False, False, True, True]

@@ -401,3 +401,34 @@ def test_cookies_and_probe_blending_are_drawn(browser, tmp_path):
     for off in ("_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING"):
         assert differing(ref, preview_without(graph, str(scene), off)) > 2 * BUDGET, off
     assert frac <= BUDGET
+
+
+#: Edits of sphere.yaml for the textures the preview computes per frame, and the keyword each sets.
+COMPUTED = {"screen_space_shadows": (("distance: 10}", "distance: 10, screen_space: true}"),
+                                     "_MAIN_LIGHT_SHADOWS_SCREEN"),
+            "ssao": (("background: environment\n", "background: environment\nssao: {intensity: 3.0, radius: 0.4}\n"),
+                     "_SCREEN_SPACE_OCCLUSION")}
+
+
+@pytest.mark.parametrize("feature", list(COMPUTED))
+def test_textures_the_preview_computes_are_drawn(browser, tmp_path, feature):
+    """Screen-space shadows and SSAO: the plan carries the preview's resolved texture, the page
+    draws the variant with it (nothing listed as not drawn) and matches the preview, and the
+    feature moves more pixels than the budget (a page leaving it out would fail)."""
+    (old, new), keyword = COMPUTED[feature]
+    text = open(os.path.join(ROOT, "scenes", "sphere.yaml")).read()
+    assert old in text
+    scene = tmp_path / f"{feature}.yaml"
+    scene.write_text(text.replace(old, new, 1))
+    graph = os.path.join(ROOT, "graphs", "lit.yaml")
+    with running_server([graph], str(scene)) as url:
+        page = open_page(browser, url)
+        plan = page.evaluate("window.__customlit.plan")
+        got = canvas(page)
+        page.close()
+    assert plan["not_drawn"] == [] and keyword in plan["keywords"]
+    ref = preview(graph, str(scene))
+    frac = differing(got, ref)
+    print(f"\nlit under sphere.yaml with {feature}: {frac * 100:.3f} % of pixels differ by > 2/255")
+    assert differing(ref, preview_without(graph, str(scene), keyword)) > 2 * BUDGET
+    assert frac <= BUDGET

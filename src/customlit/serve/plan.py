@@ -18,6 +18,8 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from collections import deque
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -27,7 +29,14 @@ from customlit.emit.glsl import sampled_uniform
 from customlit.render.context import model_data_texture
 from customlit.render.material import material_settings, settable_properties
 from customlit.render.meshes import Mesh
-from customlit.render.preview import ATTRIBUTES, Renderer, scene_keywords, sky_inverse_view_projection, sky_shader
+from customlit.render.preview import (
+    ATTRIBUTES,
+    SCREEN_SHADOWS,
+    Renderer,
+    scene_keywords,
+    sky_inverse_view_projection,
+    sky_shader,
+)
 from customlit.render.scene import Camera, Scene
 from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
@@ -39,7 +48,12 @@ PAGE_FEATURES = frozenset({"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE",
                            "_SHADOWS_SOFT_MEDIUM", "_SHADOWS_SOFT_HIGH", "FOG_LINEAR", "FOG_EXP", "FOG_EXP2",
                            "_ADDITIONAL_LIGHTS_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP",
                            "LIGHTMAP_ON", "SHADOWS_SHADOWMASK", "LIGHTMAP_SHADOW_MIXING", "DIRLIGHTMAP_COMBINED",
-                           "_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING", "_REFLECTION_PROBE_BOX_PROJECTION"})
+                           "_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING", "_REFLECTION_PROBE_BOX_PROJECTION",
+                           "_MAIN_LIGHT_SHADOWS_SCREEN", "_SCREEN_SPACE_OCCLUSION"})
+
+#: Textures the renderer computes per frame from passes it rasterises (the screen-space shadow
+#: resolve; the SSAO depth prepass and the CPU's occlusion): the plan carries their texels.
+COMPUTED_TEXTURES = ("_ScreenSpaceShadowmapTexture", "_ScreenSpaceOcclusionTexture")
 
 #: GL enum values (identical in WebGL2) of the sampling states the renderer uses.
 _GL = {"NEAREST": 0x2600, "LINEAR": 0x2601, "REPEAT": 0x2901, "CLAMP_TO_EDGE": 0x812F,
@@ -79,10 +93,11 @@ class _RecordedUniforms:
     """A moderngl program seen through the renderer's uniform writes: ``name in prog`` and
     ``prog[name].array_length`` answer from the real (driver-linked) program, writes are kept."""
 
-    def __init__(self, program, key: tuple[CompiledGraph, str, frozenset[str]]):
+    def __init__(self, program, key: tuple[CompiledGraph, str, frozenset[str]], rasterise: bool = False):
         self.program = program
         self.key = key
         self.values: dict[str, list] = {}
+        self.rasterise = rasterise  # writes also reach the real program, which draws too
 
     def __contains__(self, name: str) -> bool:
         return name in self.program
@@ -107,8 +122,12 @@ class _RecordedUniform:
     def value(self, v) -> None:
         flat = np.asarray(v, dtype=np.float64).ravel()
         self._owner.values[self._name] = [int(x) if self._integer else float(x) for x in flat]
+        if self._owner.rasterise:
+            self._uniform.value = v
 
     def write(self, data: bytes) -> None:
+        if self._owner.rasterise:
+            self._uniform.write(data)
         dtype = "u4" if self._uniform.gl_type in _GL_UNSIGNED else "i4" if self._uniform.gl_type in _GL_SIGNED \
             else "f4"
         self._owner.values[self._name] = np.frombuffer(data, dtype=dtype).tolist()
@@ -132,6 +151,8 @@ class _DrawRecorder:
         self._renderer, self._prog, self._mesh = renderer, prog, mesh
 
     def render(self) -> None:
+        if self._renderer.rasterise:  # a pass whose output the renderer reads back: draw it
+            Renderer._vao(self._renderer, self._prog, self._mesh).render()
         if isinstance(self._prog, _RecordedUniforms):  # the screen-shadow resolve is not a pass draw
             snapshot = _RecordedUniforms(self._prog.program, self._prog.key)
             snapshot.values = dict(self._prog.values)
@@ -147,9 +168,42 @@ class PlanRenderer(Renderer):
         self.atlas_size: tuple[int, int] | None = None
         #: The ``environment`` background's clip-to-world matrix for this frame, or None.
         self.sky: np.ndarray | None = None
+        #: Whether draws also rasterise: while the passes run whose output the renderer reads
+        #: (the shadow maps the screen-space resolve samples, the resolve, the SSAO prepass).
+        self.rasterise = False
+        self.computed: dict[str, Resource] = {}  # COMPUTED_TEXTURES name -> this frame's texels
 
     def program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]):
-        return _RecordedUniforms(super().program(cg, pass_name, keywords), (cg, pass_name, keywords))
+        return _RecordedUniforms(super().program(cg, pass_name, keywords), (cg, pass_name, keywords), self.rasterise)
+
+    def render(self, cg, keywords, overrides=None):
+        self.computed = {}
+        return super().render(cg, keywords, overrides)
+
+    @contextmanager
+    def _rasterising(self, on: bool = True):
+        before, self.rasterise = self.rasterise, on
+        try:
+            yield
+        finally:
+            self.rasterise = before
+
+    def main_shadow(self, cg, keywords, overrides=None):
+        with self._rasterising(SCREEN_SHADOWS in keywords):  # the resolve reads the real map
+            return super().main_shadow(cg, keywords, overrides)
+
+    def _resolve_screen_shadow(self, cg, keywords, main_sm, atlas):
+        with self._rasterising():
+            return super()._resolve_screen_shadow(cg, keywords, main_sm, atlas)
+
+    def _ssao_pass(self, cg, keywords, overrides, view, proj):
+        with self._rasterising():
+            return super()._ssao_pass(cg, keywords, overrides, view, proj)
+
+    def _bind(self, prog, name: str, tex, unit: int) -> int:
+        if name in COMPUTED_TEXTURES and name in prog and not self.rasterise and tex is not self.white:
+            self.computed.setdefault(name, texture_resource(tex))  # read while the frame holds it
+        return super()._bind(prog, name, tex, unit)
 
     def _vao(self, prog, mesh: Mesh):
         return _DrawRecorder(self, prog, mesh)
@@ -177,6 +231,9 @@ class PlanBuilder:
         #: (id(cg), pass, keywords) -> (cg, program id): the graph is kept so that its id is not
         #: reused by a later compile (a reload, an option set) while the entry stands.
         self._program_ids: dict[tuple, tuple[CompiledGraph, str]] = {}
+        #: The computed textures (COMPUTED_TEXTURES) of the last plans, newest last: each view has
+        #: its own, so older ones are let go (two kept: a page may still be fetching the previous).
+        self._computed: deque[set[str]] = deque(maxlen=2)
 
     def renderer(self, size: tuple[int, int]) -> PlanRenderer:
         if size not in self._renderers:
@@ -193,6 +250,7 @@ class PlanBuilder:
         keywords = frozenset(k for k in wanted if k in PAGE_FEATURES)
         r.draws = []
         frame = r.render(cg, keywords, settings.keywords)
+        self._let_go_of_old_computed()
         draws = [self._draw(r, d) for d in r.draws]
         if r.sky is not None:  # drawn first into the camera target, as the renderer does
             draws.insert(0, self._sky_draw(r))
@@ -210,6 +268,14 @@ class PlanBuilder:
             "keywords": sorted(frame.keywords),
             "not_drawn": sorted(wanted - keywords),
         }
+
+    def _let_go_of_old_computed(self) -> None:
+        """Drop the computed textures of the plan before last (unless a newer plan has the same)."""
+        if len(self._computed) == self._computed.maxlen:
+            keep = set().union(*list(self._computed)[1:])
+            for rid in self._computed[0] - keep:
+                self.resources.pop(rid, None)
+        self._computed.append(set())
 
     def _sky_draw(self, r: PlanRenderer) -> dict:
         """The ``environment`` background: the renderer's sky program over the whole target,
@@ -281,6 +347,11 @@ class PlanBuilder:
         for name, tex in _scene_textures(r).items():
             if name in prog:
                 out[name] = self._gl_resource(tex)
+        for name, res in r.computed.items():
+            if name in prog:
+                self.resources.setdefault(res.id, res)
+                self._computed[-1].add(res.id)
+                out[name] = res.id
         for name, shadow in (("_MainLightShadowmapTexture", "shadow:main"),
                              ("_AdditionalLightsShadowmapTexture", "shadow:additional")):
             if name in prog:
@@ -290,25 +361,7 @@ class PlanBuilder:
         return out
 
     def _gl_resource(self, tex, state=None, mipmapped: bool | None = None) -> str:
-        """A moderngl texture's texels (mip 0, float32) and sampling state as a resource; an
-        inline sampler ``state`` overrides the texture's own, as a GL sampler object does."""
-        minify, magnify = tex.filter
-        wrap = _GL["REPEAT"] if tex.repeat_x else _GL["CLAMP_TO_EDGE"]
-        meta = {"kind": "2d", "width": tex.width, "height": tex.height, "components": tex.components,
-                "min": minify, "mag": magnify, "wrap_s": wrap, "wrap_t": wrap,
-                "mipmaps": minify not in (_GL["NEAREST"], _GL["LINEAR"])}
-        if state is not None:
-            meta["min"], meta["mag"] = _state_filters(state.filter, bool(mipmapped))
-            meta["wrap_s"], meta["wrap_t"] = _WRAP[state.wrap_u], _WRAP[state.wrap_v]
-            meta["mipmaps"] = bool(mipmapped)
-        data = tex.read()
-        if meta["mipmaps"]:
-            # The preview's own mip chain (glGenerateMipmap on its float texels), level by level:
-            # the page uploads these rather than filtering its own.
-            levels = 1 + int(math.log2(max(tex.width, tex.height)))
-            data = b"".join(tex.read(level=i) for i in range(levels))
-            meta["levels"] = levels
-        res = Resource(data, meta)
+        res = texture_resource(tex, state, mipmapped)
         self.resources.setdefault(res.id, res)
         return res.id
 
@@ -321,6 +374,28 @@ class PlanBuilder:
                               "components": 3})
         self.resources.setdefault(res.id, res)
         return res.id
+
+
+def texture_resource(tex, state=None, mipmapped: bool | None = None) -> Resource:
+    """A moderngl texture's texels (mip 0, float32) and sampling state as a resource; an
+    inline sampler ``state`` overrides the texture's own, as a GL sampler object does."""
+    minify, magnify = tex.filter
+    wrap = _GL["REPEAT"] if tex.repeat_x else _GL["CLAMP_TO_EDGE"]
+    meta = {"kind": "2d", "width": tex.width, "height": tex.height, "components": tex.components,
+            "min": minify, "mag": magnify, "wrap_s": wrap, "wrap_t": wrap,
+            "mipmaps": minify not in (_GL["NEAREST"], _GL["LINEAR"])}
+    if state is not None:
+        meta["min"], meta["mag"] = _state_filters(state.filter, bool(mipmapped))
+        meta["wrap_s"], meta["wrap_t"] = _WRAP[state.wrap_u], _WRAP[state.wrap_v]
+        meta["mipmaps"] = bool(mipmapped)
+    data = tex.read()
+    if meta["mipmaps"]:
+        # The preview's own mip chain (glGenerateMipmap on its float texels), level by level:
+        # the page uploads these rather than filtering its own.
+        levels = 1 + int(math.log2(max(tex.width, tex.height)))
+        data = b"".join(tex.read(level=i) for i in range(levels))
+        meta["levels"] = levels
+    return Resource(data, meta)
 
 
 def _probe_tints(scene: Scene) -> list[tuple[float, float, float]]:
