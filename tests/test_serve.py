@@ -377,3 +377,21 @@ def test_computed_textures_are_kept_for_the_last_two_plans_only(tmp_path):
         assert builder.resources[rid].meta["components"] == 1 and plan["not_drawn"] == []
     assert len(set(ids)) == 4  # each view has its own occlusion
     assert [rid in builder.resources for rid in ids] == [False, False, True, True]
+
+
+def test_a_plan_copies_the_scene_before_the_water(tmp_path):
+    """graphs/water.yaml reads SceneColor and SceneDepth: the plan marks the draw the page copies
+    its colour and depth before (the first transparent one), and names the copies for it."""
+    from customlit.graph.loader import load_graph
+    from customlit.serve.plan import ViewState
+    from customlit.targets.compile import compile_graph
+
+    builder = _plan_builder(open(os.path.join(ROOT, "scenes", "water.yaml")).read(), tmp_path)
+    cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", "water.yaml")), "urp17")
+    plan = builder.plan(cg, ViewState(size=(32, 32)))
+    marked = [d for d in plan["draws"] if d.get("copy_scene_before")]
+    assert len(marked) == 1 and marked[0]["blend"] is not None  # the transparent water
+    assert marked[0]["textures"]["_CameraOpaqueTexture"] == "scene:color"
+    assert marked[0]["textures"]["_CameraDepthTexture"] == "scene:depth"
+    opaque = [d for d in plan["draws"] if d["pass"] == "ForwardLit" and d["blend"] is None]
+    assert opaque and plan["draws"].index(marked[0]) > plan["draws"].index(opaque[-1])

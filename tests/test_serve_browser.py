@@ -48,7 +48,8 @@ CHROMIUM_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--u
 SCENES = {"shadow_test.yaml": ["lit", "rim", "detail_rim", "toon", "unlit", "keyword"], "cloth.yaml": ["cloth"],
           "hair.yaml": ["hair"], "skin.yaml": ["skin"], "foliage.yaml": ["foliage"],
           # the environment background; lightmap and shadowmask under it
-          "sphere.yaml": ["lit", "toon"], "lightmap.yaml": ["lit"]}
+          "sphere.yaml": ["lit", "toon"], "lightmap.yaml": ["lit"],
+          "water.yaml": ["water"]}  # the scene colour and depth copied before the transparent water
 GRAPHS = [(g, scene, i) for scene, gs in SCENES.items() for i, g in enumerate(gs)]
 #: A graph's name, with its scene's for a graph under a second scene (lit-sphere).
 GRAPH_IDS = [g if [x for x, _s, _i in GRAPHS[:k]].count(g) == 0 else f"{g}-{scene.removesuffix('.yaml')}"

@@ -172,12 +172,13 @@ class PlanRenderer(Renderer):
         #: (the shadow maps the screen-space resolve samples, the resolve, the SSAO prepass).
         self.rasterise = False
         self.computed: dict[str, Resource] = {}  # COMPUTED_TEXTURES name -> this frame's texels
+        self.copy_before: int | None = None  # the draw the scene colour and depth are copied before
 
     def program(self, cg: CompiledGraph, pass_name: str, keywords: frozenset[str]):
         return _RecordedUniforms(super().program(cg, pass_name, keywords), (cg, pass_name, keywords), self.rasterise)
 
     def render(self, cg, keywords, overrides=None):
-        self.computed = {}
+        self.computed, self.copy_before = {}, None
         return super().render(cg, keywords, overrides)
 
     @contextmanager
@@ -199,6 +200,10 @@ class PlanRenderer(Renderer):
     def _ssao_pass(self, cg, keywords, overrides, view, proj):
         with self._rasterising():
             return super()._ssao_pass(cg, keywords, overrides, view, proj)
+
+    def _copy_scene(self, fbo) -> tuple:
+        self.copy_before = len(self.draws)  # URP's CopyColor and CopyDepth: before this draw
+        return super()._copy_scene(fbo)
 
     def _bind(self, prog, name: str, tex, unit: int) -> int:
         if name in COMPUTED_TEXTURES and name in prog and not self.rasterise and tex is not self.white:
@@ -252,6 +257,8 @@ class PlanBuilder:
         frame = r.render(cg, keywords, settings.keywords)
         self._let_go_of_old_computed()
         draws = [self._draw(r, d) for d in r.draws]
+        if r.copy_before is not None:  # the page copies its target's colour and depth there
+            draws[r.copy_before]["copy_scene_before"] = True
         if r.sky is not None:  # drawn first into the camera target, as the renderer does
             draws.insert(0, self._sky_draw(r))
         main = r.scene.main_light
@@ -352,6 +359,9 @@ class PlanBuilder:
                 self.resources.setdefault(res.id, res)
                 self._computed[-1].add(res.id)
                 out[name] = res.id
+        for name, copy in (("_CameraOpaqueTexture", "scene:color"), ("_CameraDepthTexture", "scene:depth")):
+            if name in prog:
+                out[name] = copy  # the page's own copy of its target (viewer.js, copyScene)
         for name, shadow in (("_MainLightShadowmapTexture", "shadow:main"),
                              ("_AdditionalLightsShadowmapTexture", "shadow:additional")):
             if name in prog:

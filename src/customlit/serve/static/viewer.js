@@ -268,6 +268,35 @@ function shadowTarget(kind, spec) {
   return shadowTargets[kind];
 }
 
+// URP's CopyColor and CopyDepth before the first transparent draw that reads the scene
+// (_CameraOpaqueTexture: bilinear colour, _CameraDepthTexture: point depth), as the preview does.
+let sceneCopy = null;
+function copyScene(target) {
+  const { w, h } = target;
+  if (!sceneCopy || sceneCopy.w !== w || sceneCopy.h !== h) {
+    const color = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, color);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, target.internal, w, h);
+    const depth = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, depth);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.DEPTH_COMPONENT24, w, h);
+    const fbo = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, color, 0);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_2D, depth, 0);
+    const linear = extFloatLinear || target.internal !== gl.RGBA32F ? gl.LINEAR : gl.NEAREST;
+    sceneCopy = { w, h, fbo,
+                  colorEntry: { texture: color, target: gl.TEXTURE_2D,
+                                sampler: samplerObject(linear, linear, gl.CLAMP_TO_EDGE, gl.CLAMP_TO_EDGE, false) },
+                  depthEntry: { texture: depth, target: gl.TEXTURE_2D,
+                                sampler: samplerObject(gl.NEAREST, gl.NEAREST, gl.CLAMP_TO_EDGE, gl.CLAMP_TO_EDGE, false) } };
+  }
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
+  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, sceneCopy.fbo);
+  gl.blitFramebuffer(0, 0, w, h, 0, 0, w, h, gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT, gl.NEAREST);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, target.fbo);
+}
+
 function hdrTarget(w, h) {
   if (forwardTarget && forwardTarget.w === w && forwardTarget.h === h) return forwardTarget;
   // Blending needs EXT_float_blend on a float32 target; without it, a half-float one.
@@ -282,7 +311,7 @@ function hdrTarget(w, h) {
   gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
   gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, color, 0);
   gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, depth);
-  forwardTarget = { fbo, color, w, h };
+  forwardTarget = { fbo, color, w, h, internal };
   return forwardTarget;
 }
 
@@ -412,7 +441,9 @@ async function prepare(plan) {
   const res = {};
   for (const d of plan.draws) {
     for (const id of Object.values(d.textures)) {
-      if (!id.startsWith("shadow:") && !(id in res)) res[id] = await resource(id, plan.resources[id]);
+      if (!id.startsWith("shadow:") && !id.startsWith("scene:") && !(id in res)) {
+        res[id] = await resource(id, plan.resources[id]);
+      }
     }
   }
   return { plan, progs, meshes: ms, res };
@@ -438,6 +469,8 @@ function bindTextures(prog, d, shadows) {
                   sampler: raw ? samplerObject(gl.NEAREST, gl.NEAREST, gl.CLAMP_TO_EDGE, gl.CLAMP_TO_EDGE, false) :
                     samplerObject(gl.LINEAR, gl.LINEAR, gl.CLAMP_TO_EDGE, gl.CLAMP_TO_EDGE, true) };
       }
+    } else if (id && id.startsWith("scene:")) {
+      entry = sceneCopy && (id === "scene:color" ? sceneCopy.colorEntry : sceneCopy.depthEntry);
     } else if (id) {
       entry = prepared.res[id];
     }
@@ -517,6 +550,7 @@ function drawFrame() {
   gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
   for (const d of plan.draws) {
     if (d.target !== "forward") continue;
+    if (d.copy_scene_before) copyScene(target);
     if (d.blend) {
       gl.enable(gl.BLEND);
       gl.blendFunc(gl[BLEND[d.blend[0]]], gl[BLEND[d.blend[1]]]);
