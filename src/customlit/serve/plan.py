@@ -8,9 +8,13 @@ draws in WebGL2 with the GLSL ES 3.00 programs of the same passes and keywords, 
 packing exists once, in render/preview.py, and the browser cannot disagree with ``preview``.
 
 The shadow maps are drawn by the page (the recorded ShadowCaster draws, into a depth texture of
-the size the renderer chose); everything else it samples (material and model textures, the
-prefiltered environment cube) is a *resource*: bytes plus the GL sampling
-state, served by content hash.
+the size the renderer chose), and so are the scene colour and depth copies a transparent surface
+reads (the plan marks the draw they are copied before); everything else it samples (material and
+model textures, the prefiltered environment cube and the probes' tinted ones, lightmaps and
+shadowmask, cookies) is a *resource*: bytes plus the GL sampling state, served by content hash.
+The textures the renderer computes per frame from what it rasterises and reads back (the
+screen-space shadow resolve, SSAO) cannot be recorded: for those passes the renderer rasterises
+as well as records, and the plan carries the resulting texels.
 """
 
 from __future__ import annotations
