@@ -46,8 +46,14 @@ CHROMIUM_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--u
                   "--ignore-gpu-blocklist", "--disable-gpu-sandbox"]
 #: Each sample graph under the scene made for it (the plain ones under the shadow test).
 SCENES = {"shadow_test.yaml": ["lit", "rim", "detail_rim", "toon", "unlit", "keyword"], "cloth.yaml": ["cloth"],
-          "hair.yaml": ["hair"], "skin.yaml": ["skin"], "foliage.yaml": ["foliage"]}
+          "hair.yaml": ["hair"], "skin.yaml": ["skin"], "foliage.yaml": ["foliage"],
+          # the environment background; lightmap and shadowmask under it
+          "sphere.yaml": ["lit", "toon"], "lightmap.yaml": ["lit"],
+          "water.yaml": ["water"]}  # the scene colour and depth copied before the transparent water
 GRAPHS = [(g, scene, i) for scene, gs in SCENES.items() for i, g in enumerate(gs)]
+#: A graph's name, with its scene's for a graph under a second scene (lit-sphere).
+GRAPH_IDS = [g if [x for x, _s, _i in GRAPHS[:k]].count(g) == 0 else f"{g}-{scene.removesuffix('.yaml')}"
+             for k, (g, scene, _i) in enumerate(GRAPHS)]
 
 
 def chromium() -> str:
@@ -121,16 +127,24 @@ def preview(graph: str, scene: str, material: dict | None = None) -> np.ndarray:
     return apply_tonemap(frame.hdr, s.tonemap, s.exposure).astype(np.int16)
 
 
+def preview_without(graph: str, scene: str, keyword: str) -> np.ndarray:
+    """The preview with one pipeline keyword of the scene turned off (``--variant KEYWORD=off``)."""
+    s = load_scene(scene)
+    frame = render_graph(graph, scene, (SIZE, SIZE), overrides={keyword: False})
+    return apply_tonemap(frame.hdr, s.tonemap, s.exposure).astype(np.int16)
+
+
 def differing(a: np.ndarray, b: np.ndarray) -> float:
     return float((np.abs(a - b).max(axis=2) > 2).mean())
 
 
-@pytest.mark.parametrize(("graph", "scene", "index"), GRAPHS, ids=[g for g, _s, _i in GRAPHS])
+@pytest.mark.parametrize(("graph", "scene", "index"), GRAPHS, ids=GRAPH_IDS)
 def test_page_draws_what_preview_renders(pages, graph, scene, index):
     page = pages(scene)
     show(page, {"graph": index, "values": {}})
     assert page.evaluate("window.__customlit.errors") == []
     assert page.evaluate("window.__customlit.lastError") is None
+    assert page.evaluate("window.__customlit.plan.not_drawn") == []  # every feature the scene uses
     got = canvas(page)
     ref = preview(os.path.join(ROOT, "graphs", f"{graph}.yaml"), os.path.join(ROOT, "scenes", scene))
     frac = differing(got, ref)
@@ -342,3 +356,80 @@ def test_a_model_option_recompiles_and_copies_to_yaml(browser, tmp_path):
     assert differing(after, before) > 0.01  # the sheen changed
     assert frac <= MIP_BUDGET  # cloth minifies its albedo file (module docstring)
     assert graph.read_text() == zeltner.read_text()
+
+
+def cookie(path, dark: int) -> None:
+    """A smooth cookie, from ``dark`` to white and back once per tile across each axis. Smooth
+    as a cookie usually is: a hard-edged one (a quadrant at 40/255 beside white) puts 0.63 % of
+    the pixels over 2/255, from the two rasterisers' bilinear weights (GL lets each choose their
+    precision) where the far ground minifies its edges."""
+    y, x = np.mgrid[0:16, 0:16] + 0.5
+    v = 0.5 + 0.5 * np.cos(2 * np.pi * x / 16) * np.cos(2 * np.pi * y / 16)
+    img = np.full((16, 16, 4), 255, dtype=np.uint8)
+    img[..., :3] = (dark + (255 - dark) * v)[..., None].round().astype(np.uint8)
+    Image.fromarray(img, "RGBA").save(path)
+
+
+def test_cookies_and_probe_blending_are_drawn(browser, tmp_path):
+    """A scene with a main-light cookie, a spot light's cookie (the atlas) and two blended,
+    box-projected reflection probes (one tinted): the page draws all of them (nothing listed
+    as not drawn) and matches the preview; each feature changes the preview's pixels, so the
+    comparison would see one the page left out."""
+    cookie(tmp_path / "sun.png", 40)
+    cookie(tmp_path / "spot.png", 90)
+    text = open(os.path.join(ROOT, "scenes", "sphere.yaml")).read()
+    text = text.replace("    shadows: soft\n", "    shadows: soft\n    cookie: {path: sun.png, size: [1.5, 1.5]}\n", 1)
+    spot = ("  - {type: spot, color: [0.5, 0.7, 1.0], intensity: 10, position: [1.5, 1.8, 1.5],"
+            " direction: [-1.5, -2.8, -1.5], range: 8, spot_angle: 50, cookie: {path: spot.png}}\n")
+    text = text.replace("lights:\n", "lights:\n" + spot, 1)
+    text += ("reflection_probes:\n  blending: true\n  box_projection: true\n  probes:\n"
+             "    - {position: [0, 0.5, 0], box_size: [4, 3, 4], blend_distance: 1.0, box_projection: true}\n"
+             "    - {position: [2.5, 0.5, 0], box_size: [3, 3, 3], blend_distance: 0.6, tint: [0.2, 0.9, 0.4]}\n")
+    scene = tmp_path / "features.yaml"
+    scene.write_text(text)
+    graph = os.path.join(ROOT, "graphs", "lit.yaml")
+    with running_server([graph], str(scene)) as url:
+        page = open_page(browser, url)
+        plan = page.evaluate("window.__customlit.plan")
+        got = canvas(page)
+        page.close()
+    assert plan["not_drawn"] == []
+    assert {"_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING", "_REFLECTION_PROBE_BOX_PROJECTION"} <= set(plan["keywords"])
+    ref = preview(graph, str(scene))
+    frac = differing(got, ref)
+    print(f"\nlit under cookies and probes: {frac * 100:.3f} % of pixels differ by > 2/255")
+    # Each feature moves more pixels than the budget: a page leaving one out would fail.
+    for off in ("_LIGHT_COOKIES", "_REFLECTION_PROBE_BLENDING"):
+        assert differing(ref, preview_without(graph, str(scene), off)) > 2 * BUDGET, off
+    assert frac <= BUDGET
+
+
+#: Edits of sphere.yaml for the textures the preview computes per frame, and the keyword each sets.
+COMPUTED = {"screen_space_shadows": (("distance: 10}", "distance: 10, screen_space: true}"),
+                                     "_MAIN_LIGHT_SHADOWS_SCREEN"),
+            "ssao": (("background: environment\n", "background: environment\nssao: {intensity: 3.0, radius: 0.4}\n"),
+                     "_SCREEN_SPACE_OCCLUSION")}
+
+
+@pytest.mark.parametrize("feature", list(COMPUTED))
+def test_textures_the_preview_computes_are_drawn(browser, tmp_path, feature):
+    """Screen-space shadows and SSAO: the plan carries the preview's resolved texture, the page
+    draws the variant with it (nothing listed as not drawn) and matches the preview, and the
+    feature moves more pixels than the budget (a page leaving it out would fail)."""
+    (old, new), keyword = COMPUTED[feature]
+    text = open(os.path.join(ROOT, "scenes", "sphere.yaml")).read()
+    assert old in text
+    scene = tmp_path / f"{feature}.yaml"
+    scene.write_text(text.replace(old, new, 1))
+    graph = os.path.join(ROOT, "graphs", "lit.yaml")
+    with running_server([graph], str(scene)) as url:
+        page = open_page(browser, url)
+        plan = page.evaluate("window.__customlit.plan")
+        got = canvas(page)
+        page.close()
+    assert plan["not_drawn"] == [] and keyword in plan["keywords"]
+    ref = preview(graph, str(scene))
+    frac = differing(got, ref)
+    print(f"\nlit under sphere.yaml with {feature}: {frac * 100:.3f} % of pixels differ by > 2/255")
+    assert differing(ref, preview_without(graph, str(scene), keyword)) > 2 * BUDGET
+    assert frac <= BUDGET
