@@ -68,14 +68,16 @@ def test_the_shipped_hlsl_passes_the_same_values(write):
     assert glsl.std() > 0.1
 
 
-def test_first_fit_packing_in_declaration_order():
+def test_first_fit_decreasing_packing_whatever_the_declaration_order():
     from customlit.lang.types import Ty
     from customlit.targets.interpolators import pack
 
     f = lambda n: Ty("float", n) if n else Ty("float")  # noqa: E731
     declared = [("a", f(3)), ("b", f(2)), ("c", f(0)), ("d", f(2)), ("e", f(4)), ("unread", f(4))]
     packed = {p.name: (p.slot, p.mask) for p in pack(declared, {"a", "b", "c", "d", "e"})}
-    assert packed == {"a": (0, "xyz"), "b": (1, "xy"), "c": (0, "w"), "d": (1, "zw"), "e": (2, "xyzw")}
+    # widest first (e, a, then b and d by name, then c), each into the first slot with room
+    assert packed == {"e": (0, "xyzw"), "a": (1, "xyz"), "b": (2, "xy"), "d": (2, "zw"), "c": (1, "w")}
+    assert {p.name: (p.slot, p.mask) for p in pack(declared[::-1], {"a", "b", "c", "d", "e"})} == packed
 
 
 def test_a_pass_carries_only_the_interpolators_its_surface_reads(write):
@@ -199,4 +201,4 @@ inputs: {BaseColor: [1, 1, 1], Alpha: "ra + rb.y", AlphaClip: 0.5}
         body = pass_body(cg, ps.spec)
         slot = 14 if name == "MotionVectors" else 8  # after the motion vectors' two positions
         assert f"float4 clInterp0 : TEXCOORD{slot};" in body, name
-        assert "input.clInterp0.x;" in body and "input.clInterp0.yz;" in body  # a and b share a slot
+        assert "input.clInterp0.xy;" in body and "input.clInterp0.z;" in body  # b (wider) then a, one slot

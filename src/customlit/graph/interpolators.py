@@ -35,7 +35,9 @@ class Interpolator:
 
 
 def read_interpolators(node: YNode) -> dict[str, Interpolator]:
-    """The ``interpolators:`` mapping, in declaration order (the packing order)."""
+    """The ``interpolators:`` mapping, by name: a graph's output must not depend on the order its
+    YAML lists keys in (tests/test_determinism.py), so neither the vertex function's parameters
+    nor the packing follow the declaration order."""
     m = expect_map(node, "interpolators")
     out: dict[str, Interpolator] = {}
     for name, entry in m.items():
@@ -51,4 +53,4 @@ def read_interpolators(node: YNode) -> dict[str, Interpolator]:
                                      f"e.g. {name}: {{type: float3, value: positionOS}}")
         ty = read_choice(em["type"], f"type of interpolator '{name}'", INTERPOLATOR_TYPES)
         out[name] = Interpolator(name, ty, edge_from(em["value"], f"interpolator '{name}'"), pos)
-    return out
+    return dict(sorted(out.items()))

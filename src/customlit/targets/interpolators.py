@@ -1,8 +1,9 @@
 """Custom interpolators in the passes: which a pass carries, how they pack into float4 varyings,
 and the interpolator limit they are counted against.
 
-Packing rule: a pass carries only the interpolators its fragment surface reads; they are packed in
-declaration order, first fit, into float4 slots (a float3 and a float share one), which take the
+Packing rule: a pass carries only the interpolators its fragment surface reads; they are packed
+first fit decreasing (widest first, then by name, so the YAML's key order changes nothing) into
+float4 slots (a float3 and a float share one), which take the
 ``TEXCOORDn`` semantics after the last one the pass's own ``Varyings`` uses (``templates/urp/_io.j2``:
 TEXCOORD0-7 for URP's fields, then one per uv the surface reads, then the motion-vector pass's two
 positions). The GLSL programs pack the same slots into ``vCLInterpN``.
@@ -51,13 +52,15 @@ def read_interpolators(functions) -> set[str]:
 
 
 def pack(declared: list[tuple[str, Ty]], read: set[str]) -> list[Packed]:
-    """First-fit packing, in declaration order, of the interpolators in ``read``."""
+    """First-fit-decreasing packing of the interpolators in ``read``: widest first, ties by name
+    (the fewest slots first fit finds, and one order whatever the YAML's key order)."""
     free: list[int] = []  # components used per slot
     out: list[Packed] = []
-    for name, ty in declared:
+    width = {name: (ty.rows if not ty.is_scalar else 1) for name, ty in declared}
+    for name, ty in sorted(declared, key=lambda d: (-width[d[0]], d[0])):
         if name not in read:
             continue
-        rows = ty.rows if not ty.is_scalar else 1
+        rows = width[name]
         slot = next((i for i, used in enumerate(free) if used + rows <= 4), len(free))
         if slot == len(free):
             free.append(0)
