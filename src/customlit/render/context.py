@@ -11,10 +11,29 @@ import moderngl
 def gl_context() -> moderngl.Context:
     """An EGL context (no window, no display): llvmpipe here, the GPU where there is one."""
     try:
-        return moderngl.create_standalone_context(backend="egl", require=330)
+        ctx = moderngl.create_standalone_context(backend="egl", require=330)
     except Exception as exc:  # moderngl raises plain Exceptions for missing drivers
         raise RuntimeError(f"cannot create a headless OpenGL 3.3 context with EGL: {exc}. "
                            "Install Mesa's EGL (apt-get install libegl1 libgl1-mesa-dri)") from None
+    # The objects Python has let go of (a finished renderer's shadow maps, textures and
+    # programs) are queued and released by release_garbage(), not kept for the process's life:
+    # moderngl's default never releases them, and a process that makes many renderers (the test
+    # suite, a long watch, check --execute) grew by gigabytes. Queued objects are unreachable, and
+    # what a live object needs (a vertex array's buffers, a framebuffer's attachments) it holds.
+    ctx.gc_mode = "context_gc"
+    return ctx
+
+
+def release_garbage() -> None:
+    """Release the GL objects of everything Python has collected (see ``gl_context``)."""
+    import gc
+
+    gc.collect()
+    queued = gl_context().objects
+    while queued:  # Context.gc() would stop at an object released by hand before Python let go of it
+        obj = queued.popleft()
+        if hasattr(obj, "release"):
+            obj.release()
 
 
 _TRIANGLES: dict[int, object] = {}

@@ -30,7 +30,7 @@ from customlit.graph.loader import load_graph, load_graph_text
 from customlit.ir.subgraph import subgraph_files
 from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import env_cache, gl_state
-from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
+from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context, release_garbage
 from customlit.render.half_upload import stored_value
 from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
@@ -203,6 +203,7 @@ class Renderer:
         from customlit.render.hlsl_exec import check_language
 
         check_language(language)
+        release_garbage()  # earlier renderers' shadow maps and programs, before this one's
         self.ctx = gl_context()
         self.language = language  # "hlsl": draw the passes' shipped HLSL (render/hlsl_exec.py)
         self.scene = scene
