@@ -28,7 +28,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
-from customlit import check_cache
+import customlit.check_cache as check_cache
 from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
 from customlit.check_batches import run_batches
 from customlit.check_cache import accepted, record
