@@ -377,12 +377,17 @@ def cmd_probe(args) -> int:
 MAX_IMAGE_SIDE = 16384
 
 
+def _whole_number(text: str, unit: str) -> int:
+    """An option's whole number, or the argparse error naming what it counts."""
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of {unit}") from None
+
+
 def _image_side(text: str) -> int:
     """An image width or height for ``--size``: a whole number of pixels in [1, MAX_IMAGE_SIDE]."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of pixels") from None
+    value = _whole_number(text, "pixels")
     if not 1 <= value <= MAX_IMAGE_SIDE:
         raise argparse.ArgumentTypeError(f"{value} is outside 1..{MAX_IMAGE_SIDE} pixels")
     return value
@@ -403,10 +408,7 @@ def _seconds(text: str) -> float:
 
 def _variant_budget(text: str) -> int:
     """A ``--max-variants``: a whole number of variants >= 1 (every pass compiles at least one)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of variants") from None
+    value = _whole_number(text, "variants")
     if value < 1:
         raise argparse.ArgumentTypeError(f"{value} must be at least 1 (every pass compiles one variant)")
     return value
@@ -414,10 +416,7 @@ def _variant_budget(text: str) -> int:
 
 def _jobs(text: str) -> int:
     """A ``--jobs``: a whole number of local compile threads, 1 to 256."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of jobs") from None
+    value = _whole_number(text, "jobs")
     if not 1 <= value <= 256:
         raise argparse.ArgumentTypeError(f"{value} is outside 1..256 jobs")
     return value
