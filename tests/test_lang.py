@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_urp_shader_declarations import LIT_GRAPH
 
 from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
@@ -138,3 +139,11 @@ def test_glsl_matrix_products_match_hlsl_on_the_gpu():
     mn, nm = m @ n, n @ m
     got = _run_on_gpu(a, b, MATMUL_KERNEL)
     np.testing.assert_allclose(got, [mn[0, 1], mn[1, 0], nm[2, 1], nm[0, 2]], rtol=1e-5, atol=1e-5)
+
+
+def test_scalar_swizzle_compiles_in_glsl_too(run_cli, write):
+    """HLSL's 'x.xxx' (a scalar splat) has no GLSL 330 spelling: the GLSL table prints vec3(x)."""
+    g = write("swz.yaml", LIT_GRAPH.format(shader="CustomLit/Swizzle").replace(
+        "BaseColor: _BaseColor.rgb", 'BaseColor: "frac(uv0.x * 3.0).xxx * _BaseColor.r.x"'))
+    code, out, err = run_cli("check", g, "--variants", "default", "--language", "glsl")
+    assert code == 0, out + err

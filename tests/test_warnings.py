@@ -6,7 +6,9 @@ surface never uses and a blended surface that is invisible."""
 from __future__ import annotations
 
 import pytest
+from cli_errors import fails_cleanly
 
+from conftest import ROOT
 from customlit.graph.loader import load_graph
 from customlit.targets.compile import compile_graph
 
@@ -226,3 +228,40 @@ def test_a_declared_port_whose_default_is_wider_than_its_type_warns_at_the_port(
     assert not any("'Plain'" in w for w in got)
     _g, got = _warnings(write, text + "  Tint: [1, 1, 1]\n", "connected.yaml")
     assert not any("port 'Tint'" in w for w in got)  # connected: the default is not what the model reads
+
+
+# ---- Truncation, unused declarations and out-of-range constants (from the first user reports) ----
+
+
+def test_truncated_vector_warns_and_werror_fails(run_cli, write, tmp_path):
+    path = write("g.yaml", HEAD + "properties:\n  _C: {type: color, default: [1, 1, 1, 1]}\n"
+                 "inputs:\n  BaseColor: _C.rgb\n  Smoothness: _C.rgb\n")
+    code, _, err = run_cli("build", path, "--out", tmp_path / "out")
+    assert code == 0
+    assert f"{path}:8:15: warning: input 'Smoothness' takes a float; the float3 value is truncated to .x" in err
+    code, _, err = run_cli("build", path, "--out", tmp_path / "out2", "--werror")
+    fails_cleanly(code, err, "--werror")
+    assert not (tmp_path / "out2").exists()
+
+
+def test_warnings_name_what_is_unused_and_out_of_range(write):
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+
+    path = write("g.yaml", HEAD + "properties:\n  _Unused: {type: float}\nkeywords:\n  _NOPE: {}\n"
+                 "nodes:\n  orphan: {type: Saturate, In: uv0.x}\ninputs:\n  Smoothness: 1.2\n")
+    text = [w.format() for w in compile_graph(load_graph(str(path))).warnings]
+    assert any(":5:3: warning: property '_Unused'" in t for t in text), text
+    assert any(":7:3: warning: keyword '_NOPE' has no effect" in t for t in text), text
+    assert any(":9:3: warning: node 'orphan' is not used" in t for t in text), text
+    assert any(":11:15: warning: input 'Smoothness' is the constant 1.2, outside its range [0, 1]" in t
+               for t in text), text
+
+
+def test_bundled_graphs_have_no_warnings():
+    from customlit.graph.loader import load_graph
+    from customlit.targets.compile import compile_graph
+
+    for g in sorted((ROOT / "graphs").glob("*.yaml")):
+        assert [w.format() for w in compile_graph(load_graph(str(g))).warnings] == [], g
+

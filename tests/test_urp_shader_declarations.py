@@ -1,5 +1,6 @@
-"""What ``build`` writes is what Unity needs: regression tests for the shipped-shader half of
-issue 7 (shader paths, parameters, keywords, property types, blend modes, two-sided lighting)."""
+"""What the ``.shader`` declares for Unity, as Unity reads it: the shader path and the file it
+names, property types in the Properties block and the cbuffer, the blend a premultiplied surface
+needs (and the diffuse it scales), and the [Toggle] that switches each material keyword."""
 
 from __future__ import annotations
 
@@ -34,29 +35,6 @@ def test_shader_path_with_spaces_names_the_file_without_them(run_cli, write, tmp
     assert run_cli("build", g2, "--out", tmp_path / "out2")[0] == 0
     head = (tmp_path / "out2" / "MyLit.shader").read_text().splitlines()[:4]
     assert 'Shader "Universal Render Pipeline/My Lit"' in head
-    code, out, err = run_cli("check", g, "--variants", "default")
-    assert code == 0, out + err
-
-
-NORMAL_MAP_GRAPH = """\
-customlit: 1
-shader: CustomLit/NormalMapped
-lighting: {model: lit}
-properties:
-  _BumpMap: {type: texture2d, default: bump}
-nodes:
-  bump: {type: SampleTexture2D, texture: _BumpMap, texture_type: normal}
-inputs:
-  NormalTS: bump.RGB
-"""
-
-
-def test_sample_texture_normal_type_unpacks_the_normal(run_cli, write):
-    g = write("nm.yaml", NORMAL_MAP_GRAPH)
-    cg = compile_graph(load_graph_text(NORMAL_MAP_GRAPH, str(g)))
-    forward = urp_output(cg).shader.split('Name "ForwardLit"')[1].split("ENDHLSL")[0]
-    assert "UnpackNormal(" in forward
-    assert cg.passes["ForwardLit"].uses_normal_ts
     code, out, err = run_cli("check", g, "--variants", "default")
     assert code == 0, out + err
 
@@ -178,11 +156,3 @@ def test_keyword_toggle_name_taken_is_an_error():
         compile_graph(load_graph_text(text, "kw.yaml"))
     assert e.value.pos.line == 8 and "needs a material toggle" in e.value.message
     assert "{type: toggle, keyword: _RIM_LIGHT}" in e.value.format()
-
-
-def test_scalar_swizzle_compiles_in_glsl_too(run_cli, write):
-    """HLSL's 'x.xxx' (a scalar splat) has no GLSL 330 spelling: the GLSL table prints vec3(x)."""
-    g = write("swz.yaml", LIT_GRAPH.format(shader="CustomLit/Swizzle").replace(
-        "BaseColor: _BaseColor.rgb", 'BaseColor: "frac(uv0.x * 3.0).xxx * _BaseColor.r.x"'))
-    code, out, err = run_cli("check", g, "--variants", "default", "--language", "glsl")
-    assert code == 0, out + err

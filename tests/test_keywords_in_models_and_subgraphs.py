@@ -1,4 +1,4 @@
-"""Issue 11's constructs used together. A custom model's functions may branch on the graph's
+"""Material keywords read outside the graph's own nodes: a custom model's functions may branch on the graph's
 keywords (``#if defined(KW)``), as CustomFunction bodies do: the lit pass declares them, nothing
 warns that they are unused, and the preview follows ``--variant``. A Keyword node inside a
 sub-graph branches the graph that uses it. (A Keyword node feeding a vertex port:
