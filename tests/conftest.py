@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 import pathlib
 
-import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -28,20 +27,6 @@ CF_BODY_GRAPH = """nodes:
 inputs:
   Smoothness: cf
 """
-
-
-#: The lit probe's tolerances (tests/test_probe_lit.py), which other models' probes are held to:
-#: relative error where the reference is at least FLOOR, absolute error below it.
-LIT_REL, LIT_ABS, LIT_FLOOR = 1e-3, 1e-5, 1e-3
-
-
-def assert_within_lit_tolerances(got: np.ndarray, want: np.ndarray) -> None:
-    assert np.isfinite(got).all()
-    big = np.abs(want) >= LIT_FLOOR
-    rel = np.abs(got - want)[big] / np.abs(want)[big]
-    assert rel.max() <= LIT_REL, f"max relative error {rel.max():.3g}"
-    small = np.abs(got - want)[~big]
-    assert small.size == 0 or small.max() <= LIT_ABS, f"max absolute error {small.max():.3g}"
 
 
 def reverse_keys(obj):

@@ -22,6 +22,7 @@ import itertools
 
 import numpy as np
 import pytest
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
 
 import customlit
 from conftest import ROOT
@@ -31,7 +32,6 @@ from customlit.reference.sh import project_sh9
 from customlit.targets.compile import CompiledGraph, compile_graph
 
 CLOTH = str(ROOT / "graphs" / "cloth.yaml")
-REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3
 ULP_REL = 2.0**-23
 OPTION_SETS = [dict(visibility=v, diffuse=d, env=e)
                for v, d, e in itertools.product(rc.VISIBILITIES, rc.DIFFUSES, ("table", "fit"))]
@@ -121,19 +121,6 @@ def float32_spread(s: dict, draws: int = 4, seed: int = 0, **kw) -> np.ndarray:
     return spread
 
 
-def assert_matches(got: np.ndarray, want: np.ndarray, spread: np.ndarray, rel: float = REL, abs_: float = ABS,
-                   ill_fraction: float = 1e-3) -> None:
-    got = np.asarray(got, dtype=np.float64)
-    assert np.isfinite(got).all()
-    big = np.abs(want) >= FLOOR
-    bound = np.where(big, rel * np.abs(want), abs_)
-    err = np.abs(got - want)
-    worst = float(np.max(err / (bound + spread)))
-    assert worst <= 1.0, f"error / (tolerance + float32 spread) = {worst:.3g}"
-    ill = spread > bound
-    assert ill.mean() <= ill_fraction, f"{ill.mean():.2%} of the samples are float32-ill-conditioned"
-
-
 # ---------------------------------------------------------------------------------------------
 # The reference's invariants (numpy only)
 # ---------------------------------------------------------------------------------------------
@@ -203,7 +190,8 @@ def test_shipped_graph_matches_reference(kind: str) -> None:
     got = customlit.probe(CLOTH, s)
     assert got.shape == (len(s["N"]), 3) and got.dtype == np.float32
     assert (got >= 0.0).all()
-    assert_matches(got, reference(s), float32_spread(s), ill_fraction=1e-3 if kind == "random" else 0.05)
+    assert_probe_matches(got, reference(s), LIT_TOLERANCE,
+                         spread=float32_spread(s), ill_fraction=1e-3 if kind == "random" else 0.05)
 
 
 @pytest.mark.parametrize("options", DIRECT_SETS, ids=lambda o: "-".join(o.values()))
@@ -212,7 +200,7 @@ def test_option_sets_match_reference(options: dict, kind: str) -> None:
     s = random_samples(100_000, seed=2) if kind == "random" else adversarial_samples()
     got = customlit.probe(variant(env="fit", **options), s)
     assert (got >= 0.0).all()
-    assert_matches(got, reference(s, **options), float32_spread(s, **options),
+    assert_probe_matches(got, reference(s, **options), LIT_TOLERANCE, spread=float32_spread(s, **options),
                    ill_fraction=1e-3 if kind == "random" else 0.05)
 
 
@@ -222,7 +210,7 @@ def test_default_sheen_is_sqrt_base_color_and_subsurface_black() -> None:
     s = random_samples(20_000, seed=3)
     del s["SheenColor"], s["SubsurfaceColor"]
     got = customlit.probe(variant(visibility="ashikhmin"), s)
-    assert_matches(got, reference(s), float32_spread(s))
+    assert_probe_matches(got, reference(s), LIT_TOLERANCE, spread=float32_spread(s))
     explicit = dict(s, SheenColor=np.sqrt(s["BaseColor"]), SubsurfaceColor=np.zeros_like(s["BaseColor"]))
     np.testing.assert_allclose(got, customlit.probe(variant(visibility="ashikhmin"), explicit), rtol=1e-6, atol=1e-7)
 

@@ -3,7 +3,7 @@
 * The probe against MaterialX's own GLSL (``mx_sheen_bsdf.glsl`` and ``lib/mx_microfacet_sheen.glsl``
   from the installed ``materialx`` wheel, loaded at test time and run through the project's GL
   context) on 10^5 random samples and the adversarial set of test_cloth.py, within the probe
-  tolerances (conftest ``assert_within_lit_tolerances``);
+  tolerances (``tests/probe_tolerance.py``'s ``LIT_TOLERANCE``);
 * the probe against the numpy reference ``reference.cloth.zeltner_direct`` (same samples, test_cloth's
   tolerance with the float32 spread), the indirect term against ``zeltner_indirect``;
 * the directional albedo within [0, 1] on a dense NoV x roughness grid (numpy and the GPU);
@@ -18,10 +18,10 @@ import re
 
 import numpy as np
 import pytest
-from test_cloth import _f32, adversarial_samples, assert_matches, random_samples, variant
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
+from test_cloth import _f32, adversarial_samples, random_samples, variant
 
 import customlit
-from conftest import assert_within_lit_tolerances
 from customlit.reference import cloth as rc
 from customlit.reference.sh import project_sh9
 
@@ -60,7 +60,7 @@ def test_zeltner_matches_reference(kind: str, diffuse: str) -> None:
     s = random_samples(100_000, seed=12) if kind == "random" else adversarial_samples()
     got = customlit.probe(zeltner(diffuse=diffuse), s)
     assert (got >= 0.0).all()
-    assert_matches(got, reference(s, diffuse), float32_spread(s, diffuse),
+    assert_probe_matches(got, reference(s, diffuse), LIT_TOLERANCE, spread=float32_spread(s, diffuse),
                    ill_fraction=1e-3 if kind == "random" else 0.05)
 
 
@@ -89,7 +89,7 @@ def test_zeltner_indirect_matches_reference(diffuse: str) -> None:
                           env_color=tuple(env))
     want = rc.zeltner_indirect(s["N"], s["V"], s["BaseColor"], s["Smoothness"], ambient, env, s["SheenColor"],
                                s["SubsurfaceColor"], s["Occlusion"], diffuse=diffuse)
-    assert_within_lit_tolerances(got.astype(np.float64), want)
+    assert_probe_matches(got.astype(np.float64), want, LIT_TOLERANCE)
 
 
 # ---- The albedo ------------------------------------------------------------------------------
@@ -284,7 +284,7 @@ def test_zeltner_matches_materialx(kind: str, diffuse: str) -> None:
     s = random_samples(100_000, seed=16) if kind == "random" else adversarial_samples()
     want, negative = materialx_direct(s, diffuse)
     got = customlit.probe(zeltner(diffuse=diffuse), s).astype(np.float64)
-    assert_within_lit_tolerances(got, want)
+    assert_probe_matches(got, want, LIT_TOLERANCE)
     # The clamp is the only place the model departs from MaterialX: where its albedo fit is below 0,
     # only at roughness 0.0414 to 0.1324 (5% of the random samples).
     r = rc.zeltner_roughness(s["Smoothness"])[negative]

@@ -7,10 +7,10 @@ import re
 
 import numpy as np
 import pytest
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
 
 import customlit
 from conftest import ROOT
-from conftest import assert_within_lit_tolerances as assert_matches
 from customlit.defs.urp import PROFILES
 from customlit.reference.toon import load_ramp, toon_direct, toon_indirect
 
@@ -67,7 +67,7 @@ def test_toon_probe_matches_its_reference(kind):
     got = customlit.probe(TOON, s)
     assert got.shape == (len(s["N"]), 3) and got.dtype == np.float32
     want = reference(s)
-    assert_matches(got, want)
+    assert_probe_matches(got, want, LIT_TOLERANCE)
     assert (got >= 0).all()
     if kind == "random":  # the samples do reach every band of the ramp and of the highlight
         ramp = load_ramp(RAMP)
@@ -83,7 +83,7 @@ def test_toon_indirect_matches_its_reference():
     sh[0] += 0.8
     got = customlit.probe(TOON, {"N": s["N"], "V": s["V"], "BaseColor": s["BaseColor"], "Occlusion": occ},
                           indirect=True, sh=sh)
-    assert_matches(got, toon_indirect(s["N"], s["BaseColor"], occ, sh))
+    assert_probe_matches(got, toon_indirect(s["N"], s["BaseColor"], occ, sh), LIT_TOLERANCE)
 
 
 def test_the_reference_is_not_the_probe_of_something_else():
@@ -92,12 +92,12 @@ def test_the_reference_is_not_the_probe_of_something_else():
     got = customlit.probe(TOON, s)
     no_rim = dict(s, RimColor=np.zeros_like(s["RimColor"]))
     with pytest.raises(AssertionError):
-        assert_matches(got, reference(no_rim))
+        assert_probe_matches(got, reference(no_rim), LIT_TOLERANCE)
     unbanded = toon_direct(s["N"], s["V"], s["L"], s["light_color"], s["attenuation"], s["BaseColor"],
                            load_ramp(RAMP), specular_color=s["SpecularColor"], glossiness=s["Glossiness"],
                            bands=1e6, rim_color=s["RimColor"], rim_power=s["RimPower"])
     with pytest.raises(AssertionError):
-        assert_matches(got, unbanded)
+        assert_probe_matches(got, unbanded, LIT_TOLERANCE)
 
 
 def test_ramp_png_is_reproducible():
@@ -153,12 +153,12 @@ def test_custom_model_without_setup_is_lambert(write):
     base, c, a = rng.uniform(0, 1, (n, 3)), rng.uniform(0, 2, (n, 3)), rng.uniform(0, 1, n)
     got = customlit.probe(str(g), {"N": N, "V": N, "L": L, "light_color": c, "attenuation": a, "BaseColor": base})
     want = base * c * a[:, None] * np.clip((N * L).sum(1), 0, 1)[:, None]
-    assert_matches(got, want)
+    assert_probe_matches(got, want, LIT_TOLERANCE)
     pm = write("lambert_pm.yaml", LAMBERT + "surface: {blend: premultiply}\n")
     alpha = rng.uniform(0, 1, n)
     got = customlit.probe(str(pm), {"N": N, "V": N, "L": L, "light_color": c, "attenuation": a, "BaseColor": base,
                                     "Alpha": alpha})
-    assert_matches(got, want * alpha[:, None])
+    assert_probe_matches(got, want * alpha[:, None], LIT_TOLERANCE)
 
 
 LAMBERT = """\
@@ -190,7 +190,7 @@ def test_micro_shadow_reaches_a_custom_model(write):
     assert np.array_equal(shadowed, customlit.probe(str(g), s, keywords={"_MICRO_SHADOW"}))
     nol = L[:, 2]
     micro = np.clip(nol + 2 * 0.3 ** 2 - 1, 0, 1)  # Uncharted 4's, strength 1
-    assert_matches(shadowed, plain * micro[:, None])
+    assert_probe_matches(shadowed, plain * micro[:, None], LIT_TOLERANCE)
 
 
 # ---- bad input: positioned errors ------------------------------------------------------------
@@ -302,7 +302,7 @@ def test_probe_cli_evaluates_a_custom_model(run_cli, tmp_path):
     np.savez(tmp_path / "in.npz", **s)
     code, _out, err = run_cli("probe", TOON, "--inputs", tmp_path / "in.npz", "--out", tmp_path / "out.npy")
     assert code == 0, err
-    assert_matches(np.load(tmp_path / "out.npy"), reference(s))
+    assert_probe_matches(np.load(tmp_path / "out.npy"), reference(s), LIT_TOLERANCE)
 
 
 def test_toon_compiles_in_both_languages(run_cli):

@@ -20,6 +20,7 @@ import functools
 
 import numpy as np
 import pytest
+from probe_tolerance import LIT_TOLERANCE, Tolerance, assert_probe_matches
 
 import customlit
 from conftest import ROOT
@@ -32,7 +33,6 @@ from customlit.reference.sh import project_sh9
 from customlit.targets.compile import CompiledGraph, compile_graph
 
 HAIR = str(ROOT / "graphs" / "hair.yaml")
-REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3
 #: Relative perturbation of the float32 input vectors used to estimate the reference's sensitivity:
 #: 2^-23 moves a component by one to two ulps.
 ULP_REL = 2.0**-23
@@ -125,19 +125,6 @@ def float32_spread(s: dict, fn=reference, draws: int = 4, seed: int = 0, **kw) -
     return spread
 
 
-def assert_matches(got: np.ndarray, want: np.ndarray, spread: np.ndarray, rel: float = REL, abs_: float = ABS,
-                   ill_fraction: float = 1e-3) -> None:
-    got = np.asarray(got, dtype=np.float64)
-    assert np.isfinite(got).all()
-    big = np.abs(want) >= FLOOR
-    bound = np.where(big, rel * np.abs(want), abs_)
-    err = np.abs(got - want)
-    worst = float(np.max(err / (bound + spread)))
-    assert worst <= 1.0, f"error / (tolerance + float32 spread) = {worst:.3g}"
-    ill = spread > bound
-    assert ill.mean() <= ill_fraction, f"{ill.mean():.2%} of the samples are float32-ill-conditioned"
-
-
 # ---------------------------------------------------------------------------------------------
 # The shipped graph against the reference
 # ---------------------------------------------------------------------------------------------
@@ -150,7 +137,8 @@ def test_probe_matches_reference(kind: str) -> None:
     assert got.shape == (len(s["N"]), 3) and got.dtype == np.float32
     assert (got >= 0.0).all()
     # Adversarial rows are built around the degenerate points, so more of them are ill-conditioned.
-    assert_matches(got, reference(s), float32_spread(s), ill_fraction=1e-3 if kind == "random" else 0.05)
+    assert_probe_matches(got, reference(s), LIT_TOLERANCE,
+                         spread=float32_spread(s), ill_fraction=1e-3 if kind == "random" else 0.05)
 
 
 def test_narrowest_lobe_flank_is_within_float32_sensitivity() -> None:
@@ -176,8 +164,9 @@ def test_narrowest_lobe_flank_is_within_float32_sensitivity() -> None:
         want = reference(s)
         assert want.max() > height  # the sweep does cross the peak
         spread = float32_spread(s, draws=8)
-        assert_matches(customlit.probe(HAIR, s), want, spread, ill_fraction=1.0)
-        assert_matches(customlit.probe(variant(angles="reference"), s), want, spread, ill_fraction=1.0)
+        assert_probe_matches(customlit.probe(HAIR, s), want, LIT_TOLERANCE, spread=spread, ill_fraction=1.0)
+        assert_probe_matches(customlit.probe(variant(angles="reference"), s), want, LIT_TOLERANCE,
+                             spread=spread, ill_fraction=1.0)
 
 
 def test_probe_is_finite_and_non_negative_on_a_million_samples() -> None:
@@ -208,7 +197,7 @@ def test_fast_angles_agree_with_reference_angles(kind: str) -> None:
     s = random_samples(100_000, seed=2) if kind == "random" else adversarial_samples()
     fast = customlit.probe(variant(angles="fast"), s).astype(np.float64)
     ref = customlit.probe(variant(angles="reference"), s).astype(np.float64)
-    assert_matches(fast, ref, float32_spread(s), rel=1e-4, abs_=1e-6,
+    assert_probe_matches(fast, ref, Tolerance(rel=1e-4, abs=1e-6, floor=1e-3), spread=float32_spread(s),
                    ill_fraction=5e-3 if kind == "random" else 0.1)
 
 
@@ -327,7 +316,7 @@ def test_lobe_and_diffuse_options_match_reference(lobes: tuple, diffuse: str) ->
     s = random_samples(20_000, seed=3)
     got = customlit.probe(variant(lobes=lobes, diffuse=diffuse), s)
     kw = {"lobes": lobes, "diffuse": diffuse}
-    assert_matches(got, reference(s, **kw), float32_spread(s, **kw))
+    assert_probe_matches(got, reference(s, **kw), LIT_TOLERANCE, spread=float32_spread(s, **kw))
 
 
 def test_tangent_map_and_strand_direction() -> None:
@@ -340,12 +329,13 @@ def test_tangent_map_and_strand_direction() -> None:
     world = (ts[:, :1] * s["T"] + ts[:, 1:2] * B + ts[:, 2:] * s["N"]).astype(np.float64)
     world = world / np.linalg.norm(world, axis=1, keepdims=True)
     got = customlit.probe(variant(tangent="map"), dict(s, TangentTS=ts))
-    assert_matches(got, reference(s, T=world), float32_spread(dict(s, T=world.astype(np.float32))))
+    assert_probe_matches(got, reference(s, T=world), LIT_TOLERANCE,
+                         spread=float32_spread(dict(s, T=world.astype(np.float32))))
     x = np.broadcast_to(np.array([1.0, 0.0, 0.0], np.float32), (20_000, 3))
     np.testing.assert_array_equal(customlit.probe(variant(tangent="map"), dict(s, TangentTS=x)),
                                   customlit.probe(variant(tangent="uv"), s))
     got = customlit.probe(variant(strand="tip_to_root"), s)
-    assert_matches(got, reference(s, t_sign=1.0), float32_spread(s, t_sign=1.0))
+    assert_probe_matches(got, reference(s, t_sign=1.0), LIT_TOLERANCE, spread=float32_spread(s, t_sign=1.0))
 
 
 def test_micro_shadow_multiplies_direct_light() -> None:
@@ -356,7 +346,7 @@ def test_micro_shadow_multiplies_direct_light() -> None:
         got = customlit.probe(HAIR, s, keywords={"_MICRO_SHADOW"}, uniforms={"_MicroShadowStrength": strength})
         want = reference(s) * hk.micro_shadow(nol, s["Occlusion"], strength)[:, None]
         spread = float32_spread(s) * hk.micro_shadow(nol, s["Occlusion"], strength)[:, None]
-        assert_matches(got, want, spread)
+        assert_probe_matches(got, want, LIT_TOLERANCE, spread=spread)
 
 
 def _env_integral(fn) -> float:

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_hair import adversarial_samples, assert_matches, float32_spread, random_samples, variant
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
+from test_hair import adversarial_samples, float32_spread, random_samples, variant
 
 import customlit
 from customlit.measure import hair as ha
@@ -52,7 +53,7 @@ def test_probe_matches_its_numpy_reference(kind: str, angles: str) -> None:
     got = customlit.probe(variant(fit="tabulated", angles=angles), s)
     want = tabulated_reference(s, angles=angles)
     spread = float32_spread(s, tabulated_reference, angles=angles)
-    assert_matches(got, want, spread, ill_fraction=1e-3 if kind == "random" else 1.0)
+    assert_probe_matches(got, want, LIT_TOLERANCE, spread=spread, ill_fraction=1e-3 if kind == "random" else 1.0)
 
 
 def test_lobe_subsets_match_the_reference() -> None:
@@ -60,7 +61,7 @@ def test_lobe_subsets_match_the_reference() -> None:
     for lobes in (("R",), ("TT",), ("TRT",), ("R", "TT")):
         got = customlit.probe(variant(fit="tabulated", lobes=lobes), s)
         want = tabulated_reference(s, lobes=lobes)
-        assert_matches(got, want, float32_spread(s, tabulated_reference, lobes=lobes))
+        assert_probe_matches(got, want, LIT_TOLERANCE, spread=float32_spread(s, tabulated_reference, lobes=lobes))
 
 
 def test_finite_and_non_negative_on_a_million_samples() -> None:
@@ -150,7 +151,8 @@ def test_angles_normal_matches_the_karis_reference() -> None:
         return hk.hair_karis_direct(p["N"], p["T"], p["V"], p["L"], p["light_color"], p["attenuation"],
                                     p["BaseColor"], p["Smoothness"], angles="normal")
 
-    assert_matches(customlit.probe(variant(angles="normal"), s), ref(s), float32_spread(s, ref))
+    assert_probe_matches(customlit.probe(variant(angles="normal"), s), ref(s), LIT_TOLERANCE,
+                         spread=float32_spread(s, ref))
 
 
 def test_diffuse_with_fit_tabulated_is_warned_about() -> None:

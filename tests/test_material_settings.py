@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
 
 import customlit
 from conftest import ROOT
-from conftest import assert_within_lit_tolerances as assert_matches
 from customlit.reference.hair_karis import micro_shadow
 from customlit.reference.lit import lit_direct
 
@@ -87,14 +87,15 @@ def _custom(s, gain=1.5, double=True, half=False, ramp=1.0):
 def test_the_probe_runs_the_material_keyword_defaults(write):
     g = str(write("micro.yaml", MICRO))
     s = _samples()
-    assert_matches(customlit.probe(g, s), _lit(s, 1.0))  # on by default, as the preview draws it
-    assert_matches(customlit.probe(g, s, variant={"_MICRO_SHADOW": False}), _lit(s, None))
-    assert_matches(customlit.probe(g, s, variant=["_MICRO_SHADOW=off"]), _lit(s, None))
-    assert_matches(customlit.probe(g, s, material={"_MicroShadowStrength": 0.5}), _lit(s, 0.5))
-    assert_matches(customlit.probe(g, s, material={"_MicroShadow": "off"}), _lit(s, None))  # its toggle
+    assert_probe_matches(customlit.probe(g, s), _lit(s, 1.0), LIT_TOLERANCE)  # on by default, as the preview draws it
+    assert_probe_matches(customlit.probe(g, s, variant={"_MICRO_SHADOW": False}), _lit(s, None), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, variant=["_MICRO_SHADOW=off"]), _lit(s, None), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, material={"_MicroShadowStrength": 0.5}), _lit(s, 0.5), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, material={"_MicroShadow": "off"}), _lit(s, None),  # its toggle
+                         LIT_TOLERANCE)
     # A graph without the keyword keeps the old default (off) unless asked.
     plain = str(write("plain.yaml", MICRO.split("keywords:")[0]))
-    assert_matches(customlit.probe(plain, s), _lit(s, None))
+    assert_probe_matches(customlit.probe(plain, s), _lit(s, None), LIT_TOLERANCE)
 
 
 def test_the_probe_sets_graph_properties_keywords_enums_and_textures(write, tmp_path):
@@ -103,14 +104,16 @@ def test_the_probe_sets_graph_properties_keywords_enums_and_textures(write, tmp_
     g = str(write("knobs.yaml", CUSTOM))
     s = {k: v for k, v in _samples().items() if k in ("N", "V", "L", "light_color", "BaseColor")}
     # The material's defaults: _Gain 1.5, _DOUBLE on, _MODE_FULL, a white ramp.
-    assert_matches(customlit.probe(g, s), _custom(s))
-    assert_matches(customlit.probe(g, s, material={"_Gain": 0.25}), _custom(s, gain=0.25))
-    assert_matches(customlit.probe(g, s, material=["_Gain=0.25", "_Double=off"]), _custom(s, gain=0.25, double=False))
-    assert_matches(customlit.probe(g, s, variant={"_DOUBLE": False}), _custom(s, double=False))
-    assert_matches(customlit.probe(g, s, material={"_Mode": "HALF"}), _custom(s, half=True))
-    assert_matches(customlit.probe(g, s, variant=["_MODE_HALF=on"]), _custom(s, half=True))
+    assert_probe_matches(customlit.probe(g, s), _custom(s), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, material={"_Gain": 0.25}), _custom(s, gain=0.25), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, material=["_Gain=0.25", "_Double=off"]),
+                         _custom(s, gain=0.25, double=False), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, variant={"_DOUBLE": False}), _custom(s, double=False), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, material={"_Mode": "HALF"}), _custom(s, half=True), LIT_TOLERANCE)
+    assert_probe_matches(customlit.probe(g, s, variant=["_MODE_HALF=on"]), _custom(s, half=True), LIT_TOLERANCE)
     Image.new("RGB", (4, 4), (51, 51, 51)).save(tmp_path / "grey.png")
-    assert_matches(customlit.probe(g, s, material={"_Ramp": str(tmp_path / "grey.png")}), _custom(s, ramp=0.2))
+    assert_probe_matches(customlit.probe(g, s, material={"_Ramp": str(tmp_path / "grey.png")}), _custom(s, ramp=0.2),
+                         LIT_TOLERANCE)
 
 
 def test_the_probe_command_takes_variant_and_set(run_cli, write, tmp_path):
@@ -122,7 +125,7 @@ def test_the_probe_command_takes_variant_and_set(run_cli, write, tmp_path):
     for i, (extra, strength) in enumerate(runs):
         code, out, err = run_cli("probe", g, "--inputs", tmp_path / "in.npz", "--out", tmp_path / f"{i}.npy", *extra)
         assert code == 0, err
-        assert_matches(np.load(tmp_path / f"{i}.npy"), _lit(s, strength))
+        assert_probe_matches(np.load(tmp_path / f"{i}.npy"), _lit(s, strength), LIT_TOLERANCE)
 
 
 # ---- The preview: --set is the material a graph with that default draws ----------------------

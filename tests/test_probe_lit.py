@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
 
 import customlit
 from conftest import ROOT
-from conftest import assert_within_lit_tolerances as assert_matches
 from customlit.reference.lit import lit_direct, lit_indirect
 
 LIT = str(ROOT / "graphs" / "lit.yaml")
@@ -59,7 +59,7 @@ def test_probe_matches_reference_lit(kind):
     s = random_samples(100_000) if kind == "random" else adversarial_samples()
     got = customlit.probe(LIT, s)
     assert got.shape == (len(s["N"]), 3) and got.dtype == np.float32
-    assert_matches(got, reference(s))
+    assert_probe_matches(got, reference(s), LIT_TOLERANCE)
     assert (got >= 0).all()
 
 
@@ -68,7 +68,7 @@ def test_probe_handles_a_million_samples():
     got = customlit.probe(LIT, s)
     assert got.shape == (1_000_000, 3) and np.isfinite(got).all()
     idx = np.random.default_rng(0).choice(1_000_000, 20_000, replace=False)
-    assert_matches(got[idx], reference({k: v[idx] for k, v in s.items()}))
+    assert_probe_matches(got[idx], reference({k: v[idx] for k, v in s.items()}), LIT_TOLERANCE)
 
 
 def test_indirect_matches_reference_sh_and_environment():
@@ -82,7 +82,7 @@ def test_indirect_matches_reference_sh_and_environment():
                           indirect=True, sh=sh, env_color=env)
     want = lit_indirect(s["N"], s["V"], s["BaseColor"], s["Metallic"], s["Smoothness"], s["Occlusion"], sh,
                         env_radiance_fn=lambda d, p: np.broadcast_to(np.array(env), d.shape))
-    assert_matches(got, want)
+    assert_probe_matches(got, want, LIT_TOLERANCE)
 
 
 def test_missing_and_misshaped_keys_are_named():
@@ -100,7 +100,7 @@ def test_probe_cli(run_cli, tmp_path):
     np.savez(tmp_path / "in.npz", **s)
     code, out, err = run_cli("probe", LIT, "--inputs", tmp_path / "in.npz", "--out", tmp_path / "out.npy")
     assert code == 0, err
-    assert_matches(np.load(tmp_path / "out.npy"), reference(s))
+    assert_probe_matches(np.load(tmp_path / "out.npy"), reference(s), LIT_TOLERANCE)
     np.savez(tmp_path / "bad.npz", **{k: v for k, v in s.items() if k != "V"})
     code, _, err = run_cli("probe", LIT, "--inputs", tmp_path / "bad.npz", "--out", tmp_path / "o2.npy")
     assert code == 2 and "missing sample key 'V'" in err and not (tmp_path / "o2.npy").exists()

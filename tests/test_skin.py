@@ -13,6 +13,7 @@ import functools
 
 import numpy as np
 import pytest
+from probe_tolerance import LIT_TOLERANCE, assert_probe_matches
 
 import customlit
 from conftest import ROOT
@@ -24,7 +25,6 @@ from customlit.reference import skin as ref
 from customlit.targets.compile import CompiledGraph, compile_graph
 
 SKIN = str(ROOT / "graphs" / "skin.yaml")
-REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3
 #: Bound of the default 65x32 table's bilinear error against the direct integral (0.466/255
 #: measured on a 4x-per-cell grid, held here with a little room) and of llvmpipe's 8-bit filter
 #: weights (< 1e-6 measured on this LUT).
@@ -172,15 +172,6 @@ def reference(s, lut=None, f0=ref.SKIN_F0):
                            s["Smoothness"], s["Curvature"], f0=f0, lut=lut)
 
 
-def assert_matches(got, want, diffuse_slack):
-    """Lit tolerances plus ``diffuse_slack`` (n, 3): the table's error times BaseColor * light."""
-    assert np.isfinite(got).all() and (got >= 0).all()
-    err = np.abs(got - want)
-    allowed = np.where(np.abs(want) >= FLOOR, REL * np.abs(want), ABS) + diffuse_slack
-    worst = (err - allowed).max()
-    assert worst <= 0, f"error exceeds the tolerance by {worst:.3g} (max error {err.max():.3g})"
-
-
 def _slack(s, bound):
     return bound * s["BaseColor"].astype(np.float64) * s["light_color"] * s["attenuation"][:, None]
 
@@ -191,10 +182,10 @@ def test_probe_matches_reference_skin(kind):
     got = customlit.probe(SKIN, s)
     assert got.shape == (len(s["N"]), 3) and got.dtype == np.float32
     # Against the direct integral: the shader's error plus the table's own.
-    assert_matches(got, reference(s), _slack(s, LUT_ERROR + FILTER_ERROR))
+    assert_probe_matches(got, reference(s), LIT_TOLERANCE, slack=_slack(s, LUT_ERROR + FILTER_ERROR), nonnegative=True)
     # Against the same table sampled bilinearly in numpy: only the shader's arithmetic is left.
     table = texels(skin_lut.make_texture({"lut": "65x32"})).astype(np.float64)
-    assert_matches(got, reference(s, lut=table), _slack(s, FILTER_ERROR))
+    assert_probe_matches(got, reference(s, lut=table), LIT_TOLERANCE, slack=_slack(s, FILTER_ERROR), nonnegative=True)
 
 
 def test_specular_f0_port_and_lambert_when_flat():
@@ -202,7 +193,7 @@ def test_specular_f0_port_and_lambert_when_flat():
     s["Curvature"] = np.zeros_like(s["Curvature"])
     s["F0"] = np.full(len(s["N"]), 0.05, np.float32)
     got = customlit.probe(SKIN, s)
-    assert_matches(got, reference(s, f0=0.05), _slack(s, FILTER_ERROR))
+    assert_probe_matches(got, reference(s, f0=0.05), LIT_TOLERANCE, slack=_slack(s, FILTER_ERROR), nonnegative=True)
     # Curvature 0: the diffuse is exactly URP's Lambert (BaseColor * NoL).
     s["F0"] = np.zeros_like(s["F0"])
     got = customlit.probe(SKIN, s)
@@ -226,7 +217,7 @@ def test_fit_option_matches_its_reference_and_ships_no_texture():
     spec = ref.skin_direct(s["N"], s["V"], s["L"], s["light_color"], s["attenuation"], np.zeros((len(n), 3)),
                            s["Smoothness"], s["Curvature"])
     want = s["BaseColor"] * fit * s["light_color"] * s["attenuation"][:, None] + spec
-    assert_matches(got, want, 0.0)
+    assert_probe_matches(got, want, LIT_TOLERANCE, slack=0.0, nonnegative=True)
 
 
 def test_lut_size_option_sets_the_shipped_file():
