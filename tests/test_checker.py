@@ -253,6 +253,20 @@ def test_a_body_must_return_on_every_path() -> None:
     Checker().check_body(parse_body("return 1.0;", file_origin("t.hlsl")), FLOAT, {}, None)
 
 
+def test_errors_have_positions():
+    with pytest.raises(CustomLitError) as e:
+        check("float f(float3 v) {\n  float4x4 m = v;\n  return 1; }")
+    assert (e.value.pos.line, e.value.pos.col) == (2, 16)
+    assert "float3, expected float4x4" in e.value.message
+    with pytest.raises(CustomLitError, match="constant bound"):
+        check("float f(float x) { for (int i = 0; i < x; i++) {} return x; }")
+    with pytest.raises(CustomLitError, match="'%' on floats"):
+        check("float f(float x) { return x % 2.0; }")
+    with pytest.raises(CustomLitError, match="LIGHT_LOOP_BEGIN needs a local 'InputData inputData'"):
+        check("struct InputData { float3 positionWS; };\n"
+              "float f() { InputData d; LIGHT_LOOP_BEGIN(2u) LIGHT_LOOP_END return 1; }")
+
+
 # ---- Accepted forms -------------------------------------------------------------------------
 
 #: (expression, its locals, the type HLSL gives it).

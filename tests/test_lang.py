@@ -1,15 +1,14 @@
-"""The shading subset: parsing, HLSL typing rules, and that GLSL computes what HLSL would."""
+"""The shading subset: parsing, printing in both dialects, and that GLSL computes what HLSL would
+(the typing rules: tests/test_checker.py)."""
 
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from test_urp_shader_declarations import LIT_GRAPH
 
 from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
-from customlit.errors import CustomLitError
 from customlit.lang.checker import Checker
 from customlit.lang.parser import parse_module
 
@@ -47,20 +46,6 @@ def test_dialect_table_names():
     for name in ("mix(", "fract(", "inversesqrt(", "cl_saturate(", "atan(", "cl_fmod("):
         assert name in out
     assert "float cl_saturate(float x)" in out  # helpers emitted only when used
-
-
-def test_errors_have_positions():
-    with pytest.raises(CustomLitError) as e:
-        check("float f(float3 v) {\n  float4x4 m = v;\n  return 1; }")
-    assert (e.value.pos.line, e.value.pos.col) == (2, 16)
-    assert "float3, expected float4x4" in e.value.message
-    with pytest.raises(CustomLitError, match="constant bound"):
-        check("float f(float x) { for (int i = 0; i < x; i++) {} return x; }")
-    with pytest.raises(CustomLitError, match="'%' on floats"):
-        check("float f(float x) { return x % 2.0; }")
-    with pytest.raises(CustomLitError, match="LIGHT_LOOP_BEGIN needs a local 'InputData inputData'"):
-        check("struct InputData { float3 positionWS; };\n"
-              "float f() { InputData d; LIGHT_LOOP_BEGIN(2u) LIGHT_LOOP_END return 1; }")
 
 
 def test_preprocessor_blocks_print_in_both_languages():
