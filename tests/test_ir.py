@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from golden import assert_golden
+
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.graph.loader import load_graph_text
@@ -29,9 +31,8 @@ def surface(nodes: str, inputs: str, pass_name: str = "ForwardLit") -> str:
 def test_constant_folding():
     text = surface("  k: {type: Multiply, A: 2.0, B: [0.25, 0.5, 1.0]}\n  s: {type: Saturate, In: \"k * 3.0 - 1.0\"}",
                    "  BaseColor: s\n  Smoothness: \"saturate(0.25 + 0.5)\"")
-    assert "surface.BaseColor = float3(0.5, 1.0, 1.0);" in text
-    assert "surface.Smoothness = 0.75;" in text
     assert "float3 k" not in text and "float3 s" not in text  # folded away entirely
+    assert_golden("ir/constant_folding.hlsl", text)  # BaseColor float3(0.5, 1.0, 1.0), Smoothness 0.75
 
 
 def test_identities_fold():
@@ -45,7 +46,7 @@ def test_common_subexpressions_merge():
                    "  y: {type: Normalize, In: \"t1.rgb * _Color.rgb\"}",
                    "  BaseColor: x\n  Emission: y")
     assert text.count("normalize(") == 1
-    assert "surface.Emission = x;" in text
+    assert_golden("ir/common_subexpressions.hlsl", text)  # Emission reads x, y's twin
 
 
 def test_dead_nodes_are_not_emitted():
@@ -69,10 +70,9 @@ def test_names_come_from_node_ids():
     text = surface("  albedo: {type: SampleTexture2D, texture: _Tex}\n"
                    "  tint: {type: Multiply, A: albedo.rgb, B: _Color.rgb}",
                    "  BaseColor: tint")
-    assert "float4 albedo = SAMPLE_TEXTURE2D(_Tex, sampler_Tex, uv0);" in text
-    assert "float3 tint = albedo.rgb * _Color.rgb;" in text
+    assert_golden("ir/names_from_node_ids.hlsl", text)
 
 
 def test_dynamic_vectors_take_the_smallest_size():
     text = surface("  m: {type: Multiply, A: _Color, B: \"float3(1, 2, 3)\"}", "  BaseColor: m")
-    assert "float3 m = _Color.xyz * float3(1.0, 2.0, 3.0);" in text
+    assert_golden("ir/dynamic_vector_size.hlsl", text)  # float3 m = _Color.xyz * float3(...)

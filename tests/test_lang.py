@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numpy as np
+from golden import assert_golden
 from test_urp_shader_declarations import LIT_GRAPH
 
 from customlit.emit.glsl import GLSL
@@ -31,28 +32,28 @@ def hlsl(src: str) -> str:
 
 
 def test_implicit_conversions_become_explicit_in_glsl():
+    """GLSL prints each conversion HLSL makes silently (the truncation to vec3, int to float, the
+    literal 1 as 1.0); a float beside a vector needs no splat in GLSL (one OpVectorTimesScalar, not
+    a construct); HLSL prints the truncation as a swizzle, with no warning."""
     src = "float3 f(float4 a, int i) { float3 b = a; float s = i; return b * s + 1; }"
-    out = glsl(src)
-    assert "vec3 b = vec3(a);" in out
-    assert "float s = float(i);" in out
-    # A float beside a vector needs no splat in GLSL (one OpVectorTimesScalar, not a construct).
-    assert "return b * s + 1.0;" in out
-    assert "float3 b = a.xyz;" in hlsl(src)  # truncation printed as a swizzle, no warning
+    assert_golden("lang/implicit_conversions.glsl", glsl(src))
+    assert_golden("lang/implicit_conversions.hlsl", hlsl(src))
 
 
 def test_dialect_table_names():
+    """HLSL's names printed as GLSL's (lerp -> mix, frac -> fract, rsqrt -> inversesqrt, atan2 ->
+    atan) or as a helper where GLSL's builtin differs (saturate, fmod), each helper emitted only
+    when used."""
     out = glsl("float4 f(float4 a, float4 b) { return lerp(a, b, 0.5) + frac(a) + rsqrt(b) + saturate(a)"
                " + atan2(a, b) + fmod(a, b); }")
-    for name in ("mix(", "fract(", "inversesqrt(", "cl_saturate(", "atan(", "cl_fmod("):
-        assert name in out
-    assert "float cl_saturate(float x)" in out  # helpers emitted only when used
+    assert_golden("lang/dialect_names.glsl", out)
 
 
 def test_preprocessor_blocks_print_in_both_languages():
     src = ("float f(float x) {\n#if defined(A) && !defined(B)\n x *= 2;\n#elif defined(C)\n x = 3;\n#else\n x = 4;\n"
            "#endif\n return x; }")
-    for out in (glsl(src), hlsl(src)):
-        assert "#if defined(A) && !defined(B)" in out and "#elif defined(C)" in out and "#else" in out
+    assert_golden("lang/preprocessor_blocks.glsl", glsl(src))
+    assert_golden("lang/preprocessor_blocks.hlsl", hlsl(src))
 
 
 # Semantics executed on the GPU: GLSL output must compute HLSL's results (matrix layout,

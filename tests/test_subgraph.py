@@ -10,6 +10,7 @@ import re
 
 import pytest
 import yaml
+from golden import assert_golden
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -54,13 +55,19 @@ def _build(run_cli, graph, out, *extra):
             if p.is_file() and p.name != ".customlit.manifest.json"}
 
 
-def _fails(run_cli, graph, tmp_path):
-    """Build ``graph``; returns the (file, line, col, message) of the error and its notes."""
+def _error_text(run_cli, graph, tmp_path) -> str:
+    """Build ``graph``, which must fail cleanly (exit 2, no traceback, nothing written); its stderr."""
     out = tmp_path / "out"
     code, _, err = run_cli("build", graph, "--out", out)
     assert code == 2, err
     assert "Traceback" not in err
     assert not out.exists()
+    return err
+
+
+def _fails(run_cli, graph, tmp_path):
+    """Build ``graph``; returns the (file, line, col, message) of the error and its notes."""
+    err = _error_text(run_cli, graph, tmp_path)
     lines = err.strip().splitlines()
     m = ERROR.match(lines[0])
     assert m, err
@@ -169,12 +176,10 @@ def test_error_in_nested_subgraph_names_every_use(run_cli, pair, write, tmp_path
     graph = pair(USER.replace("graph: sub/rim.yaml, Color:", "graph: sub/outer.yaml, C:")
                  .replace("  Smoothness: rim.Mask\n", ""),
                  RIM.replace("{type: Fresnel, Power: Power}", "{type: Fresnel, Power: Power, Sharpness: 2}"))
-    (file, line, col, msg), notes = _fails(run_cli, graph, tmp_path)
-    assert (file, line, col) == (str(tmp_path / "sub" / "rim.yaml"), 7, 42)
-    assert "Fresnel node 'fresnel' has no port 'Sharpness'" in msg
+    # The error at the port in the innermost file, then one note per level out to the graph built.
     # The bad port is refused as the file is read, so that note names the file as the user wrote it.
-    assert notes == [(str(tmp_path / "sub" / "outer.yaml"), 6, 3, "in sub-graph file 'rim.yaml' used by node 'inner'"),
-                     (str(graph), 7, 3, "in sub-graph 'Outer' used by node 'rim'")]
+    err = _error_text(run_cli, graph, tmp_path)
+    assert_golden("errors/nested_subgraph_port.txt", err.replace(str(tmp_path), "TMP"))
 
 
 def test_cycle_between_subgraph_files_names_the_chain(run_cli, pair, write, tmp_path):
