@@ -1,14 +1,15 @@
-"""The shading subset: parsing, HLSL typing rules, and that GLSL computes what HLSL would."""
+"""The shading subset: parsing, printing in both dialects, and that GLSL computes what HLSL would
+(the typing rules: tests/test_checker.py)."""
 
 from __future__ import annotations
 
 import numpy as np
-import pytest
+from golden import assert_golden
+from test_urp_shader_declarations import LIT_GRAPH
 
 from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
-from customlit.errors import CustomLitError
 from customlit.lang.checker import Checker
 from customlit.lang.parser import parse_module
 
@@ -31,42 +32,28 @@ def hlsl(src: str) -> str:
 
 
 def test_implicit_conversions_become_explicit_in_glsl():
+    """GLSL prints each conversion HLSL makes silently (the truncation to vec3, int to float, the
+    literal 1 as 1.0); a float beside a vector needs no splat in GLSL (one OpVectorTimesScalar, not
+    a construct); HLSL prints the truncation as a swizzle, with no warning."""
     src = "float3 f(float4 a, int i) { float3 b = a; float s = i; return b * s + 1; }"
-    out = glsl(src)
-    assert "vec3 b = vec3(a);" in out
-    assert "float s = float(i);" in out
-    # A float beside a vector needs no splat in GLSL (one OpVectorTimesScalar, not a construct).
-    assert "return b * s + 1.0;" in out
-    assert "float3 b = a.xyz;" in hlsl(src)  # truncation printed as a swizzle, no warning
+    assert_golden("lang/implicit_conversions.glsl", glsl(src))
+    assert_golden("lang/implicit_conversions.hlsl", hlsl(src))
 
 
 def test_dialect_table_names():
+    """HLSL's names printed as GLSL's (lerp -> mix, frac -> fract, rsqrt -> inversesqrt, atan2 ->
+    atan) or as a helper where GLSL's builtin differs (saturate, fmod), each helper emitted only
+    when used."""
     out = glsl("float4 f(float4 a, float4 b) { return lerp(a, b, 0.5) + frac(a) + rsqrt(b) + saturate(a)"
                " + atan2(a, b) + fmod(a, b); }")
-    for name in ("mix(", "fract(", "inversesqrt(", "cl_saturate(", "atan(", "cl_fmod("):
-        assert name in out
-    assert "float cl_saturate(float x)" in out  # helpers emitted only when used
-
-
-def test_errors_have_positions():
-    with pytest.raises(CustomLitError) as e:
-        check("float f(float3 v) {\n  float4x4 m = v;\n  return 1; }")
-    assert (e.value.pos.line, e.value.pos.col) == (2, 16)
-    assert "float3, expected float4x4" in e.value.message
-    with pytest.raises(CustomLitError, match="constant bound"):
-        check("float f(float x) { for (int i = 0; i < x; i++) {} return x; }")
-    with pytest.raises(CustomLitError, match="'%' on floats"):
-        check("float f(float x) { return x % 2.0; }")
-    with pytest.raises(CustomLitError, match="LIGHT_LOOP_BEGIN needs a local 'InputData inputData'"):
-        check("struct InputData { float3 positionWS; };\n"
-              "float f() { InputData d; LIGHT_LOOP_BEGIN(2u) LIGHT_LOOP_END return 1; }")
+    assert_golden("lang/dialect_names.glsl", out)
 
 
 def test_preprocessor_blocks_print_in_both_languages():
     src = ("float f(float x) {\n#if defined(A) && !defined(B)\n x *= 2;\n#elif defined(C)\n x = 3;\n#else\n x = 4;\n"
            "#endif\n return x; }")
-    for out in (glsl(src), hlsl(src)):
-        assert "#if defined(A) && !defined(B)" in out and "#elif defined(C)" in out and "#else" in out
+    assert_golden("lang/preprocessor_blocks.glsl", glsl(src))
+    assert_golden("lang/preprocessor_blocks.hlsl", hlsl(src))
 
 
 # Semantics executed on the GPU: GLSL output must compute HLSL's results (matrix layout,
@@ -138,3 +125,11 @@ def test_glsl_matrix_products_match_hlsl_on_the_gpu():
     mn, nm = m @ n, n @ m
     got = _run_on_gpu(a, b, MATMUL_KERNEL)
     np.testing.assert_allclose(got, [mn[0, 1], mn[1, 0], nm[2, 1], nm[0, 2]], rtol=1e-5, atol=1e-5)
+
+
+def test_scalar_swizzle_compiles_in_glsl_too(run_cli, write):
+    """HLSL's 'x.xxx' (a scalar splat) has no GLSL 330 spelling: the GLSL table prints vec3(x)."""
+    g = write("swz.yaml", LIT_GRAPH.format(shader="CustomLit/Swizzle").replace(
+        "BaseColor: _BaseColor.rgb", 'BaseColor: "frac(uv0.x * 3.0).xxx * _BaseColor.r.x"'))
+    code, out, err = run_cli("check", g, "--variants", "default", "--language", "glsl")
+    assert code == 0, out + err
