@@ -742,7 +742,8 @@ class Renderer:
             self.ctx.viewport = (cx * res, cy * res, res, res)
             lt = lights[i]
             frustum = math.tan(math.radians(lt.spot_angle if lt.type == "spot" else 90.0) / 2) * lt.range
-            bias = lt.shadow.urp_shadow_bias(frustum, lt.shadows == "soft", lt.type)
+            # URP's GetShadowBias takes the slice's own resolution (the tile), not the light's setting.
+            bias = replace(lt.shadow, resolution=res).urp_shadow_bias(frustum, lt.shadows == "soft", lt.type)
             self._draw_casters(cg, view, proj, bias, None, np.asarray(lt.position, dtype=np.float64), keywords,
                                overrides)
             tile = np.array([[cols and 1.0 / cols, 0, 0, cx / cols], [0, 1.0 / rows, 0, cy / rows], [0, 0, 1, 0],
