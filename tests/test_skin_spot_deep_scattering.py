@@ -289,27 +289,32 @@ def _tent_weight(i, f, w: float = 2.5):
     return cdf(i + 0.5 - f) - cdf(i - 0.5 - f)
 
 
-def reference_filtered(raw: np.ndarray, mats, P, L, filter: str, tiles, clamp: bool = True):
-    """(thickness, coverage) in float64 of the bilinear and tent filters through perspective slices:
-    per sample its slice matrix and tile (first column, first row, last column, last row, texels);
-    every tap's depth linearised along the ray toward the light, t = (d w.p - z.p) / (z.L - d w.L),
-    the thickness averaged over the taps with a caster and renormalised; ``clamp``: taps held in
-    the tile (off: what an unclamped read would average, for the border test)."""
+def reference_filtered(raw: np.ndarray, mats, P, L, filter: str, tiles, clamp: bool = True, lookup=None):
+    """(thickness, coverage) in float64 of the bilinear and tent filters (and the one-texel point
+    read) through perspective slices: per sample its slice matrix and tile (first column, first
+    row, last column, last row, texels); every tap's depth linearised along the ray from P toward
+    the light, t = (d w.p - z.p) / (z.L - d w.L), the thickness averaged over the taps with a
+    caster and renormalised; ``clamp``: taps held in the tile (off: what an unclamped read would
+    average, for the border test); ``lookup``: where the map is read, if not at P (the biases)."""
     h, w = raw.shape
-    taps = range(0, 2) if filter == "bilinear" else range(-2, 4)
+    taps = {"point": range(0, 1), "bilinear": range(0, 2)}.get(filter, range(-2, 4))
+    lookup = P if lookup is None else lookup
     out = np.zeros((len(P), 2))
     for k in range(len(P)):
         m = np.asarray(mats[k], np.float64)
         c = m @ np.append(P[k], 1.0)
+        at = m @ np.append(lookup[k], 1.0)
         zl, wl = m[2, :3] @ L[k], m[3, :3] @ L[k]
-        t = c[:2] / c[3] * [w, h] - 0.5
+        t = at[:2] / at[3] * [w, h] - (0.0 if filter == "point" else 0.5)
         base = np.floor(t)
         f = t - base
         x0, y0, x1, y1 = tiles[k] if clamp else (0, 0, w - 1, h - 1)
         num = den = tot = 0.0
         for j in taps:
             for i in taps:
-                if filter == "bilinear":
+                if filter == "point":
+                    wgt = 1.0
+                elif filter == "bilinear":
                     wgt = (f[0] if i else 1 - f[0]) * (f[1] if j else 1 - f[1])
                 else:
                     wgt = float(_tent_weight(i, f[0]) * _tent_weight(j, f[1]))
@@ -484,3 +489,86 @@ def test_each_filter_reads_the_atlas_with_its_own_taps():
         cg = model_graph("skin", {"lut": "65x32", "filter": f, "deep_lights": "additional"}, sa._EXTRA)
         costs[f] = sa.spirv_counts(cg, deep=False, spot=True).texture - sa.spirv_counts(cg, deep=False).texture
     assert costs == {"point": 1, "bilinear": 4, "tent": 1, "poisson": 8}
+
+
+# ---- The receiver's and the caster's biases, in world units (issue 20, items 3 and 7) -------------
+
+#: The feature's reference tile width (skin.hlsl's CL_SKIN_ADDITIONAL_BIAS_REFERENCE_TEXELS).
+REFERENCE_TEXELS = 1024.0
+
+
+def reference_biased_points(P, Ng, L, depth, tan_half_fov, caster_texel, biases, kernel: float, point_light: bool):
+    """(lookup, compared) points of the biased read, in float64, from the light's own parameters
+    (not its matrix): one reference texel is 2 d tan(fov/2) / 1024 at view depth d; the lookup
+    moves along -Ng by the normal bias in it; the compared point is where the lookup's ray toward
+    the light crosses the pixel's tangent plane, nb (Ng.L) / max((Ng.L)^2, 1/16) along L, moved
+    toward the light by the depth bias on faces that look at the light, and back by URP's caster
+    offset: (caster bias + caster normal bias (1 - x) / max(x, 1/4)), x = saturate(-Ng.L), in
+    URP's texel for the slice (tan(fov/2) range / tile) times the soft-shadow kernel; no normal
+    part for a point light."""
+    bias, normal_bias, caster_bias, caster_normal_bias = biases
+    texel = 2.0 * depth * tan_half_fov / REFERENCE_TEXELS
+    lookup = P - Ng * (normal_bias * texel)[:, None]
+    cos_nl = np.einsum("ij,ij->i", Ng, L)
+    along = normal_bias * texel * cos_nl / np.maximum(cos_nl * cos_nl, 1.0 / 16.0)
+    toward = bias * texel * np.clip(cos_nl, 0.0, 1.0)
+    front = np.clip(-cos_nl, 0.0, 1.0)
+    inset = 0.0 if point_light else caster_normal_bias * (1.0 - front) / np.maximum(front, 0.25)
+    offset = (caster_bias + inset) * caster_texel * kernel
+    return lookup, lookup + L * (along + toward - offset)[:, None]
+
+
+def _bias_uniforms(biases) -> dict:
+    return dict(zip(("_DSBias", "_DSNormalBias", "_DSCasterBias", "_DSCasterNormalBias"), biases, strict=True))
+
+
+@pytest.mark.parametrize("filter", ["point", "bilinear", "tent"])
+@pytest.mark.parametrize("soft", [0.0, 2.0])
+def test_spot_biases_are_world_distances_as_the_reference(filter, soft):
+    """The spot's biased read against numpy's: the receiver's biases in reference texels at the
+    pixel's distance (1 each), URP's caster bias added back in the slice's own texel (tan(fov/2)
+    far / 64 here: 28 mm, so the caster bias is set small) times the kernel of the soft-shadow
+    quality (_AdditionalShadowParams.y: 0 hard, 2 medium, 2.5x)."""
+    biases = (1.0, 1.0, 0.02, 0.02)
+    P, Ng, L, att = filtered_samples(1024, 31, u_range=(0.05, 0.95))
+    m = spot_slice()[2]
+    _got, thick = sa.evaluate_additional_deep_scattering(
+        skin_spots(filter), P, Ng, L, att, atlas(), m, spot_angle=FOV, shadow_params=(1.0, soft, 0.0, 0.0),
+        uniforms=_bias_uniforms(biases))
+    tan_half = math.tan(math.radians(FOV / 2))
+    lookup, compared = reference_biased_points(P, Ng, L, (P - LIGHT) @ AXIS, tan_half, tan_half * FAR / SLICE, biases,
+                                               soft + 0.5 if soft else 1.0, point_light=False)
+    want = reference_filtered(atlas(), [m] * len(P), compared, L, filter, [SPOT_TILE] * len(P),
+                              clamp=filter != "point", lookup=lookup)
+    assert ((thick < 0) == (want[:, 0] < 0)).all()
+    valid = want[:, 0] >= 0
+    assert valid.sum() > 600
+    assert np.abs(thick[valid] - want[valid, 0]).max() < 1e-5
+    _g, unbiased = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas(), m,
+                                                          spot_angle=FOV)
+    both = valid & (unbiased >= 0) & (thick > 0)
+    assert np.abs(thick[both] - unbiased[both]).mean() > 2e-4  # the biases did move the read
+
+
+@pytest.mark.parametrize("filter", ["point", "bilinear"])
+def test_point_light_biases_are_world_distances_as_the_reference(filter):
+    """Each cube face: reference texels over its 90° at the pixel's depth along the face's axis,
+    URP's caster depth bias in the face's texel (far / 32 here) and no caster normal bias (URP
+    sets it to 0 for point lights)."""
+    biases = (1.0, 1.0, 0.004, 0.5)
+    atlas_, mats, P, Ng, L, att, _want, _face = point_scene(1024, 32)
+    rng = np.random.default_rng(33)
+    P = P + rng.uniform(-0.01, 0.01, P.shape)
+    L = _unit(LIGHT - P)
+    face = face_of(L)
+    _got, thick = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas_, mats,
+                                                         shadow_params=(1.0, 0.0, 1.0, 0.0),
+                                                         uniforms=_bias_uniforms(biases))
+    depth = np.einsum("ij,ij->i", P - LIGHT, FACE_AXES[face])
+    lookup, compared = reference_biased_points(P, Ng, L, depth, 1.0, FAR / FACE, biases, 1.0, point_light=True)
+    tiles = [((k % 3) * FACE, (k // 3) * FACE, (k % 3 + 1) * FACE - 1, (k // 3 + 1) * FACE - 1) for k in range(6)]
+    want = reference_filtered(atlas_, [mats[k] for k in face], compared, L, filter, [tiles[k] for k in face],
+                              clamp=filter != "point", lookup=lookup)
+    valid = want[:, 0] >= 0
+    assert valid.mean() > 0.9 and ((thick < 0) == (want[:, 0] < 0)).all()
+    assert np.abs(thick[valid] - want[valid, 0]).max() < 1e-5

@@ -189,18 +189,78 @@ float4 CL_SkinMatrixRow(float4x4 m, int i)
     return float4(m[i][0], m[i][1], m[i][2], m[i][3]);
 }
 
-// The point a spot or cube-face read compares, its biases in shadow texels at the pixel's
-// distance (the slice's texel grows with it), as the main light's point read: the normal bias
-// into the surface (-Ng), the depth bias toward the light.
-float3 CL_SkinPerspectiveBiasedPoint(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L)
+// The receiver's biases of a spot's or cube face's read count texels of a tile this wide over
+// the light's field of view, at the pixel's distance: a fixed world distance there, whatever tile
+// URP gives the light (its tier, and how many shadowed lights share the atlas). The main light's
+// filtered read counts the same 1024 over its first cascade.
+static const float CL_SKIN_ADDITIONAL_BIAS_REFERENCE_TEXELS = 1024.0;
+
+// tan of half a spot's cone, from URP's spot attenuation (z = 1 / (cos inner - cos outer),
+// w = -cos outer z): URP renders a spot's slice with the cone's full angle as its field of view.
+float CL_SkinSpotTanHalfAngle(int perObjectLightIndex)
 {
-    float4 xRow = CL_SkinMatrixRow(worldToShadow, 0);
+    // (URP's structured light buffer, USE_STRUCTURED_BUFFER_FOR_LIGHT_DATA, is a GL-family option,
+    // where the atlas's raw read has nothing anyway.)
+    float4 attenuation = _AdditionalLightsAttenuation[perObjectLightIndex];
+    float cosOuter = clamp(-attenuation.w / max(attenuation.z, 1.0e-8), 1.0e-4, 1.0);
+    return sqrt(max(1.0 - cosOuter * cosOuter, 0.0)) / cosOuter;
+}
+
+// One reference texel at the pixel's distance from the light, world units: a perspective texel
+// grows with the view depth d (the slice's w row), 2 d tan(fov/2) over the tile's width.
+float CL_SkinPerspectiveReferenceTexel(float4x4 worldToShadow, float3 positionWS, float tanHalfFov)
+{
     float4 wRow = CL_SkinMatrixRow(worldToShadow, 3);
-    float4 c0 = mul(worldToShadow, float4(positionWS, 1.0));
-    // |grad u| = |x - u w| / w.p (u = x.p / w.p): shadow-map u per world unit at the pixel.
-    float3 gradU = (xRow.xyz - wRow.xyz * (c0.x / max(c0.w, 1.0e-8))) / max(c0.w, 1.0e-8);
-    float texel = _AdditionalShadowmapSize.x / max(length(gradU), 1.0e-8);
-    return positionWS - Ng * (_DSNormalBias * texel) + L * (_DSBias * texel);
+    float depth = dot(wRow, float4(positionWS, 1.0)) * rsqrt(max(dot(wRow.xyz, wRow.xyz), 1.0e-16));
+    return 2.0 * max(depth, 0.0) * tanHalfFov / CL_SKIN_ADDITIONAL_BIAS_REFERENCE_TEXELS;
+}
+
+// How far URP's caster bias moved a spot's or point light's front surface away from the light,
+// world units. URP's GetShadowBias counts it in one texel for the whole slice, tan(fov/2) range /
+// tile resolution (as if orthographic), so it shrinks the chord by more on a smaller tile; the
+// read adds it back, as the main light's (CL_SkinCasterOffset: the material repeats the light's
+// Depth and Normal Bias). The matrix gives that texel without the field of view: the tile is
+// 2 tan(fov/2) |x - u0 w| / |w| of the atlas's width W (CL_SkinSliceTile), so the texel is
+// range / (2 W |x - u0 w| / |w|); the range is the slice's far plane (URP's spot and cube-face
+// slices end at the light's range), where the depth z.p / w.p = a + b / w.p reaches the far clip
+// value. Times the soft-shadow kernel (_AdditionalShadowParams.y, as the main light's); the normal
+// bias's inset along the light as the main light's, none for a point light (URP sets it to 0).
+float CL_SkinPerspectiveCasterOffset(float4x4 worldToShadow, float3 Ng, float3 L, float4 params)
+{
+    float3 xRow = CL_SkinMatrixRow(worldToShadow, 0).xyz;
+    float4 zRow = CL_SkinMatrixRow(worldToShadow, 2);
+    float4 wRow = CL_SkinMatrixRow(worldToShadow, 3);
+    float ww = max(dot(wRow.xyz, wRow.xyz), 1.0e-16);
+    float slope = length(xRow - (dot(xRow, wRow.xyz) / ww) * wRow.xyz) * rsqrt(ww);
+    float a = dot(zRow.xyz, wRow.xyz) / ww;
+    float b = zRow.w - a * wRow.w;
+    float toFar = UNITY_RAW_FAR_CLIP_VALUE - a;
+    float range = abs(toFar) > 1.0e-8 ? abs(b / toFar) * rsqrt(ww) : 0.0;
+    float texel = range / max(2.0 * _AdditionalShadowmapSize.z * slope, 1.0e-8);
+    float kernel = params.y > 0.0 ? params.y + 0.5 : 1.0;
+    float cosFront = saturate(dot(-Ng, L));
+    float normalInset = params.z > 0.5 ? 0.0 : _DSCasterNormalBias * (1.0 - cosFront) / max(cosFront, 0.25);
+    return (_DSCasterBias + normalInset) * texel * kernel;
+}
+
+// Where a spot's or cube face's map is read: moved along -Ng by _DSNormalBias reference texels,
+// so a lookup near a silhouette, as the light sees it, lands inside the caster.
+float3 CL_SkinPerspectiveLookupPoint(float3 positionWS, float3 Ng, float texel)
+{
+    return positionWS - Ng * (_DSNormalBias * texel);
+}
+
+// The point whose distance to the caster, toward the light, is the thickness: as the main
+// light's filtered read (CL_SkinShadowComparedPoint), where the lookup's ray crosses the pixel's
+// tangent plane (a plane-parallel shell keeps its whole chord), toward the light by _DSBias
+// reference texels on faces that look at the light only, and back by URP's caster offset; so no
+// bias takes its length off the chord.
+float3 CL_SkinPerspectiveComparedPoint(float3 positionWS, float3 Ng, float3 L, float texel, float casterOffset)
+{
+    float cosNL = dot(Ng, L);
+    float alongRay = (_DSNormalBias * texel) * cosNL / max(cosNL * cosNL, 0.0625);
+    float towardLight = _DSBias * texel * saturate(cosNL);
+    return CL_SkinPerspectiveLookupPoint(positionWS, Ng, texel) + L * (alongRay + towardLight - casterOffset);
 }
 #endif
 
@@ -524,38 +584,28 @@ half3 CL_SkinDeepScattering(CustomLitSurface s, Light light, InputData inputData
 // not linear in distance, so it is linearised with the slice's own projection: along the ray
 // from the pixel toward the light, q(t) = p + t L, the slice's depth is (z.q)/(w.q) with z and w
 // the matrix's depth and w rows, which hold the light's near and far planes; the caster lies at
-// the t where that equals the map's depth d: t = (d w.p - z.p) / (z.L - d w.L). The biases are in
-// shadow texels at the pixel's distance (the slice's texel grows with it), as the main light's.
-float CL_SkinPerspectiveShadowThickness(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L)
+// the t where that equals the map's depth d: t = (d w.p - z.p) / (z.L - d w.L). bias: (one
+// reference texel, URP's caster offset), world units: the map is read at the lookup point and the
+// depth compared at the compared point (CL_SkinPerspectiveLookupPoint, ...ComparedPoint).
+float CL_SkinPerspectiveShadowThickness(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L, float2 bias)
 {
     float4 zRow = CL_SkinMatrixRow(worldToShadow, 2);
     float4 wRow = CL_SkinMatrixRow(worldToShadow, 3);
-    float3 p = CL_SkinPerspectiveBiasedPoint(worldToShadow, positionWS, Ng, L);
-    float4 c = mul(worldToShadow, float4(p, 1.0));
+    float4 lookup = mul(worldToShadow, float4(CL_SkinPerspectiveLookupPoint(positionWS, Ng, bias.x), 1.0));
+    float4 c = mul(worldToShadow, float4(CL_SkinPerspectiveComparedPoint(positionWS, Ng, L, bias.x, bias.y), 1.0));
     float w = max(c.w, 1.0e-8);
     float z = c.z / w;
-    float mapDepth = CL_SkinAdditionalShadowDepthRaw(c.xy / w);
+    float mapDepth = CL_SkinAdditionalShadowDepthRaw(lookup.xy / max(lookup.w, 1.0e-8));
     float zL = dot(zRow.xyz, L);
     float wL = dot(wRow.xyz, L);
     float denominator = zL - mapDepth * wL;
-    bool inRange = c.w > 0.0 && z > 0.0 && z < 1.0 && abs(denominator) > 1.0e-12;
+    bool inRange = c.w > 0.0 && lookup.w > 0.0 && z > 0.0 && z < 1.0 && abs(denominator) > 1.0e-12;
     bool caster = abs(mapDepth - UNITY_RAW_FAR_CLIP_VALUE) > CL_SKIN_ATLAS_NO_CASTER_EPS;
     float t = (mapDepth * c.w - c.z) / (abs(denominator) > 1.0e-12 ? denominator : 1.0);
     return (inRange && caster) ? max(t, 0.0) : -1.0;
 }
 
 #if !defined(CL_SKIN_FILTER_POINT)
-// tan of half a spot's cone, from URP's spot attenuation (z = 1 / (cos inner - cos outer),
-// w = -cos outer z): URP renders a spot's slice with the cone's full angle as its field of view.
-float CL_SkinSpotTanHalfAngle(int perObjectLightIndex)
-{
-    // (URP's structured light buffer, USE_STRUCTURED_BUFFER_FOR_LIGHT_DATA, is a GL-family option,
-    // where the atlas's raw read has nothing anyway.)
-    float4 attenuation = _AdditionalLightsAttenuation[perObjectLightIndex];
-    float cosOuter = clamp(-attenuation.w / max(attenuation.z, 1.0e-8), 1.0e-4, 1.0);
-    return sqrt(max(1.0 - cosOuter * cosOuter, 0.0)) / cosOuter;
-}
-
 // The first and last texel centres (uv) of the atlas tile a slice's matrix maps its frustum to.
 // URP passes no tile rectangles, so they come from the matrix: its x and w rows are a u0 w + a x'
 // with x' the view's x axis, orthogonal to w's direction, so the tile's centre u0 is x's share
@@ -576,20 +626,21 @@ float4 CL_SkinSliceTile(float4x4 worldToShadow, float tanHalfFov)
 
 // (thickness in world units or -1, coverage 0..1): CL_SkinPerspectiveShadowThickness under the
 // graph's filter, through the main light's tap loop (CL_SkinShadowFilterSums), every tap
-// linearised with the slice's own rows and clamped into the slice's tile.
+// linearised with the slice's own rows and clamped into the slice's tile; the taps sit round the
+// lookup point and every one compares the compared point's depth, as the point read's.
 float2 CL_SkinPerspectiveShadowThicknessFiltered(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L,
-                                                 float tanHalfFov)
+                                                 float tanHalfFov, float2 bias)
 {
-    float3 p = CL_SkinPerspectiveBiasedPoint(worldToShadow, positionWS, Ng, L);
-    float4 c = mul(worldToShadow, float4(p, 1.0));
+    float4 lookup = mul(worldToShadow, float4(CL_SkinPerspectiveLookupPoint(positionWS, Ng, bias.x), 1.0));
+    float4 c = mul(worldToShadow, float4(CL_SkinPerspectiveComparedPoint(positionWS, Ng, L, bias.x, bias.y), 1.0));
     float w = max(c.w, 1.0e-8);
     float z = c.z / w;
     float4 lin = float4(c.z, c.w, dot(CL_SkinMatrixRow(worldToShadow, 2).xyz, L),
                         dot(CL_SkinMatrixRow(worldToShadow, 3).xyz, L));
     float4 tile = CL_SkinSliceTile(worldToShadow, tanHalfFov);
-    float3 sums = CL_SkinShadowFilterSums(c.xy / w, lin, positionWS, CL_SKIN_MAP_ADDITIONAL, _AdditionalShadowmapSize,
-                                          tile);
-    bool found = c.w > 0.0 && z > 0.0 && z < 1.0 && sums.y > 0.0;
+    float3 sums = CL_SkinShadowFilterSums(lookup.xy / max(lookup.w, 1.0e-8), lin, positionWS, CL_SKIN_MAP_ADDITIONAL,
+                                          _AdditionalShadowmapSize, tile);
+    bool found = c.w > 0.0 && lookup.w > 0.0 && z > 0.0 && z < 1.0 && sums.y > 0.0;
     return found ? float2(sums.x / sums.y, sums.y / max(sums.z, 1.0e-8)) : float2(-1.0, 0.0);
 }
 #endif
@@ -608,12 +659,15 @@ float2 CL_SkinAdditionalThickness(int perObjectLightIndex, float3 positionWS, fl
     }
     bool isPoint = params.z > 0.5;
     slice += isPoint ? (int)CubeMapFaceID(-L) : 0;
-    #if defined(CL_SKIN_FILTER_POINT)
-    return float2(CL_SkinPerspectiveShadowThickness(_AdditionalLightsWorldToShadow[slice], positionWS, Ng, L), 1.0);
-    #else
+    float4x4 worldToShadow = _AdditionalLightsWorldToShadow[slice];
+    // A cube face's 90° (URP widens it slightly: the caster's texel reads it from the matrix).
     float tanHalfFov = isPoint ? 1.0 : CL_SkinSpotTanHalfAngle(perObjectLightIndex);
-    return CL_SkinPerspectiveShadowThicknessFiltered(_AdditionalLightsWorldToShadow[slice], positionWS, Ng, L,
-                                                     tanHalfFov);
+    float2 bias = float2(CL_SkinPerspectiveReferenceTexel(worldToShadow, positionWS, tanHalfFov),
+                         CL_SkinPerspectiveCasterOffset(worldToShadow, Ng, L, float4(params)));
+    #if defined(CL_SKIN_FILTER_POINT)
+    return float2(CL_SkinPerspectiveShadowThickness(worldToShadow, positionWS, Ng, L, bias), 1.0);
+    #else
+    return CL_SkinPerspectiveShadowThicknessFiltered(worldToShadow, positionWS, Ng, L, tanHalfFov, bias);
     #endif
 }
 

@@ -879,7 +879,8 @@ class Renderer:
                      index: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Per pixel: a runtime quantity (``main_shadow``, ``additional_attenuation`` (distance
         attenuation, shadow, N.L of additional light ``index``), ``sh``, ``baked_gi``,
-        ``shadowmask``, ``normal``, ``tangent``, ``cascade_index``, ``screen_space_shadow``, the
+        ``shadowmask``, ``normal``, ``tangent``, ``cascade_index``, ``screen_space_shadow``, skin's
+        ``deep_scattering`` and ``additional_deep_scattering`` (of light ``index``), the
         surface's ``base_color`` and alpha) and the
         world position, both (h, w, 4) float32, row 0 on top."""
         ctx = self.ctx
