@@ -153,18 +153,27 @@ def ear_case(size=ENERGY_SIZE, kind: str = "spot") -> EarCase:
     return EarCase(ear, chord, term.mean(axis=-1))
 
 
-def energy_table(filters=("point", "bilinear", "tent"), size=ENERGY_SIZE, log=print) -> dict:
-    """{(filter, resolution): energy} under the default biases, plus ``analytic`` and the ear's
-    pixel count, for docs/skin.md."""
-    case = ear_case(size)
-    analytic, n = case.analytic, len(case.chord)
-    out: dict = {"analytic": analytic, "pixels": n}
-    log(f"spot behind the ear, {size[0]}x{size[1]}: ray cast {analytic:.4f} over {n} ear pixels")
-    for f in filters:
-        for res in RESOLUTIONS:
-            out[f, res] = ear_energy(res, f, size)
-            log(f"  {f} tile {res // 2}: {out[f, res]:.4f} ({out[f, res] / analytic:.2f}x)", flush=True)
-    return out
+#: The lights' URP (Depth Bias, Normal Bias) pairs the table measures; the receiver's biases are
+#: the feature's defaults, except for the ``none`` rows (every bias 0).
+CASTER_BIASES = ((0.5, 0.0), (0.5, 0.5))
+
+
+def energy_table(filters=("point", "bilinear", "tent"), kinds=("spot", "point"), size=(160, 160),
+                 log=print) -> list[tuple[str, str, str, float, float, float]]:
+    """Rows (light, filter, biases, ray cast, energy at tile 512, at tile 1024) for docs/skin.md."""
+    rows = []
+    for kind in kinds:
+        case = ear_case(size, kind)
+        log(f"{kind} behind the ear, {size[0]}x{size[1]}: ray cast {case.analytic:.4f} over {len(case.chord)} pixels")
+        for f in filters:
+            settings = [("none", (0.0, 0.0), 0.0)] + [(f"defaults, URP {c[0]:g}/{c[1]:g}", c, None)
+                                                       for c in CASTER_BIASES]
+            for label, caster, receiver in settings:
+                e = [ear_energy(res, f, size, receiver, receiver, caster, kind) for res in RESOLUTIONS]
+                rows.append((kind, f, label, case.analytic, e[0], e[1]))
+                log(f"| {kind} | {f} | {label} | {e[0]:.4f} ({e[0] / case.analytic:.2f}x) | "
+                    f"{e[1]:.4f} ({e[1] / case.analytic:.2f}x) | {max(e) / min(e):.2f} |", flush=True)
+    return rows
 
 
 if __name__ == "__main__":
