@@ -22,7 +22,7 @@ def test_spot_ear_energy_holds_at_both_tiles_and_matches_the_ray_cast():
     material (its Normal Bias 0: see the docs for what URP's normal bias does to a spot's thin
     parts): the ear transmits the same at tiles of 512 and 1024 texels, within 10 % of each other
     and of the ray cast. Measured: ray cast 0.103; 0.097 (-6 %) and 0.104 (+2 %). With the biases in
-    tile texels and URP's bias not added back (before): 28x and 12x the ray cast at 112²."""
+    the tile's texels and URP's bias not added back (before): 14x and 6x the ray cast."""
     case = ss.ear_case(SIZE)
     assert len(case.chord) > 150 and case.analytic > 0.05
     got = {res: ss.ear_energy(res, "bilinear", SIZE, caster_bias=(0.5, 0.0)) for res in ss.RESOLUTIONS}
