@@ -64,3 +64,18 @@ def test_receiver_biases_move_the_thickness_one_world_distance_at_both_tiles(kin
     assert 0.0 < low and high < 1.20 * low, shift
     reach = 2.0 * 0.6 * np.tan(np.radians(ss.SPOT_ANGLE / 2)) / 1024 if kind == "spot" else 2.0 * 0.2 / 1024
     assert high < reach, (shift, reach)
+
+
+def test_point_light_ear_energy_holds_between_tiles_of_1024_and_2048():
+    """A point light 0.2 from the ear (its +Z cube face), the default read and biases, URP's
+    Depth Bias 0.5 repeated in the material: at tiles of 1024 and 2048 texels the ear transmits the
+    same within 10 % (measured 1.14x and 1.19x the ray cast: 4 % apart). Not held: 10 % of the ray
+    cast (the receiver's normal bias adds 12-23 % on this curved, tapering shell at every tile, a
+    world distance as the main light's), and tiles of 512 against 1024 (a 90° face's texel at the
+    ear is then 0.78 mm, and the read with no bias at all already moves 0.79x -> 1.02x)."""
+    case = ss.ear_case(SIZE, "point")
+    got = {res: ss.ear_energy(res, "bilinear", SIZE, caster_bias=(0.5, 0.0), kind="point") for res in (2048, 4096)}
+    low, high = sorted(got.values())
+    assert high < 1.10 * low, got
+    for energy in got.values():
+        assert 0.9 * case.analytic < energy < 1.25 * case.analytic, (got, case.analytic)
