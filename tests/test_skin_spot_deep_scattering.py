@@ -572,3 +572,21 @@ def test_point_light_biases_are_world_distances_as_the_reference(filter):
     valid = want[:, 0] >= 0
     assert valid.mean() > 0.9 and ((thick < 0) == (want[:, 0] < 0)).all()
     assert np.abs(thick[valid] - want[valid, 0]).max() < 1e-5
+
+
+@pytest.mark.parametrize("filter", ["point", "bilinear"])
+def test_biased_spot_read_is_the_same_under_reversed_z(filter):
+    """UNITY_REVERSED_Z (D3D, Vulkan, Metal): the slice's depth row reversed (w - z: near 1, far 0)
+    and the atlas 1 - d, whose clear value is then 0: the biased read, URP's caster offset included
+    (its range is where the slice's depth reaches the far clip value), recovers the same thickness."""
+    biases = (1.0, 1.0, 0.02, 0.02)
+    P, Ng, L, att = filtered_samples(512, 34, u_range=(0.05, 0.95))
+    m = spot_slice()[2]
+    flipped = m.copy()
+    flipped[2] = m[3] - m[2]
+    kw = {"spot_angle": FOV, "shadow_params": (1.0, 2.0, 0.0, 0.0), "uniforms": _bias_uniforms(biases)}
+    _g, normal = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, atlas(), m, **kw)
+    _g, reversed_ = sa.evaluate_additional_deep_scattering(skin_spots(filter), P, Ng, L, att, 1.0 - atlas(), flipped,
+                                                           reversed_z=True, **kw)
+    assert ((normal < 0) == (reversed_ < 0)).all() and (normal >= 0).sum() > 300
+    assert np.abs(normal - reversed_).max() < 1e-5

@@ -332,11 +332,8 @@ def evaluate_deep_scattering(cg: CompiledGraph, position: np.ndarray, normal: np
                      f"#define DS_THICKNESS(p, n, l) {thickness}(p, n, l){'.x' if filtered else ''}",
                      template_text("glsl/urp_defines.glsl"), *glsl_uniforms(cg.uniforms()), *library.lines(),
                      _DS_MAIN.replace("DS_BAKED_THICKNESS", port)])
-    if reversed_z:  # the preview's one definition of the far value, as a reversed-Z platform has it
-        far = re.compile(r"(UNITY_RAW_FAR_CLIP_VALUE\s*=\s*)1\.0")
-        if not far.search(src):
-            raise RuntimeError("the printed library has no UNITY_RAW_FAR_CLIP_VALUE = 1.0 to reverse")
-        src = far.sub(r"\g<1>0.0", src, count=1)
+    if reversed_z:
+        src = _reversed_z(src)
     ctx = gl_context()
     vs = "#version 330 core\nin vec2 p;\nvoid main() { gl_Position = vec4(p, 0.0, 1.0); }\n"
     if src not in _DS_PROGRAMS:  # kept: fullscreen_triangle caches its vertex array per program
@@ -425,18 +422,28 @@ void main()
 """
 
 
+def _reversed_z(src: str) -> str:
+    """``src`` with the preview's one definition of the far value as a reversed-Z platform has it."""
+    far = re.compile(r"(UNITY_RAW_FAR_CLIP_VALUE\s*=\s*)1\.0")
+    if not far.search(src):
+        raise RuntimeError("the printed library has no UNITY_RAW_FAR_CLIP_VALUE = 1.0 to reverse")
+    return far.sub(r"\g<1>0.0", src, count=1)
+
+
 def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray, normal: np.ndarray, light: np.ndarray,
                                   distance_attenuation: np.ndarray, atlas: np.ndarray, world_to_shadow: np.ndarray,
                                   shadow_params=(1.0, 0.0, 0.0, 0.0), uniforms: dict | None = None,
                                   defines: tuple[str, ...] = (),
-                                  spot_angle: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+                                  spot_angle: float | None = None,
+                                  reversed_z: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """The model's CL_SkinAdditionalDeepScattering (a ``deep_lights: additional`` graph) for
     additional light 0, on the GPU, against a raw additional-light atlas (h, w) float32 (row 0 = v
     of 0) and the slices' world-to-atlas matrices (one (4, 4), or a list: a point light's six cube
     faces): -> (transmitted (n, 3), thickness (n,) world units or -1). ``shadow_params``: URP's
     _AdditionalShadowParams[0] (strength, soft, is point, first slice or -1). ``spot_angle``: the
     spot's full cone (degrees), the slice's field of view, which a filter's tile clamp reads from
-    URP's spot attenuation (_AdditionalLightsAttenuation[0].zw); the
+    URP's spot attenuation (_AdditionalLightsAttenuation[0].zw); ``reversed_z``: the far clip
+    value 0 (the atlas and matrices then reversed by the caller); the
     thickness column is the read the term used, filtered where the graph filters."""
     library = print_library(target_modules(cg.library, "glsl"),
                             {"CL_SkinAdditionalDeepScattering", "CL_SkinAdditionalThickness", "SafeNormalize"}, GLSL())
@@ -444,6 +451,8 @@ def evaluate_additional_deep_scattering(cg: CompiledGraph, position: np.ndarray,
                      "#define _DEEP_SCATTERING", *(f"#define {d}" for d in defines),
                      template_text("glsl/urp_defines.glsl"), *glsl_uniforms(cg.uniforms()), *library.lines(),
                      _DS_ADDITIONAL_MAIN])
+    if reversed_z:
+        src = _reversed_z(src)
     ctx = gl_context()
     vs = "#version 330 core\nin vec2 p;\nvoid main() { gl_Position = vec4(p, 0.0, 1.0); }\n"
     if src not in _DS_PROGRAMS:
