@@ -1,7 +1,9 @@
 """Skin deep scattering from additional lights (``deep_lights: additional``): the thickness read
 from a spot's slice, or a point light's cube face, of URP's additional-light shadow atlas, its
 perspective depth linearised, on the GPU against a numpy reference that linearises with the
-light's own near and far planes; the cases that transmit nothing; the SPIR-V of the forward pass
+light's own near and far planes; the biased read (receiver biases in world units, URP's caster
+bias added back) against a reference built from the light's own parameters, both Z directions;
+the cases that transmit nothing; the SPIR-V of the forward pass
 (the atlas read only with the option, the keyword and additional-light shadows); and the
 preview's shadowed spot behind the ear.
 """
