@@ -742,7 +742,8 @@ class Renderer:
             self.ctx.viewport = (cx * res, cy * res, res, res)
             lt = lights[i]
             frustum = math.tan(math.radians(lt.spot_angle if lt.type == "spot" else 90.0) / 2) * lt.range
-            bias = lt.shadow.urp_shadow_bias(frustum, lt.shadows == "soft", lt.type)
+            # URP's GetShadowBias takes the slice's own resolution (the tile), not the light's setting.
+            bias = replace(lt.shadow, resolution=res).urp_shadow_bias(frustum, lt.shadows == "soft", lt.type)
             self._draw_casters(cg, view, proj, bias, None, np.asarray(lt.position, dtype=np.float64), keywords,
                                overrides)
             tile = np.array([[cols and 1.0 / cols, 0, 0, cx / cols], [0, 1.0 / rows, 0, cy / rows], [0, 0, 1, 0],
@@ -878,7 +879,8 @@ class Renderer:
                      index: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Per pixel: a runtime quantity (``main_shadow``, ``additional_attenuation`` (distance
         attenuation, shadow, N.L of additional light ``index``), ``sh``, ``baked_gi``,
-        ``shadowmask``, ``normal``, ``tangent``, ``cascade_index``, ``screen_space_shadow``, the
+        ``shadowmask``, ``normal``, ``tangent``, ``cascade_index``, ``screen_space_shadow``, skin's
+        ``deep_scattering`` and ``additional_deep_scattering`` (of light ``index``), the
         surface's ``base_color`` and alpha) and the
         world position, both (h, w, 4) float32, row 0 on top."""
         ctx = self.ctx
