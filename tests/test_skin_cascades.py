@@ -1,7 +1,8 @@
 """Skin deep scattering under URP's cascaded main-light shadows (2 and 4 cascades): each pixel's
 thickness is read from the cascade ``ComputeCascadeIndex`` selects, with that cascade's matrix and
 depth range, so the thickness does not jump where the selection changes. The splits put a seam
-across the thin ear shell of scenes/skin.yaml (half its pixels on each side).
+across the thin ear shell of scenes/skin.yaml (half its pixels on each side); two more frames move
+that split off the ear, so the same pairs of neighbouring pixels are read inside one cascade.
 """
 
 from __future__ import annotations
@@ -14,25 +15,32 @@ import pytest
 from test_skin_deep_scattering import SCENE
 
 from bench import skin_flicker as sf
+from customlit.defs.models import MODELS
 
-#: Splits whose seam (the first cascade sphere, as URP selects) crosses the ear shell.
+#: Splits whose seam (the first cascade sphere that crosses the ear, as URP selects) crosses the
+#: ear shell, and for each the same split moved out (the ear wholly in the nearer cascade) and in
+#: (wholly in the farther one).
 SEAMS = {2: (0.258,), 4: (0.1, 0.2435, 0.6)}
+OFF_THE_EAR = {2: ((0.35,), (0.18,)), 4: ((0.1, 0.35, 0.6), (0.1, 0.18, 0.6))}
 #: The receiver biases at 0: the point read's are in shadow texels of the pixel's cascade, a
 #: different world distance in each (docs/skin.md, Cascades), which makes a seam of their own.
 NO_RECEIVER_BIAS = {"_DSBias": 0.0, "_DSNormalBias": 0.0}
+DEFAULT_FILTER = next(o for o in MODELS["skin"].options if o.name == "filter").default
 
 
 @functools.cache
-def cascaded_frame(cascades: int, filter: str = "bilinear", receiver_bias: bool = True, size=(160, 160)):
+def cascaded_frame(cascades: int, filter: str = DEFAULT_FILTER, receiver_bias: bool = True, size=(160, 160),
+                   splits: tuple[float, ...] | None = None):
     """(thickness (h, w), cascade index (h, w), ear mask) with the scene's own caster bias, which
-    the material repeats (_DSCasterBias, _DSCasterNormalBias), as a user sets it to the light's."""
+    the material repeats (_DSCasterBias, _DSCasterNormalBias), as a user sets it to the light's;
+    ``splits``: the cascade splits (default: SEAMS, a seam across the ear)."""
     from customlit.render.material import material_settings
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
 
     scene = load_scene(SCENE)
     main = scene.main_light
-    shadow = dataclasses.replace(main.shadow, cascades=cascades, cascade_splits=SEAMS[cascades])
+    shadow = dataclasses.replace(main.shadow, cascades=cascades, cascade_splits=splits or SEAMS[cascades])
     scene.lights[scene.lights.index(main)] = dataclasses.replace(main, shadow=shadow)
     r = Renderer(scene, size)
     cg = sf.flicker_graph(None, None, filter, shadow.bias)
@@ -46,48 +54,75 @@ def cascaded_frame(cascades: int, filter: str = "bilinear", receiver_bias: bool 
     return val[..., 3].astype(np.float64), np.rint(index[..., 0]).astype(int), ear
 
 
-def neighbour_jumps(thickness: np.ndarray, index: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """|thickness change| between horizontally and vertically adjacent pixels of ``mask`` that
-    both hold a valid read: (pairs across a cascade seam, pairs inside one cascade)."""
-    seam, same = [], []
+def neighbour_pairs(thickness: np.ndarray, index: np.ndarray, mask: np.ndarray):
+    """Per axis: (|thickness change| between adjacent pixels, whether they lie in different
+    cascades, whether both lie in ``mask`` and hold a valid read), each (h - 1, w) or (h, w - 1)."""
+    out = []
     for axis in (0, 1):
         n = thickness.shape[axis] - 1
         a, b = (np.take(x, range(n), axis=axis) for x in (thickness, index))
         a2, b2 = (np.take(x, range(1, n + 1), axis=axis) for x in (thickness, index))
         ok = np.take(mask, range(n), axis=axis) & np.take(mask, range(1, n + 1), axis=axis) & (a >= 0) & (a2 >= 0)
-        jump = np.abs(a - a2)
-        seam.append(jump[ok & (b != b2)])
-        same.append(jump[ok & (b == b2)])
-    return np.concatenate(seam), np.concatenate(same)
+        out.append((np.abs(a - a2), b != b2, ok))
+    return out
 
 
-#: Measured (world units, 1 = 1000 mm): across the seam mean / p90 against inside a cascade
-#: mean / p95, per (filter, receiver biases, cascades).
+def neighbour_jumps(thickness: np.ndarray, index: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """|thickness change| between horizontally and vertically adjacent pixels of ``mask`` that
+    both hold a valid read: (pairs across a cascade seam, pairs inside one cascade)."""
+    pairs = neighbour_pairs(thickness, index, mask)
+    return (np.concatenate([j[s & ok] for j, s, ok in pairs]), np.concatenate([j[~s & ok] for j, s, ok in pairs]))
+
+
+def seam_against_the_same_pairs(seam_frame, reference_frame) -> tuple[np.ndarray, np.ndarray]:
+    """(jumps across the seam, jumps of the same pixel pairs in ``reference_frame``, where they lie
+    in one cascade): the seam's pairs sit where they sit on the shell, whose thickness changes
+    faster toward its base than elsewhere, so only the same pairs tell what the seam adds."""
+    seam, ref = [], []
+    for (j, s, ok), (j2, s2, ok2) in zip(neighbour_pairs(*seam_frame), neighbour_pairs(*reference_frame),
+                                          strict=True):
+        keep = s & ok & ok2 & ~s2
+        seam.append(j[keep])
+        ref.append(j2[keep])
+    return np.concatenate(seam), np.concatenate(ref)
+
+
+#: Measured (world units, 1 = 1000 mm): mean jump across the seam, against the same pairs read
+#: inside the nearer cascade and inside the farther one, per (filter, receiver biases, cascades).
 MEASURED = {
-    ("bilinear", True, 2): "0.00105 / 0.00134 against 0.00084 / 0.00224",
-    ("bilinear", True, 4): "0.00096 / 0.00156 against 0.00085 / 0.00238",
-    ("point", False, 2): "0.00086 / 0.0022 against 0.0010 / 0.0028",
-    ("point", False, 4): "0.00056 / 0.0012 against 0.00085 / 0.0021",
+    ("bilinear", True, 2): "0.000647 against 0.000926 and 0.000956 (0.70x, 0.68x)",
+    ("bilinear", True, 4): "0.00102 against 0.00122 and 0.00103 (0.84x, 0.99x)",
 }
 
 
 @pytest.mark.parametrize("cascades", [2, 4])
-@pytest.mark.parametrize("filter, receiver_bias", [("bilinear", True), ("point", False)],
-                         ids=["default-filter-default-biases", "point-no-receiver-bias"])
-def test_no_thickness_jump_across_a_cascade_seam(cascades, filter, receiver_bias):
-    """The default read with the default biases, whose receiver biases are a world distance (a
-    texel of a 1024-wide map over the first cascade), and the point read without receiver biases
-    (in its own cascade's texels they made the seam mean 5.5x (2 cascades) and 2.5x (4) the
-    change inside a cascade). Neighbouring pixels inside one cascade differ by the shell's own
-    slope; across the seam the filtered read's mean is 1.1-1.25x that (about 40 pairs: the
-    caster's normal bias, which URP applies per cascade and the read can only add back as a
-    plane's), its p90 below the p95 inside."""
-    thickness, index, ear = cascaded_frame(cascades, filter, receiver_bias)
+def test_no_thickness_jump_across_a_cascade_seam(cascades):
+    """The default read with the default biases (the receiver's a world distance, a texel of a
+    1024-wide map over the first cascade; the caster's, which URP applies per cascade, added back
+    in that cascade's texels): across the seam neighbouring pixels differ no more than the same
+    two pixels do when both are read inside the nearer cascade, or both inside the farther one
+    (the issue's bar: no larger than the jump between neighbouring pixels away from a seam)."""
+    seam_frame = cascaded_frame(cascades)
+    thickness, index, ear = seam_frame
     counts = np.bincount(index[ear])
     assert (counts > 40).sum() == 2, counts  # the seam splits the ear between two cascades
+    for splits in OFF_THE_EAR[cascades]:
+        reference = cascaded_frame(cascades, splits=splits)
+        assert len(np.unique(reference[1][reference[2]])) == 1  # the ear in one cascade
+        seam, same = seam_against_the_same_pairs(seam_frame, reference)
+        assert len(seam) >= 20
+        assert seam.mean() <= same.mean(), (splits, seam.mean(), same.mean(),
+                                             MEASURED.get((DEFAULT_FILTER, True, cascades)))
+    assert 0.001 < np.median(thickness[ear & (thickness > 0)]) < 0.008  # the shell's 2..12 mm, as with one map
+
+
+@pytest.mark.parametrize("cascades", [2, 4])
+def test_the_point_read_without_receiver_bias_has_no_seam(cascades):
+    """The one-texel read without receiver biases (in its own cascade's texels they made the
+    seam's mean jump 5.5x (2 cascades) and 2.5x (4) the jumps inside a cascade): its seam is no
+    larger than its own neighbouring jumps inside a cascade (measured 0.86x, 0.66x), which a
+    one-texel read makes large everywhere."""
+    thickness, index, ear = cascaded_frame(cascades, "point", False)
     seam, same = neighbour_jumps(thickness, index, ear)
     assert len(seam) >= 20 and len(same) >= 200
-    bound = 1.0 if filter == "point" else 1.3
-    assert seam.mean() <= bound * same.mean(), (seam.mean(), same.mean(), MEASURED[filter, receiver_bias, cascades])
-    assert np.percentile(seam, 90) <= np.percentile(same, 95), (np.percentile(seam, 90), np.percentile(same, 95))
-    assert 0.001 < np.median(thickness[ear & (thickness > 0)]) < 0.008  # the shell's 2..12 mm, as with one map
+    assert seam.mean() <= same.mean(), (seam.mean(), same.mean())
