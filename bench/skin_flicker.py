@@ -30,6 +30,12 @@ FRAMES = 32
 JITTER_TEXELS = 0.5
 FLICKER_SEED = 9
 FLICKER_SIZE = (160, 160)
+#: The view the ear's transmitted energy is compared with the exact chords' at: the camera's
+#: pixels are 1 mm wide on the ear there (2.8 mm at 160²). The rounded rim, whose chord nears 0 and
+#: whose T nears 1, is a band narrower than a 160² pixel, so at 112²-160² how many pixel centres
+#: happen to fall on it set 28-59 % of the analytic mean (and moved it 0.076-0.100); from 320² on
+#: that share holds at 0.43-0.44.
+EAR_ENERGY_SIZE = (448, 448)
 #: The URP asset's caster-side shadow bias (depth, normal) during the flicker sequence: 0, so that
 #: only the material's controls act (URP's bias is a project-wide constant the material cannot
 #: change). None keeps the scene's own (0.5, 0.5); docs/skin.md reports both.

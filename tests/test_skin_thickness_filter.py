@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from bench import skin_flicker as sf
+from customlit.defs.models import MODELS
 from customlit.measure import skin as sa
 
 FILTERS = sa.FILTERS
@@ -226,21 +227,24 @@ def test_ear_energy_barely_changes_with_the_map_resolution():
     assert tent[1] < 1.10 * tent[0], ear
 
 
+@functools.cache
+def _bar_flicker(filter: str, sequence: str, resolution: int):
+    """The issue's measurement as docs/skin.md charts it (32 frames of 160², the scene's own caster
+    bias, the feature's default biases), at 16-bit depth."""
+    return sf.per_object_flicker(resolution, 16, filter, sequence, frames=sf.FRAMES, size=sf.FLICKER_SIZE)
+
+
+@pytest.mark.parametrize("resolution, bar", [(1024, 3.0), (2048, 4.0)])
 @pytest.mark.parametrize("sequence", ["jitter", "sweep"])
-def test_tent_cuts_the_ears_relative_flicker_threefold(sequence):
-    point, tent = _scene_flicker("point", sequence), _scene_flicker("tent", sequence)
-    assert point["ear"].mean > 0.05 and tent["ear"].mean > 0.05  # the ear still transmits (ray cast: 0.085)
-    assert point["ear"].relative / tent["ear"].relative >= 3.0, (point["ear"], tent["ear"])
-    # No false transmission on the thick head: its mean term and its flicker only go down.
+def test_tent_meets_the_issues_flicker_bars(sequence, resolution, bar):
+    """The ear's relative flicker, the point read's over the tent's: at least 3x at 1024² and 4x at
+    2048², on both sequences, with no false transmission on the thick head (its mean term and its
+    flicker only go down). Measured (docs/skin.md): 4.26x and 5.65x at 1024², 6.71x and 8.89x at
+    2048²; bilinear reads 4.18x and 2.59x at 1024² (under the bar on the sweep), 6.92x and 8.21x at 2048²."""
+    point, tent = _bar_flicker("point", sequence, resolution), _bar_flicker("tent", sequence, resolution)
+    assert point["ear"].mean > 0.05 and tent["ear"].mean > 0.05  # the ear still transmits
+    assert point["ear"].relative / tent["ear"].relative >= bar, (point["ear"], tent["ear"])
     assert tent["head"].mean <= point["head"].mean and tent["head"].flicker <= point["head"].flicker
-
-
-def test_tent_cuts_the_ears_relative_flicker_fourfold_at_2048():
-    """At 2048² the reference-texel biases move the lookup two of the map's texels, and the tent
-    holds the ear's term still (measured at this size: 0.0023 against point's 0.037)."""
-    point, tent = _scene_flicker("point", "jitter", 2048, 8), _scene_flicker("tent", "jitter", 2048, 8)
-    assert point["ear"].relative / tent["ear"].relative >= 4.0, (point["ear"], tent["ear"])
-    assert tent["head"].mean <= point["head"].mean
 
 
 def test_an_unknown_filter_is_a_positioned_error():
@@ -284,39 +288,25 @@ def test_unbiased_ear_energy_matches_the_ray_cast_chords():
             assert abs(got - analytic) < 0.12 * analytic, (f, res, got, analytic)
 
 
-def test_default_biases_keep_the_ears_energy_resolution_independent():
-    """With the default read and biases (the material's 1 + 1 reference texels, the scene's URP
-    caster bias 0.5 + 0.5, repeated in the material) the ear transmits about the same at 1024²
-    and 2048² and about what the exact chords give. Measured at this size: 0.100 and 0.093 against
-    the ray cast's 0.085 (+18 %, +9 %; at 160² 0.090 and 0.085 against 0.100: -10 %, -15 %: the
-    few rim pixels whose chord nears 0, where T nears 1, carry a third of the mean, so the
-    comparison itself moves with the image size). Before the biases stopped taking their length
-    off the chord: 0.52 and 0.44 (6.1x and 5.2x); the point read's texel biases still give 3.9x
-    and 2.2x."""
-    size = (112, 112)
-    analytic, ear = sf.ear_energy_analytic(size)
+def test_default_read_and_biases_transmit_the_ears_analytic_energy():
+    """With the default filter and biases (the material's 1 + 1 reference texels, the scene's URP
+    caster bias 0.5 + 0.5, repeated in the material) the ear transmits, at 1024² and 2048², within
+    10 % of the exact chords' energy and of each other, over the ear's pixels of a 448² view
+    (``sf.EAR_ENERGY_SIZE``: at 112²-160² a handful of pixels on the rounded rim, whose chord
+    nears 0, carried 28-59 % of the analytic mean). Measured: 0.0746 and 0.0762 against 0.0798
+    (-6 %, -5 %); before the caster's inset was added back with the front's own slope and the
+    receiver's normal bias scaled by 1 - |Ng.L|, 0.0873 and 0.0829 (+9 %, +4 %) here and +18 %, +9 %
+    at 112². The point read's texel biases still shorten the chord (2.5x and more at 1024²)."""
+    analytic, ear = sf.ear_energy_analytic(sf.EAR_ENERGY_SIZE)
+    assert ear.sum() > 1000 and analytic > 0.02
+    default = next(o for o in MODELS["skin"].options if o.name == "filter").default
     got = {}
-    for f, res in (("bilinear", 1024), ("bilinear", 2048), ("point", 1024)):
-        terms, _t, _c = sf.transmitted_frames(res, 16, None, None, 1, size, caster_bias=None,
+    for f, res in ((default, 1024), (default, 2048), ("point", 1024)):
+        terms, _t, _c = sf.transmitted_frames(res, 16, None, None, 1, sf.EAR_ENERGY_SIZE, caster_bias=None,
                                               offsets=np.zeros((1, 2)), filter=f)
         got[f, res] = float(terms[0][ear].mean())
-    low, high = sorted((got["bilinear", 1024], got["bilinear", 2048]))
+    low, high = sorted((got[default, 1024], got[default, 2048]))
     assert high < 1.10 * low, got
     for res in (1024, 2048):
-        assert abs(got["bilinear", res] - analytic) < 0.20 * analytic, (res, got, analytic)
+        assert abs(got[default, res] - analytic) < 0.10 * analytic, (res, got, analytic)
     assert got["point", 1024] > 2.5 * analytic, got  # what the receiver biases did to the chord
-
-
-@pytest.mark.parametrize("sequence", ["jitter", "sweep"])
-def test_the_default_bilinear_read_cuts_the_ears_relative_flicker(sequence):
-    """The default filter against the point read, relative to each one's own mean (the point
-    read's is 3-5x the ray cast's: its biases shorten the chord); the issue's bars are 3x at 1024²
-    and 4x at 2048². Measured at this reduced size (16 frames of 112²): jitter 4.5x and 5.8x, the
-    1024² sweep 2.9x (held at 2.5x). At the chart's full size (docs/skin.md) bilinear clears the
-    2048² bar (4.3-5.9x) but reads 2.65-3.04x at 1024², under the bar, which tent clears (6.3x and
-    up) at 2.9x bilinear's time. No more false transmission on the head."""
-    for resolution, bar in ((1024, 3.0 if sequence == "jitter" else 2.5), (2048, 4.0)):
-        point = _scene_flicker("point", sequence, resolution, 16)
-        bilinear = _scene_flicker("bilinear", sequence, resolution, 16)
-        assert point["ear"].relative / bilinear["ear"].relative >= bar, (resolution, point["ear"], bilinear["ear"])
-        assert bilinear["head"].mean <= point["head"].mean and bilinear["head"].flicker <= point["head"].flicker

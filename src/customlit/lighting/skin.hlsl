@@ -366,27 +366,105 @@ float CL_SkinReferenceTexel()
     return 1.0 / (CL_SKIN_BIAS_REFERENCE_TEXELS * max(length(xRow), 1.0e-8));
 }
 
+// The normal bias's length (world units): _DSNormalBias reference texels times 1 - |Ng.L|, as
+// URP scales its caster's normal bias. The lookup needs it near a silhouette as the light sees
+// it, where the surface turns edge-on (Ng.L near 0); on a face turned to the light or away from
+// it the move only carries the lookup sideways across the part's own thickness gradient, which
+// took 0.1 mm off the ear shell's 1-4 mm chords (its back faces the light at |Ng.L| 0.8-1.0).
+float CL_SkinReceiverNormalBias(float3 Ng, float3 L)
+{
+    return _DSNormalBias * CL_SkinReferenceTexel() * (1.0 - abs(dot(Ng, L)));
+}
+
 // The normal bias's move of the lookup (along -Ng): it carries a lookup near a silhouette, as
 // the light sees it, inside the caster, so sub-texel light motion does not flip it off the rim.
 float3 CL_SkinShadowThicknessBias(float4x4 worldToShadow, float3 Ng, float3 L)
 {
-    return -Ng * (_DSNormalBias * CL_SkinReferenceTexel());
+    return -Ng * CL_SkinReceiverNormalBias(Ng, L);
 }
+
+// One texel of the map over the cascade worldToShadow maps, in world units.
+float CL_SkinCascadeTexel(float4x4 worldToShadow)
+{
+    float3 xRow = float3(worldToShadow[0][0], worldToShadow[0][1], worldToShadow[0][2]);
+    return _MainLightShadowmapSize.x / max(length(xRow), 1.0e-8);
+}
+
+// 1 where a raw depth holds a caster, 0 where it holds the clear value.
+float CL_SkinHasCaster(float mapDepth)
+{
+    return abs(mapDepth - UNITY_RAW_FAR_CLIP_VALUE) > CL_SKIN_NO_CASTER_EPS ? 1.0 : 0.0;
+}
+
+// The raw depths of the 2x2 texels around the lookup uv (x: the texel left of and below it, y:
+// right, z: above, w: above right), the texels a bilinear fetch would blend.
+float4 CL_SkinShadowQuad(float2 uv)
+{
+    float2 inv = _MainLightShadowmapSize.xy;
+    float2 uv0 = (floor(uv * _MainLightShadowmapSize.zw - 0.5) + 0.5) * inv;
+    return float4(CL_SkinShadowDepthRaw(uv0), CL_SkinShadowDepthRaw(uv0 + float2(inv.x, 0.0)),
+                  CL_SkinShadowDepthRaw(uv0 + float2(0.0, inv.y)), CL_SkinShadowDepthRaw(uv0 + inv));
+}
+
+// (1 - x) / x, x the cosine between the caster's front surface and the light (clamped at 1/4, as
+// at a grazing rim the inset's depth change grows without bound): the depth URP's normal inset
+// adds at a fixed lookup, per unit of inset. x comes from the front surface's own slope, the
+// depth change across the quad of texels around the lookup (CL_SkinShadowQuad; rows and columns
+// whose two texels both hold a caster), since a thin part's front need not face the way its back
+// does: the ear shell's front is steeper than its back (x 0.5-0.9 against 0.8-1.0), and its back
+// normal standing in for it took 0.1 mm off the chord at 1024², 0.05 mm at 2048². Where no pair
+// holds a caster the back face's cosine (-Ng.L) stands in.
+float CL_SkinFrontInset(float4 quad, float4x4 worldToShadow, float zScale, float3 Ng, float3 L)
+{
+    float c00 = CL_SkinHasCaster(quad.x);
+    float c10 = CL_SkinHasCaster(quad.y);
+    float c01 = CL_SkinHasCaster(quad.z);
+    float c11 = CL_SkinHasCaster(quad.w);
+    float2 pairs = float2(c00 * c10 + c01 * c11, c00 * c01 + c10 * c11);
+    float2 change = float2(c00 * c10 * (quad.y - quad.x) + c01 * c11 * (quad.w - quad.z),
+                           c00 * c01 * (quad.z - quad.x) + c10 * c11 * (quad.w - quad.y));
+    // World depth per world unit across the map: the depth change per texel over the cascade's
+    // depth scale and texel size.
+    float2 slope = change / (max(pairs, 1.0) * max(zScale, 1.0e-8) * CL_SkinCascadeTexel(worldToShadow));
+    float fromMap = rsqrt(1.0 + dot(slope, slope));
+    float cosFront = (pairs.x > 0.0 && pairs.y > 0.0) ? fromMap : saturate(dot(-Ng, L));
+    return (1.0 - cosFront) / max(cosFront, 0.25);
+}
+
+#if defined(CL_SKIN_FILTER_BILINEAR)
+// One texel's share of the bilinear sums (CL_SkinShadowTap's, from a depth already read).
+float3 CL_SkinQuadTap(float3 sums, float4 lin, float mapDepth, float w)
+{
+    float t = (mapDepth - lin.x) / lin.z;
+    return CL_SkinHasCaster(mapDepth) > 0.0 ? sums + float3(w * max(t, 0.0), w, w) : sums + float3(0.0, 0.0, w);
+}
+
+// The main light's bilinear sums from the quad its front slope was read from: the same taps and
+// weights as CL_SkinShadowFilterSums's, without reading the four texels twice.
+float3 CL_SkinQuadSums(float4 quad, float2 uv, float4 lin)
+{
+    float2 t = uv * _MainLightShadowmapSize.zw - 0.5;
+    float2 f = t - floor(t);
+    float3 sums = float3(0.0, 0.0, 0.0);
+    sums = CL_SkinQuadTap(sums, lin, quad.x, (1.0 - f.x) * (1.0 - f.y));
+    sums = CL_SkinQuadTap(sums, lin, quad.y, f.x * (1.0 - f.y));
+    sums = CL_SkinQuadTap(sums, lin, quad.z, (1.0 - f.x) * f.y);
+    sums = CL_SkinQuadTap(sums, lin, quad.w, f.x * f.y);
+    return sums;
+}
+#endif
 
 // How far URP's caster bias (ApplyShadowBias) moved the front surface away from the light, in
 // world units: its depth bias, and its normal bias's inset (1 - N.L) along -N, whose share along
-// the light is N.L (1 - N.L); both in texels of the pixel's cascade (the map's own: this one is
-// resolution-dependent by construction), times the soft-shadow kernel (1.5, 2.5, 3.5 for
-// _MainLightShadowParams.y = 1, 2, 3). URP does not pass the light's biases to the forward pass,
-// so the material repeats them (_DSCasterBias, _DSCasterNormalBias). A thin part's front faces
-// the way its back does, so -Ng stands in for the caster's normal.
-float CL_SkinCasterOffset(float4x4 worldToShadow, float3 Ng, float3 L)
+// the light at a fixed lookup is (1 - N.L) / N.L (frontInset, CL_SkinFrontInset); both in texels
+// of the pixel's cascade (the map's own: this one is resolution-dependent by construction), times
+// the soft-shadow kernel (1.5, 2.5, 3.5 for _MainLightShadowParams.y = 1, 2, 3). URP does not pass
+// the light's biases to the forward pass, so the material repeats them (_DSCasterBias,
+// _DSCasterNormalBias).
+float CL_SkinCasterOffset(float4x4 worldToShadow, float frontInset)
 {
-    float3 xRow = float3(worldToShadow[0][0], worldToShadow[0][1], worldToShadow[0][2]);
-    float texel = _MainLightShadowmapSize.x / max(length(xRow), 1.0e-8);
     float kernel = _MainLightShadowParams.y > 0.0 ? _MainLightShadowParams.y + 0.5 : 1.0;
-    float cosFront = saturate(dot(-Ng, L));
-    return (_DSCasterBias + _DSCasterNormalBias * (1.0 - cosFront) / max(cosFront, 0.25)) * texel * kernel;
+    return (_DSCasterBias + _DSCasterNormalBias * frontInset) * CL_SkinCascadeTexel(worldToShadow) * kernel;
 }
 
 // The point the map's depth is compared with. The normal bias reads the map along the ray
@@ -399,14 +477,14 @@ float CL_SkinCasterOffset(float4x4 worldToShadow, float3 Ng, float3 L)
 // the light on faces that look at the light only, the ones read against their own caster (URP
 // draws front faces into the map): a back face, where transmission leaves, keeps its chord.
 // Then it moves back by the caster's own offset.
-float3 CL_SkinShadowComparedPoint(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L)
+float3 CL_SkinShadowComparedPoint(float4x4 worldToShadow, float3 positionWS, float3 Ng, float3 L, float frontInset)
 {
     float texel = CL_SkinReferenceTexel();
     float cosNL = dot(Ng, L);
-    float alongRay = (_DSNormalBias * texel) * cosNL / max(cosNL * cosNL, 0.0625);
+    float alongRay = CL_SkinReceiverNormalBias(Ng, L) * cosNL / max(cosNL * cosNL, 0.0625);
     float towardLight = _DSBias * texel * saturate(cosNL);
     return positionWS + CL_SkinShadowThicknessBias(worldToShadow, Ng, L)
-         + L * (alongRay + towardLight - CL_SkinCasterOffset(worldToShadow, Ng, L));
+         + L * (alongRay + towardLight - CL_SkinCasterOffset(worldToShadow, frontInset));
 }
 
 // (thickness in world units or -1, coverage 0..1): the filtered counterpart of
@@ -422,17 +500,23 @@ float2 CL_SkinShadowThicknessFiltered(float3 positionWS, float3 Ng, float3 L)
     #endif
     float4x4 worldToShadow = _MainLightWorldToShadow[cascadeIndex];
     float3 lookup = mul(worldToShadow, float4(positionWS + CL_SkinShadowThicknessBias(worldToShadow, Ng, L), 1.0)).xyz;
-    float3 compared = CL_SkinShadowComparedPoint(worldToShadow, positionWS, Ng, L);
-    float3 c = float3(lookup.xy, mul(worldToShadow, float4(compared, 1.0)).z);
     float3 zRow = float3(worldToShadow[2][0], worldToShadow[2][1], worldToShadow[2][2]);
     float zScale = length(zRow);
+    float4 quad = CL_SkinShadowQuad(lookup.xy);
+    float frontInset = CL_SkinFrontInset(quad, worldToShadow, zScale, Ng, L);
+    float3 compared = CL_SkinShadowComparedPoint(worldToShadow, positionWS, Ng, L, frontInset);
+    float3 c = float3(lookup.xy, mul(worldToShadow, float4(compared, 1.0)).z);
     bool inMap = c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0;
     bool inRange = c.z > 0.0 && c.z < 1.0 && zScale > 0.0;
     // The orthographic map's linearisation (CL_SkinShadowTexelThickness): depth grows away from
     // the light unless UNITY_REVERSED_Z (2 far - 1 is the direction's sign), zScale per world unit.
     float4 lin = float4(c.z, 1.0, -(2.0 * UNITY_RAW_FAR_CLIP_VALUE - 1.0) * max(zScale, 1.0e-8), 0.0);
+    #if defined(CL_SKIN_FILTER_BILINEAR)
+    float3 sums = CL_SkinQuadSums(quad, c.xy, lin);
+    #else
     float3 sums = CL_SkinShadowFilterSums(c.xy, lin, positionWS, CL_SKIN_MAP_MAIN, _MainLightShadowmapSize,
                                           float4(0.0, 0.0, 1.0, 1.0));
+    #endif
     bool found = inMap && inRange && sums.y > 0.0;
     return found ? float2(sums.x / sums.y, sums.y / max(sums.z, 1.0e-8)) : float2(-1.0, 0.0);
 }
