@@ -245,9 +245,9 @@ MODELS: dict[str, ModelSpec] = {
             PRECISION,
             OptionSpec("filter", ("point", "bilinear", "tent", "poisson"), "bilinear",
                        "deep scattering's shadow-map thickness read: point (one raw texel), bilinear (the 4 texels "
-                       "of a bilinear fetch), tent (URP's 5-texel soft-shadow tent, over 36 texels) or poisson (8 rotated "
-                       "taps within 1.5 texels); the thickness of the texels with a caster is averaged and the "
-                       "term fades with the share that found one",
+                       "of a bilinear fetch), tent (URP's 5-texel soft-shadow tent, over 36 texels) or poisson "
+                       "(8 rotated taps within 1.5 texels); the thickness of the texels with a caster is averaged "
+                       "and the term fades with the share that found one",
                        quiet_default=True),
         ),
         feature_keywords=("_MICRO_SHADOW", "_DEEP_SCATTERING"),
