@@ -219,7 +219,7 @@ def _scene_flicker(filter: str, sequence: str, resolution: int = 1024, frames: i
 def test_ear_energy_barely_changes_with_the_map_resolution():
     """Under a filter the biases move the lookup a fixed world distance, so the ear transmits
     about the same at 1024² and 2048²; the point read's texel biases transmit about twice as
-    much at 1024² (measured at this size: tent 0.351 against 0.371, 6 %; point 0.46 against 0.18)."""
+    much at 1024² (measured at this size: tent 0.076 against 0.081, 6 %; point 0.46 against 0.18)."""
     ear = {(f, res): _scene_flicker(f, "jitter", res, 8)["ear"].mean for f in ("point", "tent")
            for res in (1024, 2048)}
     assert ear[("point", 1024)] > 1.5 * ear[("point", 2048)], ear
