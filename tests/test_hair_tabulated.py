@@ -17,6 +17,7 @@ import pytest
 from test_hair import adversarial_samples, assert_matches, float32_spread, random_samples, variant
 
 import customlit
+from customlit.lighting import hair_table
 from customlit.measure import hair as ha
 from customlit.measure.model_cost import spirv_counts
 from customlit.reference import hair_karis as hk
@@ -32,7 +33,7 @@ MEASURED = {0.3: 0.0102, 0.5: 0.0250, 0.7: 0.0166, 0.9: 0.0221}
 
 def tabulated_reference(s: dict, *, angles: str = "fast", lobes=("R", "TT", "TRT")) -> np.ndarray:
     return ht.tabulated_direct(s["N"], s["T"], s["V"], s["L"], s["light_color"], s["attenuation"], s["BaseColor"],
-                               s["Smoothness"], lobes, angles=angles)
+                               s["Smoothness"], lobes, angles=angles, texels=hair_table.shipped_texels())
 
 
 def test_error_against_chiang_is_below_the_bar() -> None:
@@ -85,8 +86,6 @@ def test_spirv_has_no_trigonometry_and_stays_within_the_cost_bar() -> None:
 
 
 def test_table_is_regenerated_byte_for_byte() -> None:
-    from customlit.lighting import hair_table
-
     with open(hair_table.shipped_path(), "rb") as f:
         assert hair_table.table_png() == f.read()
     size = hair_table.make_texture({})
@@ -119,13 +118,13 @@ def test_indirect_matches_the_table_and_the_direct_light_under_a_white_furnace()
     ports = {k: s[k] for k in ("N", "V", "T", "BaseColor", "Smoothness", "Occlusion")}
     sh = project_sh9(lambda d: np.broadcast_to(ambient, d.shape))
     got = customlit.probe(variant(fit="tabulated"), ports, indirect=True, sh=sh, env_color=tuple(env))
-    reflected, transmitted = ht.tabulated_environment(s["T"], s["V"], s["BaseColor"])
+    reflected, transmitted = ht.tabulated_environment(s["T"], s["V"], s["BaseColor"],
+                                                      texels=hair_table.shipped_texels())
     want = s["Occlusion"][:, None] * (env * reflected + ambient * transmitted)
     np.testing.assert_allclose(got, want, rtol=2e-3, atol=1e-5)
 
-    from customlit.lighting import hair_table
-
-    assert np.all(ht.default_texels()[:, 2 * hair_table.TABLE_PHI, :3].sum(axis=-1) <= 1.0)  # every view
+    texels = hair_table.shipped_texels()
+    assert np.all(texels[:, 2 * hair_table.TABLE_PHI, :3].sum(axis=-1) <= 1.0)  # every view
     white = np.ones(3)
     n_s, n_p = 2000, 256
     sl = -1.0 + (np.arange(n_s) + 0.5) * 2.0 / n_s
@@ -135,11 +134,12 @@ def test_indirect_matches_the_table_and_the_direct_light_under_a_white_furnace()
     T = np.broadcast_to([0.0, 1.0, 0.0], L.shape)
     for sin_v in (-0.9, 0.0, 0.5, 0.95):
         V = np.broadcast_to([np.sqrt(1 - sin_v * sin_v), sin_v, 0.0], L.shape)
-        r, t = ht.tabulated_environment(T[:1], V[:1], white)
+        r, t = ht.tabulated_environment(T[:1], V[:1], white, texels=texels)
         energy = float(r[0, 0] + t[0, 0])
         assert 0.9 < energy <= 1.0
         for smooth in (0.2, 0.9):
-            direct = ht.tabulated_s(V, T, V, L, white, smooth)[:, 0].sum() * (2.0 / n_s) * (2.0 * np.pi / n_p)
+            s_values = ht.tabulated_s(V, T, V, L, white, smooth, texels=texels)
+            direct = s_values[:, 0].sum() * (2.0 / n_s) * (2.0 * np.pi / n_p)
             assert direct == pytest.approx(energy, rel=0.015), (sin_v, smooth)
 
 
@@ -169,8 +169,6 @@ def test_build_ships_the_table_with_data_import_settings(tmp_path) -> None:
     """The .meta imports the table as Unity must read a LUT: linear, no mipmaps, bilinear, clamped;
     the indirect term's SPIR-V is trig-free too."""
     from customlit.cli import main
-    from customlit.lighting import hair_table
-
     graph = tmp_path / "h.yaml"
     graph.write_text("customlit: 1\nshader: CustomLit/HairTab\nlighting: {model: hair, options: {fit: tabulated}}\n")
     assert main(["build", str(graph), "--out", str(tmp_path / "out")]) == 0
@@ -188,8 +186,6 @@ def test_the_shader_s_table_bounds_hold_the_generated_table() -> None:
     the generator writes, or the clamp would change the shipped table's result."""
     import pathlib
     import re
-
-    from customlit.lighting import hair_table
 
     text = (pathlib.Path(hair_table.__file__).parent / "hair.hlsl").read_text()
 

@@ -232,7 +232,8 @@ def test_hlsl_preview_without_shadows_agrees(renderers, graph, scene):
 def test_a_broken_hlsl_table_entry_makes_the_preview_differ(monkeypatch):
     """The same swapped intrinsic in the shipped passes: most pixels move, the verdict is DIFFER."""
     from customlit.emit import hlsl
-    from customlit.render.hlsl_exec import compare_frames, execute_variants
+    from customlit.render.execute import execute_variants
+    from customlit.render.hlsl_exec import compare_frames
     from customlit.targets import urp
 
     cg = _compiled("lit.yaml")

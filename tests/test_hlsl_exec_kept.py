@@ -17,13 +17,8 @@ import pytest
 from conftest import ROOT
 from customlit.errors import CustomLitError
 from customlit.render import probe as probe_module
-from customlit.render.hlsl_exec import (
-    REL,
-    checked_forward_variants,
-    compare_frames,
-    render_forward_variant,
-    spirv_cross,
-)
+from customlit.render.execute import checked_forward_variants, render_forward_variant
+from customlit.render.hlsl_exec import REL, compare_frames, spirv_cross
 
 pytestmark = pytest.mark.skipif(spirv_cross() is None, reason="spirv-cross is not installed "
                                 "(apt-get install spirv-cross; .ci/run installs it)")

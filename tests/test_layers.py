@@ -32,27 +32,14 @@ def _load_tool():
 
 G = _load_tool()
 
-# What the layering still leaves, each with what removes it; the tests fail on anything else, and
-# on an entry here that no longer happens (so the lists only shrink).
-KNOWN_UPWARD: dict[tuple[str, str], str] = {
-    ("customlit.reference.hair_tabulated", "customlit.lighting.hair_table"):
-        "the reference's default table is the shipped one; its callers should pass texels",
-    ("customlit.reference.hair_tabulated", "customlit.lighting.textures"): "as above",
-    ("customlit.render.hlsl_exec", "customlit.check"):
-        "check --execute's renderer takes check's plan; plan belongs in targets (issue 18 item 5)",
-}
-KNOWN_CYCLES: list[list[str]] = [
-    # preview's renderer and check --execute's HLSL executor share GL helpers both ways (item 5's
-    # split of render/preview.py dissolves it).
-    ["customlit.render.gl_state", "customlit.render.hlsl_exec", "customlit.render.material",
-     "customlit.render.preview", "customlit.render.samplers"],
-]
 # Imports of the package's own modules (and of the standard library) inside functions: the count
 # may only fall. Most are in cli.py and api.py, which keep `customlit --help` from importing the
 # compiler; hoisting them is left for a merge window (other branches edit those files). The
 # merge of issues 21-24 added 12 (cli's serve/half commands, api's check fan-out, the probes' GL
-# context), each keeping a command from loading what only another needs.
-MAX_UNLISTED_FUNCTION_IMPORTS = 325
+# context), each keeping a command from loading what only another needs. Dissolving the last
+# cycles and upward arrows (render's GL helpers, check's plan, the hair reference's table) let 19
+# be hoisted; the rest of the fall from 325 had already happened in merges.
+MAX_UNLISTED_FUNCTION_IMPORTS = 242
 
 
 @pytest.fixture(scope="module")
@@ -70,11 +57,8 @@ def test_every_module_is_in_a_layer():
 
 
 def test_no_import_points_up_the_layer_order(edges):
-    up = G.upward(edges)
-    unknown = [_where(e) for e in up if (e.importer, e.target) not in KNOWN_UPWARD]
-    assert not unknown, "imports against the layer order:\n" + "\n".join(unknown)
-    gone = set(KNOWN_UPWARD) - {(e.importer, e.target) for e in up}
-    assert not gone, f"fixed, remove from KNOWN_UPWARD: {sorted(gone)}"
+    up = [_where(e) for e in G.upward(edges)]
+    assert not up, "imports against the layer order:\n" + "\n".join(up)
 
 
 def test_no_package_uses_another_packages_private_names(edges):
@@ -83,9 +67,9 @@ def test_no_package_uses_another_packages_private_names(edges):
 
 
 def test_no_import_cycles(edges):
+    """Any cycle fails, including one closed only by an import inside a function."""
     found = G.cycles([e for e in edges if not e.type_checking])
-    assert [c for c in found if c not in KNOWN_CYCLES] == []
-    assert [c for c in KNOWN_CYCLES if c not in found] == [], "a known cycle is gone: remove it from KNOWN_CYCLES"
+    assert found == [], "modules that import each other:\n" + "\n".join(" <-> ".join(c) for c in found)
 
 
 def test_functions_import_only_listed_lazy_packages():

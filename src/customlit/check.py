@@ -27,18 +27,11 @@ from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.errors import SourcePos
 from customlit.lang import ast as A
-from customlit.targets.compile import CompiledGraph, emitted_passes
+from customlit.targets.check_plan import Unit, plan
+from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
-from customlit.targets.variants import graph_keyword_product, is_valid, pass_keyword_lines, select
 from customlit.tools import locate, tool_env
-
-
-@dataclass(frozen=True)
-class Unit:
-    language: str
-    pass_name: str
-    keywords: frozenset[str]
 
 
 @dataclass(frozen=True)
@@ -156,25 +149,6 @@ def hlsl_pass_sources(shader: str) -> dict[str, str]:
         lines = [ln for ln in body.splitlines() if not ln.strip().startswith(("#pragma", "#include_with_pragmas"))]
         out[name] = "\n".join(lines) + "\n"
     return out
-
-
-def plan(cg: CompiledGraph, mode: str, scene_keywords: frozenset[str] | None = None) -> list[Unit]:
-    """The units to compile. ``scene``: exactly the variants ``scene_keywords`` keeps
-    (targets/variant_report.py, the set the stripping script and the collection keep)."""
-    from customlit.targets.variant_report import scene_kept_variants
-
-    units = []
-    for spec in emitted_passes(cg):
-        lines = pass_keyword_lines(cg, spec.name)
-        if mode == "scene":
-            variants = scene_kept_variants(cg, spec.name, scene_keywords or frozenset())
-        else:
-            variants = graph_keyword_product(cg, spec.name) if mode == "keywords" else select(lines, mode)
-        for kws in variants:
-            if is_valid(kws):
-                for lang in ("glsl", "hlsl"):
-                    units.append(Unit(lang, spec.name, kws))
-    return units
 
 
 def check_graph(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str, ...] = ("glsl", "hlsl"),

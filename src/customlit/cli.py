@@ -196,9 +196,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 def _execute(args: argparse.Namespace) -> int:
     """``check --execute``: render each checked ForwardLit variant under ``--scene`` from the GLSL
-    programs and from the shipped HLSL passes (render/hlsl_exec.py); how many differ."""
+    programs and from the shipped HLSL passes (render/execute.py); how many differ."""
     from customlit.api import _compile_all, _Errors, _profile, graph_files
-    from customlit.render.hlsl_exec import execute_report
+    from customlit.render.execute import execute_report
 
     errors = _Errors()
     compiled, _warnings, _notes = _compile_all(graph_files(args.graphs, errors), _profile(args.profile), False, errors)

@@ -158,6 +158,13 @@ def make_texture(options: dict) -> TextureData:
     return TextureData(file_name(), _png(TABLE_PHI, TABLE_SIN), 2 * TABLE_PHI + 2, TABLE_SIN)
 
 
+def shipped_texels() -> np.ndarray:
+    """The shipped table's texels as the shader samples them (decoded, row 0 at |sin(theta_o)|
+    = 0): what ``reference.hair_tabulated`` is given, since the reference, below the models,
+    cannot read the models' data itself."""
+    return textures.texels(make_texture({}))
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--phi", type=int, default=TABLE_PHI)

@@ -208,7 +208,8 @@ def karis_direct_numpy(grid: Grid, smoothness: float, options: dict) -> np.ndarr
     s = grid.samples(smoothness)
     if options.get("fit", "karis") == "tabulated":
         return ht.tabulated_direct(s["N"], s["T"], s["V"], s["L"], 1.0, 1.0, s["BaseColor"], smoothness,
-                                   tuple(options.get("lobes", hk.LOBES)), angles=options.get("angles", "fast"))
+                                   tuple(options.get("lobes", hk.LOBES)), angles=options.get("angles", "fast"),
+                                   texels=hair_table.shipped_texels())
     return hk.hair_karis_direct(s["N"], s["T"], s["V"], s["L"], 1.0, 1.0, s["BaseColor"], smoothness,
                                 lobes=tuple(options.get("lobes", hk.LOBES)), diffuse=options.get("diffuse", "lambert"),
                                 angles=options.get("angles", "reference"))
@@ -262,10 +263,11 @@ def lobe_shapes(smoothness: float, beta_m: float, n_sin: int = 800, n_phi: int =
     cell = (2.0 / n_sin) * (2.0 * np.pi / n_phi)
     karis = karis_lobes(grid, smoothness)
     chiang = chiang_lobes(grid, beta_m, n_h=n_h)
+    texels = hair_table.shipped_texels()
     out = {}
     for p, name in enumerate(("R", "TT", "TRT")):
         shapes = []
-        tab = ht.tabulated_s(grid.N, grid.T, grid.V, grid.L, BASE_COLOR, smoothness, (name,))
+        tab = ht.tabulated_s(grid.N, grid.T, grid.V, grid.L, BASE_COLOR, smoothness, (name,), texels=texels)
         for S in (karis[name], chiang[p], tab):
             energy = float(np.sum(S.mean(axis=1)) * cell)
             # The longitudinal profile at the lobe's azimuth (the nearest phi column).
@@ -356,12 +358,14 @@ APPROACHES = (("I0 e^-a exact (float64 series)", ht.bessel_i0_scaled),
 
 
 def approach_errors(grid: Grid, chiang: dict[float, np.ndarray]) -> list[tuple[str, dict[float, float]]]:
+    texels = hair_table.shipped_texels()
     out = []
     for label, i0 in APPROACHES:
         errs = {}
         for s, c in chiang.items():
             g = grid.samples(s)
-            k = ht.tabulated_direct(g["N"], g["T"], g["V"], g["L"], 1.0, 1.0, g["BaseColor"], s, i0=i0)
+            k = ht.tabulated_direct(g["N"], g["T"], g["V"], g["L"], 1.0, 1.0, g["BaseColor"], s, i0=i0,
+                                   texels=texels)
             errs[s] = weighted_rel_l2(k, c, grid.weight)
         out.append((label, errs))
     return out

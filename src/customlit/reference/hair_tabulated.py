@@ -4,7 +4,8 @@ Chiang's h-averaged lobes (``reference.hair_chiang``) split per lobe p into d'Eo
 ``M_p(theta_i, theta_o)`` and the azimuthal average ``E_p(phi, theta_o) exp(-sigma_a L_p)`` that
 ``lighting.hair_table`` tabulates. This module evaluates ``M_p`` from its definition (the exponentially
 scaled Bessel function from scipy-free series and asymptotics, see ``bessel_i0_scaled``) and samples
-the shipped table's decoded texels bilinearly; it shares no code with the shader, so a probe against
+a table's decoded texels bilinearly (``texels``: the caller passes the shipped table's,
+``lighting.hair_table.shipped_texels()``, or another size's); it shares no code with the shader, so a probe against
 it tests the shader's algebra, its angle identities and its texture addressing.
 
 Units: URP's, as ``reference.hair_karis``: the direct light is ``pi * S * lightColor * attenuation``
@@ -94,13 +95,6 @@ def _bilinear(texels: np.ndarray, col: FloatArray, y: FloatArray) -> FloatArray:
     return (t[j, i] * (1 - ax) + t[j, i + 1] * ax) * (1 - ay) + (t[j + 1, i] * (1 - ax) + t[j + 1, i + 1] * ax) * ay
 
 
-def default_texels() -> np.ndarray:
-    from customlit.lighting import hair_table
-    from customlit.lighting.textures import texels
-
-    return texels(hair_table.make_texture({}))
-
-
 def sigma_a(base_color: ArrayLike) -> FloatArray:
     c = np.maximum(np.atleast_2d(as_f64(base_color)), MIN_BASE_COLOR)
     return (np.log(c) / CHIANG_D_03) ** 2
@@ -108,9 +102,9 @@ def sigma_a(base_color: ArrayLike) -> FloatArray:
 
 def tabulated_s(N: ArrayLike, T: ArrayLike, V: ArrayLike, L: ArrayLike, base_color: ArrayLike, smoothness: ArrayLike,
                 lobes: tuple[str, ...] = ("R", "TT", "TRT"), *, angles: str = "fast", t_sign: float = -1.0,
-                texels: np.ndarray | None = None, i0=bessel_i0_scaled_fit) -> FloatArray:
+                texels: np.ndarray, i0=bessel_i0_scaled_fit) -> FloatArray:
     """``S`` of ``fit: tabulated`` (``max(0, .)``, NaN -> 0) -> (n, 3)."""
-    tex = default_texels() if texels is None else texels
+    tex = texels
     t = t_sign * np.atleast_2d(as_f64(T))
     n_, v_, l_ = (np.atleast_2d(as_f64(x)) for x in (N, V, L))
     axis = -t
@@ -157,10 +151,10 @@ def tabulated_direct(N: ArrayLike, T: ArrayLike, V: ArrayLike, L: ArrayLike, lig
 
 def tabulated_environment(T: ArrayLike, V: ArrayLike, base_color: ArrayLike,
                           lobes: tuple[str, ...] = ("R", "TT", "TRT"), *, t_sign: float = -1.0,
-                          texels: np.ndarray | None = None) -> tuple[FloatArray, FloatArray]:
+                          texels: np.ndarray) -> tuple[FloatArray, FloatArray]:
     """(reflected, transmitted) lobe integrals ``int S_p dw`` of the indirect term -> two (n, 3):
     R + TRT (lit by the probe) and TT (lit by the SH from behind)."""
-    tex = default_texels() if texels is None else texels
+    tex = texels
     t = t_sign * np.atleast_2d(as_f64(T))
     y = np.abs(np.clip(dot(t, np.atleast_2d(as_f64(V)), keepdims=True), -1.0, 1.0))[:, 0]
     col = np.full(y.shape, float(tex.shape[1] - 2))

@@ -3,7 +3,7 @@
 The preview draws each graph's ForwardLit pass into the camera target, so that pass's depth
 test, depth write, colour mask, depth offset and stencil are honoured here, from the same values
 the ``.shader``'s lines are printed from. moderngl has no stencil API: the stencil test and the
-depth-stencil attachment go through libOpenGL (``preview._gl``), only for a draw list that uses
+depth-stencil attachment go through libOpenGL (``render/libgl.py``), only for a draw list that uses
 a stencil, so every other render is unchanged. What the preview cannot draw (alpha-to-coverage
 without MSAA; the state of passes it does not draw) is named by :func:`ignored_note`.
 """
@@ -13,6 +13,7 @@ from __future__ import annotations
 import ctypes
 
 from customlit.graph.render_state import Stencil
+from customlit.render.libgl import libgl
 
 #: ``ztest:`` words -> moderngl's depth_func strings.
 DEPTH_FUNCS = {"less": "<", "less_equal": "<=", "greater": ">", "greater_equal": ">=", "equal": "==",
@@ -28,12 +29,6 @@ _GL_DEPTH24_STENCIL8, _GL_DEPTH_STENCIL_ATTACHMENT = 0x88F0, 0x821A
 _GL_DEPTH_BUFFER_BIT, _GL_STENCIL_BUFFER_BIT = 0x0100, 0x0400
 
 
-def _lib():
-    from customlit.render.preview import _gl
-
-    return _gl()
-
-
 def uses_stencil(graphs) -> bool:
     return any(g.graph.surface.pass_state("ForwardLit").stencil is not None for g in graphs)
 
@@ -41,7 +36,7 @@ def uses_stencil(graphs) -> bool:
 def attach_depth_stencil(fbo, size: tuple[int, int]) -> int:
     """Give the bound camera target a cleared 24-bit depth + 8-bit stencil buffer (Unity's
     camera target has one; moderngl's depth renderbuffer has no stencil). Returns its name."""
-    gl = _lib()
+    gl = libgl()
     fbo.use()
     rb = ctypes.c_uint(0)
     gl.glGenRenderbuffers(1, ctypes.byref(rb))
@@ -55,7 +50,7 @@ def attach_depth_stencil(fbo, size: tuple[int, int]) -> int:
 
 
 def release_renderbuffer(name: int) -> None:
-    _lib().glDeleteRenderbuffers(1, ctypes.byref(ctypes.c_uint(name)))
+    libgl().glDeleteRenderbuffers(1, ctypes.byref(ctypes.c_uint(name)))
 
 
 def apply_forward_state(ctx, fbo, surface) -> None:
@@ -76,7 +71,7 @@ def apply_forward_state(ctx, fbo, surface) -> None:
 
 
 def _stencil(s: Stencil) -> None:
-    gl = _lib()
+    gl = libgl()
     gl.glEnable(_GL_STENCIL_TEST)
     for face, back in ((_GL_FRONT, False), (_GL_BACK, True)):
         f = s.face(back)
@@ -92,7 +87,7 @@ def reset(ctx, fbo) -> None:
         fbo.color_mask = (True, True, True, True)
         fbo.use()
     ctx.polygon_offset = (0.0, 0.0)
-    _lib().glDisable(_GL_STENCIL_TEST)
+    libgl().glDisable(_GL_STENCIL_TEST)
 
 
 def ignored_note(cg) -> str | None:

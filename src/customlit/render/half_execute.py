@@ -17,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from customlit.errors import CustomLitError
-from customlit.render.hlsl_exec import FLOOR, checked_forward_variants, render_forward_variant, require_scene
+from customlit.render.execute import checked_forward_variants, render_forward_variant, require_scene
+from customlit.render.hlsl_exec import FLOOR
 from customlit.render.preview import Renderer
 from customlit.render.scene import load_scene
 

@@ -25,6 +25,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from customlit.errors import CustomLitError, SourcePos
+from customlit.render.variant_args import check_variant_names, parse_variant_args
 
 _CLI = SourcePos("<command line>", 1, 1)
 _ON = ("on", "1", "true")
@@ -94,8 +95,6 @@ def material_settings(cg, variant: Mapping[str, object] | Sequence[str] | None =
     pipeline keywords ``--variant`` may name besides the graph's (the preview's SUPPORTED; none
     for the probe). ``others``: further graphs of the same run (a contact sheet): a ``--set``
     name only they declare is skipped here, one none declares is an error."""
-    from customlit.render.preview import check_variant_names
-
     keywords = _variant_dict(variant)
     check_variant_names(keywords, [cg, *others], emulated=emulated, tool=tool)
     assignments = parse_assignments(values, "--set") if _is_items(values) else dict(values or {})
@@ -121,8 +120,6 @@ def _variant_dict(variant) -> dict[str, bool]:
     if variant is None:
         return {}
     if _is_items(variant):
-        from customlit.render.preview import parse_variant_args
-
         return parse_variant_args(list(variant))
     out = {}
     for name, value in variant.items():

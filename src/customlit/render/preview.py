@@ -32,6 +32,8 @@ from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import env_cache, gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context, release_garbage
 from customlit.render.half_upload import stored_value
+from customlit.render.hlsl_exec import check_language, forget_pass_programs, pass_program
+from customlit.render.libgl import libgl
 from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.mesh_override import with_mesh
@@ -40,21 +42,12 @@ from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
+from customlit.render.variant_args import SUPPORTED, check_variant_names, parse_variant_args
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.scene_textures import pass_scene_reads
 from customlit.targets.variants import pass_variant
 
-# Pipeline (global) keywords the preview runtime implements; anything else a scene asks for is
-# left off. A graph's own keywords (graph.keywords) are always available on top of these.
-SUPPORTED = frozenset({"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_MAIN_LIGHT_SHADOWS_SCREEN",
-                       "_ADDITIONAL_LIGHTS",
-                       "_ADDITIONAL_LIGHT_SHADOWS", "_SHADOWS_SOFT", "_SHADOWS_SOFT_LOW", "_SHADOWS_SOFT_MEDIUM",
-                       "_SHADOWS_SOFT_HIGH", "LIGHTMAP_ON", "SHADOWS_SHADOWMASK",
-                       "LIGHTMAP_SHADOW_MIXING", "DIRLIGHTMAP_COMBINED", "FOG_LINEAR", "FOG_EXP", "FOG_EXP2",
-                       "_ADDITIONAL_LIGHTS_VERTEX", "_LIGHT_LAYERS", "_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP",
-                       "_REFLECTION_PROBE_BLENDING", "_REFLECTION_PROBE_BOX_PROJECTION", "_LIGHT_COOKIES",
-                       "_SCREEN_SPACE_OCCLUSION"})
 ATTRIBUTES = (("positionOS", "3f"), ("normalOS", "3f"), ("tangentOS", "4f"), ("texcoord0", "2f"),
               ("texcoord1", "2f"), ("color", "4f"))
 CUBE_SIZE = 128
@@ -143,16 +136,6 @@ def scene_keywords(scene: Scene, overrides: dict[str, bool] | None = None) -> fr
     return frozenset(kws)
 
 
-def parse_variant_args(items: list[str]) -> dict[str, bool]:
-    out = {}
-    for item in items:
-        name, _, value = item.partition("=")
-        if not name or value.lower() not in ("on", "off", "1", "0", "true", "false"):
-            raise CustomLitError(f"--variant takes KEYWORD=on|off, not '{item}'", SourcePos("<command line>", 1, 1))
-        out[name] = value.lower() in ("on", "1", "true")
-    return out
-
-
 def check_output_image(path: str) -> None:
     """Refuse an ``--out`` extension no image format matches before anything renders."""
     from customlit.render.tonemap import image_format
@@ -163,36 +146,6 @@ def check_output_image(path: str) -> None:
         raise CustomLitError(f"--out {path}: {exc}", SourcePos("<command line>", 1, 1)) from None
 
 
-def check_variant_names(overrides: dict[str, bool], graphs: list[CompiledGraph],
-                        emulated: frozenset[str] | None = None, tool: str = "preview") -> None:
-    """``--variant`` may name a pipeline keyword the runtime emulates (:data:`SUPPORTED`, or
-    ``emulated``: none for the probe, which draws no scene) or a keyword the graph declares. Any
-    other name used to be ignored (a typo) or compiled into a variant the runtime does not
-    implement (``_DBUFFER_MRT1``: decals are not emulated)."""
-    from customlit.errors import did_you_mean
-    from customlit.targets.variants import profile_keywords
-
-    emulated = SUPPORTED if emulated is None else emulated
-    own = {k for g in graphs for kw in g.graph.keywords.values() for k in kw.unity_keywords}
-    enums = {kw.name: kw for g in graphs for kw in g.graph.keywords.values() if kw.is_enum}
-    possible = sorted(emulated | own)
-    urp = set().union(*(profile_keywords(g.profile) for g in graphs)) if graphs else set()
-    for name in overrides:
-        if name in emulated or name in own:
-            continue
-        if name in enums:
-            entries = " ".join(f"{k}=on" for k in enums[name].unity_keywords)
-            raise CustomLitError(f"--variant {name}: '{name}' is an enum keyword; choose one of its entries",
-                                 SourcePos("<command line>", 1, 1), entries)
-        if name in urp:
-            message = f"the {tool} does not emulate URP's keyword {name}"
-        else:
-            hint = did_you_mean(name, possible)
-            message = f"unknown keyword '{name}'" + (f" ({hint})" if hint else "")
-        raise CustomLitError(f"--variant {name}: {message}", SourcePos("<command line>", 1, 1),
-                             "possible: " + (" ".join(possible) or "none (the graph declares no keyword)"))
-
-
 class Renderer:
     """Owns the GL resources for one scene; renders any number of graphs under it."""
 
@@ -200,8 +153,6 @@ class Renderer:
     precision: str = "float"
 
     def __init__(self, scene: Scene, size: tuple[int, int] = (512, 512), language: str = "glsl"):
-        from customlit.render.hlsl_exec import check_language
-
         check_language(language)
         release_garbage()  # earlier renderers' shadow maps and programs, before this one's
         self.ctx = gl_context()
@@ -257,7 +208,7 @@ class Renderer:
         for level, faces in enumerate(mips[1:], start=1):
             for face in range(6):
                 data = np.ascontiguousarray(faces[face], dtype="f4")
-                _gl().glTexSubImage2D(_GL_CUBE_POSITIVE_X + face, level, 0, 0, data.shape[1], data.shape[0],
+                libgl().glTexSubImage2D(_GL_CUBE_POSITIVE_X + face, level, 0, 0, data.shape[1], data.shape[0],
                                       _GL_RGB, _GL_FLOAT, data.ctypes.data)
         cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
         return cube
@@ -395,8 +346,6 @@ class Renderer:
         if len(self._program_graphs) > MAX_PROGRAMS:  # a long watch: let old graphs go
             self._program_graphs.clear()
         if self.language == "hlsl":
-            from customlit.render.hlsl_exec import pass_program
-
             self._programs[key] = pass_program(self.ctx, cg, pass_name, keywords)
         else:
             progs = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name, precision=self.precision)
@@ -411,7 +360,6 @@ class Renderer:
         pass, so 800 variants in two languages would take tens of gigabytes. Releasing between
         variants keeps such a run's memory flat; the next draw links what it needs again."""
         from customlit.render.context import forget_triangle
-        from customlit.render.hlsl_exec import forget_pass_programs
 
         released: set[int] = set()
         for prog in [*self._programs.values(), *self._linked.programs()]:
@@ -1090,21 +1038,6 @@ class Renderer:
 _GL_CUBE_POSITIVE_X = 0x8515
 _GL_RGB = 0x1907
 _GL_FLOAT = 0x1406
-
-
-@functools.lru_cache(maxsize=1)
-def _gl():
-    """libOpenGL through ctypes, for the one call moderngl lacks (writing cube mip levels)."""
-    import ctypes
-    import ctypes.util
-
-    name = ctypes.util.find_library("OpenGL") or ctypes.util.find_library("GL")
-    if name is None:
-        raise RuntimeError("libOpenGL not found (apt-get install libopengl0)")
-    lib = ctypes.CDLL(name)
-    lib.glTexSubImage2D.argtypes = [ctypes.c_uint, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
-                                    ctypes.c_int, ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p]
-    return lib
 
 
 def _cull(ctx, mode: str) -> None:

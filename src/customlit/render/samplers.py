@@ -16,6 +16,7 @@ from __future__ import annotations
 import ctypes
 
 from customlit.graph.samplers import SamplerState
+from customlit.render.libgl import libgl
 
 _GL_TEXTURE_WRAP_S = 0x2802
 _GL_TEXTURE_WRAP_T = 0x2803
@@ -34,9 +35,7 @@ def _filters(ctx, state: SamplerState, mipmapped: bool) -> tuple[int, int]:
 def sampler_object(ctx, state: SamplerState, mipmapped: bool):
     """A moderngl Sampler with the state's filter, per-axis wrap and anisotropy."""
     s = ctx.sampler(filter=_filters(ctx, state, mipmapped), anisotropy=float(state.aniso or 1))
-    from customlit.render.preview import _gl
-
-    gl = _gl()
+    gl = libgl()
     gl.glSamplerParameteri.argtypes = [ctypes.c_uint, ctypes.c_uint, ctypes.c_int]
     glo = getattr(s, "glo", None) or s._glo
     for axis, wrap in ((_GL_TEXTURE_WRAP_S, state.wrap_u), (_GL_TEXTURE_WRAP_T, state.wrap_v)):
