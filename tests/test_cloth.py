@@ -1,4 +1,4 @@
-"""The cloth model (lighting/cloth.hlsl) on the GPU against the numpy reference, and the reference's
+"""The cloth model (models/cloth/cloth.hlsl) on the GPU against the numpy reference, and the reference's
 own invariants.
 
 * ``reference.cloth``: the Charlie distribution is normalised, the wrap diffuse conserves energy,
@@ -275,7 +275,7 @@ def test_indirect_matches_reference(options: dict) -> None:
     """Constant SH ambient and a uniform reflection probe: AO (SH BaseColor wrapV tintV + env SheenColor
     saturate(E)), with E exact (quadrature). The tolerance on the specular part is the albedo source's
     own error: 0.5/255 for the table (measured below), the fit's measured maximum for the fit."""
-    from customlit.lighting import cloth_dfg as dfg
+    from customlit.models.cloth import dfg
 
     n = 4000
     s = random_samples(n, seed=8)
@@ -306,7 +306,7 @@ FIT_ERROR = {"ashikhmin": 0.03, "charlie": 0.125}
 
 
 def test_fit_error_is_as_documented() -> None:
-    from customlit.lighting import cloth_dfg as dfg
+    from customlit.models.cloth import dfg
 
     rng = np.random.default_rng(31)
     nov = np.concatenate([rng.uniform(0.0, 1.0, 300) ** 3, rng.uniform(0.0, 1.0, 300)])
@@ -324,10 +324,10 @@ def test_fit_error_is_as_documented() -> None:
 
 
 def test_shipped_table_matches_the_generator_and_the_shader() -> None:
-    """The shipped file is what the generator writes (byte for byte: python -m customlit.lighting.cloth_dfg),
+    """The shipped file is what the generator writes (byte for byte: python -m customlit.models.cloth.dfg),
     and the shader's size constants are the generator's."""
-    from customlit.lighting import cloth_dfg as dfg
-    from customlit.lighting.png16 import decode_png16
+    from customlit.models.cloth import dfg
+    from customlit.models.png16 import decode_png16
 
     with open(dfg.shipped_path(), "rb") as f:
         shipped = f.read()
@@ -342,7 +342,7 @@ def test_shipped_table_matches_the_generator_and_the_shader() -> None:
         for c, vis in enumerate(rc.VISIBILITIES):
             want = np.rint(dfg.encode(dfg.exact_albedo(g, yv, vis)) * 65535.0)
             np.testing.assert_array_equal(pixels[::-1][j, :, c], want.astype(np.uint16))
-    src = (ROOT / "src" / "customlit" / "lighting" / "cloth.hlsl").read_text()
+    src = (ROOT / "src" / "customlit" / "models" / "cloth" / "cloth.hlsl").read_text()
     assert f"CL_CLOTH_DFG_WIDTH = {dfg.DFG_WIDTH}.0;" in src and f"CL_CLOTH_DFG_HEIGHT = {dfg.DFG_HEIGHT}.0;" in src
 
 
@@ -350,9 +350,9 @@ def test_table_bilinear_error_is_within_half_an_8bit_step() -> None:
     """The shipped table, bilinearly filtered, decoded and clamped as the shader does, against the exact
     albedo at random points and at the cell centres of the worst regions (smooth cloth, grazing view):
     <= 0.5/255 for both visibilities."""
-    from customlit.lighting import cloth_dfg as dfg
-    from customlit.lighting.png16 import decode_png16
-    from customlit.lighting.textures import texels
+    from customlit.models.cloth import dfg
+    from customlit.models.png16 import decode_png16
+    from customlit.models.textures import texels
 
     table = texels(dfg.make_dfg({}))[..., :2].astype(np.float64)
     assert decode_png16(dfg.make_dfg({}).png)[0].dtype == np.uint16
@@ -369,7 +369,7 @@ def test_table_bilinear_error_is_within_half_an_8bit_step() -> None:
 def test_table_quadrature_is_converged() -> None:
     """The table's 96 x 48 nodes against 384 x 192 at points across the table: within 5e-4 (0.13/255;
     the worst points are rough cloth at NoV = 1e-4, where the integrand is cut off at n.h ~ NoV / 2)."""
-    from customlit.lighting import cloth_dfg as dfg
+    from customlit.models.cloth import dfg
 
     rng = np.random.default_rng(6)
     nov, p = dfg.grid_values(rng.uniform(0, 1, 40), rng.uniform(0, 1, 40))
@@ -460,7 +460,7 @@ def test_weave_textures_are_reproducible(tmp_path) -> None:
 
 def test_build_ships_the_weave_and_the_albedo_table(tmp_path) -> None:
     from customlit.cli import main
-    from customlit.lighting import cloth_dfg as dfg
+    from customlit.models.cloth import dfg
 
     assert main(["build", CLOTH, "--out", str(tmp_path)]) == 0
     shader = (tmp_path / "Cloth.shader").read_text()

@@ -1,4 +1,4 @@
-"""``sheen: zeltner`` (lighting/cloth.hlsl): Zeltner, Burley and Chiang's multiple-scattering LTC sheen.
+"""``sheen: zeltner`` (models/cloth/cloth.hlsl): Zeltner, Burley and Chiang's multiple-scattering LTC sheen.
 
 * The probe against MaterialX's own GLSL (``mx_sheen_bsdf.glsl`` and ``lib/mx_microfacet_sheen.glsl``
   from the installed ``materialx`` wheel, loaded at test time and run through the project's GL

@@ -22,6 +22,7 @@ from customlit.ir import build
 from customlit.lang import ast as A
 from customlit.lang import parser
 from customlit.lang.tree import clone, freeze, key, map_children, replace
+from customlit.models import shown_path
 from customlit.targets.compile import compile_graph
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -40,7 +41,9 @@ def fingerprint(obj) -> str:
 
 def _cached_parses(model: build.ResolvedModel) -> list[A.Module]:
     sources = [parser.library_source("customlit.runtime", "preview.hlsl")]
-    sources += [parser.library_source("customlit.lighting", name) for name in model.spec.modules]
+    sources += [parser.library_source(build.module_package(model.spec, name), name,
+                                      shown_path(build.module_package(model.spec, name), name))
+                for name in model.spec.modules]
     return [parser.parse_cached(text, path) for path, text in sources]
 
 
@@ -96,7 +99,7 @@ def test_a_shared_tree_refuses_edits():
 
 
 def test_the_fingerprint_sees_a_change():
-    m = clone(parser.parse_cached(*reversed(parser.library_source("customlit.lighting", "lit.hlsl"))))
+    m = clone(parser.parse_cached(*reversed(parser.library_source("customlit.models.lit", "lit.hlsl"))))
     before = fingerprint(freeze(clone(m)))
     first = next(i for i in m.items if isinstance(i, A.FuncDef))
     first.name += "_"

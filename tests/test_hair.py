@@ -1,4 +1,4 @@
-"""The hair model (lighting/hair.hlsl) on the GPU against the numpy references.
+"""The hair model (models/hair/hair.hlsl) on the GPU against the numpy references.
 
 * graphs/hair.yaml's probe against ``reference.hair_karis`` on random and adversarial samples;
 * fast against reference angles (probe) and their SPIR-V instruction counts;

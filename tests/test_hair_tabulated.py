@@ -17,9 +17,9 @@ import pytest
 from test_hair import adversarial_samples, assert_matches, float32_spread, random_samples, variant
 
 import customlit
-from customlit.lighting import hair_table
 from customlit.measure import hair as ha
 from customlit.measure.model_cost import spirv_counts
+from customlit.models.hair import table as hair_table
 from customlit.reference import hair_karis as hk
 from customlit.reference import hair_tabulated as ht
 from customlit.reference.sh import project_sh9

@@ -1,5 +1,6 @@
-"""Everything about a lighting model lives in ``lighting/`` (issue 10 item 3): its spec
-(models.py), option resolution and symbols (resolve.py) and its feature keywords (features.py)."""
+"""Everything about a lighting model is its record and its folder (issue 10 item 3, issue 18
+item 3): its spec (defs/models.py), option resolution and symbols (models/resolve.py) and its
+feature keywords (defs/features.py)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from customlit.defs.models import MODELS
 from customlit.defs.urp import PROFILES, profile_symbols
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph_text
-from customlit.lighting.resolve import ResolvedModel, resolve_model
+from customlit.models.resolve import ResolvedModel, resolve_model
 
 HAIR = """customlit: 1
 shader: Test/Hair

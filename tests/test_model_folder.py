@@ -47,7 +47,7 @@ TABLE_PY = f"""\
 import numpy as np
 
 from customlit.defs.models import TextureData
-from customlit.lighting.png16 import encode_png16
+from customlit.models.png16 import encode_png16
 
 
 def make(options):
@@ -114,6 +114,6 @@ def test_the_folder_is_where_the_models_own_modules_come_from(toy_model):
     from customlit.ir.build import module_package
 
     assert module_package(toy_model, "model.hlsl") == "toy_model_pkg"
-    assert module_package(toy_model, "lightloop.hlsl") == "customlit.lighting"
+    assert module_package(toy_model, "lightloop.hlsl") == "customlit.models"
     shipped = dataclasses.replace(MODELS["lit"])
-    assert module_package(shipped, "lit.hlsl") == "customlit.lighting"
+    assert module_package(shipped, "lit.hlsl") == "customlit.models.lit"

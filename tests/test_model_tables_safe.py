@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from customlit.defs.models import MODELS, TextureData
-from customlit.lighting.png16 import encode_png16
+from customlit.models.png16 import encode_png16
 
 #: A unit white light on albedo <= 1: what any model returns stays far below this. A table read
 #: raw where it should have been bounded (E = t / (1 - t) of a white texel) exceeds it by 10^4.
@@ -224,12 +224,12 @@ def test_the_check_catches_a_table_decoded_without_a_bound(write, monkeypatch):
     monkeypatch.setitem(models.MODELS, "raw", spec)
     real = build.load_library_module
 
-    def load(package, name):
+    def load(package, name, shown=None):
         if name == "raw.hlsl":
             from customlit.lang.parser import parse_module
 
             return parse_module(RAW_HLSL, "raw.hlsl")
-        return real(package, name)
+        return real(package, name, shown)
 
     monkeypatch.setattr(build, "load_library_module", load)
     build._checked_library.cache_clear()

@@ -11,7 +11,7 @@ import pytest
 
 from customlit.defs import models
 from customlit.defs.models import ModelSpec, ModelTexture, TextureData
-from customlit.lighting.png16 import decode_png16, encode_png16
+from customlit.models.png16 import decode_png16, encode_png16
 
 W, H = 8, 4
 
@@ -67,12 +67,12 @@ def demo_model(monkeypatch):
     monkeypatch.setitem(models.MODELS, "demo", spec)
     real = build.load_library_module
 
-    def load(package, name):
+    def load(package, name, shown=None):
         if name == "demo.hlsl":
             from customlit.lang.parser import parse_module
 
             return parse_module(DEMO_HLSL, "demo.hlsl")
-        return real(package, name)
+        return real(package, name, shown)
 
     monkeypatch.setattr(build, "load_library_module", load)
     build._checked_library.cache_clear()
@@ -168,7 +168,7 @@ def test_spec_is_frozen_data():
 def test_when_takes_a_symbol_its_negation_or_a_conjunction():
     """``ModelTexture.when``: ``SYM``, ``!SYM`` or terms joined by ``&`` (all must hold); unknown
     symbols are false (cloth's table: ``CL_CLOTH_ENV_TABLE & !CL_CLOTH_SHEEN_ZELTNER``)."""
-    from customlit.lighting.textures import texture_used
+    from customlit.models.textures import texture_used
 
     def used(when: str | None, **symbols: bool) -> bool:
         return texture_used(ModelTexture("_T", "T", when, "m:f", ""), symbols)

@@ -17,9 +17,10 @@ def test_wheel_contains_templates_and_library(tmp_path):
     for rel in (ROOT / "templates").rglob("*"):
         if rel.is_file() and "__pycache__" not in rel.parts:
             assert "customlit/templates/" + rel.relative_to(ROOT / "templates").as_posix() in names
-    for must in ("customlit/lang/grammar.lark", "customlit/runtime/preview.hlsl", "customlit/lighting/lit.hlsl",
-                 "customlit/lighting/lightloop.hlsl", "customlit/py.typed", "customlit/nodes/shadergraph.hlsl",
-                 "customlit/nodes/shadergraph_textures.hlsl"):
+    for must in ("customlit/lang/grammar.lark", "customlit/runtime/preview.hlsl", "customlit/models/lit/lit.hlsl",
+                 "customlit/models/lightloop.hlsl", "customlit/py.typed", "customlit/nodes/shadergraph.hlsl",
+                 "customlit/nodes/shadergraph_textures.hlsl", "customlit/models/hair/hair.hlsl",
+                 "customlit/models/hair/HairChiang_130x32.png", "customlit/models/cloth/ClothDFG_257x129.png"):
         assert must in names
 
 

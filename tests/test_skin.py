@@ -1,4 +1,4 @@
-"""The skin model (lighting/skin.hlsl): its pre-integration LUT against the independent direct
+"""The skin model (models/skin/skin.hlsl): its pre-integration LUT against the independent direct
 integral, the probe of graphs/skin.yaml against ``reference.skin``, options and the URP output.
 Deep scattering through a rendered shadow map is in tests/test_skin_deep_scattering.py.
 
@@ -17,9 +17,9 @@ import pytest
 import customlit
 from conftest import ROOT
 from customlit.graph.loader import load_graph_text
-from customlit.lighting import skin_lut
-from customlit.lighting.png16 import decode_png16
-from customlit.lighting.textures import texels
+from customlit.models.png16 import decode_png16
+from customlit.models.skin import lut as skin_lut
+from customlit.models.textures import texels
 from customlit.reference import skin as ref
 from customlit.targets.compile import CompiledGraph, compile_graph
 

@@ -1,5 +1,5 @@
 """Skin deep scattering (_DEEP_SCATTERING): the raw shadow-map thickness and T(d) of
-lighting/skin.hlsl on the GPU against ``reference.skin``, on synthetic shadow maps (exact
+models/skin/skin.hlsl on the GPU against ``reference.skin``, on synthetic shadow maps (exact
 thicknesses, the map's edges, its depth range, no caster) and on the skin scene's rendered one
 (thin ear against thick head, 16/24/32-bit depth, flicker with and without the bias controls),
 and the SPIR-V of the forward pass with the keyword off.

@@ -2,8 +2,8 @@
 
     python -m tools.cloth_fit
 
-prints the coefficients that ``lighting/cloth.hlsl`` (``CL_ClothEnvironmentAlbedo``, env: fit) and
-``customlit.lighting.cloth_dfg.FIT_COEFFS`` hold, with the fit's error.
+prints the coefficients that ``models/cloth/cloth.hlsl`` (``CL_ClothEnvironmentAlbedo``, env: fit) and
+``customlit.models.cloth.dfg.FIT_COEFFS`` hold, with the fit's error.
 
 The form, per visibility: ``E ~ exp(a(y) NoV + b(y)) + c(y) + d(y) NoV`` with ``y = ln(p / 0.045) /
 ln(1 / 0.045)`` (log perceptual roughness, as the table's y) and a, b, c, d polynomials in y (cubic for
@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from customlit.lighting.cloth_dfg import FIT_DEGREE, MIN_P, fit_albedo
+from customlit.models.cloth.dfg import FIT_DEGREE, MIN_P, fit_albedo
 from customlit.reference import cloth as rc
 
 GRID = 129

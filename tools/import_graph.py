@@ -33,7 +33,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("defs", ("defs",)),
     ("graph", ("graph",)),
     ("reference", ("reference",)),
-    ("models", ("models", "lighting")),
+    ("models", ("models",)),
     ("ir", ("ir", "nodes")),
     ("emit", ("emit",)),
     ("compile", ("compile",)),

@@ -456,7 +456,7 @@ def cmd_bench(args) -> int:
 
 
 def cmd_lut(args) -> int:
-    from customlit.lighting.skin_lut import lut_command
+    from customlit.models.skin.lut import lut_command
 
     return lut_command(args)
 
@@ -623,7 +623,7 @@ def parser() -> argparse.ArgumentParser:
     sv.set_defaults(func=cmd_serve)
 
     t = sub.add_parser("lut", help="write a lighting model's lookup table (skin: the pre-integration LUT)")
-    from customlit.lighting.lut_args import add_arguments
+    from customlit.models.skin.lut_args import add_arguments
 
     add_arguments(t)
     t.set_defaults(func=cmd_lut)

@@ -42,7 +42,7 @@ FEATURES: dict[str, FeatureSpec] = {f.keyword: f for f in (
     # Uncharted 4's micro shadow (common.hlsl CL_MicroShadow); strength 0 disables it.
     FeatureSpec("_MICRO_SHADOW", "_MicroShadow", "Micro Shadow",
                 (FeatureProperty("_MicroShadowStrength", "Micro Shadow Strength", 1.0),)),
-    # Skin transmittance through the main-light shadow map (lighting/skin.hlsl): strength, mm of
+    # Skin transmittance through the main-light shadow map (models/skin/skin.hlsl): strength, mm of
     # thickness per world unit, and the receiver-side biases (shadow texels, as URP's caster bias).
     FeatureSpec("_DEEP_SCATTERING", "_DeepScattering", "Deep Scattering",
                 (FeatureProperty("_DSStrength", "Deep Scattering Strength", 1.0, (0.0, 4.0)),

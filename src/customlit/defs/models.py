@@ -59,7 +59,7 @@ class TextureData:
     """A model data texture as shipped: the file ``build`` writes under ``Textures/`` and the
     sampling it must get (Unity's importer settings, the preview's GL state).
 
-    ``png`` is a linear 16-bit PNG (``lighting/png16.py``), row 0 the top of the image, so
+    ``png`` is a linear 16-bit PNG (``models/png16.py``), row 0 the top of the image, so
     Unity's v = 0 is the bottom row."""
 
     file: str  # file name only, e.g. "SkinLUT_256x32.png"
@@ -80,7 +80,7 @@ class ModelTexture:
     (``!CL_SKIN_LUT_FIT``): whether the resolved options use the texture, so a model whose
     options compute the term analytically ships nothing. ``make``: ``module:function``, called
     with the resolved options dict, returning a :class:`TextureData`; it must be deterministic
-    (``lighting/textures.py`` caches it per options)."""
+    (``models/textures.py`` caches it per options)."""
 
     name: str  # the shader property / global, e.g. "_SkinLUT"; sampler is "sampler" + name
     label: str  # the material inspector's label
@@ -110,7 +110,7 @@ class ModelSpec:
     #: The package the model's own modules are read from (``modules`` other than the shared
     #: ``common.hlsl`` and ``lightloop.hlsl``): a model is this record plus that one folder, which
     #: holds its HLSL and, named by its ``textures``' ``make``, its table generators.
-    package: str = "customlit.lighting"
+    package: str = "customlit.models"
     #: ``module:function`` measuring an option set against the model's ground truth
     #: (customlit.measure.accuracy): what ``customlit bench`` charts cost against; None: cost only.
     accuracy: str | None = None
@@ -169,6 +169,7 @@ MODELS: dict[str, ModelSpec] = {
             PortSpec("Metallic", FLOAT, "0.0", "0 dielectric, 1 metal", (0.0, 1.0)),
             PortSpec("Smoothness", FLOAT, "0.5", "1 - perceptual roughness", (0.0, 1.0)),
         ),
+        package="customlit.models.lit",
         modules=("common.hlsl", "lit.hlsl", "lightloop.hlsl"),
         options=(PRECISION,),
         accuracy="customlit.measure.lit:accuracy",
@@ -183,6 +184,7 @@ MODELS: dict[str, ModelSpec] = {
             PortSpec("TangentTS", FLOAT3, "float3(1.0, 0.0, 0.0)",
                      "strand direction in tangent space (x = +U, y = bitangent, z = normal); read by tangent: map"),
         ),
+        package="customlit.models.hair",
         modules=("common.hlsl", "hair.hlsl", "lightloop.hlsl"),
         options=(
             OptionSpec("angles", ("fast", "reference", "normal"), "fast",
@@ -205,9 +207,9 @@ MODELS: dict[str, ModelSpec] = {
         ),
         textures=(
             ModelTexture("_HairChiang", "Hair Chiang table", "CL_HAIR_FIT_TABULATED",
-                         "customlit.lighting.hair_table:make_texture",
+                         "customlit.models.hair.table:make_texture",
                          "Chiang's h-averaged azimuthal terms: x = sin(phi / 2), y = |sin(theta_o)| "
-                         "(customlit.lighting.hair_table); linear 16-bit RGBA, bilinear, clamp, no mipmaps"),
+                         "(customlit.models.hair.table); linear 16-bit RGBA, bilinear, clamp, no mipmaps"),
         ),
         accuracy="customlit.measure.hair:accuracy",
     ),
@@ -227,6 +229,7 @@ MODELS: dict[str, ModelSpec] = {
                      "multiplies its baked map (0 thin .. 1 thick) by a _ThicknessRange property (mm at 1); "
                      "the default, 16 mm, transmits nothing", when=("thickness", ("baked", "combined"))),
         ),
+        package="customlit.models.skin",
         modules=("common.hlsl", "skin.hlsl", "lightloop.hlsl"),
         options=(
             OptionSpec("lut", ("fit",), "65x32",
@@ -252,7 +255,7 @@ MODELS: dict[str, ModelSpec] = {
         ),
         feature_keywords=("_MICRO_SHADOW", "_DEEP_SCATTERING"),
         textures=(
-            ModelTexture("_SkinLUT", "Skin LUT", "!CL_SKIN_LUT_FIT", "customlit.lighting.skin_lut:make_texture",
+            ModelTexture("_SkinLUT", "Skin LUT", "!CL_SKIN_LUT_FIT", "customlit.models.skin.lut:make_texture",
                          "pre-integrated scattering: x = N.L*0.5+0.5, y = curvature (top row v = 1); "
                          "linear 16-bit RGB, bilinear, clamp, no mipmaps"),
         ),
@@ -272,6 +275,7 @@ MODELS: dict[str, ModelSpec] = {
             PortSpec("SubsurfaceColor", FLOAT3, "float3(0.0, 0.0, 0.0)",
                      "colour the side turned away from the light takes on (diffuse: wrapped); black for none"),
         ),
+        package="customlit.models.cloth",
         modules=("common.hlsl", "cloth.hlsl", "lightloop.hlsl"),
         options=(
             OptionSpec("visibility", ("ashikhmin", "charlie"), "ashikhmin",
@@ -291,13 +295,13 @@ MODELS: dict[str, ModelSpec] = {
         ),
         textures=(
             ModelTexture("_ClothDFG", "Cloth DFG", "CL_CLOTH_ENV_TABLE & !CL_CLOTH_SHEEN_ZELTNER",
-                         "customlit.lighting.cloth_dfg:make_dfg",
+                         "customlit.models.cloth.dfg:make_dfg",
                          "directional albedo of the sheen, R Ashikhmin, G Charlie, x sqrt(NoV), y perceptual "
-                         "roughness (customlit.lighting.cloth_dfg)"),
+                         "roughness (customlit.models.cloth.dfg)"),
         ),
         accuracy="customlit.measure.cloth:accuracy",
     ),
-    # The graph supplies the lighting (lighting/resolve.py builds each graph's spec from this one:
+    # The graph supplies the lighting (models/resolve.py builds each graph's spec from this one:
     # the shared ports plus those the graph declares; ir/custom_model.py the model module from its functions).
     "custom": ModelSpec(
         name="custom",
@@ -312,6 +316,7 @@ MODELS: dict[str, ModelSpec] = {
         title="Unlit",
         doc="The base colour with fog; casts shadows and writes depth like any CustomLit surface.",
         ports=COMMON_PORTS,
+        package="customlit.models.unlit",
         modules=("common.hlsl", "unlit.hlsl"),
         lit=False,
         feature_keywords=(),

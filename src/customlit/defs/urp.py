@@ -5,7 +5,7 @@ lines and pragmas (and which CustomLit pass they belong to), the compile-time sy
 lighting library's ``#if``s read, the ``SAMPLE_GI`` and vertex-SH forms, the Forward+ keyword
 and the stub version. Every other place reads it from :data:`PROFILES`: the CLI's
 ``--profile`` choices, the variant counter and checker (``targets/variants.py``), the URP
-templates (``targets/urp.py``), the library's specialisation (``lighting/resolve.py``) and
+templates (``targets/urp.py``), the library's specialisation (``models/resolve.py``) and
 the tests. Adding a URP version is one record here plus its number in the compile-check
 stub's ``templates/urp_stub/CustomLitStub/Version.hlsl`` (see docs/extending.md).
 

@@ -28,7 +28,9 @@ from customlit.lang.parser import load_library_module, parse_expression, string_
 from customlit.lang.tree import clone, freeze
 from customlit.lang.truncation import truncation_warning
 from customlit.lang.types import FLOAT, HALF, INT, Ty, conversion, parse_type_name
-from customlit.lighting.resolve import ResolvedModel, resolve_model
+from customlit.models import PACKAGE as MODELS_PACKAGE
+from customlit.models import shown_path
+from customlit.models.resolve import ResolvedModel, resolve_model
 from customlit.nodes.declarative import builder_for
 from customlit.nodes.runtime_globals import declare_runtime_globals
 
@@ -99,9 +101,9 @@ _FLOAT_TYPE = re.compile(r"\bfloat(?=[1-4](?:x[1-4])?\b|\b)")
 
 
 def module_package(spec: ModelSpec, name: str) -> str:
-    """Where a model's module is read from: the shared modules from ``lighting/``, the model's own
+    """Where a model's module is read from: the shared modules from ``models/``, the model's own
     from its folder (``ModelSpec.package``)."""
-    return "customlit.lighting" if name in _SHARED_MODULES else spec.package
+    return MODELS_PACKAGE if name in _SHARED_MODULES else spec.package
 
 
 def _model_module(model: ResolvedModel, name: str) -> A.Module:
@@ -109,11 +111,12 @@ def _model_module(model: ResolvedModel, name: str) -> A.Module:
     type the model's own module names becomes half (what a mobile author's half model is), so the
     types, the checker's conversions and the printed HLSL all say half."""
     package = module_package(model.spec, name)
+    shown = shown_path(package, name)
     if model.options.get("precision") != "half" or name in _SHARED_MODULES:
-        return load_library_module(package, name)
+        return load_library_module(package, name, shown)
     from customlit.lang.parser import library_source, parse_cached
 
-    path, text = library_source(package, name)
+    path, text = library_source(package, name, shown)
     return clone(parse_cached(_FLOAT_TYPE.sub("half", text), path))
 
 
@@ -149,7 +152,7 @@ def _checked_library(model_name: str, options_key: tuple, profile: str,
 #: disk cache's own key adds the AST, parser, grammar and types).
 _CHECKER_SOURCES = (("customlit.lang", "checker.py"), ("customlit.lang", "builtins.py"),
                     ("customlit.ir", "specialize.py"), ("customlit.ir", "build.py"),
-                    ("customlit.defs", "features.py"), ("customlit.lighting", "resolve.py"),
+                    ("customlit.defs", "features.py"), ("customlit.models", "resolve.py"),
                     ("customlit.defs", "models.py"), ("customlit.defs", "urp.py"),
                     ("customlit.defs", "nodes.py"))
 

@@ -30,6 +30,8 @@ from customlit.lang import ast as A
 from customlit.lang.checker import Checker
 from customlit.lang.parser import load_library_module, parse_body, parse_module, string_origin
 from customlit.lang.tree import always_returns, assigns, clone, stmt_exprs, var_refs
+from customlit.models import PACKAGE as MODELS_PACKAGE
+from customlit.models import shown_path
 
 # ---- The model module --------------------------------------------------------------------
 
@@ -165,7 +167,8 @@ def add_custom_modules(model, program, library: dict[str, A.Module], fixed: dict
     """Append the graph's model module and the light loop to a library checked up to common.hlsl."""
 
     library["custom"] = custom_module(model.custom, model.spec, program)
-    loop = specialize_module(load_library_module("customlit.lighting", "lightloop.hlsl"), fixed)
+    shown = shown_path(MODELS_PACKAGE, "lightloop.hlsl")
+    loop = specialize_module(load_library_module(MODELS_PACKAGE, "lightloop.hlsl", shown), fixed)
     Checker(program).add_module(loop)
     library["lightloop.hlsl"] = loop
 

@@ -99,9 +99,11 @@ def _library_text(package: str, name: str) -> str:
     return resources.files(package).joinpath(name).read_text(encoding="utf-8")
 
 
-def library_source(package: str, name: str) -> tuple[str, str]:
-    """(display path, text) of a module shipped in the package, e.g. ('customlit.lighting', 'lit.hlsl')."""
-    return f"{package.replace('.', '/')}/{name}", _library_text(package, name)
+def library_source(package: str, name: str, shown: str | None = None) -> tuple[str, str]:
+    """(display path, text) of a module shipped in the package, e.g. ('customlit.models.lit',
+    'lit.hlsl'). ``shown``: the display path, where it is not the package's own (the models keep
+    the name their modules were printed under before they moved, models.SHOWN_FOLDER)."""
+    return shown or f"{package.replace('.', '/')}/{name}", _library_text(package, name)
 
 
 @functools.lru_cache(maxsize=64)
@@ -114,10 +116,10 @@ def parse_cached(text: str, file: str) -> A.Module:
     return cached("module", file + "\0" + text, lambda: freeze(parse_module(text, file)))
 
 
-def load_library_module(package: str, name: str) -> A.Module:
+def load_library_module(package: str, name: str, shown: str | None = None) -> A.Module:
     """Parse a shipped library module once per process (the parse is frozen and shared), and
-    hand out a fresh copy, which the checker annotates in place."""
+    hand out a fresh copy, which the checker annotates in place (``shown`` as library_source)."""
     from customlit.lang.tree import clone
 
-    path, text = library_source(package, name)
+    path, text = library_source(package, name, shown)
     return clone(parse_cached(text, path))

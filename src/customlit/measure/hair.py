@@ -20,10 +20,10 @@ import dataclasses
 
 import numpy as np
 
-from customlit.lighting import hair_table
-from customlit.lighting.png16 import decode_png16
 from customlit.measure.accuracy import Accuracy
 from customlit.measure.variants import model_graph
+from customlit.models.hair import table as hair_table
+from customlit.models.png16 import decode_png16
 from customlit.reference import hair_chiang as hc
 from customlit.reference import hair_karis as hk
 from customlit.reference import hair_tabulated as ht
@@ -325,7 +325,7 @@ TABLE_SIZES = ((16, 8), (32, 16), (64, 32), (128, 64))
 def table_size_errors(grid: Grid, chiang: dict[float, np.ndarray],
                       sizes=TABLE_SIZES) -> list[tuple[int, int, int, dict[float, float]]]:
     """The error ``fit: tabulated`` (numpy reference, fast angles) leaves with each table size, the table
-    generated and quantised to 16 bits as ``lighting.hair_table`` ships it."""
+    generated and quantised to 16 bits as ``models.hair.table`` ships it."""
     out = []
     for n_phi, n_sin in sizes:
         png = hair_table.table_png(n_phi, n_sin)

@@ -28,12 +28,12 @@ from customlit.check import stub_root
 from customlit.defs.models import MODELS
 from customlit.defs.urp import get_profile
 from customlit.emit.glsl import GLSL
-from customlit.lighting import skin_lut
-from customlit.lighting.textures import texels
 from customlit.measure import kernel as lit_kernel
 from customlit.measure.accuracy import Accuracy
 from customlit.measure.spirv import SpirvCounts, optimized_counts
 from customlit.measure.variants import model_graph
+from customlit.models.skin import lut as skin_lut
+from customlit.models.textures import texels
 from customlit.reference import skin as ref
 from customlit.reference.attenuation import light_params
 from customlit.render.context import fullscreen_triangle, gl_context
@@ -602,14 +602,14 @@ def shape_thickness(case: ShapeCase, filter: str, bias: float, normal_bias: floa
 def shape_error_bound(case: ShapeCase, filter: str, bias: float, normal_bias: float) -> np.ndarray:
     """One texel's depth over the filter's reach (grown by the normal bias's sideways move), plus
     the biases' own move along the light, in world units. The point read's biases are in the
-    map's texels; a filter's in texels of a BIAS_REFERENCE_TEXELS-wide map (lighting/skin.hlsl)."""
+    map's texels; a filter's in texels of a BIAS_REFERENCE_TEXELS-wide map (models/skin/skin.hlsl)."""
     texel = SHAPE_EXTENT / SHAPE_TEXELS
     bias_texel = texel if filter == "point" else SHAPE_EXTENT / BIAS_REFERENCE_TEXELS
     reach = FILTER_REACH[filter] * texel + normal_bias * bias_texel
     return case.front_change(np.full(len(case.chord), reach)) + (bias + normal_bias) * bias_texel
 
 
-#: lighting/skin.hlsl's CL_SKIN_BIAS_REFERENCE_TEXELS: a filter's biases are in texels of a map
+#: models/skin/skin.hlsl's CL_SKIN_BIAS_REFERENCE_TEXELS: a filter's biases are in texels of a map
 #: this wide (of the same cascade), whatever the map's own resolution.
 BIAS_REFERENCE_TEXELS = 1024
 

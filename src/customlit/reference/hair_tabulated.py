@@ -1,11 +1,11 @@
-"""The hair model's ``fit: tabulated`` in float64: what ``lighting/hair.hlsl`` computes, written again.
+"""The hair model's ``fit: tabulated`` in float64: what ``models/hair/hair.hlsl`` computes, written again.
 
 Chiang's h-averaged lobes (``reference.hair_chiang``) split per lobe p into d'Eon's longitudinal term
 ``M_p(theta_i, theta_o)`` and the azimuthal average ``E_p(phi, theta_o) exp(-sigma_a L_p)`` that
-``lighting.hair_table`` tabulates. This module evaluates ``M_p`` from its definition (the exponentially
+``models.hair.table`` tabulates. This module evaluates ``M_p`` from its definition (the exponentially
 scaled Bessel function from scipy-free series and asymptotics, see ``bessel_i0_scaled``) and samples
 a table's decoded texels bilinearly (``texels``: the caller passes the shipped table's,
-``lighting.hair_table.shipped_texels()``, or another size's); it shares no code with the shader, so a probe against
+``models.hair.table.shipped_texels()``, or another size's); it shares no code with the shader, so a probe against
 it tests the shader's algebra, its angle identities and its texture addressing.
 
 Units: URP's, as ``reference.hair_karis``: the direct light is ``pi * S * lightColor * attenuation``
@@ -35,7 +35,7 @@ I0_FIT = (-1.5194547764646456, 2.7538292315803305, 4.619837229662599)
 MIN_ROUGHNESS = 1.0 / 255.0
 MIN_BASE_COLOR = 1e-4
 COS_PHI_EPS = 1e-4
-#: Paths in the table are stored divided by this (``lighting.hair_table``); its size comes from the texels.
+#: Paths in the table are stored divided by this (``models.hair.table``); its size comes from the texels.
 PATH_SCALE = 8.0
 
 

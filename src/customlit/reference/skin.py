@@ -2,7 +2,7 @@
 analytic fit and the whole direct shading, in float64 numpy.
 
 Written from docs/skin.md and the sources it cites, independently of the generator
-(``customlit.lighting.skin_lut``) and of the shading subset: the integral here is evaluated
+(``customlit.models.skin.lut``) and of the shading subset: the integral here is evaluated
 point by point over the whole ring with the summed profile, split at the arc ends and at chord
 lengths growing geometrically from the narrowest Gaussian's width, where the generator splits
 per Gaussian into θ-independent cumulative integrals.

@@ -68,7 +68,7 @@ _DATA_TEXTURES: dict[tuple[int, bytes], object] = {}
 def model_data_texture(ctx, data):
     """A GL texture for a model's :class:`TextureData`, sampled as Unity imports it (linear
     data, bilinear, clamp, no mipmaps), from the PNG's own texels; cached per context."""
-    from customlit.lighting.textures import texels
+    from customlit.models.textures import texels
 
     key = (id(ctx), data.png)
     if key not in _DATA_TEXTURES:

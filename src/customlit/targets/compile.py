@@ -25,8 +25,8 @@ from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker
 from customlit.lang.tree import freeze, var_refs
-from customlit.lighting.resolve import ResolvedModel
 from customlit.limits import deep_recursion
+from customlit.models.resolve import ResolvedModel
 from customlit.nodes import builders  # noqa: F401  (registers every node implementation for the IR builder)
 from customlit.targets.interpolators import (
     Packed,
@@ -179,7 +179,7 @@ class CompiledGraph:
 
     def model_textures(self) -> list[tuple[ModelTexture, TextureData]]:
         """The lighting model's own data textures for this graph's options, with their data."""
-        from customlit.lighting.textures import texture_data
+        from customlit.models.textures import texture_data
 
         return [(t, texture_data(t, self.model.options)) for t in self.model.textures()]
 

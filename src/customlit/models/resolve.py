@@ -60,7 +60,7 @@ class ResolvedModel:
 
     def textures(self) -> list:
         """The model's data textures these options use (``ModelSpec.textures`` whose ``when`` holds)."""
-        from customlit.lighting.textures import used_textures
+        from customlit.models.textures import used_textures
 
         return used_textures(self.spec, self.options, self.symbols())
 

@@ -1,6 +1,7 @@
 """The cloth model's environment albedo table ``_ClothDFG`` (``env: table``).
 
-    python -m customlit.lighting.cloth_dfg [--width 257 --height 129] [--out src/customlit/data/ClothDFG_257x129.png]
+    python -m customlit.models.cloth.dfg [--width 257 --height 129]
+        [--out src/customlit/models/cloth/ClothDFG_257x129.png]
 
 ``E(NoV, alpha) = int D_Charlie V NoL dw_L`` of a white sheen (``reference.cloth.albedo_quadrature``,
 float64 Gauss-Legendre in the Charlie distribution's own sampling variables), for Ashikhmin's
@@ -23,7 +24,7 @@ Why this layout (measured in docs/cloth.md, "The E table"):
 * Texel centres hold the grid points ``(i / (width - 1), j / (height - 1))``, so bilinear filtering
   interpolates between exact values and the table's edges are exact.
 
-Generating the table takes about four minutes, so it is shipped in ``src/customlit/data/``;
+Generating the table takes about four minutes, so it is shipped in this folder;
 ``make_dfg`` reads that file, and this module's ``main`` regenerates it byte for byte
 (``test_cloth.py`` checks that).
 """
@@ -36,7 +37,7 @@ import functools
 import numpy as np
 
 from customlit.defs.models import TextureData
-from customlit.lighting import textures
+from customlit.models import textures
 from customlit.reference import cloth as rc
 
 #: Texels (x = NoV, y = roughness), chosen by error (docs/cloth.md): the smallest measured size whose
@@ -90,8 +91,14 @@ def exact_table(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> np.ndarray:
     return np.stack([encode(exact_albedo(x, y, v)) for v in rc.VISIBILITIES], axis=-1)
 
 
+#: The shipped file's ``Software`` tag: the generator's name when the file was made, before the
+#: models had a folder each. The tag is part of the file's bytes, which every build copies, so it
+#: changes only with an output re-record (tests/output_hashes.py).
+SOFTWARE_TAG = "python -m customlit.lighting.cloth_dfg"
+
+
 def table_png(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> bytes:
-    from customlit.lighting.png16 import encode_png16
+    from customlit.models.png16 import encode_png16
 
     t = exact_table(width, height)
     q = np.clip(np.rint(t * 65535.0), 0, 65535).astype(np.uint16)
@@ -99,7 +106,7 @@ def table_png(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> bytes:
     return encode_png16(np.ascontiguousarray(pixels), {
         "Description": "customlit cloth directional albedo E/(1+E): R Ashikhmin, G Estevez-Kulla; "
                        "x = (NoV (1 + p) / (NoV + p))^(1/3), y = ln(p / 0.045) / ln(1 / 0.045)",
-        "Software": "python -m customlit.lighting.cloth_dfg"})
+        "Software": SOFTWARE_TAG})
 
 
 def file_name(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> str:
@@ -107,12 +114,12 @@ def file_name(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> str:
 
 
 def shipped_path(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> str:
-    return textures.shipped_path(file_name(width, height))
+    return textures.shipped_path(__file__, file_name(width, height))
 
 
 @functools.lru_cache(maxsize=4)
 def _png(width: int, height: int) -> bytes:
-    return textures.shipped_or_generated(file_name(width, height), lambda: table_png(width, height))
+    return textures.shipped_or_generated(shipped_path(width, height), lambda: table_png(width, height))
 
 
 def make_dfg(options: dict) -> TextureData:
@@ -153,7 +160,7 @@ if __name__ == "__main__":
 #: Polynomial degree in y of each fit coefficient, per visibility (tools/cloth_fit.py in the repository).
 FIT_DEGREE = {"ashikhmin": 3, "charlie": 4}
 #: E ~ exp(a(y) NoV + b(y)) + c(y) + d(y) NoV; rows a, b, c, d, coefficients highest power of y first,
-#: as ``python -m tools.cloth_fit`` prints them (and lighting/cloth.hlsl holds them).
+#: as ``python -m tools.cloth_fit`` prints them (and models/cloth/cloth.hlsl holds them).
 FIT_COEFFS: dict[str, tuple[tuple[float, ...], ...]] = {
     "ashikhmin": ((11.9924, -52.9266, 59.785, -26.3992), (0.587824, -2.34557, -1.76314, 1.83046),
                   (-0.550031, 0.486103, 0.5552, -0.0577981), (-1.21602, 3.12202, -2.29041, 0.0751690)),

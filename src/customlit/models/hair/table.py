@@ -1,6 +1,6 @@
 """The hair model's azimuthal table ``_HairChiang`` (``fit: tabulated``).
 
-    python -m customlit.lighting.hair_table [--phi 64 --sin 32] [--out src/customlit/data/HairChiang_130x32.png]
+    python -m customlit.models.hair.table [--phi 64 --sin 32] [--out src/customlit/models/hair/HairChiang_130x32.png]
 
 Chiang's far field factors per lobe p into a longitudinal term ``Mp(theta_i, theta_o)``, which the
 shader evaluates in closed form, and an azimuthal term ``Np(phi, h) Ap(h)`` that, averaged over the
@@ -31,7 +31,7 @@ dgamma puts the nodes where Phi(p, h) turns fastest, near the fibre's edges), Ga
 for the integrals. Deterministic, so the table has no sampling noise and needs no roughness clamp
 (HDRP clamps smoothness to 0.6 because its uniformly sampled bake is noisy).
 
-``make_texture`` reads the shipped file in ``src/customlit/data/``; ``main`` regenerates it byte for
+``make_texture`` reads the shipped file in this folder; ``main`` regenerates it byte for
 byte (``tests/test_hair_tabulated.py``).
 """
 
@@ -43,7 +43,7 @@ import functools
 import numpy as np
 
 from customlit.defs.models import TextureData
-from customlit.lighting import textures
+from customlit.models import textures
 from customlit.reference import hair_chiang as hc
 
 #: Table size (texels along phi and along |sin(theta_o)|), chosen by the error it leaves (docs/hair.md).
@@ -127,8 +127,14 @@ def quantise(values: np.ndarray) -> np.ndarray:
     return np.clip(np.rint(values * 65535.0), 0, 65535).astype(np.uint16)
 
 
+#: The shipped file's ``Software`` tag: the generator's name when the file was made, before the
+#: models had a folder each. The tag is part of the file's bytes, which every build copies, so it
+#: changes only with an output re-record (tests/output_hashes.py).
+SOFTWARE_TAG = "python -m customlit.lighting.hair_table"
+
+
 def table_png(n_phi: int = TABLE_PHI, n_sin: int = TABLE_SIN) -> bytes:
-    from customlit.lighting.png16 import encode_png16
+    from customlit.models.png16 import encode_png16
 
     values = table_values(n_phi, n_sin)
     if values[..., :3].max() > 1.0:
@@ -137,7 +143,7 @@ def table_png(n_phi: int = TABLE_PHI, n_sin: int = TABLE_SIN) -> bytes:
     return encode_png16(np.ascontiguousarray(pixels), {
         "Description": "customlit hair (Chiang, h-averaged, beta_n 0.3): RGB E_R E_TT E_TRT | RG paths/8 "
                        "| int E dphi | mean paths/8; x = sin(phi / 2), y = |sin(theta_o)|",
-        "Software": "python -m customlit.lighting.hair_table"})
+        "Software": SOFTWARE_TAG})
 
 
 def file_name(n_phi: int = TABLE_PHI, n_sin: int = TABLE_SIN) -> str:
@@ -145,12 +151,12 @@ def file_name(n_phi: int = TABLE_PHI, n_sin: int = TABLE_SIN) -> str:
 
 
 def shipped_path(n_phi: int = TABLE_PHI, n_sin: int = TABLE_SIN) -> str:
-    return textures.shipped_path(file_name(n_phi, n_sin))
+    return textures.shipped_path(__file__, file_name(n_phi, n_sin))
 
 
 @functools.lru_cache(maxsize=4)
 def _png(n_phi: int, n_sin: int) -> bytes:
-    return textures.shipped_or_generated(file_name(n_phi, n_sin), lambda: table_png(n_phi, n_sin))
+    return textures.shipped_or_generated(shipped_path(n_phi, n_sin), lambda: table_png(n_phi, n_sin))
 
 
 def make_texture(options: dict) -> TextureData:

@@ -56,7 +56,7 @@ def texture_data(tex: ModelTexture, options: dict[str, object]) -> TextureData:
 
 @functools.lru_cache(maxsize=32)
 def _decoded(png: bytes) -> np.ndarray:
-    from customlit.lighting.png16 import decode_png16
+    from customlit.models.png16 import decode_png16
 
     pixels, _text = decode_png16(png)
     return pixels
@@ -72,19 +72,16 @@ def texels(data: TextureData) -> np.ndarray:
 
 
 # ---- Shipped table files -----------------------------------------------------------------------
-#: The package folder the generated tables ship in (``customlit/data``): a build reads the file,
-#: so it never waits for a generator; the generators' ``main`` writes it.
-DATA_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
+def shipped_path(generator_file: str, file_name: str) -> str:
+    """Where a generated table ships: in its model's folder, beside the generator module
+    (``generator_file``, its ``__file__``). A build reads the file, so it never waits for a
+    generator; the generator's ``main`` writes it."""
+    return os.path.join(os.path.dirname(os.path.abspath(generator_file)), file_name)
 
 
-def shipped_path(file_name: str) -> str:
-    return os.path.join(DATA_DIR, file_name)
-
-
-def shipped_or_generated(file_name: str, generate: Callable[[], bytes]) -> bytes:
+def shipped_or_generated(path: str, generate: Callable[[], bytes]) -> bytes:
     """The shipped table file's bytes, or ``generate()`` where the file is not there (a size
     nothing ships, or a checkout whose table is being regenerated)."""
-    path = shipped_path(file_name)
     if os.path.isfile(path):
         with open(path, "rb") as f:
             return f.read()

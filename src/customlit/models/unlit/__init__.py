@@ -1,0 +1,1 @@
+"""The unlit model: ``unlit.hlsl`` defines the forward fragment itself (no light loop)."""
