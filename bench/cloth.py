@@ -22,6 +22,7 @@ import os
 import numpy as np
 
 from bench.harness import doc_path, replace_between, save_figure
+from customlit.compile.pipeline import CompiledGraph
 from customlit.measure.cloth import (
     ALBEDO_SMOOTHNESS,
     OPTION_SETS,
@@ -43,7 +44,6 @@ from customlit.measure.model_cost import spirv_counts
 from customlit.measure.pareto import pareto_front
 from customlit.reference import cloth as rc
 from customlit.render.probe import probe
-from customlit.targets.compile import CompiledGraph
 
 
 @dataclasses.dataclass

@@ -65,8 +65,8 @@ def timed(fn: Callable[[], object], clock: Callable[[], float]) -> float:
 
 
 def warm(graphs: list[str], repeat: int) -> None:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 

@@ -47,8 +47,8 @@ MODELS = (
 
 def graph(model: str, precision: str, options: dict):
     """The sample graph of ``model`` with these options (a custom model has none to set)."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     path = os.path.join(ROOT, "graphs", f"{model}.yaml")
     with open(path, encoding="utf-8") as f:

@@ -42,8 +42,8 @@ def fragment_instructions(cg, pass_name: str, keywords: frozenset[str]) -> int:
 
 
 def main() -> int:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.variants import graph_keyword_product
 
     kw = compile_graph(load_graph(str(ROOT / "graphs" / "keyword.yaml")))

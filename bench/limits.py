@@ -33,8 +33,8 @@ def graph_text(n: int, shape: str) -> str:
 
 
 def time_build(text: str) -> tuple[float, float]:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     best = (math.inf, math.inf)

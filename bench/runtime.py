@@ -49,12 +49,12 @@ def main() -> None:
                        capture_output=True)
         first.append(time.perf_counter() - t)
 
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.context import renderer_name
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
     from customlit.render.tonemap import to_png
-    from customlit.targets.compile import compile_graph
 
     scene = load_scene(scene_path)
     r = Renderer(scene, (512, 512))

@@ -16,8 +16,8 @@ from customlit.measure.model_cost import spirv_counts
 
 
 def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     out: dict[str, dict[str, int]] = {}
     for name in ("toon", "lit"):
@@ -29,9 +29,9 @@ def measure(profile: str = "urp17") -> dict[str, dict[str, int]]:
 
 
 def variant_counts(profile: str) -> dict[str, int]:
+    from customlit.compile.pipeline import compile_graph, emitted_passes
     from customlit.defs.urp import variant_count
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph, emitted_passes
     from customlit.targets.variants import pass_keyword_lines
 
     cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", "toon.yaml")), profile)

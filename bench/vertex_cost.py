@@ -15,8 +15,8 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from customlit.compile.pipeline import CompiledGraph, compile_graph, profile_passes
 from customlit.graph.loader import load_graph, load_graph_text
-from customlit.targets.compile import CompiledGraph, compile_graph, profile_passes
 from customlit.targets.glsl import glsl_programs
 
 ROOT = Path(__file__).resolve().parents[1]

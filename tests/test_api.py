@@ -77,7 +77,7 @@ def test_py_typed_ships_in_the_package():
 def test_importing_customlit_stays_cheap():
     """No compiler, lark, moderngl, numpy or jinja2 at import time: a host pays for them on use."""
     code = ("import sys, customlit; heavy = [m for m in ('lark', 'moderngl', 'numpy', 'jinja2', 'yaml', "
-            "'customlit.targets.compile', 'customlit.api') if m in sys.modules]; print(heavy)")
+            "'customlit.compile.pipeline', 'customlit.api') if m in sys.modules]; print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]", out
 

@@ -24,8 +24,8 @@ SIZE = (64, 48)
 
 
 def _compiled(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     return compile_graph(load_graph(str(write("camobj.yaml", GRAPH))))
 
@@ -70,8 +70,8 @@ def test_the_shipped_hlsl_reads_the_same_values(write):
 
 
 def test_only_a_graph_that_reads_them_declares_them(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 

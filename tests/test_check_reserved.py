@@ -50,7 +50,7 @@ def test_reserved_property_name_is_an_error(run_cli, write, tmp_path):
 def _sabotaged(monkeypatch, write):
     """The graph compiled, then one line the compilers reject put into the CustomFunction body,
     at the position of the body's second line (as a printer bug would)."""
-    import customlit.targets.compile as compile_mod
+    import customlit.compile.pipeline as compile_mod
 
     g = write("reserved.yaml", RESERVED)
     real = compile_mod.compile_graph

@@ -11,7 +11,7 @@ import jsonschema
 import pytest
 
 from conftest import ROOT
-from customlit.targets.compile import profile_passes
+from customlit.compile.pipeline import profile_passes
 
 LIT = ROOT / "graphs" / "lit.yaml"
 BAD = "customlit: 1\nname: B\nshader: T/B\nlighting: nonsense\n"

@@ -25,10 +25,10 @@ import pytest
 
 import customlit
 from conftest import ROOT
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.reference import cloth as rc
 from customlit.reference.sh import project_sh9
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 CLOTH = str(ROOT / "graphs" / "cloth.yaml")
 REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3

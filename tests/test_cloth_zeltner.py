@@ -331,8 +331,8 @@ def test_zeltner_compiles_as_hlsl_without_trig(diffuse: str) -> None:
 def test_visibility_and_env_beside_zeltner_are_warned_about() -> None:
     """``sheen: zeltner`` reads neither ``visibility`` nor ``env``: naming them is a positioned warning
     (``--werror`` fails it); the defaults, or sheen: charlie, warn about nothing."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = ("customlit: 1\nshader: CustomLit/ClothWarn\nlighting:\n  model: cloth\n  options:\n"
             "    sheen: zeltner\n    visibility: charlie\n    env: fit\n")
@@ -368,10 +368,10 @@ def test_zeltner_preview_sheen_grows_toward_grazing() -> None:
     the sheen (the render minus the render with SheenColor 0) is brighter where N.V < 0.35 than where
     N.V > 0.8, as with the Charlie sheen (measured 6.8x: 0.30 against 0.045)."""
     from conftest import ROOT
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     scene = load_scene(str(ROOT / "scenes" / "cloth.yaml"))
     path = str(ROOT / "graphs" / "cloth.yaml")

@@ -112,8 +112,8 @@ def test_ramp_png_is_reproducible():
 
 @pytest.mark.parametrize("profile", list(PROFILES))
 def test_custom_model_has_the_keyword_lines_of_lit(profile):
+    from customlit.compile.pipeline import PASSES, compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import PASSES, compile_graph
     from customlit.targets.variants import pass_keyword_lines
 
     toon = compile_graph(load_graph(TOON), profile)
@@ -274,8 +274,8 @@ def test_bad_custom_lighting_is_a_positioned_error(name, old, new, line, col, ms
 
 
 def test_yaml_key_order_does_not_change_the_output(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     text = (ROOT / "graphs" / "toon.yaml").read_text()
@@ -347,10 +347,10 @@ inputs: {}
 
 
 def test_the_light_loop_hands_shadows_and_additional_lights_to_the_custom_functions(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     scene = load_scene(str(write("shadow.yaml", SHADOW_SCENE)))
     cg = compile_graph(load_graph(str(write("terms.yaml", PROBE_LIGHTS))))
@@ -372,10 +372,10 @@ def test_a_compiler_error_in_a_lighting_function_points_at_its_yaml_line():
     """``check`` maps a GLSL compiler message on a line of the graph's light function back to the
     body statement it was printed from (the function sits in the program's library text)."""
     from customlit.check import graph_position
+    from customlit.compile.pipeline import compile_graph
     from customlit.emit.glsl import GLSL
     from customlit.graph.loader import load_graph
     from customlit.ir.custom_model import graph_functions
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
 
     cg = compile_graph(load_graph(TOON))
@@ -395,10 +395,10 @@ def test_a_compiler_error_in_a_lighting_function_points_at_its_yaml_line():
 def test_preview_sets_texel_size_of_graph_textures_as_unity_does():
     """Unity fills NAME_TexelSize = (1/w, 1/h, w, h) for a texture property; the toon's light
     function reads it to stay on the ramp's texel centres, so the preview must set it too."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
     from tools.toon_ramp import HEIGHT, WIDTH
 
     scene = load_scene(str(ROOT / "scenes" / "sphere.yaml"))

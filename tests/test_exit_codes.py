@@ -59,7 +59,7 @@ def test_ok_bad_input_and_usage(run_cli, write, tmp_path):
 
 def test_check_failed_is_one(run_cli, monkeypatch):
     import customlit.targets.urp as urp
-    from customlit.targets.compile import profile_passes
+    from customlit.compile.pipeline import profile_passes
 
     real = urp.lighting_include
     monkeypatch.setattr(urp, "lighting_include", lambda cg: real(cg) + "#error sabotaged\n")
@@ -73,7 +73,7 @@ def test_check_failed_is_one(run_cli, monkeypatch):
     (RuntimeError("boom"), 70, "internal error"),
 ])
 def test_interrupted_and_internal_error(run_cli, monkeypatch, tmp_path, raised, expected, words):
-    import customlit.targets.compile as compile_mod
+    import customlit.compile.pipeline as compile_mod
 
     def fail(*_a, **_k):
         raise raised

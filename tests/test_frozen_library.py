@@ -16,14 +16,14 @@ import pickle
 import pytest
 
 from customlit.cli import build_files
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.urp import PROFILES as URP_PROFILES
 from customlit.graph.loader import load_graph
-from customlit.ir import build
+from customlit.ir import build, library
 from customlit.lang import ast as A
 from customlit.lang import parser
 from customlit.lang.tree import clone, freeze, key, map_children, replace
 from customlit.models import shown_path
-from customlit.targets.compile import compile_graph
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 GRAPHS = sorted(str(p) for p in (ROOT / "graphs").glob("*.yaml"))
@@ -41,8 +41,8 @@ def fingerprint(obj) -> str:
 
 def _cached_parses(model: build.ResolvedModel) -> list[A.Module]:
     sources = [parser.library_source("customlit.runtime", "preview.hlsl")]
-    sources += [parser.library_source(build.module_package(model.spec, name), name,
-                                      shown_path(build.module_package(model.spec, name), name))
+    sources += [parser.library_source(library.module_package(model.spec, name), name,
+                                      shown_path(library.module_package(model.spec, name), name))
                 for name in model.spec.modules]
     return [parser.parse_cached(text, path) for path, text in sources]
 
@@ -54,7 +54,7 @@ def _snapshot() -> dict[str, str]:
         model = build.resolve_model(load_graph(path))
         options = tuple(sorted(model.options.items()))
         for profile in PROFILES:
-            program, mods = build._checked_library(model.spec.name, options, profile)
+            program, mods = library._checked_library(model.spec.name, options, profile)
             out[f"{model.spec.name}{options}/{profile}"] = fingerprint((_program_state(program), list(mods.items())))
         for m in _cached_parses(model):
             out[m.name] = fingerprint(m)
@@ -62,7 +62,7 @@ def _snapshot() -> dict[str, str]:
 
 
 def test_compiling_and_emitting_every_graph_leaves_the_shared_library_unchanged():
-    build._checked_library.cache_clear()  # fingerprint each library as it is first checked
+    library._checked_library.cache_clear()  # fingerprint each library as it is first checked
     before = _snapshot()
     for profile in PROFILES:
         compiled = [compile_graph(load_graph(path), profile) for path in GRAPHS]

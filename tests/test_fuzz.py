@@ -151,8 +151,8 @@ def expression_graph(draw) -> str:
 
 def _build(text: str):
     """Everything a build does, in memory; returns the compiled graph or None after a clean error."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 

@@ -10,9 +10,9 @@ import subprocess
 
 import pytest
 
+from customlit.compile.pipeline import compile_graph
 from customlit.emit.glsles import PRECISION_HEADER
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import compile_graph
 from customlit.targets.glsl import glsl_programs
 from customlit.tools import locate, tool_env
 

@@ -23,13 +23,13 @@ import pytest
 
 import customlit
 from conftest import ROOT
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.measure import hair as ha
 from customlit.measure.model_cost import spirv_counts
 from customlit.reference import hair_chiang as hc
 from customlit.reference import hair_karis as hk
 from customlit.reference.sh import project_sh9
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 HAIR = str(ROOT / "graphs" / "hair.yaml")
 REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3
@@ -454,9 +454,9 @@ def test_hair_graph_declares_what_the_preview_needs() -> None:
 def test_hair_preview_highlight_band_runs_across_the_strands():
     """The R highlight (full model minus the model without R) is a band across the strands: its
     extent perpendicular to T, in the card plane, exceeds its extent along T."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     root = ROOT
     scene = load_scene(str(root / "scenes" / "hair.yaml"))

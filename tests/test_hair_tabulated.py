@@ -154,8 +154,8 @@ def test_angles_normal_matches_the_karis_reference() -> None:
 
 
 def test_diffuse_with_fit_tabulated_is_warned_about() -> None:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = ("customlit: 1\nshader: CustomLit/HairWarn\n"
             "lighting: {model: hair, options: {fit: tabulated, diffuse: kajiya}}\n")

@@ -127,8 +127,8 @@ def test_no_nan_or_inf_in_half_on_the_adversarial_set(model, light):
 
 def _half_option(graph: str, precision: str = "half", **options):
     """A sample graph with ``precision: half`` (and other model options) in its lighting block."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     path = ROOT / "graphs" / f"{graph}.yaml"
     opts = ", ".join(f"{k}: {v}" for k, v in {**options, "precision": precision}.items())

@@ -46,8 +46,8 @@ def test_alias_bomb_is_refused_at_once(run_cli, write, tmp_path):
 
 def test_long_chain_of_nodes_builds_without_recursion(tmp_path):
     """A 2,000-node chain: deeper than Python's default recursion limit, built iteratively."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     n = 2000
@@ -181,8 +181,8 @@ def test_truncated_vector_warns_and_werror_fails(run_cli, write, tmp_path):
 
 
 def test_warnings_name_what_is_unused_and_out_of_range(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     path = write("g.yaml", HEAD + "properties:\n  _Unused: {type: float}\nkeywords:\n  _NOPE: {}\n"
                  "nodes:\n  orphan: {type: Saturate, In: uv0.x}\ninputs:\n  Smoothness: 1.2\n")
@@ -195,8 +195,8 @@ def test_warnings_name_what_is_unused_and_out_of_range(write):
 
 
 def test_bundled_graphs_have_no_warnings():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     for g in sorted((ROOT / "graphs").glob("*.yaml")):
         assert [w.format() for w in compile_graph(load_graph(str(g))).warnings] == [], g
@@ -283,8 +283,8 @@ def test_fuzz_finding_ternary_over_a_texture_is_a_positioned_error(run_cli, writ
 def test_fuzz_finding_negative_literal_as_a_condition_compiles():
     """``if (-5.4e16)`` printed ``-true``, which neither glslang front end accepts."""
     from customlit.check import check_graph
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = HEAD + ("nodes:\n  cf:\n    type: CustomFunction\n    inputs: {X: 1.0}\n    outputs: {Out: float}\n"
                    "    body: |\n      float a = X;\n      if (-5.4e16) { a = 0.0; }\n      Out = a;\n"

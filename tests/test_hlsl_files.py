@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.nodes.hlsl_file import ALLOW_ENV, hlsl_files
 from customlit.render.hlsl_exec import spirv_cross
 from customlit.render.surface_probe import surface_probe
-from customlit.targets.compile import compile_graph
 
 NOISE = """\
 // A studio's shared helpers: Stripes calls helper, defined below it; unused is never emitted.

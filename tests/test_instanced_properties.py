@@ -8,9 +8,9 @@ from __future__ import annotations
 import pytest
 
 from customlit.check import compile_hlsl_stage, hlsl_pass_sources, stub_root
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.urp import get_profile
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 GRAPH = """\

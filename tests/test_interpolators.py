@@ -34,10 +34,10 @@ def _reference(position: np.ndarray) -> np.ndarray:
 
 
 def test_the_fragment_reads_what_the_vertex_stage_computed_in_glsl(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(str(write("interp.yaml", LINEAR))))
     renderer = Renderer(load_scene(ROOT / "scenes" / "sphere.yaml"), SIZE)
@@ -51,10 +51,10 @@ def test_the_fragment_reads_what_the_vertex_stage_computed_in_glsl(write):
 
 
 def test_the_shipped_hlsl_passes_the_same_values(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.render.hlsl_exec import compare_frames, spirv_cross
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     if spirv_cross() is None:
         pytest.skip("spirv-cross is not installed")
@@ -69,8 +69,8 @@ def test_the_shipped_hlsl_passes_the_same_values(write):
 
 
 def test_first_fit_decreasing_packing_whatever_the_declaration_order():
+    from customlit.compile.interpolators import pack
     from customlit.lang.types import Ty
-    from customlit.targets.interpolators import pack
 
     f = lambda n: Ty("float", n) if n else Ty("float")  # noqa: E731
     declared = [("a", f(3)), ("b", f(2)), ("c", f(0)), ("d", f(2)), ("e", f(4)), ("unread", f(4))]
@@ -81,8 +81,8 @@ def test_first_fit_decreasing_packing_whatever_the_declaration_order():
 
 
 def test_a_pass_carries_only_the_interpolators_its_surface_reads(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import pass_body
 
     text = LINEAR.replace('BaseColor: "w * h"', 'BaseColor: "w * h * uv0.x"')
@@ -99,8 +99,8 @@ def test_a_pass_carries_only_the_interpolators_its_surface_reads(write):
 
 
 def test_a_graph_without_interpolators_has_no_trace_of_them():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 
@@ -179,8 +179,8 @@ def test_the_surface_probe_takes_interpolators_as_samples(write, language):
 
 
 def test_alpha_clipping_carries_them_in_every_pass_after_each_pass_s_own_slots(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import pass_body
 
     text = """

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+from customlit.compile.pipeline import compile_graph
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.graph.loader import load_graph_text
-from customlit.targets.compile import compile_graph
 
 BASE = """\
 customlit: 1

@@ -12,10 +12,10 @@ import pytest
 from test_preview_variants import declared_keywords
 
 from conftest import ROOT
+from customlit.compile.pipeline import PASSES, compile_graph
 from customlit.defs.urp import variant_count
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph, load_graph_text
-from customlit.targets.compile import PASSES, compile_graph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.targets.variants import material_keywords_on, pass_keyword_lines, pass_variant, select

@@ -32,11 +32,11 @@ def test_every_pass_declares_and_branches_on_a_keyword_the_vertex_stage_reads(ru
 
 
 def test_the_preview_vertex_program_follows_the_keyword(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
     from customlit.render.vertices import vertex_outputs
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(str(write("sway.yaml", GRAPH))))
     renderer = Renderer(load_scene(ROOT / "scenes" / "sphere.yaml"), (16, 16))

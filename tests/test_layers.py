@@ -132,7 +132,7 @@ def _literal(path: Path, name: str):
     raise AssertionError(f"{path} has no {name}")
 
 
-@pytest.mark.parametrize(("module", "name"), [("ir/build.py", "_CHECKER_SOURCES"),
+@pytest.mark.parametrize(("module", "name"), [("ir/library.py", "_CHECKER_SOURCES"),
                                               ("lang/diskcache.py", "_DEPENDENCIES")])
 def test_the_disk_caches_key_on_files_that_exist(module, name):
     """The caches key on these sources and skip caching when one is missing, so a moved file

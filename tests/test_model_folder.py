@@ -111,7 +111,7 @@ def test_a_registered_model_folder_builds_ships_its_table_and_probes(toy_model, 
 
 
 def test_the_folder_is_where_the_models_own_modules_come_from(toy_model):
-    from customlit.ir.build import module_package
+    from customlit.ir.library import module_package
 
     assert module_package(toy_model, "model.hlsl") == "toy_model_pkg"
     assert module_package(toy_model, "lightloop.hlsl") == "customlit.models"

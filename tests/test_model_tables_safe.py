@@ -30,8 +30,8 @@ def _graph_text(model: str, options: str = "") -> str:
 def _options_using(model: str, name: str) -> str:
     """The model's options (YAML flow text) under which its table ``name`` is shipped and read: the
     defaults, else the first single option value that turns it on (hair's ``fit: tabulated``)."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     candidates = [""] + [f"{o.name}: {v}" for o in MODELS[model].options if not o.multi
                          for v in o.values if v != o.default]
@@ -94,8 +94,8 @@ def test_the_registry_has_tables_and_an_option_set_uses_each():
 @pytest.mark.parametrize("value", [65535, 0], ids=["white", "black"])
 @pytest.mark.parametrize("model, tex", TABLES, ids=[f"{m}-{t.name}" for m, t in TABLES])
 def test_a_white_or_black_table_gives_bounded_finite_output(write, monkeypatch, model, tex, value):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(_graph(write, model, tex.name)), "urp17")
     real = cg.model_textures()
@@ -176,8 +176,8 @@ def test_each_table_decoder_is_bounded_over_a_white_or_black_table(write, model,
     """The functions that read the table give a value in its physical range whatever texture is
     bound (cloth's E in [0, 1], skin's scattering in [0, 1]), not only after their callers clamp:
     a white DFG decoded to E = 1e6 before its clamp."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(_graph(write, model, tex.name)), "urp17")
     readers = _table_readers(cg, tex.name)
@@ -211,18 +211,18 @@ def make_raw(options: dict) -> TextureData:
 def test_the_check_catches_a_table_decoded_without_a_bound(write, monkeypatch):
     """What the guard is for: a model that decodes t / (1 - t) unclamped, as cloth did, gives a
     sane value over its own table and 1e6 over white, which the test above refuses."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.defs import models
     from customlit.defs.models import ModelSpec, ModelTexture
     from customlit.graph.loader import load_graph
-    from customlit.ir import build
-    from customlit.targets.compile import compile_graph
+    from customlit.ir import library
 
     spec = ModelSpec(name="raw", title="Raw", doc="test model: an unbounded table decode",
                      ports=models.COMMON_PORTS + models.SURFACE_PORTS,
                      modules=("common.hlsl", "raw.hlsl", "lightloop.hlsl"),
                      textures=(ModelTexture("_RawLUT", "Raw LUT", None, f"{__name__}:make_raw", "a table"),))
     monkeypatch.setitem(models.MODELS, "raw", spec)
-    real = build.load_library_module
+    real = library.load_library_module
 
     def load(package, name, shown=None):
         if name == "raw.hlsl":
@@ -231,8 +231,8 @@ def test_the_check_catches_a_table_decoded_without_a_bound(write, monkeypatch):
             return parse_module(RAW_HLSL, "raw.hlsl")
         return real(package, name, shown)
 
-    monkeypatch.setattr(build, "load_library_module", load)
-    build._checked_library.cache_clear()
+    monkeypatch.setattr(library, "load_library_module", load)
+    library._checked_library.cache_clear()
     try:
         cg = compile_graph(load_graph(_graph(write, "raw", "_RawLUT")), "urp17")
         assert _probe_both(cg).max() < 1.0  # its own table: t = 1/4, E = 1/3
@@ -240,7 +240,7 @@ def test_the_check_catches_a_table_decoded_without_a_bound(write, monkeypatch):
         monkeypatch.setattr(cg, "model_textures", lambda: white)
         assert _probe_both(cg).max() > BOUND
     finally:
-        build._checked_library.cache_clear()
+        library._checked_library.cache_clear()
 
 
 @pytest.mark.parametrize("model, tex", TABLES, ids=[f"{m}-{t.name}" for m, t in TABLES])

@@ -56,7 +56,7 @@ inputs:
 
 @pytest.fixture
 def demo_model(monkeypatch):
-    from customlit.ir import build
+    from customlit.ir import library
 
     spec = ModelSpec(
         name="demo", title="Demo", doc="test model: the direct term is a table read",
@@ -65,7 +65,7 @@ def demo_model(monkeypatch):
         textures=(ModelTexture("_DemoLUT", "Demo LUT", "CL_DEMO_TABLE_LUT", f"{__name__}:make_demo",
                                "an 8x4 table of distinct texels"),))
     monkeypatch.setitem(models.MODELS, "demo", spec)
-    real = build.load_library_module
+    real = library.load_library_module
 
     def load(package, name, shown=None):
         if name == "demo.hlsl":
@@ -74,15 +74,15 @@ def demo_model(monkeypatch):
             return parse_module(DEMO_HLSL, "demo.hlsl")
         return real(package, name, shown)
 
-    monkeypatch.setattr(build, "load_library_module", load)
-    build._checked_library.cache_clear()
+    monkeypatch.setattr(library, "load_library_module", load)
+    library._checked_library.cache_clear()
     yield spec
-    build._checked_library.cache_clear()
+    library._checked_library.cache_clear()
 
 
 def _compiled(write, table="lut"):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     return compile_graph(load_graph(str(write(f"demo_{table}.yaml", GRAPH.format(table=table)))), "urp17")
 

@@ -14,8 +14,8 @@ from conftest import ROOT
 
 
 def _shader(path, profile: str) -> str:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     return urp_output(compile_graph(load_graph(str(path)), profile)).shader
@@ -60,8 +60,8 @@ def test_a_vertex_stage_that_reads_no_time_moves_the_previous_frame_alike(write)
 @pytest.mark.parametrize("profile", ["urp17", "urp17.1"])
 def test_the_pass_compiles_in_both_languages(profile, write):
     from customlit.check import check_graph, plan
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     for path in (FOLIAGE, _static_foliage(write)):
         cg = compile_graph(load_graph(str(path)), profile)
@@ -80,10 +80,10 @@ def _motion(renderer, cg, mesh, t: float, tp: float):
 
 @pytest.mark.parametrize("t, tp", [(1.3, 1.3 - 1 / 60), (4.0, 3.5)])
 def test_the_previous_frame_position_and_motion_vector_equal_numpy(t, tp):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
     cg = compile_graph(load_graph(str(FOLIAGE)))
@@ -108,10 +108,10 @@ def test_the_previous_frame_position_and_motion_vector_equal_numpy(t, tp):
 
 
 def test_a_still_graph_has_no_motion(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
     cg = compile_graph(load_graph(str(_static_foliage(write))))

@@ -10,6 +10,7 @@ import typing
 import pytest
 
 from conftest import GRAPHS, ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.nodes import NODES, NodeSpec, Output, Param, Port
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
@@ -20,7 +21,6 @@ from customlit.graph.yamlpos import YNode
 from customlit.ir.build import Builder
 from customlit.nodes import registry
 from customlit.nodes.declarative import build_declarative, builder_for
-from customlit.targets.compile import compile_graph
 
 HEAD = """\
 customlit: 1

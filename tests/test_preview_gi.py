@@ -12,6 +12,7 @@ from PIL import Image
 from runtime_glsl import evaluate, runtime_program
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph
 from customlit.render.preview import (
     Renderer,
@@ -21,7 +22,6 @@ from customlit.render.preview import (
 )
 from customlit.render.scene import load_scene
 from customlit.render.tonemap import srgb_to_linear
-from customlit.targets.compile import compile_graph
 
 LIT = compile_graph(load_graph(str(ROOT / "graphs" / "lit.yaml")))
 

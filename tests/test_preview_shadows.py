@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.reference import shadows as ref
 from customlit.render.preview import Renderer, scene_keywords
 from customlit.render.scene import load_scene
-from customlit.targets.compile import compile_graph
 
 LIT = compile_graph(load_graph(str(ROOT / "graphs" / "lit.yaml")))
 SIZE = (96, 96)

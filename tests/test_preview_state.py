@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.render.preview import Renderer, scene_keywords
 from customlit.render.scene import load_scene
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 BACKGROUND = np.array([0.1, 0.3, 0.6], dtype=np.float32)

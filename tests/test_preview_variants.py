@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from conftest import GRAPHS, ROOT, SCENES
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.render.preview import Renderer, scene_keywords
 from customlit.render.scene import load_scene
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 # Unity's expansion of the built-in shortcut lines (the documented keyword sets).

@@ -10,10 +10,10 @@ import re
 import pytest
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph, profile_passes
 from customlit.defs import urp as up
 from customlit.defs.urp import pipeline_keywords
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import compile_graph, profile_passes
 from customlit.targets.urp import urp_output
 from customlit.targets.variants import pass_keyword_lines, profile_keywords
 

@@ -39,8 +39,8 @@ surface:
 
 
 def _shader(write, text: str, name: str = "state.yaml") -> str:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     return urp_output(compile_graph(load_graph(str(write(name, text))))).shader
@@ -88,8 +88,8 @@ def test_a_number_queue_and_a_shadow_caster_override(write):
 
 def test_the_rendered_shader_compiles_in_both_languages(write):
     from customlit.check import check_graph
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(str(write("state.yaml", FULL))))
     _n, failures = check_graph(cg, "default")
@@ -148,10 +148,10 @@ SIZE = (48, 48)
 
 
 def _render(write, surface: str, scene: str = CARDS, name: str = "g.yaml", keywords=None):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     sc = load_scene(write("scene.yaml", scene))
     cg = compile_graph(load_graph(str(write(name, HEAD + ("surface:\n" + surface if surface else "") + INPUTS))))
@@ -348,10 +348,10 @@ def test_a_motion_vector_override_under_urp14_is_a_warning(write, run_cli, tmp_p
 
 
 def test_the_debug_shadow_channel_follows_receive_shadows(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     sc = load_scene(write("scene.yaml", SHADOW_SCENE))
     renderer = Renderer(sc, SIZE)

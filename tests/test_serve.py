@@ -338,8 +338,8 @@ def _plan_builder(scene_text: str, tmp_path):
 
 
 def _lit():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     return compile_graph(load_graph(LIT), "urp17")
 
@@ -382,9 +382,9 @@ def test_computed_textures_are_kept_for_the_last_two_plans_only(tmp_path):
 def test_a_plan_copies_the_scene_before_the_water(tmp_path):
     """graphs/water.yaml reads SceneColor and SceneDepth: the plan marks the draw the page copies
     its colour and depth before (the first transparent one), and names the copies for it."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.serve.plan import ViewState
-    from customlit.targets.compile import compile_graph
 
     builder = _plan_builder(open(os.path.join(ROOT, "scenes", "water.yaml")).read(), tmp_path)
     cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", "water.yaml")), "urp17")

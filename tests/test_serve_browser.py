@@ -155,8 +155,8 @@ def test_page_draws_what_preview_renders(pages, graph, scene, index):
 
 def minifies_texture_files(graph: str) -> bool:
     """Whether the graph samples a texture file with the default (Bilinear) filter."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(os.path.join(ROOT, "graphs", f"{graph}.yaml")), "urp17")
     return any(p.file and cg.builder.samplers.get(p.name, {"filter": "linear"})["filter"] == "linear"

@@ -8,8 +8,8 @@ import re
 import numpy as np
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 LIT_GRAPH = """\

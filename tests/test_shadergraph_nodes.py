@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.nodes import NODES
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.render.hlsl_exec import spirv_cross
 from customlit.render.surface_probe import WIDTH, surface_probe
-from customlit.targets.compile import compile_graph
 
 LANGUAGES = ["glsl", pytest.param("hlsl", marks=pytest.mark.skipif(spirv_cross() is None, reason="no spirv-cross"))]
 N = 2048

@@ -16,12 +16,12 @@ import pytest
 
 import customlit
 from conftest import ROOT
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.models.png16 import decode_png16
 from customlit.models.skin import lut as skin_lut
 from customlit.models.textures import texels
 from customlit.reference import skin as ref
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 SKIN = str(ROOT / "graphs" / "skin.yaml")
 REL, ABS, FLOOR = 1e-3, 1e-5, 1e-3

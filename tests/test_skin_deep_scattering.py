@@ -29,8 +29,8 @@ SKIN = str(ROOT / "graphs" / "skin.yaml")
 
 @functools.cache
 def skin():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     return compile_graph(load_graph(SKIN), "urp17")
 
@@ -221,9 +221,9 @@ def _raw_shadow_reads(spirv_dis: str) -> int:
 @pytest.mark.parametrize("profile", list(PROFILES))
 def test_forward_spirv_has_no_raw_read_with_the_keyword_off(profile):
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.compile.pipeline import compile_graph
     from customlit.defs.urp import get_profile
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     cg = compile_graph(load_graph(SKIN), profile)

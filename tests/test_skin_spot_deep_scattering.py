@@ -34,8 +34,8 @@ CLEAR_FROM = 56  # slice columns from here on hold no caster
 def skin_spots(filter: str = "point"):
     """The sample skin graph with ``deep_lights: additional`` under ``filter`` (the point read
     unless a test names a filter: the tests of the linearisation compare single texels)."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = open(SKIN).read().replace(
         "lighting: {model: skin}", f"lighting: {{model: skin, options: {{deep_lights: additional, filter: {filter}}}}}")
@@ -465,8 +465,8 @@ def test_poisson_spot_reads_a_caster_at_one_view_depth():
 
 def sf_graph(filter: str):
     """The sample skin graph (deep_lights: main) under ``filter``."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = open(SKIN).read().replace("lighting: {model: skin}",
                                      f"lighting: {{model: skin, options: {{filter: {filter}}}}}")

@@ -244,9 +244,9 @@ def test_tent_cuts_the_ears_relative_flicker_fourfold_at_2048():
 
 
 def test_an_unknown_filter_is_a_positioned_error():
+    from customlit.compile.pipeline import compile_graph
     from customlit.errors import CustomLitError
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = "customlit: 1\nshader: T/S\nlighting: {model: skin, options: {filter: gauss}}\ninputs: {}\n"
     with pytest.raises(CustomLitError) as e:
@@ -256,8 +256,8 @@ def test_an_unknown_filter_is_a_positioned_error():
 
 
 def test_a_filter_without_the_deep_scattering_keyword_is_warned_about():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     head = "customlit: 1\nshader: T/S\nlighting: {model: skin, options: {filter: tent}}\ninputs: {}\n"
     cg = compile_graph(load_graph_text(head, "g.yaml"), "urp17")

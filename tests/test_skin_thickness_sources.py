@@ -28,8 +28,8 @@ BAKED_CASES = 2048
 @functools.cache
 def skin_with(thickness: str, connect: bool = True, expr: str = "vertex.Out.g"):
     """graphs/skin.yaml with ``thickness: <mode>`` and, where ``connect``, a Thickness input."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = SKIN.read_text().replace("lighting: {model: skin}",
                                     f"lighting: {{model: skin, options: {{thickness: {thickness}}}}}")

@@ -48,8 +48,8 @@ def _expected_cases(graph: str, profile: str, keywords: set[str], platform: str)
     """(case, 'keep'|'strip') from variants.py alone: every variant of the scene's narrowed URP
     lines is kept, each with one dropped URP keyword added is stripped, and so is none of a
     pairwise sample of the full pass unless all its URP keywords are kept."""
+    from customlit.compile.pipeline import PASSES, compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import PASSES, compile_graph
     from customlit.targets.variants import material_lines, pairwise, pass_keyword_lines
 
     cg = compile_graph(load_graph(graph), profile)

@@ -379,9 +379,9 @@ def test_mutated_subgraph_file_builds_or_gives_a_positioned_error(data):
     with a position, never another exception."""
     import tempfile
 
+    from customlit.compile.pipeline import compile_graph
     from customlit.errors import CustomLitError
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     lines = RIM.splitlines()
     for _ in range(data.draw(st.integers(1, 3))):

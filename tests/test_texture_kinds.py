@@ -11,10 +11,10 @@ import pytest
 from PIL import Image
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph
 from customlit.render.preview import Renderer
 from customlit.render.scene import load_scene
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 FACE = 4  # texels per cube face side

@@ -8,8 +8,8 @@ from __future__ import annotations
 import pytest
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
-from customlit.targets.compile import compile_graph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 

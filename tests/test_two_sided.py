@@ -56,8 +56,8 @@ def test_cull_off_graph_checks_in_both_languages(run_cli, write):
         g = write(f"card_{cull}.yaml", CARD.format(cull=cull))
         code, out, err = run_cli("check", g, "--variants", "default", "--language", "both")
         assert code == 0, out + err
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 

@@ -7,9 +7,9 @@ import re
 import pytest
 
 from conftest import GRAPHS
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.urp import PROFILES, render_line
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 from customlit.targets.variants import pass_keyword_lines
 

@@ -15,10 +15,10 @@ import yaml
 
 import customlit
 from conftest import GRAPHS, ROOT, SCENES
+from customlit.compile.pipeline import compile_graph, emitted_passes
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.render.scene import load_scene
-from customlit.targets.compile import compile_graph, emitted_passes
 from customlit.targets.variants import pass_variant
 
 SCHEMA = json.loads((ROOT / "docs" / "schemas" / "variants.schema.json").read_text(encoding="utf-8"))

@@ -21,11 +21,11 @@ TILTED = HEAD.format(name="Tilted") + "inputs:\n  VertexNormal: \"normalOS * 3.0
 
 
 def _normals(write, text: str, pass_name: str = "ForwardLit") -> tuple[np.ndarray, object]:
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
     from customlit.render.vertices import vertex_outputs
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(str(write("g.yaml", text))))
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
@@ -53,8 +53,8 @@ def test_a_vertex_normal_with_a_direction_is_still_used(write):
 def test_the_shipped_passes_print_the_same_guard_as_the_preview(write):
     """Every pass of the .shader and every GLSL program carry the one tree: the length test and
     the fallback to the mesh normal (clNormalOS unchanged)."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 

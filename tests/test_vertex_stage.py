@@ -55,11 +55,11 @@ def _static_foliage(write):
 
 @pytest.mark.parametrize("pass_name", PASS_NAMES)
 def test_glsl_vertex_offset_and_normal_equal_numpy_at_every_vertex(pass_name):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
     from customlit.render.vertices import vertex_outputs
-    from customlit.targets.compile import compile_graph
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
     renderer.time = 1.3
@@ -76,11 +76,11 @@ def test_glsl_vertex_offset_and_normal_equal_numpy_at_every_vertex(pass_name):
 
 
 def test_object_space_builtins_are_the_attributes_in_the_vertex_stage(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
     from customlit.render.vertices import vertex_outputs
-    from customlit.targets.compile import compile_graph
 
     graph = write("os.yaml", "customlit: 1\nshader: CustomLit/OS\nlighting: {model: unlit}\ninputs:\n"
                              "  VertexOffset: \"positionOS * 0.5 + normalOS * 0.25 + tangentOS * 0.125 + "
@@ -104,11 +104,11 @@ def urp_vertex_function(cg) -> str:
 
 
 def test_a_graph_without_vertex_ports_leaves_vertices_where_the_mesh_has_them(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
     from customlit.render.vertices import vertex_outputs
-    from customlit.targets.compile import compile_graph
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
     renderer.time = 1.3
@@ -149,10 +149,10 @@ def _expected_centroid(t: float, n: int = 800) -> np.ndarray:
 
 
 def test_the_shadow_of_a_swaying_card_moves_with_it_and_a_still_one_does_not(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     renderer = Renderer(load_scene(write("card.yaml", CARD_SCENE)), (384, 384))
     t0, t1 = 1.5 * math.pi / FREQUENCY, 0.5 * math.pi / FREQUENCY  # sway -1, then +1
@@ -172,10 +172,10 @@ def test_the_shadow_of_a_swaying_card_moves_with_it_and_a_still_one_does_not(wri
 
 
 def test_the_preview_image_changes_with_time_only_for_a_graph_with_a_vertex_offset(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     scene = load_scene(write("card.yaml", CARD_SCENE))
     renderer = Renderer(scene, (96, 96))
@@ -208,9 +208,9 @@ inputs:
 
 @pytest.mark.parametrize("model", ["lit", "hair", "cloth", "skin", "unlit"])
 def test_every_model_takes_the_vertex_ports_in_every_pass_of_both_targets(write, model):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.context import gl_context
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 
@@ -252,8 +252,8 @@ def test_a_vertex_port_at_its_default_emits_nothing(write, run_cli, tmp_path):
 
 
 def test_a_node_only_the_vertex_stage_reads_is_not_unused(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(str(FOLIAGE)))
     assert not [w for w in cg.warnings if "not used" in w.message or "not read" in w.message]
@@ -366,8 +366,8 @@ def test_an_inline_port_expression_is_checked_too(run_cli, write, tmp_path):
 
 
 def test_a_value_both_stages_use_is_computed_in_each(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     cg = compile_graph(load_graph(str(FOLIAGE)))
     fragment = {v for v in cg.passes["ForwardLit"].ir.values}
@@ -401,10 +401,10 @@ def test_scene_time_and_the_time_option(run_cli, write, tmp_path):
 
 
 def test_screen_position_is_the_pixel_position_in_the_fragment_stage(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
     graph = write("screen.yaml", "customlit: 1\nshader: CustomLit/Screen\nlighting: {model: unlit}\n"
                                  "inputs:\n  BaseColor: \"float3(screenPosition, 0.0)\"\n")
@@ -457,9 +457,9 @@ def test_a_fragment_only_value_inside_a_sub_graph_points_into_it_and_at_the_usin
 
 
 def test_the_custom_model_takes_the_vertex_ports_too(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.context import gl_context
-    from customlit.targets.compile import compile_graph
     from customlit.targets.glsl import glsl_programs
     from customlit.targets.urp import urp_output
 

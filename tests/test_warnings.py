@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import pytest
 
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import compile_graph
 
 HEAD = "customlit: 1\nshader: T/Warn\nlighting: {model: lit}\n"
 CUSTOM = """customlit: 1

@@ -25,10 +25,10 @@ from customlit.limits import MAX_REPORTED_ERRORS
 
 if TYPE_CHECKING:
     from customlit.check_distinct import ProgramCounts
+    from customlit.compile.pipeline import CompiledGraph
     from customlit.graph.schema import Graph
     from customlit.manifest import GraphRecord
     from customlit.render.scene import Scene
-    from customlit.targets.compile import CompiledGraph
     from customlit.targets.stripping import SceneProfile
     from customlit.targets.variant_report import LineReport
 
@@ -246,9 +246,9 @@ def _compile_all(paths: list[str], profile: str, werror: bool, errors: _Errors
                  ) -> tuple[list[CompiledGraph], list[CustomLitWarning], list[Note]]:
     """Compile every graph, collecting each one's error; warnings in graph order. A sub-graph
     file is skipped with a note: it builds through the graphs that use it."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import graph_from_tree, is_subgraph_tree
     from customlit.graph.yamlpos import load_yaml
-    from customlit.targets.compile import compile_graph
 
     compiled, notes = [], []
     for path in paths:

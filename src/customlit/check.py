@@ -21,6 +21,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from importlib import resources
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.defs.urp import get_profile
 from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
@@ -28,7 +29,6 @@ from customlit.emit.printer import Printer
 from customlit.errors import SourcePos
 from customlit.lang import ast as A
 from customlit.targets.check_plan import Unit, plan
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.tools import locate, tool_env

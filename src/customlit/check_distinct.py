@@ -32,8 +32,8 @@ import customlit.check_cache as check_cache
 from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
 from customlit.check_batches import run_batches
 from customlit.check_cache import accepted, record
+from customlit.compile.pipeline import CompiledGraph
 from customlit.defs.urp import get_profile
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.tools import locate, tool_env

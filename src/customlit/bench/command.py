@@ -11,12 +11,12 @@ import os
 from customlit import __version__
 from customlit.api import graph_files
 from customlit.bench import charts, report, scale, throughput, tradeoff
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.models import MODELS
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.loader import load_graph
 from customlit.measure.variants import PROFILE
 from customlit.render.context import renderer_name
-from customlit.targets.compile import compile_graph
 
 DEFAULT_OUT = os.path.join("bench", "results")
 

@@ -14,9 +14,9 @@ import numpy as np
 
 from customlit.api import check
 from customlit.bench.progress import steps
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.measure.variants import PROFILE
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 SIZES, QUICK_SIZES = (10, 100, 1000, 10000), (10, 30)

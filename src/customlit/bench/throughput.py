@@ -12,13 +12,13 @@ import time
 from collections.abc import Callable
 
 from customlit.api import check
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.measure.kernel import probe_seconds_per_sample, timing_samples
 from customlit.measure.variants import PROFILE, model_graph, model_graph_text
 from customlit.render.preview import Renderer, scene_keywords
 from customlit.render.scene import load_scene
 from customlit.render.tonemap import to_png
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 #: The look-development scene the preview latency is measured under (a user passes their own

@@ -14,6 +14,7 @@ import statistics
 
 from customlit.bench.options import option_sets
 from customlit.bench.progress import steps
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.defs.models import MODELS
 from customlit.graph.loader import load_graph
 from customlit.measure.accuracy import Accuracy, model_accuracy
@@ -21,7 +22,6 @@ from customlit.measure.kernel import kernel_light_times
 from customlit.measure.pareto import pareto_front
 from customlit.measure.probe_cost import probe_counts
 from customlit.measure.variants import PROFILE, model_graph
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 
 @dataclasses.dataclass

@@ -3,7 +3,7 @@
 A lighting model names the features its code tests (``ModelSpec.feature_keywords``); each is a
 :class:`FeatureSpec` here: the keyword, the toggle property that switches it, its inspector
 label, and the float properties its code reads with their defaults. Everything that needs one —
-the library's declarations (``ir/build.py``), the URP properties and cbuffer (``targets/``), the
+the library's declarations (``ir/library.py``), the URP properties and cbuffer (``targets/``), the
 preview's and the probe's uniform defaults, the lint — reads this table.
 
 A feature keyword (``_MICRO_SHADOW``) selects library code with ``#if defined(KW)`` and is a

@@ -153,7 +153,7 @@ VERTEX_PORTS = (
 )
 
 # What mobile authors do for speed: the model's own code declared half throughout (the shared
-# light loop and URP's inputs keep their own declarations). ir/build.py rewrites the model module's
+# light loop and URP's inputs keep their own declarations). ir/library.py rewrites the model module's
 # float types to half; the half guards in the model sources sit under CL_<MODEL>_PRECISION_HALF.
 PRECISION = OptionSpec("precision", ("float", "half"), "float",
                        "float: the model computes in float where its source says float; half: every float the model "

@@ -151,7 +151,7 @@ class PassProfile:
     lines, ``keywords`` the pipeline keyword lines in source order, ``includes`` the files
     ComplexLit's pass includes, and ``library_includes`` the URP ShaderLibrary files
     those pass files pull in (what a generated pass has to include itself). ``pass_name``
-    is the CustomLit pass (``targets/compile.py`` ``PASSES``) that gets these lines: the
+    is the CustomLit pass (``compile/pipeline.py`` ``PASSES``) that gets these lines: the
     profile's pass map.
     """
 

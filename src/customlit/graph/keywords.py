@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from customlit.defs.urp import pipeline_keywords
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.yamlpos import YNode
 
@@ -115,3 +116,14 @@ def check_keyword_names(graph) -> None:
                                      f"Unity keyword '{unity}'", kw.pos,
                                      "rename one of them (an enum's keywords are NAME_ENTRY)")
             owner[unity] = kw.name
+
+
+def check_graph_keywords(graph) -> None:
+    """Refuse graph keywords that are URP's own (see :func:`pipeline_keywords`)."""
+    urp = pipeline_keywords()
+    for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
+        for name in kw.unity_keywords:
+            if name in urp:
+                raise CustomLitError(f"keyword '{name}' is one of URP's own (declared by {', '.join(urp[name])})",
+                                     kw.pos, "URP declares and sets it already; give the graph's keyword another name")
+    check_keyword_names(graph)

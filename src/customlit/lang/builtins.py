@@ -66,7 +66,7 @@ INTRINSICS: dict[str, list[tuple[str, tuple[str, ...]]]] = {
     "SAMPLE_TEXTURE3D": [("float4", ("Texture3D", "SamplerState", "float3"))],
     "SAMPLE_TEXTURE3D_LOD": [("float4", ("Texture3D", "SamplerState", "float3", "float"))],
     # URP's scene colour and depth (DeclareOpaqueTexture.hlsl, DeclareDepthTexture.hlsl) and core's
-    # depth linearisation (Common.hlsl); targets/scene_textures.py says where they may be read.
+    # depth linearisation (Common.hlsl); compile/scene_textures.py says where they may be read.
     "SampleSceneColor": [("float3", ("float2",))],
     "SampleSceneDepth": [("float", ("float2",))],
     "Linear01Depth": [("float", ("float", "float4"))],

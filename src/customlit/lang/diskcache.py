@@ -1,6 +1,6 @@
 """An on-disk cache of what a fresh process would otherwise rebuild on every run: lark's LALR
 tables for the grammar, the parsed (frozen) library modules and short texts, the compiled
-templates and the checked libraries (``ir/build.py``).
+templates and the checked libraries (``ir/library.py``).
 
 Building the LALR tables and parsing the lighting library with lark were nearly all of a cold
 ``customlit build`` (seconds; a warm compile is milliseconds). Both are pure functions of text we

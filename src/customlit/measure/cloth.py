@@ -22,12 +22,12 @@ import statistics
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.measure import kernel
 from customlit.measure.accuracy import Accuracy
 from customlit.measure.variants import model_graph
 from customlit.reference import cloth as rc
 from customlit.render.probe import probe
-from customlit.targets.compile import CompiledGraph
 
 SMOOTHNESS = (0.2, 0.5, 0.8, 0.95)
 OPTION_SETS = [dict(visibility=v, diffuse=d, env=e)

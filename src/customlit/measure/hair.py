@@ -20,6 +20,7 @@ import dataclasses
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.measure.accuracy import Accuracy
 from customlit.measure.variants import model_graph
 from customlit.models.hair import table as hair_table
@@ -29,7 +30,6 @@ from customlit.reference import hair_karis as hk
 from customlit.reference import hair_tabulated as ht
 from customlit.render.context import gl_context
 from customlit.render.probe import probe
-from customlit.targets.compile import CompiledGraph
 
 # ---- Option sets ----------------------------------------------------------------------------------
 

@@ -9,10 +9,10 @@ import time
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.emit.glsl import GLSL
 from customlit.render.context import bind_model_textures, gl_context
 from customlit.render.probe import probe
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import template_text
 

@@ -9,9 +9,9 @@ import subprocess
 import tempfile
 
 from customlit.check import stub_root
+from customlit.compile.pipeline import CompiledGraph
 from customlit.defs.urp import get_profile
 from customlit.measure.spirv import SpirvCounts, optimized_counts
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.urp import include_name, lighting_include
 from customlit.tools import tool
 

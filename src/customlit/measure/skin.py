@@ -25,6 +25,7 @@ import time
 import numpy as np
 
 from customlit.check import stub_root
+from customlit.compile.pipeline import CompiledGraph
 from customlit.defs.models import MODELS
 from customlit.defs.urp import get_profile
 from customlit.emit.glsl import GLSL
@@ -37,7 +38,6 @@ from customlit.models.textures import texels
 from customlit.reference import skin as ref
 from customlit.reference.attenuation import light_params
 from customlit.render.context import fullscreen_triangle, gl_context
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import template_text
 from customlit.targets.urp import include_name, lighting_include

@@ -4,8 +4,8 @@ uniforms, never from a sample graph's node network)."""
 
 from __future__ import annotations
 
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.graph.loader import load_graph_text
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 #: The profile every instrument compiles for (the probe's).
 PROFILE = "urp17"

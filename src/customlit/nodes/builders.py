@@ -2,7 +2,7 @@
 
 A new node module is added to the import list below. The IR builder looks node types up in
 the registry (``nodes/declarative.py``'s ``builder_for``) and imports no implementation, so the
-pipeline driver (``targets/compile.py``) imports this module.
+pipeline driver (``compile/pipeline.py``) imports this module.
 """
 
 from __future__ import annotations

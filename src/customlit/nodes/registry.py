@@ -11,7 +11,7 @@ function registered here for the type's name::
         ctx.set_output(node, "Out", ctx.new_value(node.id, expr, expr.ty, node.pos))
 
 and its module listed in ``nodes/builders.py`` (the one list of implementations; the pipeline
-driver, ``targets/compile.py``, imports it, so every registration has run before the first
+driver, ``compile/pipeline.py``, imports it, so every registration has run before the first
 lookup, and the IR builder imports no implementation). Types with no build function are built
 from their spec's output expressions (``nodes/declarative.py``). The IR builder
 (``ir/build.py: Builder``) implements :class:`BuildContext`; a build function uses only what

@@ -1,5 +1,5 @@
 """SceneColor and SceneDepth: URP's scene colour and depth behind a transparent surface
-(``targets/scene_textures.py`` says where they may be read and what each target declares)."""
+(``compile/scene_textures.py`` says where they may be read and what each target declares)."""
 
 from __future__ import annotations
 

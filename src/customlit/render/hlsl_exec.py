@@ -28,11 +28,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.compile.scene_textures import SCENE_CALLS
+from customlit.compile.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.emit.glsl import sampled_uniform
 from customlit.errors import CustomLitError
 from customlit.nodes.runtime_globals import hlsl_declarations as runtime_hlsl_declarations
-from customlit.targets.scene_textures import SCENE_CALLS
-from customlit.targets.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.tools import tool
 
 LANGUAGES = ("glsl", "hlsl")
@@ -285,7 +285,7 @@ def runtime_core(cg) -> str:
 def pass_source(cg, pass_name: str, keywords: frozenset[str]) -> tuple[str, dict[str, str]]:
     """The HLSL of pass ``pass_name`` exactly as the .shader ships it (``urp.pass_body``), with
     the variant's keywords defined as the pragmas would, and the files it includes."""
-    from customlit.targets.compile import PASSES
+    from customlit.compile.pipeline import PASSES
     from customlit.targets.surface import surface_defines
     from customlit.targets.urp import include_name, lighting_include, pass_body
 

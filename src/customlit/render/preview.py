@@ -24,6 +24,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph, compile_graph
+from customlit.compile.scene_textures import pass_scene_reads
 from customlit.defs.features import feature_properties
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
@@ -43,9 +45,7 @@ from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.render.variant_args import SUPPORTED, check_variant_names, parse_variant_args
-from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
-from customlit.targets.scene_textures import pass_scene_reads
 from customlit.targets.variants import pass_variant
 
 ATTRIBUTES = (("positionOS", "3f"), ("normalOS", "3f"), ("tangentOS", "4f"), ("texcoord0", "2f"),

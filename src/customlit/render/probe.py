@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.emit.glsl import GLSL
 from customlit.emit.glsl_half import ROUND, GLSLHalf, round_helper
@@ -40,7 +41,6 @@ from customlit.graph.schema import Graph
 from customlit.lang.types import Ty
 from customlit.render.half_upload import stored_value
 from customlit.render.texture_kinds import kind_texture
-from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph, vertex_functions
 from customlit.emit.hlsl import HLSL
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
@@ -28,7 +29,6 @@ from customlit.nodes.interpolator import interpolator_global
 from customlit.render.hlsl_exec import check_language, material_hlsl, prelude
 from customlit.render.material import material_settings
 from customlit.render.probe import WIDTH, _bind_graph_textures, _compiled, _material_values, _program, material_keywords
-from customlit.targets.compile import CompiledGraph, vertex_functions
 from customlit.targets.glsl import print_stage
 from customlit.targets.library import graph_target_modules, print_library
 from customlit.targets.surface import surface_defines
@@ -86,7 +86,7 @@ def _interp_texture(name: str) -> str:
 
 def _interpolators(cg: CompiledGraph) -> dict[str, int]:
     """The custom interpolators the probed pass's surface reads -> their component counts: sample
-    keys, each filling the global a CustomInterpolator node reads (targets/interpolators.py)."""
+    keys, each filling the global a CustomInterpolator node reads (compile/interpolators.py)."""
     _start, packed = cg.interpolator_packing.get(_PASS, (0, []))
     return {p.name: len(p.mask) for p in packed}
 

@@ -7,8 +7,8 @@ renderer rather than in it.
 
 from __future__ import annotations
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.variants import profile_keywords
 
 # Pipeline (global) keywords the preview runtime implements; anything else a scene asks for is

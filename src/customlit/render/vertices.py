@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.render.meshes import Mesh
 from customlit.render.preview import ATTRIBUTES, Renderer
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 
 #: The varyings every pass's vertex program writes (templates/glsl/_varyings.j2).

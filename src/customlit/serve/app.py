@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from typing import TYPE_CHECKING
 
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.ir.subgraph import subgraph_files
@@ -36,7 +37,6 @@ from customlit.render.tonemap import aces_constants
 from customlit.serve.options import OptionValue, compile_with_options, model_spec, option_panel, page_options
 from customlit.serve.plan import PlanBuilder, ViewState, camera_json, panel
 from customlit.serve.yaml_defaults import write_defaults
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 if TYPE_CHECKING:
     from starlette.applications import Starlette

@@ -13,9 +13,9 @@ import dataclasses
 import re
 from collections.abc import Mapping
 
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.defs.models import MODELS, ModelSpec, OptionSpec
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 #: An option's value as the page sends it: one of the option's values, or (``multi`` options such as
 #: hair ``lobes``) a list of them.

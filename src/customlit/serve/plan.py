@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.defs.features import feature_properties
 from customlit.emit.glsl import sampled_uniform
 from customlit.render.context import model_data_texture
@@ -42,7 +43,6 @@ from customlit.render.preview import (
     sky_shader,
 )
 from customlit.render.scene import Camera, Scene
-from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 
 #: Pipeline features the page draws; a scene keyword outside these is switched off for the page

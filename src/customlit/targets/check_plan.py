@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from customlit.targets.compile import CompiledGraph, emitted_passes
+from customlit.compile.pipeline import CompiledGraph, emitted_passes
 from customlit.targets.variant_report import scene_kept_variants
 from customlit.targets.variants import graph_keyword_product, is_valid, pass_keyword_lines, select
 

@@ -8,15 +8,15 @@ import os
 import re
 from dataclasses import dataclass
 
+from customlit.compile.pipeline import CompiledGraph, emitted_passes, flips_back_faces, vertex_functions
+from customlit.compile.scene_textures import glsl_declarations as scene_glsl_declarations
 from customlit.emit.glsl import GLSL, sampled_uniform
 from customlit.emit.glsl_half import GLSLHalf
 from customlit.emit.glsles import GLSLES, PRECISION_HEADER
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
 from customlit.nodes.runtime_globals import glsl_declarations as runtime_glsl_declarations
-from customlit.targets.compile import CompiledGraph, emitted_passes, flips_back_faces, vertex_functions
 from customlit.targets.library import glsl_uniforms, graph_target_modules, print_library
-from customlit.targets.scene_textures import glsl_declarations as scene_glsl_declarations
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment, template_text
 
@@ -72,7 +72,7 @@ def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str =
 def vertex_context(cg: CompiledGraph, pass_name: str = "ForwardLit") -> dict[str, object]:
     """The vertex-stage template variables (``templates/glsl/_vertex_common.j2``): whether the
     graph has one, the attributes ``CL_VertexSurface`` takes after position, normal, tangent, and
-    the custom interpolators the pass carries (targets/interpolators.py)."""
+    the custom interpolators the pass carries (compile/interpolators.py)."""
     return {"vertex_stage": cg.vertex is not None, "vertex_args": cg.vertex.glsl_args() if cg.vertex else [],
             "previous_vertex_function": cg.vertex.previous_name if cg.vertex else "",
             **cg.interpolator_context(pass_name)}

@@ -48,7 +48,7 @@ class LibraryText:
 def print_library(modules: Sequence[A.Module], roots: Iterable[str], dialect: Dialect) -> LibraryText:
     """The functions of ``modules`` reachable from ``roots`` (every overload of a reached name),
     with the structs, globals and declarations around them, printed in ``dialect``. The modules
-    are already specialised for the profile and options (``ir/build.py`` ``library_modules``)."""
+    are already specialised for the profile and options (``ir/library.py`` ``library_modules``)."""
     keep = reachable_functions(list(modules), set(roots))
     helpers: set[str] = set()
     sections = []

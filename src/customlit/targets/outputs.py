@@ -8,9 +8,9 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
+from customlit.compile.pipeline import CompiledGraph
 from customlit.errors import CustomLitError, SourcePos
 from customlit.files import check_output_names
-from customlit.targets.compile import CompiledGraph
 
 if TYPE_CHECKING:
     from customlit.targets.stripping import SceneProfile

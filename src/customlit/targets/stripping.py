@@ -29,9 +29,9 @@ import json
 from dataclasses import dataclass
 from itertools import product
 
+from customlit.compile.pipeline import emitted_passes
 from customlit.defs.urp import KeywordLine, variant_count
 from customlit.errors import SourcePos
-from customlit.targets.compile import emitted_passes
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
 SCRIPT = "Editor/CustomLitStripping.cs"

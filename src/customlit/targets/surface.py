@@ -12,7 +12,7 @@ keywords.
 
 from __future__ import annotations
 
-from customlit.targets.compile import CompiledGraph
+from customlit.compile.pipeline import CompiledGraph
 
 #: URP's name for the transparent surface type's define.
 SURFACE_TYPE_TRANSPARENT = "_SURFACE_TYPE_TRANSPARENT"

@@ -7,15 +7,7 @@ import functools
 import os
 from dataclasses import dataclass
 
-from customlit.defs.features import FEATURES, material_toggles
-from customlit.defs.urp import get_profile, render_line
-from customlit.emit.hlsl import HLSL
-from customlit.emit.printer import Printer
-from customlit.graph.keywords import material_enums
-from customlit.graph.schema import Property
-from customlit.lang import ast as A
-from customlit.limits import deep_recursion
-from customlit.targets.compile import (
+from customlit.compile.pipeline import (
     ENTRY_POINTS,
     PUBLIC_HELPERS,
     CompiledGraph,
@@ -25,10 +17,18 @@ from customlit.targets.compile import (
     flips_back_faces,
     vertex_functions,
 )
+from customlit.compile.scene_textures import urp_defines as scene_urp_defines
+from customlit.compile.scene_textures import urp_includes as scene_urp_includes
+from customlit.defs.features import FEATURES, material_toggles
+from customlit.defs.urp import get_profile, render_line
+from customlit.emit.hlsl import HLSL
+from customlit.emit.printer import Printer
+from customlit.graph.keywords import material_enums
+from customlit.graph.schema import Property
+from customlit.lang import ast as A
+from customlit.limits import deep_recursion
 from customlit.targets.instancing import instanced_properties, instancing_lines
 from customlit.targets.library import LibraryText, graph_target_modules, print_library
-from customlit.targets.scene_textures import urp_defines as scene_urp_defines
-from customlit.targets.scene_textures import urp_includes as scene_urp_includes
 from customlit.targets.surface import surface_defines
 from customlit.targets.templates import environment
 from customlit.targets.unity_meta import normal_unpacked_textures

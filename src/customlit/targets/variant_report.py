@@ -16,9 +16,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from itertools import product
 
+from customlit.compile.pipeline import emitted_passes
 from customlit.defs.urp import PROFILES, KeywordLine, variant_count
 from customlit.errors import CustomLitError, SourcePos
-from customlit.targets.compile import emitted_passes
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
 #: Kept variants listed per pass up to this many (the count is always given).

@@ -15,22 +15,8 @@ from __future__ import annotations
 
 from itertools import combinations
 
-from customlit.defs.urp import LIGHTING_KEYWORDS, PROFILES, KeywordLine, get_profile, pipeline_keywords, variant_count
+from customlit.defs.urp import LIGHTING_KEYWORDS, PROFILES, KeywordLine, get_profile, variant_count
 from customlit.graph.toggles import removed_keywords
-
-
-def check_graph_keywords(graph) -> None:
-    """Refuse graph keywords that are URP's own (see :func:`pipeline_keywords`)."""
-    from customlit.errors import CustomLitError
-    from customlit.graph.keywords import check_keyword_names
-
-    urp = pipeline_keywords()
-    for kw in sorted(graph.keywords.values(), key=lambda k: k.name):
-        for name in kw.unity_keywords:
-            if name in urp:
-                raise CustomLitError(f"keyword '{name}' is one of URP's own (declared by {', '.join(urp[name])})",
-                                     kw.pos, "URP declares and sets it already; give the graph's keyword another name")
-    check_keyword_names(graph)
 
 
 def material_lines(cg, pass_name: str) -> list[KeywordLine]:

@@ -9,12 +9,22 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
+from customlit.compile.interpolators import (
+    Packed,
+    check_limit,
+    first_slot,
+    pack,
+    read_interpolators,
+    template_context,
+    unread_warnings,
+)
+from customlit.compile.scene_textures import check_scene_reads
 from customlit.defs.features import FEATURES, material_toggles
 from customlit.defs.models import ModelTexture, TextureData
 from customlit.defs.nodes import BUILTINS
 from customlit.defs.urp import DEFAULT_PROFILE
 from customlit.errors import CustomLitError
-from customlit.graph.keywords import material_enums
+from customlit.graph.keywords import check_graph_keywords, material_enums
 from customlit.graph.schema import Graph
 from customlit.ir.build import Builder, build_ir
 from customlit.ir.custom_model import graph_functions
@@ -28,16 +38,6 @@ from customlit.lang.tree import freeze, var_refs
 from customlit.limits import deep_recursion
 from customlit.models.resolve import ResolvedModel
 from customlit.nodes import builders  # noqa: F401  (registers every node implementation for the IR builder)
-from customlit.targets.interpolators import (
-    Packed,
-    check_limit,
-    first_slot,
-    pack,
-    read_interpolators,
-    template_context,
-    unread_warnings,
-)
-from customlit.targets.scene_textures import check_scene_reads
 
 
 @dataclass(frozen=True)
@@ -109,7 +109,7 @@ class CompiledGraph:
     passes: dict[str, PassSurface] = field(default_factory=dict)
     features: list[str] = field(default_factory=list)  # feature keywords the graph declares
     vertex: VertexStage | None = None  # VertexOffset/VertexNormal, when the graph connects one
-    # Pass name -> (first custom TEXCOORD, the interpolators it carries packed): targets/interpolators.py
+    # Pass name -> (first custom TEXCOORD, the interpolators it carries packed): compile/interpolators.py
     interpolator_packing: dict[str, tuple[int, list[Packed]]] = field(default_factory=dict)
 
     def interpolator_context(self, pass_name: str) -> dict:
@@ -210,7 +210,6 @@ class CompiledGraph:
 
 @deep_recursion
 def compile_graph(graph: Graph, profile: str = DEFAULT_PROFILE) -> CompiledGraph:
-    from customlit.targets.variants import check_graph_keywords
 
     check_graph_keywords(graph)
     material_toggles(graph)  # refuses a keyword whose switch's name is taken, before any work
