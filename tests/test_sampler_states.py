@@ -268,7 +268,7 @@ def test_gl_sampler_objects_carry_each_state(state, filt, wraps, aniso):
     from customlit.graph.samplers import sampler_state
     from customlit.graph.yamlpos import YNode
     from customlit.render.context import gl_context
-    from customlit.render.preview import _gl
+    from customlit.render.libgl import libgl
     from customlit.render.samplers import sampler_object
 
     ctx = gl_context()
@@ -278,7 +278,7 @@ def test_gl_sampler_objects_carry_each_state(state, filt, wraps, aniso):
     got = []
     for axis in (0x2802, 0x2803):
         v = ctypes.c_int()
-        _gl().glGetSamplerParameteriv(getattr(s, "glo", None) or s._glo, axis, ctypes.byref(v))
+        libgl().glGetSamplerParameteriv(getattr(s, "glo", None) or s._glo, axis, ctypes.byref(v))
         got.append(v.value)
     assert tuple(got) == wraps
 
