@@ -21,7 +21,6 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 def fragment_instructions(cg, pass_name: str, keywords: frozenset[str]) -> int:
     from customlit.check import hlsl_pass_sources, stub_root
-    from customlit.defs.urp import get_profile
     from customlit.measure.spirv import optimized_counts
     from customlit.targets.urp import urp_output
     from customlit.tools import tool as _tool
@@ -34,7 +33,7 @@ def fragment_instructions(cg, pass_name: str, keywords: frozenset[str]) -> int:
         with open(src, "w", encoding="utf-8") as f:
             f.write(hlsl_pass_sources(out.shader)[pass_name])
         spv = os.path.join(tmp, "out.spv")
-        version = get_profile(cg.profile).stub_version
+        version = cg.profile.stub_version
         defines = [f"-D{k}=1" for k in sorted(keywords)] + [f"-DCUSTOMLIT_URP_VERSION={version}"]
         subprocess.run([_tool("glslangValidator"), "-D", "-V", "-S", "frag", "-e", "frag", f"-I{stub_root()}",
                         f"-I{tmp}", *defines, src, "-o", spv], check=True, capture_output=True)

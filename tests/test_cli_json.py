@@ -12,6 +12,7 @@ import pytest
 
 from conftest import ROOT
 from customlit.compile.pipeline import profile_passes
+from customlit.defs.urp import URP17
 
 LIT = ROOT / "graphs" / "lit.yaml"
 BAD = "customlit: 1\nname: B\nshader: T/B\nlighting: nonsense\n"
@@ -92,7 +93,7 @@ def test_build_json_of_refused_input_lists_every_error(run_cli, write, tmp_path)
 
 
 #: The passes of a default-profile (URP 17) shader: the five of every profile and MotionVectors.
-PASS_NAMES = [spec.name for spec in profile_passes("urp17")]
+PASS_NAMES = [spec.name for spec in profile_passes(URP17)]
 
 
 def test_check_json_and_junit_of_a_passing_check(run_cli, tmp_path):

@@ -60,11 +60,12 @@ def test_ok_bad_input_and_usage(run_cli, write, tmp_path):
 def test_check_failed_is_one(run_cli, monkeypatch):
     import customlit.targets.urp as urp
     from customlit.compile.pipeline import profile_passes
+    from customlit.defs.urp import DEFAULT_PROFILE
 
     real = urp.lighting_include
     monkeypatch.setattr(urp, "lighting_include", lambda cg: real(cg) + "#error sabotaged\n")
     code, out, _err = run_cli("check", LIT, "--variants", "default", "--language", "hlsl")
-    n = len(profile_passes("urp17"))  # one HLSL variant per pass of the default profile
+    n = len(profile_passes(DEFAULT_PROFILE))  # one HLSL variant per pass of the default profile
     assert code == 1 and out.strip().endswith(f"{n} variants compiled, {n} failed"), out
 
 

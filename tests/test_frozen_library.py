@@ -54,7 +54,7 @@ def _snapshot() -> dict[str, str]:
         model = build.resolve_model(load_graph(path))
         options = tuple(sorted(model.options.items()))
         for profile in PROFILES:
-            program, mods = library._checked_library(model.spec.name, options, profile)
+            program, mods = library._checked_library(model.spec.name, options, URP_PROFILES[profile])
             out[f"{model.spec.name}{options}/{profile}"] = fingerprint((_program_state(program), list(mods.items())))
         for m in _cached_parses(model):
             out[m.name] = fingerprint(m)

@@ -83,7 +83,7 @@ def test_a_read_of_a_per_instance_value_that_the_cbuffer_lacks_does_not_compile(
     (tmp_path / out.include_name).write_text(out.include)
     src = tmp_path / "ForwardLit.hlsl"
     src.write_text(hlsl_pass_sources(out.shader)["ForwardLit"].replace("float4 _Tint;", "", 1))
-    version = get_profile(cg.profile).stub_version
+    version = cg.profile.stub_version
     err = compile_hlsl_stage(str(src), "frag", "frag", ["DOTS_INSTANCING_ON=1", f"CUSTOMLIT_URP_VERSION={version}"],
                              [stub_root(), str(tmp_path)], str(tmp_path))
     assert err is not None and "_Tint" in err

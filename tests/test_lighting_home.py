@@ -45,8 +45,8 @@ def test_option_symbols_decide_every_option_if():
 
 def test_fixed_symbols_are_the_profiles_and_the_models():
     m = _resolve("")
-    for name in PROFILES:
-        assert m.fixed_symbols(name) == {**profile_symbols(name), **m.symbols()}
+    for profile in PROFILES.values():
+        assert m.fixed_symbols(profile) == {**profile_symbols(profile), **m.symbols()}
 
 
 def test_bad_option_is_an_error_at_its_position():

@@ -12,7 +12,6 @@ import pytest
 
 from conftest import ROOT
 from customlit.compile.pipeline import PASSES, compile_graph
-from customlit.defs.urp import PROFILES
 from customlit.graph.loader import load_graph
 from customlit.graph.toggles import removed_keywords
 from customlit.render.preview import Renderer, scene_keywords
@@ -39,9 +38,9 @@ def _graph(write, toggles: str, name: str = "t.yaml"):
     return compile_graph(load_graph(str(write(name, text))))
 
 
-def _expected_factor(profile: str, pass_name: str, removed: frozenset[str]) -> Fraction:
+def _expected_factor(profile, pass_name: str, removed: frozenset[str]) -> Fraction:
     """What the toggle divides the pass's product by, from the profile's declared lines."""
-    pp = PROFILES[profile].pass_profile(pass_name)
+    pp = profile.pass_profile(pass_name)
     f = Fraction(1)
     for line in pp.keywords:
         if line.declares_keywords and set(line.values) & removed:

@@ -38,8 +38,8 @@ def urp99(monkeypatch):
 
 def test_every_profile_maps_every_pass():
     for prof in up.PROFILES.values():
-        assert [p.pass_name for p in prof.passes] == [s.name for s in profile_passes(prof.name)], prof.name
-        for spec in profile_passes(prof.name):
+        assert [p.pass_name for p in prof.passes] == [s.name for s in profile_passes(prof)], prof.name
+        for spec in profile_passes(prof):
             assert prof.pass_profile(spec.name).pass_name == spec.name
     with pytest.raises(KeyError, match="no pass 'GBuffer'"):
         up.URP17.pass_profile("GBuffer")
@@ -48,10 +48,10 @@ def test_every_profile_maps_every_pass():
 def test_profile_symbols_fix_every_profiles_symbol():
     every = {s for p in up.PROFILES.values() for s in p.symbols}
     for prof in up.PROFILES.values():
-        fixed = up.profile_symbols(prof.name)
+        fixed = up.profile_symbols(prof)
         assert set(fixed) == every
         assert {s for s, on in fixed.items() if on} == set(prof.symbols)
-    assert up.profile_symbols("urp17.1")["CL_URP17"] is True  # 17.1 keeps 17.0's call forms
+    assert up.profile_symbols(up.URP17_1)["CL_URP17"] is True  # 17.1 keeps 17.0's call forms
 
 
 def test_cli_build_takes_a_new_profile(urp99, run_cli, tmp_path):
@@ -82,7 +82,7 @@ def test_cli_variants_count_the_new_profile(urp99, run_cli):
     assert up.variant_count(new_lines) * 2 == up.variant_count(old_lines)
     forward = next(ln for ln in out.splitlines() if "ForwardLit" in ln)
     assert f"{up.variant_count(new_lines):,} variants" in forward
-    assert "_LIGHT_COOKIES" not in profile_keywords("urp99")
+    assert "_LIGHT_COOKIES" not in profile_keywords(up.PROFILES["urp99"])
     assert "urp99" in pipeline_keywords()["_MAIN_LIGHT_SHADOWS"]
 
 

@@ -183,7 +183,6 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
     from test_skin_deep_scattering import _raw_shadow_reads
 
     from customlit.check import hlsl_pass_sources, stub_root
-    from customlit.defs.urp import get_profile
     from customlit.targets.urp import urp_output
     from customlit.tools import tool as _tool
 
@@ -197,7 +196,7 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
         with open(src, "w") as f:
             f.write(hlsl_pass_sources(out.shader)["ForwardLit"])
         for on in (False, True):
-            defines = ["-D_MAIN_LIGHT_SHADOWS=1", f"-DCUSTOMLIT_URP_VERSION={get_profile(cg.profile).stub_version}"]
+            defines = ["-D_MAIN_LIGHT_SHADOWS=1", f"-DCUSTOMLIT_URP_VERSION={cg.profile.stub_version}"]
             defines += ["-D_DEEP_SCATTERING=1"] if on else []
             spv = os.path.join(tmp, "f.spv")
             r = subprocess.run([_tool("glslangValidator"), "-D", "-V", "-S", "frag", "-e", "frag", f"-I{stub_root()}",

@@ -16,6 +16,7 @@ import yaml
 import customlit
 from conftest import GRAPHS, ROOT, SCENES
 from customlit.compile.pipeline import compile_graph, emitted_passes
+from customlit.defs.urp import get_profile
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.render.scene import load_scene
@@ -189,7 +190,7 @@ def test_every_state_the_scene_selects_is_kept(graph, scene):
 
     cg = _graph(graph)
     sc = load_scene(str(ROOT / "scenes" / f"{scene}.yaml"))
-    reports = {r.pass_name: r for r in graph_report(cg, frozenset(scene_keywords(sc, PROFILE)))}
+    reports = {r.pass_name: r for r in graph_report(cg, frozenset(scene_keywords(sc, get_profile(PROFILE))))}
     on, caster = _scene_selects(sc)
     for spec in emitted_passes(cg):
         kept = set(reports[spec.name].variants)
@@ -227,7 +228,7 @@ def test_every_state_a_forward_plus_scene_selects_is_kept(graph, profile, write)
 
     cg = compile_graph(load_graph(str(ROOT / "graphs" / f"{graph}.yaml")), profile)
     sc = load_scene(str(write("rich.yaml", RICH_SCENE)))
-    reports = {r.pass_name: r for r in graph_report(cg, frozenset(scene_keywords(sc, profile)))}
+    reports = {r.pass_name: r for r in graph_report(cg, frozenset(scene_keywords(sc, get_profile(profile))))}
     on, caster = _scene_selects(sc)
     assert "_FORWARD_PLUS" in on and "_SCREEN_SPACE_OCCLUSION" in on and "_MAIN_LIGHT_SHADOWS_SCREEN" in on
     states = _material_states(cg)
@@ -247,7 +248,7 @@ def test_a_stripped_keyword_leaves_the_kept_set():
 
     cg = _graph("lit")
     sc = load_scene(str(ROOT / "scenes" / "sphere.yaml"))
-    forward = graph_report(cg, frozenset(scene_keywords(sc, PROFILE)))[0]
+    forward = graph_report(cg, frozenset(scene_keywords(sc, get_profile(PROFILE))))[0]
     drawn = tuple(sorted(pass_variant(cg, "ForwardLit", {"_MAIN_LIGHT_SHADOWS", "LIGHTMAP_ON"})))
     assert drawn not in forward.variants
 
@@ -258,7 +259,7 @@ def test_check_scene_compiles_exactly_the_kept_set(run_cli):
     from customlit.targets.variant_report import graph_report
 
     cg = _graph("unlit")
-    kws = frozenset(scene_keywords(load_scene(str(ROOT / "scenes" / "sphere.yaml")), PROFILE))
+    kws = frozenset(scene_keywords(load_scene(str(ROOT / "scenes" / "sphere.yaml")), get_profile(PROFILE)))
     units = plan(cg, "scene", kws)
     want = {(lang, r.pass_name, frozenset(v)) for r in graph_report(cg, kws) for v in r.variants
             for lang in ("glsl", "hlsl")}
@@ -310,7 +311,7 @@ def test_the_report_agrees_with_the_variant_list_build_writes(graph, scene):
     from customlit.targets.variant_report import graph_report
 
     cg = _graph(graph)
-    prof = scene_profiles([str(ROOT / "scenes" / f"{scene}.yaml")], PROFILE)[0]
+    prof = scene_profiles([str(ROOT / "scenes" / f"{scene}.yaml")], get_profile(PROFILE))[0]
     got = [(r.pass_name, r.total, r.kept) for r in graph_report(cg, prof.keywords)]
     assert got == [(r.pass_name, r.total, r.kept_total) for r in pass_rules(cg, prof)]
 
@@ -334,7 +335,7 @@ def test_variant_collection_parses_back_to_the_kept_set(run_cli, tmp_path):
     got = {e["first"]["guid"]: {(v["passType"], v["keywords"] or "") for v in e["second"]["variants"]}
            for e in doc["m_Shaders"]}
     assert all(e["first"]["fileID"] == 4800000 and e["first"]["type"] == 3 for e in doc["m_Shaders"])
-    kws = frozenset(scene_keywords(load_scene(str(ROOT / "scenes" / "skin.yaml")), PROFILE))
+    kws = frozenset(scene_keywords(load_scene(str(ROOT / "scenes" / "skin.yaml")), get_profile(PROFILE)))
     for name in ("skin", "hair"):
         cg = _graph(name)
         want = {(pass_type(spec.light_mode), " ".join(v))
@@ -357,7 +358,7 @@ def test_budget_fails_with_the_count_and_the_costliest_lines(run_cli, tmp_path):
     from customlit.targets.variant_report import graph_report
 
     cg = _graph("skin")
-    kws = frozenset(scene_keywords(load_scene(str(ROOT / "scenes" / "skin.yaml")), PROFILE))
+    kws = frozenset(scene_keywords(load_scene(str(ROOT / "scenes" / "skin.yaml")), get_profile(PROFILE)))
     forward = graph_report(cg, kws)[0].kept
     args = ("build", ROOT / "graphs" / "skin.yaml", "--scene", ROOT / "scenes" / "skin.yaml", "--profile", PROFILE,
             "--out", tmp_path / "o")
@@ -476,7 +477,7 @@ def test_scene_errors_are_collected_with_the_runs_other_errors(tmp_path):
 def scene_keywords_of(name: str) -> set[str]:
     from customlit.targets.player import scene_keywords
 
-    return scene_keywords(load_scene(str(ROOT / "scenes" / f"{name}.yaml")), PROFILE)
+    return scene_keywords(load_scene(str(ROOT / "scenes" / f"{name}.yaml")), get_profile(PROFILE))
 
 
 def test_variants_json_of_a_refused_run_matches_the_schema(run_cli):

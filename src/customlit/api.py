@@ -26,6 +26,7 @@ from customlit.limits import MAX_REPORTED_ERRORS
 if TYPE_CHECKING:
     from customlit.check_distinct import ProgramCounts
     from customlit.compile.pipeline import CompiledGraph
+    from customlit.defs.urp import URPProfile
     from customlit.graph.schema import Graph
     from customlit.manifest import GraphRecord
     from customlit.render.scene import Scene
@@ -167,10 +168,12 @@ def _choice(value: str, choices: Iterable[str], what: str) -> str:
     return value
 
 
-def _profile(name: str | None) -> str:
+def _profile(name: str | None) -> URPProfile:
+    """The record ``--profile``/``profile=`` names (the default's where None): the one place the
+    API parses a profile name; everything it calls takes the record."""
     from customlit.defs.urp import DEFAULT_PROFILE, PROFILES
 
-    return DEFAULT_PROFILE if name is None else _choice(name, PROFILES, "URP profile")
+    return DEFAULT_PROFILE if name is None else PROFILES[_choice(name, PROFILES, "URP profile")]
 
 
 def _scene_path(scene: PathLike | None) -> str | None:
@@ -242,7 +245,7 @@ def graph_files(graphs: Iterable[PathLike] | PathLike, errors: _Errors | None = 
     return list(dict.fromkeys(paths))  # a graph named and also in a named folder builds once
 
 
-def _compile_all(paths: list[str], profile: str, werror: bool, errors: _Errors
+def _compile_all(paths: list[str], profile: URPProfile, werror: bool, errors: _Errors
                  ) -> tuple[list[CompiledGraph], list[CustomLitWarning], list[Note]]:
     """Compile every graph, collecting each one's error; warnings in graph order. A sub-graph
     file is skipped with a note: it builds through the graphs that use it."""
@@ -286,7 +289,7 @@ def _load_scene(scene: str, errors: _Errors):
         return None
 
 
-def _scene_features(scene: str | None, profile: str, errors: _Errors) -> set[str] | None:
+def _scene_features(scene: str | None, profile: URPProfile, errors: _Errors) -> set[str] | None:
     """The URP keywords a scene keeps: what it shows and what its ``player:`` uses."""
     from customlit.targets.player import scene_keywords
 
@@ -302,7 +305,7 @@ def _scene_list(scene: Iterable[PathLike] | PathLike | None) -> list[str]:
     return [os.fspath(s) for s in scene]
 
 
-def _scene_profiles(scenes: list[str], profile: str, errors: _Errors) -> list[SceneProfile]:
+def _scene_profiles(scenes: list[str], profile: URPProfile, errors: _Errors) -> list[SceneProfile]:
     """Every ``scene`` of a build (each one's error reported), then the check that no two claim
     one platform (render/scene_profiles.py)."""
     from customlit.render.scene_profiles import scene_profiles
@@ -352,7 +355,7 @@ def _max_variants(limit: int | None) -> int | None:
     return limit
 
 
-def _loaded_scenes(scenes: list[str], profile: str) -> list[tuple[Scene, frozenset[str]]]:
+def _loaded_scenes(scenes: list[str], profile: URPProfile) -> list[tuple[Scene, frozenset[str]]]:
     """Each scene (already loaded once without error) with the URP keywords it keeps."""
     from customlit.render.scene import load_scene
     from customlit.targets.player import scene_keywords
@@ -386,14 +389,14 @@ def _check_scenes(compiled: list[CompiledGraph], scenes: list[tuple[Scene, froze
 # ---- build ------------------------------------------------------------------------------------
 
 
-def header_stamp(profile: str, scenes: Iterable[str] = ()) -> str:
+def header_stamp(profile: URPProfile, scenes: Iterable[str] = ()) -> str:
     """The comment line every generated text file carries: which customlit, profile and scenes
     made it, so a file found in a project says how to rebuild it (scenes by file name, so the
     output does not depend on where the build ran). Only the stripping script names scenes: a
     ``--scene`` build keeps the shader and include whole, byte for byte those of a build without."""
     names = [os.path.basename(s) for s in scenes]
     where = f", for scene{'s' if len(names) > 1 else ''} {', '.join(names)}" if names else ""
-    return f"// Built by customlit {version()} for profile {profile}{where}."
+    return f"// Built by customlit {version()} for profile {profile.name}{where}."
 
 
 def stamp(files: dict[str, str | bytes], line: str, lines: Mapping[str, str] | None = None
@@ -533,7 +536,7 @@ def build(graphs: Iterable[PathLike] | PathLike, out: PathLike, *, profile: str 
                 counts += pass_variants(cg)
             for s in stripping:
                 counts += pass_variants(cg, set(s.keywords), s.file)
-    return BuildResult(out, profile, target, tuple(scenes), namespace, tuple(cg.graph.path for cg in compiled),
+    return BuildResult(out, profile.name, target, tuple(scenes), namespace, tuple(cg.graph.path for cg in compiled),
                        tuple(_file_entry(out, name, files[name]) for name in sorted(files)),
                        tuple(warnings), tuple(counts), tuple(notes))
 
@@ -606,7 +609,7 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
     finally:
         if client is not None:
             client.close()
-    return CheckResult(profile, mode, languages, tuple(cg.graph.path for cg in compiled), tuple(results),
+    return CheckResult(profile.name, mode, languages, tuple(cg.graph.path for cg in compiled), tuple(results),
                        tuple(warnings), tuple(notes), None if scene is None else os.path.basename(scene), counts)
 
 

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from importlib import resources
 
 from customlit.compile.pipeline import CompiledGraph
-from customlit.defs.urp import get_profile
 from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
@@ -189,7 +188,7 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
                     f.write(src)
                 hlsl_files[name] = path
                 hlsl_sources[name] = src
-        version = get_profile(cg.profile).stub_version
+        version = cg.profile.stub_version
         to_link: dict[Unit, tuple[str, str]] = {}
 
         def graph_functions(pass_name: str) -> list[A.FuncDef]:

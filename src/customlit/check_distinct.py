@@ -33,7 +33,6 @@ from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_so
 from customlit.check_batches import run_batches
 from customlit.check_cache import accepted, record
 from customlit.compile.pipeline import CompiledGraph
-from customlit.defs.urp import get_profile
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.tools import locate, tool_env
@@ -319,7 +318,7 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
            identity: str) -> list[_Slot]:
     """Every stage of every variant, with the key of its exact input (text or pass files,
     defines, stub tree, compiler)."""
-    version = get_profile(cg.profile).stub_version
+    version = cg.profile.stub_version
     files_key = _digest("files", *(f"{n}\0{t}" for n, t in files), stub_tree_digest()) if files else ""
     out: list[_Slot] = []
     for v in variants:

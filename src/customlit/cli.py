@@ -517,7 +517,7 @@ def parser() -> argparse.ArgumentParser:
                        help="compile graphs to a URP .shader + lighting include (or GLSL)")
     b.add_argument("graphs", nargs="+", metavar="GRAPH", help="graph files, or folders of them")
     b.add_argument("--out", required=True, metavar="DIR")
-    b.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
+    b.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE.name)
     b.add_argument("--target", choices=TARGETS, default="urp")
     b.add_argument("--scene", action="append", metavar="SCENE",
                    help="write the variant list and Editor/CustomLitStripping.cs that keep only the variants "
@@ -543,7 +543,7 @@ def parser() -> argparse.ArgumentParser:
                    help="the scene whose kept variants --variants scene compiles, and that --execute renders under")
     c.add_argument("--max-variants", type=_variant_budget, metavar="N",
                    help="fail when a pass keeps more than N variants (after --scene)")
-    c.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
+    c.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE.name)
     c.add_argument("--language", choices=LANGUAGES, default="both")
     c.add_argument("--werror", action="store_true", help="treat warnings as errors")
     c.add_argument("--junit", metavar="FILE", help="also write the results as JUnit XML, one testcase per variant")
@@ -564,7 +564,7 @@ def parser() -> argparse.ArgumentParser:
 
     v = sub.add_parser("variants", help="count keyword variants per pass")
     v.add_argument("graphs", nargs="+", metavar="GRAPH", help="graph files, or folders of them")
-    v.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
+    v.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE.name)
     v.add_argument("--scene", help="also count, per line and pass, what this scene keeps, and list the kept variants")
     v.add_argument("--json", action="store_true",
                    help="print the report as one JSON document on stdout (docs/schemas/variants.schema.json)")

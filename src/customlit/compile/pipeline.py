@@ -22,7 +22,7 @@ from customlit.compile.scene_textures import check_scene_reads
 from customlit.defs.features import FEATURES, material_toggles
 from customlit.defs.models import ModelTexture, TextureData
 from customlit.defs.nodes import BUILTINS
-from customlit.defs.urp import DEFAULT_PROFILE
+from customlit.defs.urp import DEFAULT_PROFILE, URPProfile, get_profile
 from customlit.errors import CustomLitError
 from customlit.graph.keywords import check_graph_keywords, material_enums
 from customlit.graph.schema import Graph
@@ -61,13 +61,11 @@ PASSES = (
 MOTION_VECTORS = PassSpec("MotionVectors", "MotionVectors", "motionvectors", ())
 
 
-def profile_passes(profile: str) -> tuple[PassSpec, ...]:
+def profile_passes(profile: URPProfile) -> tuple[PassSpec, ...]:
     """The passes a graph gets for a URP profile: :data:`PASSES`, then the motion-vector pass
     where that URP version's Lit declares one (URP 17+; URP 14 draws moving objects with its
     own fallback shader, which knows nothing of a vertex offset)."""
-    from customlit.defs.urp import get_profile
-
-    if get_profile(profile).motion_vectors is None:
+    if profile.motion_vectors is None:
         return PASSES
     return (*PASSES, MOTION_VECTORS)
 
@@ -103,7 +101,7 @@ class PassSurface:
 class CompiledGraph:
     graph: Graph
     model: ResolvedModel
-    profile: str
+    profile: URPProfile
     builder: Builder
     library: dict[str, A.Module]  # specialised and checked, in dependency order
     passes: dict[str, PassSurface] = field(default_factory=dict)
@@ -209,8 +207,10 @@ class CompiledGraph:
 
 
 @deep_recursion
-def compile_graph(graph: Graph, profile: str = DEFAULT_PROFILE) -> CompiledGraph:
-
+def compile_graph(graph: Graph, profile: URPProfile | str = DEFAULT_PROFILE) -> CompiledGraph:
+    """``profile``: the record; a name (a script's or a test's ``"urp14"``) is parsed here, the
+    one place past the CLI and the API that takes one, and the graph carries the record."""
+    profile = get_profile(profile) if isinstance(profile, str) else profile
     check_graph_keywords(graph)
     material_toggles(graph)  # refuses a keyword whose switch's name is taken, before any work
     material_enums(graph)
@@ -266,18 +266,17 @@ def _pack_interpolators(cg: CompiledGraph) -> None:
     cg.builder.warnings.extend(unread_warnings(cg.graph, read))
 
 
-def _check_pass_overrides(graph: Graph, profile: str, builder: Builder) -> None:
+def _check_pass_overrides(graph: Graph, profile: URPProfile, builder: Builder) -> None:
     """A ``surface.passes`` entry for a pass the profile does not emit (MotionVectors under
     urp14) builds, but sets nothing: say so."""
-    from customlit.defs.urp import get_profile
     from customlit.errors import CustomLitWarning
 
     have = {spec.name for spec in profile_passes(profile)}
     for name in graph.surface.passes:
         if name not in have:
             builder.warnings.append(CustomLitWarning(
-                f"surface.passes.{name} sets the state of a pass profile {profile} does not have (URP "
-                f"{get_profile(profile).urp_version}'s Lit has no {name} pass), so it changes nothing",
+                f"surface.passes.{name} sets the state of a pass profile {profile.name} does not have (URP "
+                f"{profile.urp_version}'s Lit has no {name} pass), so it changes nothing",
                 graph.surface.pass_pos.get(name), "it applies under urp17 and urp17.1"))
 
 

@@ -603,10 +603,12 @@ URP17_1 = URPProfile(
 
 PROFILES: dict[str, URPProfile] = {p.name: p for p in (URP14, URP17, URP17_1)}
 #: What ``--profile`` defaults to (the preview and the probe compile for urp17, whose API the runtime emulates).
-DEFAULT_PROFILE = "urp17"
-#: The profile whose URP API the preview runtime (runtime/preview.hlsl) emulates: what the probe
-#: and the preview compile a graph for.
-PREVIEW_PROFILE = "urp17"
+#: Names are parsed into records once, where they come in (the CLI, the API: ``get_profile``);
+#: everything past that boundary passes the record.
+DEFAULT_PROFILE: URPProfile = URP17
+#: The profile whose URP API the preview runtime (runtime/preview.hlsl) emulates: what the probe,
+#: the preview, the server and the bench compile a graph for.
+PREVIEW_PROFILE: URPProfile = URP17
 
 # Keyword values of lines an unlit model does not declare: everything about lights, shadows and
 # baked GI. A profile whose lines bring a new such keyword adds it here.
@@ -629,11 +631,11 @@ def get_profile(name: str) -> URPProfile:
         raise KeyError(f"unknown URP profile {name!r}; known: {', '.join(PROFILES)}") from None
 
 
-def profile_symbols(name: str) -> dict[str, bool]:
-    """The compile-time symbols of profile ``name``: its own true, every other profile's false,
-    so the library's version ``#if``s are all decided before printing."""
+def profile_symbols(profile: URPProfile) -> dict[str, bool]:
+    """The compile-time symbols of ``profile``: its own true, every other profile's false, so
+    the library's version ``#if``s are all decided before printing."""
     fixed = {sym: False for p in PROFILES.values() for sym in p.symbols}
-    fixed.update({sym: True for sym in get_profile(name).symbols})
+    fixed.update({sym: True for sym in profile.symbols})
     return fixed
 
 

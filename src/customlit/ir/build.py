@@ -13,7 +13,7 @@ import re
 from customlit.defs.features import feature_properties
 from customlit.defs.models import MODELS
 from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Port
-from customlit.defs.urp import DEFAULT_PROFILE
+from customlit.defs.urp import DEFAULT_PROFILE, URPProfile
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.params import node_edges
 from customlit.graph.schema import Edge, Graph, Node
@@ -127,7 +127,7 @@ class Builder:
     vertex_ports = _Shared()
     interpolators = _Shared()
 
-    def __init__(self, graph: Graph, profile: str = DEFAULT_PROFILE):
+    def __init__(self, graph: Graph, profile: URPProfile = DEFAULT_PROFILE):
         self.graph = graph
         model = resolve_model(graph)
         program, library = checked_library(model, profile)
@@ -447,7 +447,7 @@ def _substitute(e: A.Expr, inputs: dict[str, A.Expr]) -> A.Expr:
     return map_children(e, lambda c: _substitute(c, inputs))
 
 
-def build_ir(graph: Graph, profile: str = DEFAULT_PROFILE) -> tuple[Builder, SurfaceIR]:
+def build_ir(graph: Graph, profile: URPProfile = DEFAULT_PROFILE) -> tuple[Builder, SurfaceIR]:
     b = Builder(graph, profile)
     return b, b.build().freeze()
 

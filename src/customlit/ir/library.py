@@ -15,6 +15,7 @@ import re
 
 from customlit.defs.features import feature_properties
 from customlit.defs.models import MODELS, ModelSpec, option_ports
+from customlit.defs.urp import URPProfile
 from customlit.ir.specialize import specialize_module
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program
@@ -66,7 +67,7 @@ def texture_module(model: ResolvedModel) -> A.Module:
     return load_text_module(text, "<model textures>") if text else A.Module("<model textures>", [])
 
 
-def library_modules(model: ResolvedModel, profile: str) -> dict[str, A.Module]:
+def library_modules(model: ResolvedModel, profile: URPProfile) -> dict[str, A.Module]:
     """Specialised, unchecked modules in dependency order: runtime, features, textures, surface,
     model..."""
     fixed = model.fixed_symbols(profile)
@@ -105,7 +106,7 @@ def _model_module(model: ResolvedModel, name: str) -> A.Module:
 
 
 @functools.lru_cache(maxsize=16)
-def _checked_library(model_name: str, options_key: tuple, profile: str,
+def _checked_library(model_name: str, options_key: tuple, profile: URPProfile,
                      extra_ports: tuple = ()) -> tuple[Program, dict[str, A.Module]]:
     """``extra_ports``: the ports a custom model's graph declares (its surface struct has them)."""
     spec = option_ports(MODELS[model_name], dict(options_key))
@@ -141,7 +142,7 @@ _CHECKER_SOURCES = (("customlit.lang", "checker.py"), ("customlit.lang", "builti
                     ("customlit.defs", "nodes.py"))
 
 
-def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | None:
+def _library_key(spec: ModelSpec, options_key: tuple, profile: URPProfile) -> str | None:
     """Everything a checked library depends on, as text: the spec (ports, modules, options,
     textures), the options and profile, the library modules' sources and the checker's code.
     None for a model whose modules are not all shipped files (a test's model): not cached."""
@@ -150,7 +151,7 @@ def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | Non
     from customlit.lang.parser import library_source
 
     try:
-        parts = [repr(spec), repr(options_key), profile, library_source("customlit.runtime", "preview.hlsl")[1]]
+        parts = [repr(spec), repr(options_key), profile.name, library_source("customlit.runtime", "preview.hlsl")[1]]
         parts += [library_source(module_package(spec, name), name)[1] for name in spec.modules]
         parts += [resources.files(package).joinpath(name).read_text(encoding="utf-8")
                   for package, name in _CHECKER_SOURCES]
@@ -159,7 +160,7 @@ def _library_key(spec: ModelSpec, options_key: tuple, profile: str) -> str | Non
     return "\0".join(parts)
 
 
-def checked_library(model: ResolvedModel, profile: str) -> tuple[Program, dict[str, A.Module]]:
+def checked_library(model: ResolvedModel, profile: URPProfile) -> tuple[Program, dict[str, A.Module]]:
     """The type-checked library for a model, cached and shared: a build checks it once per
     model/profile, and every graph gets an overlay of the frozen program for its own names."""
     key = tuple(sorted(model.options.items()))

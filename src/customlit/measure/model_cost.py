@@ -10,7 +10,6 @@ import tempfile
 
 from customlit.check import stub_root
 from customlit.compile.pipeline import CompiledGraph
-from customlit.defs.urp import get_profile
 from customlit.measure.spirv import SpirvCounts, optimized_counts
 from customlit.targets.urp import include_name, lighting_include
 from customlit.tools import tool
@@ -83,7 +82,7 @@ def spirv_counts(cg: CompiledGraph, indirect: bool = False) -> SpirvCounts:
             f.write(_ENTRY.format(include=inc, textures=textures, port_fields="\n".join(fields),
                                   port_assigns="\n".join(assigns)))
         spv = os.path.join(tmp, "out.spv")
-        version = get_profile(cg.profile).stub_version
+        version = cg.profile.stub_version
         cmd = [tool("glslangValidator"), "-D", "-V", "-S", "frag", "-e", "main", f"-I{stub_root()}", f"-I{tmp}",
                f"-DCUSTOMLIT_URP_VERSION={version}", *(["-DCOST_INDIRECT=1"] if indirect else []), src, "-o", spv]
         r = subprocess.run(cmd, capture_output=True, text=True)

@@ -27,7 +27,6 @@ import numpy as np
 from customlit.check import stub_root
 from customlit.compile.pipeline import CompiledGraph
 from customlit.defs.models import MODELS
-from customlit.defs.urp import get_profile
 from customlit.emit.glsl import GLSL
 from customlit.measure import kernel as lit_kernel
 from customlit.measure.accuracy import Accuracy
@@ -210,7 +209,7 @@ def spirv_counts(cg: CompiledGraph, deep: bool, spot: bool = False) -> SpirvCoun
         with open(src, "w", encoding="utf-8") as f:
             f.write(_ENTRY.format(include=inc, port_fields="\n".join(fields), port_assigns="\n".join(assigns)))
         spv = os.path.join(tmp, "out.spv")
-        version = get_profile(cg.profile).stub_version
+        version = cg.profile.stub_version
         defines = ["-D_MAIN_LIGHT_SHADOWS=1"] + (["-D_DEEP_SCATTERING=1", "-DCOST_DEEP=1"] if deep else [])
         if spot:
             defines += ["-D_DEEP_SCATTERING=1", "-D_ADDITIONAL_LIGHTS=1", "-D_ADDITIONAL_LIGHT_SHADOWS=1",

@@ -5,10 +5,11 @@ uniforms, never from a sample graph's node network)."""
 from __future__ import annotations
 
 from customlit.compile.pipeline import CompiledGraph, compile_graph
+from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.graph.loader import load_graph_text
 
 #: The profile every instrument compiles for (the probe's).
-PROFILE = "urp17"
+PROFILE = PREVIEW_PROFILE
 
 
 def option_text(options: dict) -> str:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from customlit.defs.custom_model import CustomLighting, shared_ports
 from customlit.defs.models import MODELS, ModelSpec, OptionSpec, option_ports
-from customlit.defs.urp import profile_symbols
+from customlit.defs.urp import URPProfile, profile_symbols
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.schema import Graph
 
@@ -54,7 +54,7 @@ class ResolvedModel:
                 fixed[sym] = True
         return fixed
 
-    def fixed_symbols(self, profile: str) -> dict[str, bool]:
+    def fixed_symbols(self, profile: URPProfile) -> dict[str, bool]:
         """Everything the specialisation pass decides for this model under a URP profile."""
         return {**profile_symbols(profile), **self.symbols()}
 

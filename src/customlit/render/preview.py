@@ -27,6 +27,7 @@ import numpy as np
 from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.compile.scene_textures import pass_scene_reads
 from customlit.defs.features import feature_properties
+from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.ir.subgraph import subgraph_files
@@ -176,7 +177,7 @@ class Renderer:
         self.probe_cubes = [self.cube if p.tint == (1.0, 1.0, 1.0) else
                             self._cubemap([faces * np.asarray(p.tint) for faces in self.env_faces]) for p in probes]
         self.sh = self._sh()
-        self.ground_graph = compile_graph(load_graph_text(GROUND_GRAPH, "<preview ground>"), "urp17")
+        self.ground_graph = compile_graph(load_graph_text(GROUND_GRAPH, "<preview ground>"), PREVIEW_PROFILE)
         self.lightmap, self.shadowmask, self.lightmap_direction = self._lightmaps()
         self.white = self._texture1(UNITY_TEXTURE_DEFAULTS["white"])
         self.cookies = self._cookie_textures()
@@ -1494,7 +1495,7 @@ def render_graph(graph_path: str, scene_path: str, size=(512, 512), overrides=No
     (property -> value, see :mod:`customlit.render.material`); ``language``: which emitter's code
     draws (``hlsl``: the shipped passes, see :mod:`customlit.render.hlsl_exec`)."""
     scene = renderer.scene if renderer is not None else load_scene(scene_path)
-    cg = compile_graph(load_graph(graph_path), "urp17")
+    cg = compile_graph(load_graph(graph_path), PREVIEW_PROFILE)
     r = renderer or Renderer(scene, size, language)
     return _render_material(r, cg, material_settings(cg, overrides or {}, material or {}))
 
@@ -1531,7 +1532,7 @@ def preview_command(args) -> int:
         if not graphs:
             raise CustomLitError(f"--sheet found no graphs: there is no graphs/*.yaml under {os.getcwd()}",
                                  SourcePos("<command line>", 1, 1), "name the graphs: --sheet a.yaml b.yaml")
-        compiled = [compile_graph(load_graph(g), "urp17") for g in graphs]
+        compiled = [compile_graph(load_graph(g), PREVIEW_PROFILE) for g in graphs]
         check_variant_names(parse_variant_args(args.variant), compiled)
         settings = [_run_settings(args, cg, [o for o in compiled if o is not cg]) for cg in compiled]
         renderer = Renderer(scene, tuple(args.size))
@@ -1547,7 +1548,7 @@ def preview_command(args) -> int:
         return 0
     if not args.graph:
         raise CustomLitError("preview needs a GRAPH (or --sheet)", SourcePos("<command line>", 1, 1))
-    cg = compile_graph(load_graph(args.graph), "urp17")
+    cg = compile_graph(load_graph(args.graph), PREVIEW_PROFILE)
     settings = _run_settings(args, cg)
     renderer = Renderer(scene, tuple(args.size), getattr(args, "language", "glsl"))
     renderer.precision = getattr(args, "precision", "float")
@@ -1597,7 +1598,7 @@ def watch_command(args) -> int:
                         renderer.precision = getattr(args, "precision", "float")
                         _set_time(renderer, args)
                         scene_stamp = now[1]
-                    cg = compile_graph(load_graph(args.graph), "urp17")
+                    cg = compile_graph(load_graph(args.graph), PREVIEW_PROFILE)
                     watched[:] = subgraph_files(cg.builder) + hlsl_files(cg.builder.functions)
                     frame = _render_material(renderer, cg, _run_settings(args, cg))
                     to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)

@@ -6,13 +6,14 @@ from __future__ import annotations
 
 import os
 
+from customlit.defs.urp import URPProfile
 from customlit.errors import CustomLitError, SourcePos
 from customlit.render.scene import load_scene
 from customlit.targets.player import scene_keywords
 from customlit.targets.stripping import SceneProfile
 
 
-def scene_profiles(paths: list[str], profile: str) -> list[SceneProfile]:
+def scene_profiles(paths: list[str], profile: URPProfile) -> list[SceneProfile]:
     """Load every ``--scene`` and refuse two that claim one platform (both positions)."""
     out: list[SceneProfile] = []
     for path in paths:

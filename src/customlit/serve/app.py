@@ -28,6 +28,7 @@ from importlib import resources
 from typing import TYPE_CHECKING
 
 from customlit.compile.pipeline import CompiledGraph, compile_graph
+from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.ir.subgraph import subgraph_files
@@ -65,7 +66,7 @@ class GraphState:
     def load(self) -> None:
         self.with_options.clear()
         try:
-            self.compiled = compile_graph(load_graph(self.path), "urp17")
+            self.compiled = compile_graph(load_graph(self.path), PREVIEW_PROFILE)
             self.error = None
         except CustomLitError as exc:
             self.error = error_json(exc)

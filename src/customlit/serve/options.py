@@ -15,6 +15,7 @@ from collections.abc import Mapping
 
 from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.defs.models import MODELS, ModelSpec, OptionSpec
+from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.graph.loader import load_graph
 
 #: An option's value as the page sends it: one of the option's values, or (``multi`` options such as
@@ -62,7 +63,7 @@ def compile_with_options(path: str, options: Mapping[str, OptionValue]) -> Compi
     graph = load_graph(path)
     chosen = {**graph.lighting.options, **{k: list(v) if isinstance(v, tuple) else v for k, v in options.items()}}
     lighting = dataclasses.replace(graph.lighting, options=chosen)
-    return compile_graph(dataclasses.replace(graph, lighting=lighting), "urp17")
+    return compile_graph(dataclasses.replace(graph, lighting=lighting), PREVIEW_PROFILE)
 
 
 def option_panel(cg: CompiledGraph, drawn: CompiledGraph) -> list[dict]:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from customlit.defs.urp import URPProfile
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.yamlpos import MapReader, YNode, describe, read_choice
 
@@ -43,17 +44,15 @@ class Player:
     keywords: tuple[str, ...] = ()  # further URP keywords, by name
     pos: SourcePos | None = None  # the scene's player: key, for errors naming two scenes
 
-    def urp_keywords(self, profile: str) -> set[str]:
+    def urp_keywords(self, profile: URPProfile) -> set[str]:
         """The URP keywords this player section keeps, for one URP profile (its Forward+ keyword)."""
-        from customlit.defs.urp import get_profile
-
         out = {FOG_KEYWORDS[m] for m in self.fog} | set(self.keywords)
         if self.instancing:
             out.add("INSTANCING_ON")
         if self.dots:
             out.add("DOTS_INSTANCING_ON")
         if self.forward_plus:
-            out.add(get_profile(profile).cluster_keyword)
+            out.add(profile.cluster_keyword)
         return out
 
 
@@ -97,7 +96,7 @@ def _keyword(item: YNode, what: str, known: tuple[str, ...]) -> str:
     return item.value
 
 
-def scene_keywords(scene, profile: str) -> set[str]:
+def scene_keywords(scene, profile: URPProfile) -> set[str]:
     """Every URP keyword a build for ``scene`` keeps: what it shows and what its player uses.
     Where additional lights cast shadows, URP's additional-light shadow pass draws ShadowCaster
     with ``_CASTING_PUNCTUAL_LIGHT_SHADOW`` on (a keyword of that pass alone, which the scene's

@@ -96,7 +96,7 @@ def variants_json(cg, shader_file: str, scenes: list[SceneProfile]) -> str:
         "generator": "customlit",
         "shader": cg.graph.shader,
         "file": shader_file,
-        "profile": cg.profile,
+        "profile": cg.profile.name,
         "scenes": [{
             "scene": s.file,
             "platforms": list(s.platforms),  # []: every platform no other scene names

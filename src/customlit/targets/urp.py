@@ -20,7 +20,7 @@ from customlit.compile.pipeline import (
 from customlit.compile.scene_textures import urp_defines as scene_urp_defines
 from customlit.compile.scene_textures import urp_includes as scene_urp_includes
 from customlit.defs.features import FEATURES, material_toggles
-from customlit.defs.urp import get_profile, render_line
+from customlit.defs.urp import render_line
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.graph.keywords import material_enums
@@ -208,7 +208,7 @@ def _pass_lines(cg: CompiledGraph, spec: PassSpec) -> list[str]:
 
 
 def _pragmas(cg: CompiledGraph, spec: PassSpec, scene_features: set[str] | None) -> list[str]:
-    pp = get_profile(cg.profile).pass_profile(spec.name)
+    pp = cg.profile.pass_profile(spec.name)
     lines = list(pp.pragmas) + ["#pragma vertex vert", "#pragma fragment frag"]
     for line in pass_keyword_lines(cg, spec.name, scene_features):
         lines.extend(render_line(line, True).splitlines())
@@ -218,7 +218,7 @@ def _pragmas(cg: CompiledGraph, spec: PassSpec, scene_features: set[str] | None)
 
 def _output_sh(cg: CompiledGraph) -> str:
     """The vertex stage's SH call in the profile's form (``OUTPUT_SH`` or URP 17's ``OUTPUT_SH4``)."""
-    macro, args = get_profile(cg.profile).output_sh
+    macro, args = cg.profile.output_sh
     return f"    {macro}({', '.join(_OUTPUT_SH_ARGS[a] for a in args)});"
 
 
@@ -274,7 +274,7 @@ def pass_body(cg: CompiledGraph, spec: PassSpec) -> str:
         vertex_stage=cg.vertex is not None, vertex_args=cg.vertex.urp_args() if cg.vertex else [],
         previous_vertex_function=cg.vertex.previous_name if cg.vertex else "",
         motion_vectors=spec.light_mode == "MotionVectors",
-        output_sh=_output_sh(cg), probe_occlusion=get_profile(cg.profile).probe_occlusion,
+        output_sh=_output_sh(cg), probe_occlusion=cg.profile.probe_occlusion,
         has_emission=cg.spec.port("Emission") is not None,
         meta_position="UnityMetaVertexPosition(input.positionOS.xyz, input.texcoord1.xy, input.texcoord2.xy)",
         **cg.interpolator_context(spec.name))
@@ -293,7 +293,7 @@ def urp_output(cg: CompiledGraph, scene_features: set[str] | None = None) -> URP
     s = cg.graph.surface
     transparent = s.blend != "opaque"
     shader = env.get_template("urp/shader.j2").render(
-        source=os.path.basename(cg.graph.path), profile=cg.profile, shader=cg.graph.shader,
+        source=os.path.basename(cg.graph.path), profile=cg.profile.name, shader=cg.graph.shader,
         properties=_properties(cg), passes=passes,
         render_type="Transparent" if transparent else ("TransparentCutout" if s.alpha_clip else "Opaque"),
         queue=s.queue or ("Transparent" if transparent else ("AlphaTest" if s.alpha_clip else "Geometry")),

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from itertools import combinations
 
-from customlit.defs.urp import LIGHTING_KEYWORDS, PROFILES, KeywordLine, get_profile, variant_count
+from customlit.defs.urp import LIGHTING_KEYWORDS, PROFILES, KeywordLine, URPProfile, variant_count
 from customlit.graph.toggles import removed_keywords
 
 
@@ -48,7 +48,7 @@ def pass_keyword_lines(cg, pass_name: str, scene_features: set[str] | None = Non
     the values the material's lighting toggles remove), then the graph's. With
     ``scene_features``, each URP line keeps only the values the scene
     uses, and lines left with only the off value are dropped."""
-    lines = list(get_profile(cg.profile).pass_profile(pass_name).keywords)
+    lines = list(cg.profile.pass_profile(pass_name).keywords)
     if not cg.spec.lit:
         lines = [ln for ln in lines if not (set(ln.values) & LIGHTING_KEYWORDS)]
     removed = removed_keywords(cg.graph.lighting.toggles)
@@ -216,8 +216,8 @@ def pass_variant(cg, pass_name: str, global_keywords: set[str] | frozenset[str],
     return select_variant(pass_keyword_lines(cg, pass_name), enabled)
 
 
-def profile_keywords(profile: str) -> frozenset[str]:
+def profile_keywords(profile: URPProfile) -> frozenset[str]:
     """Every keyword any pass of the URP profile declares (to tell a real URP keyword the preview
     does not emulate from a typo)."""
-    return frozenset(v for pp in get_profile(profile).passes for ln in pp.keywords
+    return frozenset(v for pp in profile.passes for ln in pp.keywords
                      if ln.declares_keywords for v in ln.values if v != "_")
