@@ -343,13 +343,13 @@ def cmd_schema(args) -> int:
 
 
 def cmd_preview(args) -> int:
-    from customlit.render.preview import preview_command
+    from customlit.render.preview_cli import preview_command
 
     return preview_command(args)
 
 
 def cmd_watch(args) -> int:
-    from customlit.render.preview import watch_command
+    from customlit.render.preview_cli import watch_command
 
     return watch_command(args)
 

@@ -28,10 +28,8 @@ from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.compile.scene_textures import pass_scene_reads
 from customlit.defs.features import feature_properties
 from customlit.defs.urp import PREVIEW_PROFILE
-from customlit.errors import CustomLitError, SourcePos
+from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph, load_graph_text
-from customlit.ir.subgraph import subgraph_files
-from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import env_cache, gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context, release_garbage
 from customlit.render.half_upload import stored_value
@@ -39,13 +37,31 @@ from customlit.render.hlsl_exec import check_language, forget_pass_programs, pas
 from customlit.render.libgl import libgl
 from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
-from customlit.render.mesh_override import with_mesh
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
-from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
+from customlit.render.scene import SSAO, Scene, load_scene
+from customlit.render.ssao import ssao_from_depth
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
-from customlit.render.variant_args import SUPPORTED, check_variant_names, parse_variant_args
+from customlit.render.urp_uniforms import (
+    COOKIE_FORMATS,
+    COOKIE_SLOT,
+    UNITY_LIGHT_TYPES,
+    additional_light_order,
+    additional_shadow_fade,
+    cascade_atlas,
+    cascade_spheres,
+    cookie_world_to_light,
+    fog_params,
+    forward_plus_uniforms,
+    load_cookie,
+    low_quality_offsets,
+    reflection_probe_uniforms,
+    shadow_fade,
+    soft_shadow_param,
+    subtractive_shadow_color,
+)
+from customlit.render.variant_args import SUPPORTED
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.variants import pass_variant
 
@@ -55,7 +71,6 @@ CUBE_SIZE = 128
 CUBE_LEVELS = 7
 #: URP's Forward+ keywords (URP 14 / 17.0, and 17.1's rename).
 CLUSTER_KEYWORDS = frozenset({"_FORWARD_PLUS", "_CLUSTER_LIGHT_LOOP"})
-FORWARD_PLUS_ZBINS = 8
 
 GROUND_GRAPH = """\
 customlit: 1
@@ -135,16 +150,6 @@ def scene_keywords(scene: Scene, overrides: dict[str, bool] | None = None) -> fr
         if k in SUPPORTED:
             (kws.add if on else kws.discard)(k)
     return frozenset(kws)
-
-
-def check_output_image(path: str) -> None:
-    """Refuse an ``--out`` extension no image format matches before anything renders."""
-    from customlit.render.tonemap import image_format
-
-    try:
-        image_format(path)
-    except ValueError as exc:
-        raise CustomLitError(f"--out {path}: {exc}", SourcePos("<command line>", 1, 1)) from None
 
 
 class Renderer:
@@ -1162,280 +1167,6 @@ def _set_array(prog, name: str, values, dtype: str = "f4") -> None:
         prog[name].write(np.asarray(values, dtype=dtype)[: u.array_length].tobytes())
 
 
-def shadow_fade(distance: float, border: float) -> tuple[float, float]:
-    """URP's ``ShadowUtils.GetScaleAndBiasForLinearDistanceFade`` of the squared shadow distance:
-    fade = saturate(d^2 * scale + bias) rises from 0 at ``(1 - border) * distance`` to 1 at the
-    distance. A border under 1e-4 is URP's "no fade": a step at the distance (scale 1000)."""
-    max_sq = distance * distance
-    if border < 1e-4:
-        return 1000.0, -max_sq * 1000.0
-    start_sq = (1.0 - border) ** 2 * max_sq
-    scale = 1.0 / (max_sq - start_sq)
-    return scale, -start_sq * scale
-
-
-def cascade_spheres(camera, aspect: float, distance: float,
-                    splits: tuple[float, ...]) -> list[tuple[np.ndarray, float]]:
-    """Each cascade's culling sphere: the smallest sphere through the corners of its slice of the
-    camera frustum, the slices ending at ``split * distance`` (the last at ``distance``) and
-    starting where the one before ends (the first at the near plane), as Unity computes them for
-    URP's ``ComputeDirectionalShadowMatricesAndCullingPrimitives``."""
-    position = np.asarray(camera.position, dtype=np.float64)
-    forward = np.asarray(camera.target, dtype=np.float64) - position
-    forward /= np.linalg.norm(forward)
-    tan_half = math.tan(math.radians(camera.fov) * 0.5)
-    k2 = tan_half * tan_half * (1.0 + aspect * aspect)  # squared corner radius per unit depth
-    edges = [float(camera.near)] + [r * distance for r in splits] + [float(distance)]
-    out = []
-    for near, far in zip(edges[:-1], edges[1:], strict=False):
-        # On the axis, equally far from the near and the far corners; at the far plane's centre
-        # when that point lies beyond it (a slice wider than deep).
-        z = min(0.5 * (far + near) * (1.0 + k2), far)
-        radius = max(math.sqrt((z - near) ** 2 + near * near * k2), math.sqrt((far - z) ** 2 + far * far * k2))
-        out.append((position + forward * z, radius))
-    return out
-
-
-def cascade_atlas(resolution: int, count: int) -> tuple[int, tuple[int, int], list[tuple[int, int]]]:
-    """URP's main-light atlas for ``count`` cascades: the tile size (``GetMaxTileResolutionInAtlas``:
-    halved until the tiles fit), the atlas size (half height for 2 cascades) and each tile's
-    texel offset (cascade i at column i % 2, row i // 2)."""
-    width, height = resolution, resolution // 2 if count == 2 else resolution
-    tile = min(width, height)
-    while (width // tile) * (height // tile) < count:
-        tile //= 2
-    return tile, (width, height), [((i % 2) * tile, (i // 2) * tile) for i in range(count)]
-
-
-def soft_shadow_param(light) -> float:
-    """``shadowParams.y`` of a shadowed light: its quality + 1 when soft, 0 when hard
-    (URP's ``ShadowUtils.SoftShadowQualityToShaderProperty``)."""
-    return light.shadow.urp_soft_quality if light.shadows == "soft" else 0.0
-
-
-def low_quality_offsets(width: int, height: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """``_MainLightShadowOffset0/1`` (and the additional lights' pair): the low-quality filter's
-    four taps, half a texel of the map diagonally off the centre, as URP sets them."""
-    hw, hh = 0.5 / width, 0.5 / height
-    return (-hw, -hh, hw, -hh), (-hw, hh, hw, hh)
-
-
-def additional_shadow_fade(scene: Scene) -> tuple[float, float]:
-    """``_AdditionalShadowFadeParams.xy``: URP fades additional-light shadows with the main
-    light's parameters (one shadow distance and border per URP asset), so the main light's
-    ``distance`` and ``fade_border`` apply; a scene without a main light fades them over the
-    largest ``distance`` among its lights."""
-    main = scene.main_light
-    if main is not None:
-        distance = main.shadow.distance
-    else:
-        distance = max((lt.shadow.distance for lt in scene.additional_lights), default=ShadowSettings().distance)
-    return shadow_fade(distance, fade_border(scene))
-
-
-def fade_border(scene: Scene) -> float:
-    """The shadow fade band, the main light's setting (URP has one per asset); URP's default
-    without a main light."""
-    main = scene.main_light
-    return main.shadow.fade_border if main is not None else ShadowSettings().fade_border
-def ssao_kernel(samples: int) -> np.ndarray:
-    """The preview SSAO's fixed sample kernel: ``samples`` directions on a Fibonacci spiral over
-    the +Z hemisphere, their lengths growing as ((k + 1) / samples)^2 (denser near the point)."""
-    k = np.arange(samples, dtype=np.float64)
-    z = 1.0 - (k + 0.5) / samples
-    phi = k * math.pi * (3.0 - math.sqrt(5.0))
-    r = np.sqrt(1.0 - z * z)
-    dirs = np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
-    return dirs * (((k + 1.0) / samples) ** 2 * 0.9 + 0.1)[:, None]
-
-
-def ssao_from_depth(raw: np.ndarray, proj: np.ndarray, settings: SSAO) -> np.ndarray:
-    """A simple, deterministic SSAO (not URP's own algorithm) from a GL depth buffer (rows bottom
-    up, as read back): view positions from depth, normals from the depth gradient (the smaller of
-    the one-sided differences, so silhouettes keep their own normal), and for each pixel the
-    kernel turned into the normal's hemisphere and scaled by ``radius``. A sample counts as
-    occluded when the depth buffer at its pixel is in front of it by more than 2 % of the radius
-    plus 1 % of its distance,
-    weighted down when the occluder is farther than ``radius`` away; the AO is
-    ``(1 - occluded fraction) ^ intensity`` (1: unoccluded; sky pixels are 1)."""
-    h, w = raw.shape
-    p00, p11, p22, p23 = proj[0, 0], proj[1, 1], proj[2, 2], proj[2, 3]
-    ndc_z = raw.astype(np.float64) * 2.0 - 1.0
-    view_z = -p23 / (ndc_z + p22)  # negative in front of the camera (GL view space)
-    sky = raw >= 1.0
-    xs = (np.arange(w) + 0.5) / w * 2.0 - 1.0
-    ys = (np.arange(h) + 0.5) / h * 2.0 - 1.0
-    nx, ny = np.meshgrid(xs, ys)
-    pos = np.stack([nx * -view_z / p00, ny * -view_z / p11, view_z], axis=-1)
-
-    def gradient(axis: int) -> np.ndarray:
-        n = pos.shape[axis]
-        fwd = np.take(pos, np.minimum(np.arange(n) + 1, n - 1), axis=axis) - pos
-        back = pos - np.take(pos, np.maximum(np.arange(n) - 1, 0), axis=axis)
-        # At the image border one side is zero: take the other.
-        use_fwd = (np.abs(fwd[..., 2]) < np.abs(back[..., 2])) & (np.abs(fwd).sum(-1) > 0) | (np.abs(back).sum(-1) == 0)
-        return np.where(use_fwd[..., None], fwd, back)
-
-    normal = np.cross(gradient(1), gradient(0))
-    normal /= np.maximum(np.linalg.norm(normal, axis=-1, keepdims=True), 1e-12)
-    normal = np.where((normal[..., 2:3] < 0.0), -normal, normal)  # towards the camera
-    # A frame around the normal turns the +Z kernel into its hemisphere.
-    helper = np.where((np.abs(normal[..., 0:1]) < 0.9), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
-    tangent = np.cross(helper, normal)
-    tangent /= np.linalg.norm(tangent, axis=-1, keepdims=True)
-    bitangent = np.cross(normal, tangent)
-    occlusion = np.zeros((h, w))
-    radius = settings.radius
-    for d in ssao_kernel(settings.samples):
-        sample = pos + radius * (d[0] * tangent + d[1] * bitangent + d[2] * normal)
-        sz = np.minimum(sample[..., 2], -1e-6)
-        fx = ((sample[..., 0] * p00 / -sz) * 0.5 + 0.5) * w
-        fy = ((sample[..., 1] * p11 / -sz) * 0.5 + 0.5) * h
-        on_screen = (fx >= 0) & (fx < w) & (fy >= 0) & (fy < h)  # nothing is known off screen
-        px = np.clip(fx, 0, w - 1).astype(int)
-        py = np.clip(fy, 0, h - 1).astype(int)
-        scene_z = view_z[py, px]
-        # The depth read at the nearest pixel centre, not at the sample: the bias grows with
-        # distance, where one pixel spans more depth (grazing floors would occlude themselves).
-        in_front = on_screen & (scene_z > sample[..., 2] + 0.02 * radius + 0.01 * -sample[..., 2])
-        falloff = np.clip(radius / np.maximum(np.abs(view_z - scene_z), 1e-6), 0.0, 1.0)
-        occlusion += np.where(in_front & ~sky[py, px], falloff, 0.0)
-    ao = (1.0 - occlusion / settings.samples) ** settings.intensity
-    return np.where(sky, 1.0, ao).astype(np.float32)
-
-
-#: URP's cookie texture formats (URP_LIGHT_COOKIE_FORMAT_*) and Unity's LightType values.
-COOKIE_FORMATS = {"rgb": 0, "alpha": 1, "red": 2}
-UNITY_LIGHT_TYPES = {"spot": 0, "directional": 1, "point": 2}
-COOKIE_SLOT = 128  # texels per side of a cookie in the additional lights' atlas
-
-
-def load_cookie(path, size: int | None = None) -> np.ndarray:
-    """A cookie image as linear RGBA float32, row 0 at the bottom (v = 0), optionally resized."""
-    from PIL import Image
-
-    with Image.open(path) as im:
-        im = im.convert("RGBA")
-        if size is not None and im.size != (size, size):
-            im = im.resize((size, size), Image.BILINEAR)
-        img = np.asarray(im, dtype=np.float32) / 255.0
-    return np.ascontiguousarray(img[::-1])
-
-
-def _light_view(eye: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """World -> the light's space (looking along ``direction``, +Y up unless parallel)."""
-    d = np.asarray(direction, dtype=np.float64)
-    up = np.array([0.0, 1.0, 0.0]) if abs(d[1]) < 0.99 else np.array([0.0, 0.0, 1.0])
-    return look_at(eye, eye + d, up)
-
-
-def cookie_world_to_light(light) -> np.ndarray:
-    """URP's cookie matrix for ``light``: for a directional light an orthographic box mapping
-    the cookie's ``size`` (metres, centred on the world origin) to [-1, 1]; for a spot light its
-    cone's perspective; for a point light the translation to the light."""
-    if light.type == "point":
-        m = np.eye(4)
-        m[:3, 3] = -np.asarray(light.position, dtype=np.float64)
-        return m
-    if light.type == "spot":
-        p = np.asarray(light.position, dtype=np.float64)
-        return perspective(light.spot_angle, 1.0, 0.05, light.range) @ _light_view(p, light.direction)
-    size = light.cookie.size if light.cookie is not None else (10.0, 10.0)
-    return np.diag([2.0 / size[0], 2.0 / size[1], 1.0, 1.0]) @ _light_view(np.zeros(3), light.direction)
-
-
-#: The sky as probe 0 when the scene has none: a box no position leaves (weight 1 everywhere).
-SKY_PROBE_EXTENT = 1.0e5
-
-
-def reflection_probe_uniforms(scene: Scene) -> dict[str, tuple[float, ...]]:
-    """``unity_SpecCube0/1_*`` and ``_GlossyEnvironmentCubeMap_HDR`` as Unity sets them for the
-    (at most two) probes of a renderer: BoxMin/BoxMax the world-space box with the blend
-    distance in BoxMax.w, ProbePosition.w 1 for box projection, HDR.x the probe's intensity,
-    and unity_SpecCube1_BoxMin.w the sign of importance 0 minus importance 1. Without probes
-    the sky is probe 0 (a box covering everything, no box projection) and probe 1 is empty."""
-    probes = scene.reflection_probes.probes if scene.reflection_probes is not None else ()
-    sky = ((-SKY_PROBE_EXTENT,) * 3, (SKY_PROBE_EXTENT,) * 3, 1.0, (0.0, 0.0, 0.0, 0.0), 1.0)
-    empty = ((0.0,) * 3, (0.0,) * 3, 1.0, (0.0, 0.0, 0.0, 0.0), 1.0)
-    slots = [(tuple(map(float, p.box_min)), tuple(map(float, p.box_max)), float(p.blend_distance),
-              (*map(float, p.position), 1.0 if p.box_projection else 0.0), float(p.intensity)) for p in probes]
-    slots += [sky, empty][len(slots):]
-    importance = float(np.sign(probes[0].importance - probes[1].importance)) if len(probes) == 2 else 0.0
-    out: dict[str, tuple[float, ...]] = {}
-    for i, (lo, hi, blend, position, intensity) in enumerate(slots):
-        out[f"unity_SpecCube{i}_BoxMin"] = (*lo, importance if i == 1 else 0.0)
-        out[f"unity_SpecCube{i}_BoxMax"] = (*hi, blend)
-        out[f"unity_SpecCube{i}_ProbePosition"] = position
-        out[f"unity_SpecCube{i}_HDR"] = (intensity, 1.0, 1.0, 1.0)
-    out["_GlossyEnvironmentCubeMap_HDR"] = (1.0, 1.0, 1.0, 1.0)
-    return out
-
-
-def additional_light_order(lights: list, clustered: bool) -> list[int]:
-    """The order the additional lights are uploaded in (indices into ``lights``): the scene's
-    for per-object Forward; directional lights first under Forward+, where URP keeps them out of
-    the clusters and loops over the first URP_FP_DIRECTIONAL_LIGHTS_COUNT of them directly."""
-    indices = list(range(len(lights)))
-    if not clustered:
-        return indices
-    return [i for i in indices if lights[i].type == "directional"] + \
-        [i for i in indices if lights[i].type != "directional"]
-
-
-def forward_plus_uniforms(lights: list, size: tuple[int, int], camera) -> dict[str, object]:
-    """URP's Forward+ cluster data (``_FPParams0..2``, ``urp_ZBins``, ``urp_Tiles``) for the
-    preview: square tiles of 32 px or more (at most 16 per axis, one mask word per tile) and
-    FORWARD_PLUS_ZBINS logarithmic depth bins between the camera's near and far planes, as
-    URP's ForwardLights lays them out. Every local light is put in every tile and zbin: the
-    preview draws few lights, so culling them per cluster would change nothing but speed."""
-    local = [lt for lt in lights if lt.type != "directional"]
-    n_dir, n_local = len(lights) - len(local), len(local)
-    w, h = size
-    tile = 32
-    while math.ceil(w / tile) > 16 or math.ceil(h / tile) > 16:
-        tile *= 2
-    tiles_x, tiles_y = math.ceil(w / tile), math.ceil(h / tile)
-    log_near, log_far = math.log2(camera.near), math.log2(camera.far)
-    zbin_scale = FORWARD_PLUS_ZBINS / (log_far - log_near)
-    mask = (1 << n_local) - 1
-    empty = 0xFFFF  # first entity 0xFFFF > last entity 0: nothing
-    light_header = ((n_local - 1) << 16) if n_local else empty
-    zbins = np.zeros(256, dtype=np.uint32)
-    for b in range(FORWARD_PLUS_ZBINS + 1):  # one more: a fragment exactly at the far plane
-        zbins[b * 3: b * 3 + 3] = (light_header, empty, mask)
-    tiles = np.zeros(256, dtype=np.uint32)
-    tiles[: tiles_x * tiles_y] = mask
-    return {
-        "_FPParams0": (zbin_scale, -log_near * zbin_scale, float(n_local), float(n_dir)),
-        "_FPParams1": (w / tile, h / tile, float(tiles_x), 1.0),
-        "_FPParams2": (float(FORWARD_PLUS_ZBINS), float(tiles_x * tiles_y), 0.0, 0.0),
-        "URP_FP_DIRECTIONAL_LIGHTS_COUNT": n_dir,
-        "urp_ZBins": zbins.reshape(64, 4), "urp_Tiles": tiles.reshape(64, 4),
-    }
-
-
-def fog_params(fog: Fog) -> tuple[float, float, float, float]:
-    """``unity_FogParams`` as Unity sets it whatever the mode: (density / sqrt(ln 2),
-    density / ln 2, -1 / (end - start), end / (end - start)). URP reads x for exp *and* exp2
-    (``ComputeFogFactorZ0ToFar``), so its exp fog is exp2(-x z), not the built-in pipeline's
-    exp2(-y z); the scene's other mode's values are the Fog defaults."""
-    inv = 1.0 / max(fog.end - fog.start, 1e-4)
-    d = fog.density
-    return (d / math.sqrt(math.log(2.0)), d / math.log(2.0), -inv, fog.end * inv)
-
-
-def subtractive_shadow_color(scene: Scene) -> tuple[float, float, float, float]:
-    """URP's ``_SubtractiveShadowColor``: the scene's realtime shadow colour (sRGB, Unity's
-    default without a lightmap section) converted to linear, as
-    ``CoreUtils.ConvertSRGBToActiveColorSpace`` does in a linear-space project."""
-    from customlit.render.scene import UNITY_REALTIME_SHADOW_COLOR
-    from customlit.render.tonemap import srgb_to_linear
-
-    srgb = scene.lightmap.realtime_shadow_color if scene.lightmap is not None else UNITY_REALTIME_SHADOW_COLOR
-    linear = srgb_to_linear(np.asarray(srgb, dtype=np.float64))
-    return (float(linear[0]), float(linear[1]), float(linear[2]), 1.0)
-
-
 def procedural_lightmap_direction(res: int) -> np.ndarray:
     """The procedural bake's direction texture (``unity_LightmapInd``, RGBA, linear): as Unity
     stores it, rgb = 0.5 + 0.5 * directionality * d for the dominant incoming direction d, and
@@ -1506,112 +1237,3 @@ def _render_material(renderer: Renderer, cg: CompiledGraph, settings: MaterialSe
     return renderer.render(cg, scene_keywords(renderer.scene, settings.keywords), settings.keywords)
 
 
-def _run_settings(args, cg: CompiledGraph, others=()) -> MaterialSettings:
-    """The material of one ``preview``/``watch`` run: ``--variant`` and ``--set``."""
-    return material_settings(cg, list(args.variant), list(getattr(args, "set", None) or []), others=others)
-
-
-def _set_time(renderer: Renderer, args) -> None:
-    """``--time SECONDS`` replaces the scene's ``time:``."""
-    if getattr(args, "time", None) is not None:
-        renderer.time = float(args.time)
-
-
-def preview_command(args) -> int:
-    import glob
-    import time
-
-    from customlit.render.tonemap import contact_sheet, to_png
-
-    t0 = time.perf_counter()
-    parse_variant_args(args.variant)
-    check_output_image(args.out)
-    scene = with_mesh(load_scene(args.scene), getattr(args, "mesh", None))
-    if args.sheet is not None:
-        graphs = args.sheet or ([args.graph] if args.graph else sorted(glob.glob("graphs/*.yaml")))
-        if not graphs:
-            raise CustomLitError(f"--sheet found no graphs: there is no graphs/*.yaml under {os.getcwd()}",
-                                 SourcePos("<command line>", 1, 1), "name the graphs: --sheet a.yaml b.yaml")
-        compiled = [compile_graph(load_graph(g), PREVIEW_PROFILE) for g in graphs]
-        check_variant_names(parse_variant_args(args.variant), compiled)
-        settings = [_run_settings(args, cg, [o for o in compiled if o is not cg]) for cg in compiled]
-        renderer = Renderer(scene, tuple(args.size))
-        renderer.precision = getattr(args, "precision", "float")
-        _set_time(renderer, args)
-        images, labels = [], []
-        for g, cg, material in zip(graphs, compiled, settings, strict=True):
-            frame = _render_material(renderer, cg, material)
-            images.append(frame.hdr * scene.exposure)
-            labels.append(f"{os.path.basename(g)}  ({cg.spec.name})")
-        contact_sheet(images, labels, min(3, len(images)), args.out, tonemap=scene.tonemap)
-        print(f"wrote {args.out}: {len(images)} graphs under {args.scene} in {time.perf_counter() - t0:.2f} s")
-        return 0
-    if not args.graph:
-        raise CustomLitError("preview needs a GRAPH (or --sheet)", SourcePos("<command line>", 1, 1))
-    cg = compile_graph(load_graph(args.graph), PREVIEW_PROFILE)
-    settings = _run_settings(args, cg)
-    renderer = Renderer(scene, tuple(args.size), getattr(args, "language", "glsl"))
-    renderer.precision = getattr(args, "precision", "float")
-    if renderer.precision == "half" and renderer.language == "hlsl":
-        raise CustomLitError("--precision half emulates half in the GLSL emitter's programs; it cannot run with "
-                             "--language hlsl", SourcePos("<command line>", 1, 1), "drop one of the two")
-    _set_time(renderer, args)
-    frame = _render_material(renderer, cg, settings)
-    note = gl_state.ignored_note(cg)
-    if note is not None:
-        print(note)
-    to_png(frame.hdr, args.out, tonemap=scene.tonemap, exposure=scene.exposure)
-    kws = " ".join(sorted(frame.keywords)) or "no keywords"
-    print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, {kws}) in {time.perf_counter() - t0:.2f} s")
-    return 0
-
-
-def watch_command(args) -> int:
-    """``customlit watch GRAPH --scene SCENE --out FILE.png``: re-render whenever the graph or the
-    scene changes. Scene resources stay on the GPU between edits (the warm loop), and a bad edit
-    prints its error and waits for the next save instead of exiting."""
-    import time
-
-    from customlit.render.tonemap import to_png
-
-    # The sub-graph files the graph uses are watched too: those of the last good build, plus the
-    # files a failed build's error and notes name (so fixing a broken sub-graph re-renders).
-    watched: list[str] = []
-
-    def stamp() -> tuple[float, ...]:
-        return tuple(os.stat(p).st_mtime_ns if os.path.exists(p) else 0
-                     for p in (args.graph, args.scene, *watched))
-
-    parse_variant_args(args.variant)
-    check_output_image(args.out)
-    renderer, scene_stamp, last, renders = None, None, None, 0
-    try:
-        while args.renders is None or renders < args.renders:
-            now = stamp()
-            if now != last:
-                last, before = now, list(watched)
-                t0 = time.perf_counter()
-                try:
-                    if renderer is None or now[1] != scene_stamp:
-                        renderer = Renderer(with_mesh(load_scene(args.scene), getattr(args, "mesh", None)),
-                                            tuple(args.size))
-                        renderer.precision = getattr(args, "precision", "float")
-                        _set_time(renderer, args)
-                        scene_stamp = now[1]
-                    cg = compile_graph(load_graph(args.graph), PREVIEW_PROFILE)
-                    watched[:] = subgraph_files(cg.builder) + hlsl_files(cg.builder.functions)
-                    frame = _render_material(renderer, cg, _run_settings(args, cg))
-                    to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
-                    print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
-                except CustomLitError as exc:
-                    print(exc.format(), flush=True)
-                    named = [pos.file for pos in [exc.pos, *(p for _n, p in exc.notes)] if pos is not None]
-                    watched[:] = sorted(set(watched) | {f for f in named if f not in (args.graph, args.scene)})
-                if watched != before:  # the build named other files:
-                    last = now[:2] + stamp()[2:]  # their present state is the state rendered
-                renders += 1
-            else:
-                time.sleep(args.interval)
-    except KeyboardInterrupt:
-        pass
-    return 0
