@@ -38,8 +38,9 @@ G = _load_tool()
 # merge of issues 21-24 added 12 (cli's serve/half commands, api's check fan-out, the probes' GL
 # context), each keeping a command from loading what only another needs. Dissolving the last
 # cycles and upward arrows (render's GL helpers, check's plan, the hair reference's table) let 19
-# be hoisted; the rest of the fall from 325 had already happened in merges.
-MAX_UNLISTED_FUNCTION_IMPORTS = 242
+# be hoisted, the later moves 8 more (models/, compile/, the profile record); the rest of the
+# fall from 325 had already happened in merges.
+MAX_UNLISTED_FUNCTION_IMPORTS = 234
 
 
 @pytest.fixture(scope="module")
