@@ -157,7 +157,7 @@ float3 CL_ClothDiffuse(float3 baseColor, float3 subsurfaceColor, float NoLUnclam
 // E = int D V NoL dw_L of a white sheen: what the reflection probe is scaled by. It exceeds 1 for
 // smooth cloth seen at grazing angles (both visibilities); the caller clamps it to [0, 1].
 // Both forms read the roughness as y = ln(p / 0.045) / ln(1 / 0.045): the sheen of smooth cloth
-// lives at NoV ~ p, so equal steps in log p see equal changes (customlit.lighting.cloth_dfg).
+// lives at NoV ~ p, so equal steps in log p see equal changes (customlit.models.cloth.dfg).
 static const float CL_CLOTH_INV_LOG_P_RANGE = 0.3225403068;   // 1 / ln(1 / 0.045)
 
 float CL_ClothLogRoughness(float perceptualRoughness)
@@ -166,7 +166,7 @@ float CL_ClothLogRoughness(float perceptualRoughness)
 }
 
 #if defined(CL_CLOTH_ENV_TABLE) && !defined(CL_CLOTH_SHEEN_ZELTNER)
-// _ClothDFG (customlit.lighting.cloth_dfg) holds E / (1 + E): R for Ashikhmin's visibility, G for
+// _ClothDFG (customlit.models.cloth.dfg) holds E / (1 + E): R for Ashikhmin's visibility, G for
 // the Estevez-Kulla one, 257 x 129 texels whose centres sit at x = (NoV (1 + p) / (NoV + p))^(1/3)
 // and y = the log roughness, in steps of 1 / (size - 1). E / (1 + E) is smooth where E crosses 1
 // (a clamped table has a kink there), so the clamp comes after filtering and decoding.

@@ -358,7 +358,7 @@ struct CL_ModelData
 // Chiang et al. 2016 as pbrt-v3 evaluates it, averaged over the fibre offset h (the ground truth of
 // docs/hair.md): per lobe p, S_p = M_p(theta_i, theta_o) * E_p(phi, theta_o) * exp(-sigma_a L_p).
 // M_p is d'Eon's longitudinal term in closed form; E_p (the h-averaged N_p A_p of a clear fibre) and
-// L_p (its mean absorption path) come from _HairChiang (customlit.lighting.hair_table). Chiang's
+// L_p (its mean absorption path) come from _HairChiang (customlit.models.hair.table). Chiang's
 // angles: sin(theta) along the root -> tip axis, -t; theta_o the view. No trigonometry: the table's
 // x is sin(phi / 2) = sqrt(0.5 - 0.5 cos(phi)), the cuticle tilts are constant rotations.
 // No diffuse term: the lobes (and the table's absorption) carry what Karis' Lambert stands in for.
@@ -407,7 +407,7 @@ float2 CL_HairTableUV(float column, float y)
                   (saturate(y) * (CL_HAIR_TAB_SIN - 1.0) + 0.5) / CL_HAIR_TAB_SIN);
 }
 
-// The largest lobe energies the generator writes (customlit.lighting.hair_table: the phi tiles
+// The largest lobe energies the generator writes (customlit.models.hair.table: the phi tiles
 // E_R, E_TT, E_TRT, then their phi integrals), rounded up; tests/test_hair_tabulated.py holds
 // them above the table. A lost table binds Unity's white default, and E_p = 1 with a narrow
 // longitudinal lobe gives hundreds; clamped, a wrong table can give no more than the real one's
