@@ -18,11 +18,11 @@ import numpy as np
 
 from bench.harness import ROOT
 from bench.skin_flicker import SKIN_GRAPH, SKIN_SCENE, object_masks, ray_chords
+from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.reference import skin as ref
 from customlit.render.preview import Renderer, scene_keywords
 from customlit.render.scene import Scene, load_scene
-from customlit.targets.compile import CompiledGraph, compile_graph
 
 #: The spot behind the ear (world units; scenes/skin.yaml's ear shell is centred on x = 0.25).
 SPOT_POSITION = (0.33, 0.05, -0.6)

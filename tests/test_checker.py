@@ -399,8 +399,8 @@ def test_fuzz_finding_ternary_over_a_texture_is_a_positioned_error(run_cli, writ
 def test_fuzz_finding_negative_literal_as_a_condition_compiles():
     """``if (-5.4e16)`` printed ``-true``, which neither glslang front end accepts."""
     from customlit.check import check_graph
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = HEAD + ("nodes:\n  cf:\n    type: CustomFunction\n    inputs: {X: 1.0}\n    outputs: {Out: float}\n"
                    "    body: |\n      float a = X;\n      if (-5.4e16) { a = 0.0; }\n      Out = a;\n"

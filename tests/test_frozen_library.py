@@ -16,13 +16,14 @@ import pickle
 import pytest
 
 from customlit.cli import build_files
+from customlit.compile.pipeline import compile_graph
 from customlit.defs.urp import PROFILES as URP_PROFILES
 from customlit.graph.loader import load_graph
-from customlit.ir import build
+from customlit.ir import build, library
 from customlit.lang import ast as A
 from customlit.lang import parser
 from customlit.lang.tree import clone, freeze, key, map_children, replace
-from customlit.targets.compile import compile_graph
+from customlit.models import shown_path
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 GRAPHS = sorted(str(p) for p in (ROOT / "graphs").glob("*.yaml"))
@@ -40,7 +41,9 @@ def fingerprint(obj) -> str:
 
 def _cached_parses(model: build.ResolvedModel) -> list[A.Module]:
     sources = [parser.library_source("customlit.runtime", "preview.hlsl")]
-    sources += [parser.library_source("customlit.lighting", name) for name in model.spec.modules]
+    sources += [parser.library_source(library.module_package(model.spec, name), name,
+                                      shown_path(library.module_package(model.spec, name), name))
+                for name in model.spec.modules]
     return [parser.parse_cached(text, path) for path, text in sources]
 
 
@@ -51,7 +54,7 @@ def _snapshot() -> dict[str, str]:
         model = build.resolve_model(load_graph(path))
         options = tuple(sorted(model.options.items()))
         for profile in PROFILES:
-            program, mods = build._checked_library(model.spec.name, options, profile)
+            program, mods = library._checked_library(model.spec.name, options, URP_PROFILES[profile])
             out[f"{model.spec.name}{options}/{profile}"] = fingerprint((_program_state(program), list(mods.items())))
         for m in _cached_parses(model):
             out[m.name] = fingerprint(m)
@@ -59,7 +62,7 @@ def _snapshot() -> dict[str, str]:
 
 
 def test_compiling_and_emitting_every_graph_leaves_the_shared_library_unchanged():
-    build._checked_library.cache_clear()  # fingerprint each library as it is first checked
+    library._checked_library.cache_clear()  # fingerprint each library as it is first checked
     before = _snapshot()
     for profile in PROFILES:
         compiled = [compile_graph(load_graph(path), profile) for path in GRAPHS]
@@ -96,7 +99,7 @@ def test_a_shared_tree_refuses_edits():
 
 
 def test_the_fingerprint_sees_a_change():
-    m = clone(parser.parse_cached(*reversed(parser.library_source("customlit.lighting", "lit.hlsl"))))
+    m = clone(parser.parse_cached(*reversed(parser.library_source("customlit.models.lit", "lit.hlsl"))))
     before = fingerprint(freeze(clone(m)))
     first = next(i for i in m.items if isinstance(i, A.FuncDef))
     first.name += "_"

@@ -3,8 +3,8 @@ pass, feeds NormalTS and compiles. (Reading one raw into NormalTS warns: tests/t
 
 from __future__ import annotations
 
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
-from customlit.targets.compile import compile_graph
 from customlit.targets.urp import urp_output
 
 NORMAL_MAP_GRAPH = """\

@@ -25,8 +25,8 @@ def test_alias_bomb_is_refused_at_once(run_cli, write, tmp_path):
 
 def test_long_chain_of_nodes_builds_without_recursion(tmp_path):
     """A 2,000-node chain: deeper than Python's default recursion limit, built iteratively."""
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     n = 2000

@@ -1,5 +1,5 @@
 """Skin deep scattering (_DEEP_SCATTERING): the raw shadow-map thickness and T(d) of
-lighting/skin.hlsl on the GPU against ``reference.skin``, on synthetic shadow maps (exact
+models/skin/skin.hlsl on the GPU against ``reference.skin``, on synthetic shadow maps (exact
 thicknesses, the map's edges, its depth range, no caster) and on the skin scene's rendered one
 (thin ear against thick head, 16/24/32-bit depth, flicker with and without the bias controls),
 and the SPIR-V of the forward pass with the keyword off.
@@ -29,8 +29,8 @@ SKIN = str(ROOT / "graphs" / "skin.yaml")
 
 @functools.cache
 def skin():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     return compile_graph(load_graph(SKIN), "urp17")
 
@@ -221,9 +221,9 @@ def _raw_shadow_reads(spirv_dis: str) -> int:
 @pytest.mark.parametrize("profile", list(PROFILES))
 def test_forward_spirv_has_no_raw_read_with_the_keyword_off(profile):
     from customlit.check import hlsl_pass_sources, stub_root
+    from customlit.compile.pipeline import compile_graph
     from customlit.defs.urp import get_profile
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
     from customlit.targets.urp import urp_output
 
     cg = compile_graph(load_graph(SKIN), profile)

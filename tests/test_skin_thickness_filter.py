@@ -184,7 +184,6 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
     from test_skin_deep_scattering import _raw_shadow_reads
 
     from customlit.check import hlsl_pass_sources, stub_root
-    from customlit.defs.urp import get_profile
     from customlit.targets.urp import urp_output
     from customlit.tools import tool as _tool
 
@@ -198,7 +197,7 @@ def test_keyword_off_compiles_the_filtered_read_out(filter):
         with open(src, "w") as f:
             f.write(hlsl_pass_sources(out.shader)["ForwardLit"])
         for on in (False, True):
-            defines = ["-D_MAIN_LIGHT_SHADOWS=1", f"-DCUSTOMLIT_URP_VERSION={get_profile(cg.profile).stub_version}"]
+            defines = ["-D_MAIN_LIGHT_SHADOWS=1", f"-DCUSTOMLIT_URP_VERSION={cg.profile.stub_version}"]
             defines += ["-D_DEEP_SCATTERING=1"] if on else []
             spv = os.path.join(tmp, "f.spv")
             r = subprocess.run([_tool("glslangValidator"), "-D", "-V", "-S", "frag", "-e", "frag", f"-I{stub_root()}",
@@ -248,9 +247,9 @@ def test_tent_meets_the_issues_flicker_bars(sequence, resolution, bar):
 
 
 def test_an_unknown_filter_is_a_positioned_error():
+    from customlit.compile.pipeline import compile_graph
     from customlit.errors import CustomLitError
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     text = "customlit: 1\nshader: T/S\nlighting: {model: skin, options: {filter: gauss}}\ninputs: {}\n"
     with pytest.raises(CustomLitError) as e:
@@ -260,8 +259,8 @@ def test_an_unknown_filter_is_a_positioned_error():
 
 
 def test_a_filter_without_the_deep_scattering_keyword_is_warned_about():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
-    from customlit.targets.compile import compile_graph
 
     head = "customlit: 1\nshader: T/S\nlighting: {model: skin, options: {filter: tent}}\ninputs: {}\n"
     cg = compile_graph(load_graph_text(head, "g.yaml"), "urp17")

@@ -9,8 +9,8 @@ import pytest
 from cli_errors import fails_cleanly
 
 from conftest import ROOT
+from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph
-from customlit.targets.compile import compile_graph
 
 HEAD = "customlit: 1\nshader: T/Warn\nlighting: {model: lit}\n"
 CUSTOM = """customlit: 1
@@ -245,8 +245,8 @@ def test_truncated_vector_warns_and_werror_fails(run_cli, write, tmp_path):
 
 
 def test_warnings_name_what_is_unused_and_out_of_range(write):
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     path = write("g.yaml", HEAD + "properties:\n  _Unused: {type: float}\nkeywords:\n  _NOPE: {}\n"
                  "nodes:\n  orphan: {type: Saturate, In: uv0.x}\ninputs:\n  Smoothness: 1.2\n")
@@ -259,8 +259,8 @@ def test_warnings_name_what_is_unused_and_out_of_range(write):
 
 
 def test_bundled_graphs_have_no_warnings():
+    from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
-    from customlit.targets.compile import compile_graph
 
     for g in sorted((ROOT / "graphs").glob("*.yaml")):
         assert [w.format() for w in compile_graph(load_graph(str(g))).warnings] == [], g

@@ -196,9 +196,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 def _execute(args: argparse.Namespace) -> int:
     """``check --execute``: render each checked ForwardLit variant under ``--scene`` from the GLSL
-    programs and from the shipped HLSL passes (render/hlsl_exec.py); how many differ."""
+    programs and from the shipped HLSL passes (render/execute.py); how many differ."""
     from customlit.api import _compile_all, _Errors, _profile, graph_files
-    from customlit.render.hlsl_exec import execute_report
+    from customlit.render.execute import execute_report
 
     errors = _Errors()
     compiled, _warnings, _notes = _compile_all(graph_files(args.graphs, errors), _profile(args.profile), False, errors)
@@ -343,13 +343,13 @@ def cmd_schema(args) -> int:
 
 
 def cmd_preview(args) -> int:
-    from customlit.render.preview import preview_command
+    from customlit.render.preview_cli import preview_command
 
     return preview_command(args)
 
 
 def cmd_watch(args) -> int:
-    from customlit.render.preview import watch_command
+    from customlit.render.preview_cli import watch_command
 
     return watch_command(args)
 
@@ -456,7 +456,7 @@ def cmd_bench(args) -> int:
 
 
 def cmd_lut(args) -> int:
-    from customlit.lighting.skin_lut import lut_command
+    from customlit.models.skin.lut import lut_command
 
     return lut_command(args)
 
@@ -517,7 +517,7 @@ def parser() -> argparse.ArgumentParser:
                        help="compile graphs to a URP .shader + lighting include (or GLSL)")
     b.add_argument("graphs", nargs="+", metavar="GRAPH", help="graph files, or folders of them")
     b.add_argument("--out", required=True, metavar="DIR")
-    b.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
+    b.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE.name)
     b.add_argument("--target", choices=TARGETS, default="urp")
     b.add_argument("--scene", action="append", metavar="SCENE",
                    help="write the variant list and Editor/CustomLitStripping.cs that keep only the variants "
@@ -543,7 +543,7 @@ def parser() -> argparse.ArgumentParser:
                    help="the scene whose kept variants --variants scene compiles, and that --execute renders under")
     c.add_argument("--max-variants", type=_variant_budget, metavar="N",
                    help="fail when a pass keeps more than N variants (after --scene)")
-    c.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
+    c.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE.name)
     c.add_argument("--language", choices=LANGUAGES, default="both")
     c.add_argument("--werror", action="store_true", help="treat warnings as errors")
     c.add_argument("--junit", metavar="FILE", help="also write the results as JUnit XML, one testcase per variant")
@@ -564,7 +564,7 @@ def parser() -> argparse.ArgumentParser:
 
     v = sub.add_parser("variants", help="count keyword variants per pass")
     v.add_argument("graphs", nargs="+", metavar="GRAPH", help="graph files, or folders of them")
-    v.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE)
+    v.add_argument("--profile", choices=profiles, default=DEFAULT_PROFILE.name)
     v.add_argument("--scene", help="also count, per line and pass, what this scene keeps, and list the kept variants")
     v.add_argument("--json", action="store_true",
                    help="print the report as one JSON document on stdout (docs/schemas/variants.schema.json)")
@@ -623,7 +623,7 @@ def parser() -> argparse.ArgumentParser:
     sv.set_defaults(func=cmd_serve)
 
     t = sub.add_parser("lut", help="write a lighting model's lookup table (skin: the pre-integration LUT)")
-    from customlit.lighting.lut_args import add_arguments
+    from customlit.models.skin.lut_args import add_arguments
 
     add_arguments(t)
     t.set_defaults(func=cmd_lut)

@@ -3,7 +3,7 @@
 A lighting model names the features its code tests (``ModelSpec.feature_keywords``); each is a
 :class:`FeatureSpec` here: the keyword, the toggle property that switches it, its inspector
 label, and the float properties its code reads with their defaults. Everything that needs one —
-the library's declarations (``ir/build.py``), the URP properties and cbuffer (``targets/``), the
+the library's declarations (``ir/library.py``), the URP properties and cbuffer (``targets/``), the
 preview's and the probe's uniform defaults, the lint — reads this table.
 
 A feature keyword (``_MICRO_SHADOW``) selects library code with ``#if defined(KW)`` and is a
@@ -42,7 +42,7 @@ FEATURES: dict[str, FeatureSpec] = {f.keyword: f for f in (
     # Uncharted 4's micro shadow (common.hlsl CL_MicroShadow); strength 0 disables it.
     FeatureSpec("_MICRO_SHADOW", "_MicroShadow", "Micro Shadow",
                 (FeatureProperty("_MicroShadowStrength", "Micro Shadow Strength", 1.0),)),
-    # Skin transmittance through the main-light shadow map (lighting/skin.hlsl): strength, mm of
+    # Skin transmittance through the main-light shadow map (models/skin/skin.hlsl): strength, mm of
     # thickness per world unit, and the receiver-side biases (shadow texels, as URP's caster bias).
     FeatureSpec("_DEEP_SCATTERING", "_DeepScattering", "Deep Scattering",
                 (FeatureProperty("_DSStrength", "Deep Scattering Strength", 1.0, (0.0, 4.0)),

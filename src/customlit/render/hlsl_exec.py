@@ -28,11 +28,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.compile.scene_textures import SCENE_CALLS
+from customlit.compile.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.emit.glsl import sampled_uniform
 from customlit.errors import CustomLitError
 from customlit.nodes.runtime_globals import hlsl_declarations as runtime_hlsl_declarations
-from customlit.targets.scene_textures import SCENE_CALLS
-from customlit.targets.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.tools import tool
 
 LANGUAGES = ("glsl", "hlsl")
@@ -285,7 +285,7 @@ def runtime_core(cg) -> str:
 def pass_source(cg, pass_name: str, keywords: frozenset[str]) -> tuple[str, dict[str, str]]:
     """The HLSL of pass ``pass_name`` exactly as the .shader ships it (``urp.pass_body``), with
     the variant's keywords defined as the pragmas would, and the files it includes."""
-    from customlit.targets.compile import PASSES
+    from customlit.compile.pipeline import PASSES
     from customlit.targets.surface import surface_defines
     from customlit.targets.urp import include_name, lighting_include, pass_body
 
@@ -411,88 +411,3 @@ def compare_frames(glsl: np.ndarray, hlsl: np.ndarray) -> tuple[float, float, in
     with np.errstate(invalid="ignore"):
         rel = np.where(same, 0.0, np.nan_to_num(np.abs(glsl - hlsl) / scale, nan=np.inf))
     return float(rel.max()), float(same.mean()), int((rel.max(axis=-1) > REL).sum())
-
-
-def checked_forward_variants(cg, scene, mode: str, skip: frozenset = frozenset()) -> tuple[list, set[str]]:
-    """The ForwardLit keyword sets ``check --variants MODE`` compiles for ``cg`` (under ``scene``
-    for ``scene`` mode), less ``skip``, and the material's own keywords among them."""
-    from customlit.check import plan
-    from customlit.targets.player import scene_keywords
-    from customlit.targets.variants import material_lines
-
-    # --variants scene: exactly the variants this scene keeps (targets/variant_report.py).
-    kept = frozenset(scene_keywords(scene, cg.profile)) if mode == "scene" else None
-    variants = list(dict.fromkeys(u.keywords for u in plan(cg, mode, kept)
-                                  if u.pass_name == "ForwardLit" and u.language == "glsl"
-                                  and frozenset(u.keywords) not in skip))
-    own = {v for line in material_lines(cg, "ForwardLit") for v in line.values if v != "_"}
-    return variants, own
-
-
-def render_forward_variant(renderers, cg, kws, own: set[str]) -> list[np.ndarray]:
-    """The HDR image of one forward variant from each renderer (the material's own keywords
-    set on the material, the scene's through the renderer)."""
-    from customlit.render.material import material_settings
-
-    overrides = {k: k in kws for k in sorted(own)}
-    frames = []
-    for r in renderers:
-        r.set_material(cg, material_settings(cg, overrides, {}))
-        frames.append(r.render(cg, frozenset(kws - own), overrides).hdr)
-        r.release_programs()  # one variant's programs are not drawn again (Renderer.release_programs)
-    return frames
-
-
-def execute_variants(cg, scene_path: str, mode: str, size: tuple[int, int] = (64, 64),
-                     progress=None, skip: frozenset = frozenset()) -> list[Execution]:
-    """Render every checked ForwardLit variant of ``cg`` (``mode`` as ``check --variants``) under
-    the scene with the GLSL programs and with the shipped HLSL, and compare the HDR targets.
-    ``skip``: keyword sets already executed (under another scene), left out here."""
-    from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
-
-    require_spirv_cross()
-    scene = load_scene(scene_path)
-    variants, own = checked_forward_variants(cg, scene, mode, skip)
-    renderers = [Renderer(scene, size, lang) for lang in LANGUAGES]
-    out = []
-    for i, kws in enumerate(variants):
-        try:
-            frames = render_forward_variant(renderers, cg, kws, own)
-        except CustomLitError as exc:
-            out.append(Execution(frozenset(kws), float("inf"), 0.0, size[0] * size[1], size[0] * size[1], exc.message))
-            continue
-        max_rel, identical, differing = compare_frames(*frames)
-        out.append(Execution(frozenset(kws), max_rel, identical, differing, size[0] * size[1]))
-        if progress is not None:
-            progress(i + 1, len(variants))
-    return out
-
-
-def require_scene(scene: str | None) -> None:
-    from customlit.errors import SourcePos
-
-    if not scene:
-        raise CustomLitError("check --execute needs a scene to render under", SourcePos("<command line>", 1, 1),
-                             "add --scene scenes/sphere.yaml")
-
-
-def execute_report(compiled, args) -> int:
-    """``check --execute --scene S``: one line per forward variant with its largest HLSL-vs-GLSL
-    difference; the number of variants that differ beyond rounding."""
-    import time
-
-    require_scene(getattr(args, "scene", None))
-    failed = 0
-    for cg in compiled:
-        t0 = time.perf_counter()
-        results = execute_variants(cg, args.scene, args.variants, tuple(args.size))
-        for e in results:
-            kws = " ".join(sorted(e.keywords)) or "default"
-            print(f"{cg.graph.path}: execute ForwardLit [{kws}]: max relative difference {e.max_rel:.3g}, "
-                  f"{100 * e.identical:.1f}% bit for bit, {e.differing_pixels}/{e.pixels} pixels beyond {REL:g}: "
-                  f"{e.verdict}")
-            failed += e.verdict == "DIFFER" or e.error is not None
-        print(f"{cg.graph.path}: {len(results)} forward variants executed under {args.scene} "
-              f"in {time.perf_counter() - t0:.1f} s")
-    return failed

@@ -29,9 +29,9 @@ import json
 from dataclasses import dataclass
 from itertools import product
 
+from customlit.compile.pipeline import emitted_passes
 from customlit.defs.urp import KeywordLine, variant_count
 from customlit.errors import SourcePos
-from customlit.targets.compile import emitted_passes
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
 SCRIPT = "Editor/CustomLitStripping.cs"
@@ -96,7 +96,7 @@ def variants_json(cg, shader_file: str, scenes: list[SceneProfile]) -> str:
         "generator": "customlit",
         "shader": cg.graph.shader,
         "file": shader_file,
-        "profile": cg.profile,
+        "profile": cg.profile.name,
         "scenes": [{
             "scene": s.file,
             "platforms": list(s.platforms),  # []: every platform no other scene names
