@@ -2,7 +2,7 @@
 // GGX for the specular, and deep scattering (Jimenez et al. 2010) through the main light's
 // shadow map. docs/skin.md.
 //
-// Diffuse = BaseColor * LUT(N.L * 0.5 + 0.5, curvature): the table (lighting/skin_lut.py, the
+// Diffuse = BaseColor * LUT(N.L * 0.5 + 0.5, curvature): the table (models/skin/lut.py, the
 // model's _SkinLUT texture) holds the light a ring of radius r receives through the skin's
 // diffusion profile, with 1/r = curvature per mm. Options: lut: <size> (the texture) or fit
 // (Simon Yeung's analytic curves, no texture: CL_SKIN_LUT_FIT).
