@@ -4,11 +4,21 @@
 
 * preview, cold: `customlit preview` of graphs/lit.yaml under scenes/sphere.yaml at 512x512 in a
   fresh process (Python start-up, environment prefiltering, shader compiles included);
-* watch, first frame: a new `customlit watch` in a fresh process, up to its first PNG;
-* preview, warm: the edit-to-PNG loop (each save changes a constant of the surface code) with
-  the scene's GPU resources kept (compile the graph,
-  link, shadow pass, forward pass, read back, tone map, write the PNG), as `watch` would run it;
+* watch, first frame: a new `customlit watch` in a fresh process, up to its first PNG, with the
+  caches a second run finds (compiler results, the prefiltered sky, Mesa's shader cache: a new
+  watch of a graph seen before; one untimed run fills them), and with every cache empty (a fresh
+  XDG_CACHE_HOME: a graph and sky never seen);
+* watch, save to PNG: a running `customlit watch` (its default --interval), the time from a save
+  of the graph to its "rendered" line (the PNG is written before it), each save a new constant
+  in the surface code, at staggered moments against the poll;
+* preview, warm: the same edit-to-PNG loop in this process with the scene's GPU resources kept
+  (compile the graph, link, shadow pass, forward pass, read back, tone map, write the PNG), as
+  `watch` runs it, without the wait for the save to be seen;
 * probe: samples per second for 10^6 samples of lit (upload, draw, read back), warm.
+
+Every edit's constant is new to this run (salted with the clock): an edit a user makes is new
+text, which Mesa's on-disk shader cache has not seen, and a constant an earlier run saved would
+come back from that cache and hide the driver's compile.
 """
 
 from __future__ import annotations
@@ -24,6 +34,51 @@ import time
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SALT = time.time_ns() % 999_983  # this run's edits: text no earlier run compiled
+
+
+def edited_text(text: str, i: int) -> str:
+    """lit.yaml with save ``i``'s surface constant, one no earlier run of this script has used."""
+    k = 0.5 + ((SALT * 101 + i) % 400_000) / 1e6
+    return text.replace("Smoothness: _Smoothness", f'Smoothness: "_Smoothness * {k:.6f}"')
+
+
+def first_frames(graph: str, scene_path: str, out: str, runs: int, env: dict | None = None) -> list[float]:
+    """Start-up to the first PNG of ``runs`` new ``watch`` processes (``--renders 1``)."""
+    times = []
+    for _ in range(runs):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "customlit", "watch", graph, "--scene", scene_path, "--out", out,
+                        "--size", "512", "512", "--renders", "1"], check=True, capture_output=True, env=env)
+        times.append(time.perf_counter() - t)
+    return times
+
+
+def watch_saves(text: str, scene_path: str, tmp: str, saves: int) -> list[float]:
+    """Save to "rendered" of a running ``watch`` with its default poll interval."""
+    graph, out = os.path.join(tmp, "watched.yaml"), os.path.join(tmp, "s.png")
+    with open(graph, "w", encoding="utf-8") as f:
+        f.write(edited_text(text, 10_000))
+    proc = subprocess.Popen([sys.executable, "-m", "customlit", "watch", graph, "--scene", scene_path, "--out", out,
+                             "--size", "512", "512", "--renders", str(saves + 1)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    times = []
+    try:
+        for i in range(saves + 1):
+            if i:
+                time.sleep(0.2 + (0.137 * i) % 0.25)  # a save lands anywhere in the poll's period
+                with open(graph + ".new", "w", encoding="utf-8") as f:
+                    f.write(edited_text(text, 20_000 + i))
+                t = time.perf_counter()
+                os.replace(graph + ".new", graph)  # as an editor saves: never half a file
+            line = proc.stdout.readline()
+            if not line.startswith("rendered"):
+                raise RuntimeError(f"watch printed {line!r}: {proc.stderr.read()}")
+            if i:
+                times.append(time.perf_counter() - t)
+    finally:
+        proc.wait(timeout=60)
+    return times
 
 
 def main() -> None:
@@ -41,13 +96,16 @@ def main() -> None:
                         os.path.join(tmp, "c.png"), "--size", "512", "512"], check=True, capture_output=True)
         cold.append(time.perf_counter() - t)
 
-    first = []  # a new `watch`: start-up to its first PNG, then it stops (--renders 1)
-    for _ in range(max(2, args.repeat // 2)):
-        t = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "customlit", "watch", graph, "--scene", scene_path, "--out",
-                        os.path.join(tmp, "f.png"), "--size", "512", "512", "--renders", "1"], check=True,
-                       capture_output=True)
-        first.append(time.perf_counter() - t)
+    # A new `watch`: start-up to its first PNG, then it stops (--renders 1).
+    first_frames(graph, scene_path, os.path.join(tmp, "f.png"), 1)  # fills the caches
+    first = first_frames(graph, scene_path, os.path.join(tmp, "f.png"), args.repeat)
+    cold_first = []
+    for k in range(max(2, args.repeat // 2)):
+        env = {**os.environ, "XDG_CACHE_HOME": os.path.join(tmp, f"empty-cache-{k}")}
+        cold_first += first_frames(graph, scene_path, os.path.join(tmp, "f.png"), 1, env)
+    with open(graph, encoding="utf-8") as f:
+        text = f.read()
+    saves = watch_saves(text, scene_path, tmp, args.repeat * 2)
 
     from customlit.graph.loader import load_graph
     from customlit.render.context import renderer_name
@@ -59,13 +117,11 @@ def main() -> None:
     scene = load_scene(scene_path)
     r = Renderer(scene, (512, 512))
     warm, parts = [], []
-    with open(graph, encoding="utf-8") as f:
-        text = f.read()
     edited = os.path.join(tmp, "lit.yaml")
     for i in range(args.repeat + 1):
         # An edit that changes the surface code (a new constant each save), as a user's would.
         with open(edited, "w", encoding="utf-8") as f:
-            f.write(text.replace("Smoothness: _Smoothness", f'Smoothness: "_Smoothness * {1 - 0.001 * (i + 1):.3f}"'))
+            f.write(edited_text(text, i))
         t = time.perf_counter()
         cg = compile_graph(load_graph(edited))  # the edited graph is recompiled, its changed passes relinked
         frame = r.render(cg, scene_keywords(scene))
@@ -99,7 +155,11 @@ def main() -> None:
     print(f"| measurement | median of {args.repeat} |")
     print("|---|---|")
     print(f"| `customlit preview` 512x512 sphere, cold (fresh process) | {med(cold):.2f} s |")
-    print(f"| `customlit watch` 512x512 sphere, first frame (fresh process) | {med(first):.2f} s |")
+    print(f"| `customlit watch` 512x512 sphere, first frame (fresh process, caches of an earlier run) "
+          f"| {med(first):.2f} s |")
+    print(f"| `customlit watch` 512x512 sphere, first frame (fresh process, empty caches) | {med(cold_first):.2f} s |")
+    print(f"| `customlit watch` 512x512 sphere, save to PNG (running watch, default --interval; "
+          f"median of {len(saves)}) | {med(saves) * 1000:.0f} ms |")
     print(f"| preview 512x512 sphere, warm (compile + render + PNG) | {med(warm) * 1000:.0f} ms |")
     for k in ("shadows", "forward", "readback"):
         print(f"| &nbsp;&nbsp;of which {k} | {med([p[k] for p in parts]) * 1000:.0f} ms |")
