@@ -38,6 +38,7 @@ from customlit.render.mesh_override import with_mesh
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
+from customlit.render.shadow_reuse import ShadowReuse
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.targets.compile import CompiledGraph, compile_graph
@@ -198,6 +199,9 @@ class Renderer:
 
     #: "half": the passes run with half emulated (``preview --precision half``, targets/glsl.py).
     precision: str = "float"
+    #: Keep the main light's shadow map while its casters are unchanged (``watch``;
+    #: render/shadow_reuse.py). Off by default: a subclass recording draws sees every pass.
+    reuse_shadow_map: bool = False
 
     def __init__(self, scene: Scene, size: tuple[int, int] = (512, 512), language: str = "glsl"):
         from customlit.render.hlsl_exec import check_language
@@ -217,6 +221,7 @@ class Renderer:
         self._linked = LinkedPrograms()  # by text: a save relinks only the passes it changed
         self._drawn: dict[tuple, tuple[CompiledGraph, str, frozenset[str]]] = {}
         self._culled: dict[tuple[int, str], tuple[Mesh, Mesh]] = {}
+        self.shadow_reuse = ShadowReuse()  # used under reuse_shadow_map
         env = scene.environment_model()
         self.env_faces = env_cache.prefiltered_mips(env, CUBE_SIZE, CUBE_LEVELS)  # kept across processes
         self.cube = self._cubemap(self.env_faces)
@@ -815,7 +820,8 @@ class Renderer:
         ctx = self.ctx
         self._drawn = {}
         t0 = time.perf_counter()
-        main_sm = self.main_shadow(cg, keywords, overrides)
+        main_sm = self.shadow_reuse.main_shadow(self, cg, keywords, overrides) if self.reuse_shadow_map else \
+            self.main_shadow(cg, keywords, overrides)
         atlas = self.additional_shadows(cg, keywords, overrides)
         t1 = time.perf_counter()
         w, h = self.size
@@ -1662,6 +1668,7 @@ def watch_command(args) -> int:
                         renderer = Renderer(with_mesh(load_scene(args.scene), getattr(args, "mesh", None)),
                                             tuple(args.size))
                         renderer.precision = getattr(args, "precision", "float")
+                        renderer.reuse_shadow_map = True  # a save that leaves the casters alone
                         _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")
