@@ -11,26 +11,13 @@ import os
 from customlit import __version__
 from customlit.api import graph_files
 from customlit.bench import charts, report, scale, throughput, tradeoff
+from customlit.bench.arguments import DEFAULT_OUT, add_arguments  # noqa: F401 (the command's home)
 from customlit.defs.models import MODELS
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.loader import load_graph
 from customlit.measure.variants import PROFILE
 from customlit.render.context import renderer_name
 from customlit.targets.compile import compile_graph
-
-DEFAULT_OUT = os.path.join("bench", "results")
-
-
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("graphs", nargs="*", metavar="GRAPH", help="your graphs, measured beside the models' option sets")
-    p.add_argument("--quick", action="store_true",
-                   help="a tiny configuration (two option sets per model, small sizes, few repeats): a smoke run")
-    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"where report.md, results.json and the "
-                   f"charts go (default {DEFAULT_OUT})")
-    p.add_argument("--models", metavar="M,...",
-                   help="the lighting models whose option sets to measure (default: every model that takes light)")
-    p.add_argument("--scene", metavar="SCENE", help="the scene the preview latency is measured under "
-                   "(default: a sphere under a sun and a sky)")
 
 
 def default_models() -> list[str]:
