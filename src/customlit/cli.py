@@ -608,7 +608,8 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--mesh", metavar="FILE", help="draw this glTF (.gltf, .glb) or OBJ mesh, not the scene objects")
     w.add_argument("--precision", choices=("float", "half"), default="float",
                    help="half: round every value the HLSL declares half to binary16, as a mobile GPU computes it")
-    w.add_argument("--interval", type=float, default=0.25, help="seconds between checks for changes")
+    w.add_argument("--interval", type=float, default=0.05,
+                   help="seconds between checks for changes (a stat of each watched file: cheap)")
     w.add_argument("--renders", type=int, default=None, help=argparse.SUPPRESS)  # for tests: stop after N
     w.set_defaults(func=cmd_watch)
 
@@ -648,7 +649,7 @@ def parser() -> argparse.ArgumentParser:
 
     m = sub.add_parser("bench", help="measure speed against accuracy for every model and option set, your graphs, "
                                      "codegen, check, preview and probe (report.md, results.json, charts)")
-    from customlit.bench.command import add_arguments as bench_arguments
+    from customlit.bench.arguments import add_arguments as bench_arguments
 
     bench_arguments(m)
     m.set_defaults(func=cmd_bench)
