@@ -74,3 +74,95 @@ def test_a_renderer_draws_every_shadow_map_unless_asked():
     a, b = r.render(cg, scene_keywords(r.scene)), r.render(cg, scene_keywords(r.scene))
     assert not r.reuse_shadow_map and r.shadow_reuse.drawn == 0
     assert a.main_shadow is not b.main_shadow
+
+
+# ---- the graph's numbers as uniforms (render/lifted_constants.py) -----------------------------
+
+FRAGMENT = """\
+uniform float _Gain;
+// ---- <graph> ----
+float CL_Helper(float x)
+{
+    return x * 2.5e-1 + .5;  // 0.75 in a comment stays
+}
+
+CustomLitSurface CL_Surface(CustomLitFragment IN)
+{
+    const float k = 0.25;
+#if defined(X) && X > 1.5
+    float v = vUV0.x * 1.0f + float(3) + 1e3;
+#endif
+    surface.Smoothness = _Gain * 0.7 + CL_Helper(k);
+    return surface;
+}
+
+in vec4 vUV0;
+out vec4 outColor;
+void main() { outColor = vec4(0.5); }
+"""
+
+
+def test_the_graph_section_s_float_literals_become_one_uniform_array():
+    from customlit.render.lifted_constants import lift_stage
+
+    lifted = lift_stage(FRAGMENT, "fragment")
+    assert lifted.values == (0.25, 0.5, 1.0, 1000.0, 0.7)
+    text = lifted.text
+    assert "uniform float CL_LiftedFragment[5];\n// ---- <graph> ----" in text
+    assert "return x * CL_LiftedFragment[0] + CL_LiftedFragment[1];  // 0.75 in a comment stays" in text
+    assert "float v = vUV0.x * CL_LiftedFragment[2] + float(3) + CL_LiftedFragment[3];" in text
+    assert "surface.Smoothness = _Gain * CL_LiftedFragment[4] + CL_Helper(k);" in text
+    # Constant by GLSL's rules: const initialisers and preprocessor lines; ints and names untouched.
+    assert "const float k = 0.25;" in text and "#if defined(X) && X > 1.5" in text
+    # After the graph's functions: the stage's own code is left as printed.
+    assert text.endswith("in vec4 vUV0;\nout vec4 outColor;\nvoid main() { outColor = vec4(0.5); }\n")
+    assert lift_stage("void main() { x = 0.5; }", "vertex").text == "void main() { x = 0.5; }"
+
+
+def _linked(r: Renderer) -> set[int]:
+    """The programs the renderer has linked (by identity; their order is the LRU's)."""
+    return {id(p) for p in r._linked.programs()}
+
+
+def _lifting_renderer() -> Renderer:
+    r = _reusing_renderer()
+    r.lift_constants = True
+    return r
+
+
+def test_a_save_that_changes_only_numbers_draws_with_the_program_linked_before(tmp_path):
+    r = _lifting_renderer()
+    path = str(tmp_path / "g.yaml")
+    kws = scene_keywords(r.scene)
+    first = r.render(_compiled(_smoothness(0.5), path), kws)
+    linked = _linked(r)
+    edited = _compiled(_smoothness(0.25), path)
+    frame = r.render(edited, kws)
+    assert _linked(r) == linked  # nothing linked again
+    assert r.shadow_reuse.drawn == 1
+    # The same picture as the literal text draws, to float32 rounding of the folded constants.
+    plain = Renderer(load_scene(SPHERE), SIZE).render(edited, kws)
+    np.testing.assert_allclose(frame.hdr, plain.hdr, rtol=1e-5, atol=1e-6)
+    assert np.abs(frame.hdr - first.hdr).max() > 1e-3  # the new number did reach the picture
+    # A structural edit is new text: linked.
+    r.render(_compiled(LIT.replace("Smoothness: _Smoothness", 'Smoothness: "_Smoothness * _Metallic"'), path), kws)
+    assert len(_linked(r)) == len(linked) + 1
+
+
+def test_a_number_the_shadow_casters_read_draws_the_map_again(tmp_path):
+    r = _lifting_renderer()
+    path = str(tmp_path / "g.yaml")
+    kws = scene_keywords(r.scene)
+    clip = LIT.replace("lighting: {model: lit}", "lighting: {model: lit}\nsurface: {alpha_clip: true}")
+    lo, hi = (clip + f"  AlphaClip: {t}\n" for t in ("0.25", "0.75"))
+    r.render(_compiled(lo, path), kws)
+    casters = _linked(r)
+    r.render(_compiled(hi, path), kws)
+    assert _linked(r) == casters and r.shadow_reuse.drawn == 2
+
+
+def test_half_precision_draws_the_literal_text(tmp_path):
+    r = _lifting_renderer()
+    r.precision = "half"
+    r.render(_compiled(_smoothness(0.5), str(tmp_path / "g.yaml")), scene_keywords(r.scene))
+    assert not any("CL_Lifted" in name for prog in r._linked.programs() for name in prog)

@@ -32,6 +32,7 @@ from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import env_cache, gl_state
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context, release_garbage
 from customlit.render.half_upload import stored_value
+from customlit.render.lifted_constants import LiftedPrograms
 from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.mesh_override import with_mesh
@@ -202,6 +203,9 @@ class Renderer:
     #: Keep the main light's shadow map while its casters are unchanged (``watch``;
     #: render/shadow_reuse.py). Off by default: a subclass recording draws sees every pass.
     reuse_shadow_map: bool = False
+    #: Draw the graph's float literals as uniforms, so that a save changing only numbers reuses
+    #: the linked program (``watch``; render/lifted_constants.py). Float precision only.
+    lift_constants: bool = False
 
     def __init__(self, scene: Scene, size: tuple[int, int] = (512, 512), language: str = "glsl"):
         from customlit.render.hlsl_exec import check_language
@@ -219,6 +223,7 @@ class Renderer:
         self._programs: dict[tuple, object] = {}
         self._program_graphs: dict[tuple, CompiledGraph] = {}
         self._linked = LinkedPrograms()  # by text: a save relinks only the passes it changed
+        self._lifted = LiftedPrograms()  # the literal values each program key draws with
         self._drawn: dict[tuple, tuple[CompiledGraph, str, frozenset[str]]] = {}
         self._culled: dict[tuple[int, str], tuple[Mesh, Mesh]] = {}
         self.shadow_reuse = ShadowReuse()  # used under reuse_shadow_map
@@ -396,18 +401,22 @@ class Renderer:
         key = (id(cg), pass_name, keywords, self.precision)
         self._drawn.setdefault(key, (cg, pass_name, keywords))
         if key in self._programs and self._program_graphs.get(key) is cg:
-            return self._programs[key]
+            return self._lifted.apply(key, self._programs[key])
         if len(self._program_graphs) > MAX_PROGRAMS:  # a long watch: let old graphs go
             self._program_graphs.clear()
+            self._lifted.forget()
         if self.language == "hlsl":
             from customlit.render.hlsl_exec import pass_program
 
             self._programs[key] = pass_program(self.ctx, cg, pass_name, keywords)
         else:
             progs = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name, precision=self.precision)
-            self._programs[key] = self._linked.program(self.ctx, progs[pass_name])
+            if self.lift_constants and self.precision == "float":  # watch: numbers as uniforms
+                self._programs[key] = self._lifted.program(self._linked, self.ctx, key, progs[pass_name])
+            else:
+                self._programs[key] = self._linked.program(self.ctx, progs[pass_name])
         self._program_graphs[key] = cg  # an id() is reused once its graph is freed: check it is this one
-        return self._programs[key]
+        return self._lifted.apply(key, self._programs[key])
 
     def release_programs(self) -> None:
         """Release every program this renderer has linked. A run that draws many variants
@@ -428,6 +437,7 @@ class Renderer:
         self._programs.clear()
         self._program_graphs.clear()
         self._linked = LinkedPrograms()
+        self._lifted = LiftedPrograms()
         forget_pass_programs(self.ctx)
 
     # ---- uniforms --------------------------------------------------------------------------
@@ -1669,6 +1679,7 @@ def watch_command(args) -> int:
                                             tuple(args.size))
                         renderer.precision = getattr(args, "precision", "float")
                         renderer.reuse_shadow_map = True  # a save that leaves the casters alone
+                        renderer.lift_constants = True  # a save that changes only numbers: no relink
                         _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), "urp17")

@@ -6,8 +6,9 @@ and the depth map the casters draw (2048² on scenes/sphere.yaml) is the same im
 again and copying it for the raw sampler was about a tenth of a save on llvmpipe.
 
 The map is reused only when everything the caster draws read is the same: each casting draw's
-program object (the same object is the same text), its mesh and cull mode, the material values
-and texture objects its uniforms take, the keywords and overrides, the renderer's time (vertex
+program object (the same object is the same text) and the literal values it draws with (a
+``watch`` draws the graph's numbers as uniforms: render/lifted_constants.py), its mesh and cull
+mode, the material values and texture objects its uniforms take, the keywords and overrides, the renderer's time (vertex
 animation), precision, size and the scene's light, camera and meshes. Anything else (a changed
 alpha clip, a vertex displacement, a property default, a new keyword) is a new key and a new
 map. Opt-in (``Renderer.reuse_shadow_map``): a renderer whose subclass records its draws (serve's
@@ -48,7 +49,8 @@ def caster_key(renderer, cg, keywords: frozenset[str], overrides: dict[str, bool
         prog = renderer.program(g, "ShadowCaster", pass_variant(g, "ShadowCaster", set(keywords), overrides))
         prog = getattr(prog, "program", prog)
         held += [prog, mesh]
-        draws.append((id(prog), id(mesh), g.graph.surface.cull, _material_fingerprint(renderer, g, albedo, held)))
+        draws.append((id(prog), renderer._lifted.current.get(id(prog)), id(mesh), g.graph.surface.cull,
+                      _material_fingerprint(renderer, g, albedo, held)))
     return (keywords, tuple(sorted((overrides or {}).items())), renderer.time, renderer.previous_time,
             renderer.precision, renderer.language, renderer.size, repr(scene.main_light), repr(scene.camera),
             tuple(draws))
