@@ -43,6 +43,19 @@ def edited_text(text: str, i: int) -> str:
     return text.replace("Smoothness: _Smoothness", f'Smoothness: "_Smoothness * {k:.6f}"')
 
 
+def png_writer(path: str, tonemap: str, exposure: float):
+    """How ``watch`` writes a frame: only the changed pixels tone mapped where the tree has it."""
+    from customlit.render.tonemap import to_png
+
+    try:
+        from customlit.render.changed_pixels import ChangedPixelToneMap
+        from customlit.render.tonemap import save_rgb8
+    except ImportError:  # a tree from before: watch tone mapped every pixel
+        return lambda hdr: to_png(hdr, path, tonemap, exposure)
+    tone_map = ChangedPixelToneMap()
+    return lambda hdr: save_rgb8(tone_map.rgb8(hdr, tonemap, exposure), path)
+
+
 def first_frames(graph: str, scene_path: str, out: str, runs: int, env: dict | None = None) -> list[float]:
     """Start-up to the first PNG of ``runs`` new ``watch`` processes (``--renders 1``)."""
     times = []
@@ -111,11 +124,12 @@ def main() -> None:
     from customlit.render.context import renderer_name
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene import load_scene
-    from customlit.render.tonemap import to_png
     from customlit.targets.compile import compile_graph
 
     scene = load_scene(scene_path)
     r = Renderer(scene, (512, 512))
+    r.reuse_shadow_map = r.lift_constants = True  # as watch draws (attributes a baseline's renderer ignores)
+    write_png = png_writer(os.path.join(tmp, "w.png"), scene.tonemap, scene.exposure)
     warm, parts = [], []
     edited = os.path.join(tmp, "lit.yaml")
     for i in range(args.repeat + 1):
@@ -124,11 +138,15 @@ def main() -> None:
             f.write(edited_text(text, i))
         t = time.perf_counter()
         cg = compile_graph(load_graph(edited))  # the edited graph is recompiled, its changed passes relinked
+        t_compile = time.perf_counter()
         frame = r.render(cg, scene_keywords(scene))
-        to_png(frame.hdr, os.path.join(tmp, "w.png"), scene.tonemap, scene.exposure)
+        t_render = time.perf_counter()
+        write_png(frame.hdr)
         if i:  # the first iteration warms the library caches
             warm.append(time.perf_counter() - t)
-            parts.append(frame.timings)
+            parts.append({**frame.timings, "load + compile_graph": t_compile - t,
+                          "program print + link (in render)": t_render - t_compile - sum(frame.timings.values()),
+                          "tone map + PNG": time.perf_counter() - t_render})
 
     import customlit
     from customlit.render import probe as probe_mod
@@ -161,7 +179,8 @@ def main() -> None:
     print(f"| `customlit watch` 512x512 sphere, save to PNG (running watch, default --interval; "
           f"median of {len(saves)}) | {med(saves) * 1000:.0f} ms |")
     print(f"| preview 512x512 sphere, warm (compile + render + PNG) | {med(warm) * 1000:.0f} ms |")
-    for k in ("shadows", "forward", "readback"):
+    for k in ("load + compile_graph", "program print + link (in render)", "shadows", "forward", "readback",
+              "tone map + PNG"):
         print(f"| &nbsp;&nbsp;of which {k} | {med([p[k] for p in parts]) * 1000:.0f} ms |")
     print(f"| probe, 10^6 samples of lit | {med(probe_t) * 1000:.0f} ms = {n / med(probe_t) / 1e6:.2f} M samples/s |")
 

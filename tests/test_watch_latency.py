@@ -166,3 +166,27 @@ def test_half_precision_draws_the_literal_text(tmp_path):
     r.precision = "half"
     r.render(_compiled(_smoothness(0.5), str(tmp_path / "g.yaml")), scene_keywords(r.scene))
     assert not any("CL_Lifted" in name for prog in r._linked.programs() for name in prog)
+
+
+# ---- tone mapping the changed pixels only (render/changed_pixels.py) --------------------------
+
+def test_a_save_tone_maps_only_the_pixels_it_changed_and_writes_the_same_bytes(tmp_path):
+    from customlit.render.changed_pixels import ChangedPixelToneMap
+    from customlit.render.tonemap import apply_tonemap
+
+    r = _lifting_renderer()
+    path = str(tmp_path / "g.yaml")
+    kws = scene_keywords(r.scene)
+    tm = ChangedPixelToneMap()
+    frames = [r.render(_compiled(_smoothness(k), path), kws).hdr for k in (0.5, 0.25)]
+    for hdr in frames:
+        np.testing.assert_array_equal(tm.rgb8(hdr, "aces", 0.8), apply_tonemap(hdr, "aces", 0.8))
+    changed = int(np.any(frames[0] != frames[1], axis=2).sum())
+    assert 0 < tm.mapped == changed < SIZE[0] * SIZE[1]  # the sky kept its bytes
+    # A NaN is mapped (magenta) every time; other settings map the whole frame again.
+    bad = frames[1].copy()
+    bad[0, 0] = np.nan
+    np.testing.assert_array_equal(tm.rgb8(bad, "aces", 0.8), apply_tonemap(bad, "aces", 0.8))
+    assert tm.rgb8(bad, "aces", 0.8)[0, 0].tolist() == [255, 0, 255] and tm.mapped == 1
+    np.testing.assert_array_equal(tm.rgb8(bad, "neutral", 0.8), apply_tonemap(bad, "neutral", 0.8))
+    assert tm.mapped == SIZE[0] * SIZE[1]

@@ -30,6 +30,7 @@ from customlit.graph.loader import load_graph, load_graph_text
 from customlit.ir.subgraph import subgraph_files
 from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import env_cache, gl_state
+from customlit.render.changed_pixels import ChangedPixelToneMap
 from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context, release_garbage
 from customlit.render.half_upload import stored_value
 from customlit.render.lifted_constants import LiftedPrograms
@@ -41,6 +42,7 @@ from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Fog, Scene, ShadowSettings, load_scene
 from customlit.render.shadow_reuse import ShadowReuse
 from customlit.render.texture_kinds import kind_texture
+from customlit.render.tonemap import save_rgb8
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.targets.compile import CompiledGraph, compile_graph
 from customlit.targets.glsl import glsl_programs
@@ -1654,8 +1656,6 @@ def watch_command(args) -> int:
     prints its error and waits for the next save instead of exiting."""
     import time
 
-    from customlit.render.tonemap import to_png
-
     # The sub-graph files the graph uses are watched too: those of the last good build, plus the
     # files a failed build's error and notes name (so fixing a broken sub-graph re-renders).
     watched: list[str] = []
@@ -1667,6 +1667,7 @@ def watch_command(args) -> int:
     parse_variant_args(args.variant)
     check_output_image(args.out)
     renderer, scene_stamp, last, renders = None, None, None, 0
+    tone_map = ChangedPixelToneMap()  # a save's unchanged pixels keep their bytes
     try:
         while args.renders is None or renders < args.renders:
             now = stamp()
@@ -1685,7 +1686,7 @@ def watch_command(args) -> int:
                     cg = compile_graph(load_graph(args.graph), "urp17")
                     watched[:] = subgraph_files(cg.builder) + hlsl_files(cg.builder.functions)
                     frame = _render_material(renderer, cg, _run_settings(args, cg))
-                    to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
+                    save_rgb8(tone_map.rgb8(frame.hdr, renderer.scene.tonemap, renderer.scene.exposure), args.out)
                     print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
                 except CustomLitError as exc:
                     print(exc.format(), flush=True)

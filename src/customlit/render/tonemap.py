@@ -227,6 +227,13 @@ def to_png(hdr: np.ndarray, path: str | Path, tonemap: str = "aces", exposure: f
     return _save_atomic(Image.fromarray(rgb8), path)
 
 
+def save_rgb8(rgb8: np.ndarray, path: str | Path) -> Path:
+    """Write an 8-bit sRGB ``(h, w, 3)`` image (:func:`apply_tonemap`'s) as :func:`to_png` does."""
+    from PIL import Image
+
+    return _save_atomic(Image.fromarray(np.ascontiguousarray(rgb8, dtype=np.uint8)), path)
+
+
 def _as_rgb8(img: object, tonemap: str, exposure: float) -> np.ndarray:
     from PIL import Image
 
