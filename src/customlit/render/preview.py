@@ -261,16 +261,20 @@ class Renderer:
         ctx = self.ctx
         size = mips[0].shape[1]
         cube = ctx.texture_cube((size, size), 3, None, dtype="f4")
-        cube.build_mipmaps(0, len(mips) - 1)
         for face in range(6):
             cube.write(face, np.ascontiguousarray(mips[0][face], dtype="f4").tobytes())
-        # moderngl writes only mip 0 of a cube; the prefiltered levels go through GL directly.
+        # moderngl writes only mip 0 of a cube; the prefiltered levels go through GL directly,
+        # each allocated with its data (generating mipmaps first only to overwrite them made
+        # llvmpipe compile a blit shader: a few tenths of a second of a first frame).
         cube.use(0)
+        gl = _gl()
+        gl.glTexParameteri(_GL_TEXTURE_CUBE_MAP, _GL_TEXTURE_BASE_LEVEL, 0)
+        gl.glTexParameteri(_GL_TEXTURE_CUBE_MAP, _GL_TEXTURE_MAX_LEVEL, len(mips) - 1)
         for level, faces in enumerate(mips[1:], start=1):
             for face in range(6):
                 data = np.ascontiguousarray(faces[face], dtype="f4")
-                _gl().glTexSubImage2D(_GL_CUBE_POSITIVE_X + face, level, 0, 0, data.shape[1], data.shape[0],
-                                      _GL_RGB, _GL_FLOAT, data.ctypes.data)
+                gl.glTexImage2D(_GL_CUBE_POSITIVE_X + face, level, _GL_RGB32F, data.shape[1], data.shape[0], 0,
+                                _GL_RGB, _GL_FLOAT, data.ctypes.data)
         cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
         return cube
 
@@ -1106,6 +1110,10 @@ class Renderer:
 
 
 _GL_CUBE_POSITIVE_X = 0x8515
+_GL_TEXTURE_CUBE_MAP = 0x8513
+_GL_TEXTURE_BASE_LEVEL = 0x813C
+_GL_TEXTURE_MAX_LEVEL = 0x813D
+_GL_RGB32F = 0x8815
 _GL_RGB = 0x1907
 _GL_FLOAT = 0x1406
 
@@ -1122,6 +1130,9 @@ def _gl():
     lib = ctypes.CDLL(name)
     lib.glTexSubImage2D.argtypes = [ctypes.c_uint, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
                                     ctypes.c_int, ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p]
+    lib.glTexImage2D.argtypes = [ctypes.c_uint, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int,
+                                 ctypes.c_int, ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p]
+    lib.glTexParameteri.argtypes = [ctypes.c_uint, ctypes.c_uint, ctypes.c_int]
     return lib
 
 
