@@ -53,7 +53,7 @@ def png_writer(path: str, tonemap: str, exposure: float):
     except ImportError:  # a tree from before: watch tone mapped every pixel
         return lambda hdr: to_png(hdr, path, tonemap, exposure)
     tone_map = ChangedPixelToneMap()
-    return lambda hdr: save_rgb8(tone_map.rgb8(hdr, tonemap, exposure), path)
+    return lambda hdr: save_rgb8(tone_map.rgb8(hdr, tonemap, exposure), path, fast=True)
 
 
 def first_frames(graph: str, scene_path: str, out: str, runs: int, env: dict | None = None) -> list[float]:

@@ -190,3 +190,46 @@ def test_a_save_tone_maps_only_the_pixels_it_changed_and_writes_the_same_bytes(t
     assert tm.rgb8(bad, "aces", 0.8)[0, 0].tolist() == [255, 0, 255] and tm.mapped == 1
     np.testing.assert_array_equal(tm.rgb8(bad, "neutral", 0.8), apply_tonemap(bad, "neutral", 0.8))
     assert tm.mapped == SIZE[0] * SIZE[1]
+
+
+# ---- the watch command end to end ------------------------------------------------------------
+
+def test_watch_redraws_on_a_scene_save_and_a_graph_save_as_preview_draws_them(run_cli, write, tmp_path):
+    import threading
+    import time
+
+    from PIL import Image
+
+    graph = write("g.yaml", _smoothness(0.5))
+    scene = write("s.yaml", SPHERE.read_text())
+    out = tmp_path / "w.png"
+    pngs: list[bytes] = []
+
+    def next_png(before: int | None) -> None:
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            if out.exists() and out.stat().st_mtime_ns != before:
+                pngs.append(out.read_bytes())
+                return
+            time.sleep(0.02)
+
+    def edit() -> None:
+        next_png(None)
+        stamp = out.stat().st_mtime_ns
+        scene.write_text(SPHERE.read_text().replace("intensity: 2.0", "intensity: 0.5"))
+        next_png(stamp)
+        stamp = out.stat().st_mtime_ns
+        graph.write_text(_smoothness(0.125))
+        next_png(stamp)
+
+    t = threading.Thread(target=edit)
+    t.start()
+    code, stdout, err = run_cli("watch", graph, "--scene", scene, "--out", out, "--size", 48, 48, "--renders", 3)
+    t.join()
+    assert code == 0, err
+    assert stdout.count("rendered") == 3 and len(pngs) == 3
+    assert pngs[0] != pngs[1] != pngs[2]
+    code, _, err = run_cli("preview", graph, "--scene", scene, "--out", tmp_path / "p.png", "--size", 48, 48)
+    assert code == 0, err
+    watched, previewed = (np.asarray(Image.open(p), dtype=int) for p in (out, tmp_path / "p.png"))
+    assert np.abs(watched - previewed).max() <= 1  # the lifted numbers: float32 rounding at most

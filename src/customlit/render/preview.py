@@ -1697,7 +1697,8 @@ def watch_command(args) -> int:
                     cg = compile_graph(load_graph(args.graph), "urp17")
                     watched[:] = subgraph_files(cg.builder) + hlsl_files(cg.builder.functions)
                     frame = _render_material(renderer, cg, _run_settings(args, cg))
-                    save_rgb8(tone_map.rgb8(frame.hdr, renderer.scene.tonemap, renderer.scene.exposure), args.out)
+                    save_rgb8(tone_map.rgb8(frame.hdr, renderer.scene.tonemap, renderer.scene.exposure), args.out,
+                              fast=True)  # zlib level 1: the same pixels, sooner
                     print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
                 except CustomLitError as exc:
                     print(exc.format(), flush=True)

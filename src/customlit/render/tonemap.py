@@ -197,11 +197,14 @@ def image_format(path: str | Path) -> tuple[str, dict]:
     return _FORMATS[ext]
 
 
-def _save_atomic(image: object, path: str | Path) -> Path:
+def _save_atomic(image: object, path: str | Path, fast: bool = False) -> Path:
     """Save a PIL image in the format its extension names (:func:`image_format`) through a
-    temporary file in the target folder, then rename."""
+    temporary file in the target folder, then rename. ``fast``: a PNG at zlib level 1 (the same
+    pixels, about a third of level 6's encode time and a third more bytes: ``watch``'s)."""
     p = Path(path)
     fmt, options = image_format(p)
+    if fast and fmt == "PNG":
+        options = {**options, "compress_level": 1}
     p.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = stage_file(str(p))  # the mode a plain open() gives, not mkstemp's 0600
     try:
@@ -227,11 +230,12 @@ def to_png(hdr: np.ndarray, path: str | Path, tonemap: str = "aces", exposure: f
     return _save_atomic(Image.fromarray(rgb8), path)
 
 
-def save_rgb8(rgb8: np.ndarray, path: str | Path) -> Path:
-    """Write an 8-bit sRGB ``(h, w, 3)`` image (:func:`apply_tonemap`'s) as :func:`to_png` does."""
+def save_rgb8(rgb8: np.ndarray, path: str | Path, fast: bool = False) -> Path:
+    """Write an 8-bit sRGB ``(h, w, 3)`` image (:func:`apply_tonemap`'s) as :func:`to_png` does
+    (``fast``: see :func:`_save_atomic`)."""
     from PIL import Image
 
-    return _save_atomic(Image.fromarray(np.ascontiguousarray(rgb8, dtype=np.uint8)), path)
+    return _save_atomic(Image.fromarray(np.ascontiguousarray(rgb8, dtype=np.uint8)), path, fast)
 
 
 def _as_rgb8(img: object, tonemap: str, exposure: float) -> np.ndarray:
