@@ -1,6 +1,6 @@
 """Benchmark: preview and probe speed on this machine's GL (llvmpipe here, a GPU elsewhere).
 
-    python bench/runtime.py [--repeat N]
+    python bench/runtime.py [--repeat N] [--before-src DIR]
 
 * preview, cold: `customlit preview` of graphs/lit.yaml under scenes/sphere.yaml at 512x512 in a
   fresh process (Python start-up, environment prefiltering, shader compiles included);
@@ -16,6 +16,9 @@
   `watch` runs it, without the wait for the save to be seen;
 * probe: samples per second for 10^6 samples of lit (upload, draw, read back), warm.
 
+``--before-src DIR`` (e.g. ``git worktree add /tmp/base <commit>``, then ``/tmp/base/src``): the
+watch figures for that checkout and this tree, interleaved round by round, with the ratios.
+
 Every edit's constant is new to this run (salted with the clock): an edit a user makes is new
 text, which Mesa's on-disk shader cache has not seen, and a constant an earlier run saved would
 come back from that cache and hide the driver's compile.
@@ -24,6 +27,7 @@ come back from that cache and hide the driver's compile.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
 import subprocess
@@ -67,21 +71,22 @@ def first_frames(graph: str, scene_path: str, out: str, runs: int, env: dict | N
     return times
 
 
-def watch_saves(text: str, scene_path: str, tmp: str, saves: int) -> list[float]:
+def watch_saves(text: str, scene_path: str, tmp: str, saves: int, env: dict | None = None,
+                first_save: int = 0) -> list[float]:
     """Save to "rendered" of a running ``watch`` with its default poll interval."""
     graph, out = os.path.join(tmp, "watched.yaml"), os.path.join(tmp, "s.png")
     with open(graph, "w", encoding="utf-8") as f:
         f.write(edited_text(text, 10_000))
     proc = subprocess.Popen([sys.executable, "-m", "customlit", "watch", graph, "--scene", scene_path, "--out", out,
                              "--size", "512", "512", "--renders", str(saves + 1)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, env=env)
     times = []
     try:
         for i in range(saves + 1):
             if i:
                 time.sleep(0.2 + (0.137 * i) % 0.25)  # a save lands anywhere in the poll's period
                 with open(graph + ".new", "w", encoding="utf-8") as f:
-                    f.write(edited_text(text, 20_000 + i))
+                    f.write(edited_text(text, 20_000 + first_save + i))
                 t = time.perf_counter()
                 os.replace(graph + ".new", graph)  # as an editor saves: never half a file
             line = proc.stdout.readline()
@@ -94,13 +99,98 @@ def watch_saves(text: str, scene_path: str, tmp: str, saves: int) -> list[float]
     return times
 
 
+def warm_saves(text: str, scene_path: str, tmp: str, repeat: int,
+               first_save: int = 0) -> tuple[list[float], list[dict]]:
+    """The edit-to-PNG loop in this process, as ``watch`` runs it: the times and their parts."""
+    from customlit.graph.loader import load_graph
+    from customlit.render.preview import Renderer, scene_keywords
+    from customlit.render.scene import load_scene
+    from customlit.targets.compile import compile_graph
+
+    scene = load_scene(scene_path)
+    r = Renderer(scene, (512, 512))
+    r.reuse_shadow_map = r.lift_constants = True  # as watch draws (attributes a baseline's renderer ignores)
+    write_png = png_writer(os.path.join(tmp, "w.png"), scene.tonemap, scene.exposure)
+    warm, parts = [], []
+    edited = os.path.join(tmp, "lit.yaml")
+    for i in range(repeat + 1):
+        # An edit that changes the surface code (a new constant each save), as a user's would.
+        with open(edited, "w", encoding="utf-8") as f:
+            f.write(edited_text(text, first_save + i))
+        t = time.perf_counter()
+        cg = compile_graph(load_graph(edited))  # the edited graph is recompiled, its changed passes relinked
+        t_compile = time.perf_counter()
+        frame = r.render(cg, scene_keywords(scene))
+        t_render = time.perf_counter()
+        write_png(frame.hdr)
+        if i:  # the first iteration warms the library caches
+            warm.append(time.perf_counter() - t)
+            parts.append({**frame.timings, "load + compile_graph": t_compile - t,
+                          "program print + link (in render)": t_render - t_compile - sum(frame.timings.values()),
+                          "tone map + PNG": time.perf_counter() - t_render})
+    return warm, parts
+
+
+def tree_env(src: str | None, cache: str | None = None) -> dict:
+    """The environment of a process running ``src``'s customlit (None: this tree's)."""
+    env = dict(os.environ)
+    if src is not None:
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH")) if p)
+    if cache is not None:
+        env["XDG_CACHE_HOME"] = cache
+    return env
+
+
+def side_by_side(before_src: str, repeat: int, graph: str, scene_path: str, tmp: str) -> None:
+    """The watch figures of ``before_src`` and this tree, interleaved round by round (the order
+    swapped each round), so that both see the same load."""
+    with open(graph, encoding="utf-8") as f:
+        text = f.read()
+    trees = {"before": before_src, "after": None}
+    got: dict[str, dict[str, list[float]]] = {t: {"first": [], "first_empty": [], "save": [], "warm": []}
+                                               for t in trees}
+    for src in trees.values():  # fill each tree's caches
+        first_frames(graph, scene_path, os.path.join(tmp, "f.png"), 1, tree_env(src))
+    for k in range(repeat):
+        for n, (name, src) in enumerate(sorted(trees.items(), reverse=bool(k % 2))):
+            offset = 1000 * (2 * k + n + 1)  # no tree compiles another's edit (Mesa's cache)
+            got[name]["first"] += first_frames(graph, scene_path, os.path.join(tmp, "f.png"), 1, tree_env(src))
+            empty = tree_env(src, os.path.join(tmp, f"empty-{name}-{k}"))
+            got[name]["first_empty"] += first_frames(graph, scene_path, os.path.join(tmp, "f.png"), 1, empty)
+            got[name]["save"] += watch_saves(text, scene_path, tmp, 3, tree_env(src), offset)
+            warm = subprocess.run([sys.executable, os.path.abspath(__file__), "--warm-json", str(offset + 500),
+                                   "--repeat", "2"], check=True, capture_output=True, text=True, env=tree_env(src))
+            got[name]["warm"] += json.loads(warm.stdout.splitlines()[-1])
+    med = statistics.median
+    rows = [("a new `watch`'s first frame (caches of an earlier run)", "first", 1.0, "s"),
+            ("a new `watch`'s first frame (empty caches)", "first_empty", 1.0, "s"),
+            ("`watch` save to PNG (a running watch, each save a new constant)", "save", 1000.0, "ms"),
+            ("the same save in-process (compile + render + PNG, no poll)", "warm", 1000.0, "ms")]
+    print(f"| 512² sphere, median ({repeat} rounds, interleaved) | before | after | after / before |")
+    print("|---|---|---|---|")
+    for label, key, scale, unit in rows:
+        b, a = med(got["before"][key]), med(got["after"][key])
+        fmt = "{:.2f} " if unit == "s" else "{:.0f} "
+        print(f"| {label} | {fmt.format(b * scale)}{unit} | {fmt.format(a * scale)}{unit} | {a / b:.2f} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--before-src", metavar="DIR", help="also time another checkout's src (the watch figures, "
+                    "side by side, interleaved)")
+    ap.add_argument("--warm-json", type=int, metavar="FIRST_SAVE", help=argparse.SUPPRESS)  # one tree's warm loop
     args = ap.parse_args()
     graph = os.path.join(ROOT, "graphs", "lit.yaml")
     scene_path = os.path.join(ROOT, "scenes", "sphere.yaml")
     tmp = tempfile.mkdtemp()
+    if args.warm_json is not None:
+        with open(graph, encoding="utf-8") as f:
+            print(json.dumps(warm_saves(f.read(), scene_path, tmp, args.repeat, args.warm_json)[0]))
+        return
+    if args.before_src is not None:
+        side_by_side(args.before_src, args.repeat, graph, scene_path, tmp)
+        return
 
     cold = []
     for _ in range(max(2, args.repeat // 2)):
@@ -120,33 +210,9 @@ def main() -> None:
         text = f.read()
     saves = watch_saves(text, scene_path, tmp, args.repeat * 2)
 
-    from customlit.graph.loader import load_graph
     from customlit.render.context import renderer_name
-    from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
-    from customlit.targets.compile import compile_graph
 
-    scene = load_scene(scene_path)
-    r = Renderer(scene, (512, 512))
-    r.reuse_shadow_map = r.lift_constants = True  # as watch draws (attributes a baseline's renderer ignores)
-    write_png = png_writer(os.path.join(tmp, "w.png"), scene.tonemap, scene.exposure)
-    warm, parts = [], []
-    edited = os.path.join(tmp, "lit.yaml")
-    for i in range(args.repeat + 1):
-        # An edit that changes the surface code (a new constant each save), as a user's would.
-        with open(edited, "w", encoding="utf-8") as f:
-            f.write(edited_text(text, i))
-        t = time.perf_counter()
-        cg = compile_graph(load_graph(edited))  # the edited graph is recompiled, its changed passes relinked
-        t_compile = time.perf_counter()
-        frame = r.render(cg, scene_keywords(scene))
-        t_render = time.perf_counter()
-        write_png(frame.hdr)
-        if i:  # the first iteration warms the library caches
-            warm.append(time.perf_counter() - t)
-            parts.append({**frame.timings, "load + compile_graph": t_compile - t,
-                          "program print + link (in render)": t_render - t_compile - sum(frame.timings.values()),
-                          "tone map + PNG": time.perf_counter() - t_render})
+    warm, parts = warm_saves(text, scene_path, tmp, args.repeat)
 
     import customlit
     from customlit.render import probe as probe_mod
