@@ -210,9 +210,10 @@ class Renderer:
     lift_constants: bool = False
 
     def __init__(self, scene: Scene, size: tuple[int, int] = (512, 512), language: str = "glsl"):
-        from customlit.render.hlsl_exec import check_language
+        if language != "glsl":  # the HLSL executor's module only for a renderer that draws it
+            from customlit.render.hlsl_exec import check_language
 
-        check_language(language)
+            check_language(language)
         release_garbage()  # earlier renderers' shadow maps and programs, before this one's
         self.ctx = gl_context()
         self.language = language  # "hlsl": draw the passes' shipped HLSL (render/hlsl_exec.py)

@@ -190,7 +190,12 @@ def image_extensions() -> list[str]:
 def image_format(path: str | Path) -> tuple[str, dict]:
     """Pillow's format (and save options) for the extension of ``path``; a ``ValueError``
     naming the possible extensions for any other (a ``.jpg`` name must not get PNG bytes)."""
+    from PIL import Image
+
     ext = Path(path).suffix.lower()
+    Image.preinit()  # PNG, JPEG, BMP, PPM: without importing every plugin Pillow has (0.3 s)
+    if ext in _FORMATS and _FORMATS[ext][0] in Image.SAVE:
+        return _FORMATS[ext]
     if ext not in image_extensions():
         raise ValueError(f"cannot write an image as '{ext or Path(path).name}' (use one of: "
                          f"{' '.join(image_extensions())})")
