@@ -125,8 +125,8 @@ def warm_saves(text: str, scene_path: str, tmp: str, repeat: int,
         write_png(frame.hdr)
         if i:  # the first iteration warms the library caches
             warm.append(time.perf_counter() - t)
+            # The passes' timings include their programs' print and link (at the first draw).
             parts.append({**frame.timings, "load + compile_graph": t_compile - t,
-                          "program print + link (in render)": t_render - t_compile - sum(frame.timings.values()),
                           "tone map + PNG": time.perf_counter() - t_render})
     return warm, parts
 
@@ -245,8 +245,7 @@ def main() -> None:
     print(f"| `customlit watch` 512x512 sphere, save to PNG (running watch, default --interval; "
           f"median of {len(saves)}) | {med(saves) * 1000:.0f} ms |")
     print(f"| preview 512x512 sphere, warm (compile + render + PNG) | {med(warm) * 1000:.0f} ms |")
-    for k in ("load + compile_graph", "program print + link (in render)", "shadows", "forward", "readback",
-              "tone map + PNG"):
+    for k in ("load + compile_graph", "shadows", "forward", "readback", "tone map + PNG"):
         print(f"| &nbsp;&nbsp;of which {k} | {med([p[k] for p in parts]) * 1000:.0f} ms |")
     print(f"| probe, 10^6 samples of lit | {med(probe_t) * 1000:.0f} ms = {n / med(probe_t) / 1e6:.2f} M samples/s |")
 
