@@ -68,10 +68,10 @@ def aces(x: np.ndarray) -> np.ndarray:
     rgb = np.asarray(x, dtype=np.float64)
     shape = rgb.shape
     a = _mat(_SRGB_TO_AP0, rgb.reshape(-1, 3))
-    # --- Glow module
-    mn, mx = a.min(axis=1), a.max(axis=1)
+    # --- Glow module (per channel on contiguous copies: the same values, fewer strided passes)
+    r, g, b = (np.ascontiguousarray(c) for c in a.T)
+    mn, mx = np.minimum(np.minimum(r, g), b), np.maximum(np.maximum(r, g), b)
     sat = (np.maximum(mx, 1e-4) - np.maximum(mn, 1e-4)) / np.maximum(mx, 1e-2)
-    r, g, b = a[:, 0], a[:, 1], a[:, 2]
     chroma = np.sqrt(np.maximum(b * (b - g) + g * (g - r) + r * (r - b), 0.0))
     yc = (b + g + r + 1.75 * chroma) / 3.0
     t = np.maximum(1.0 - np.abs((sat - 0.4) / 0.2 / 2.0), 0.0)
@@ -79,9 +79,9 @@ def aces(x: np.ndarray) -> np.ndarray:
     gain = _RRT_GLOW_GAIN * s
     mid = gain * (_RRT_GLOW_MID / np.maximum(yc, 1e-10) - 0.5)
     glow = np.where(yc <= 2.0 / 3.0 * _RRT_GLOW_MID, gain, np.where(yc >= 2.0 * _RRT_GLOW_MID, 0.0, mid))
-    a = a * (1.0 + glow)[:, None]
+    gained = 1.0 + glow
+    r, g, b = r * gained, g * gained, b * gained
     # --- Red modifier
-    r, g, b = a[:, 0], a[:, 1], a[:, 2]
     equal = (r == g) & (g == b)
     hue = np.where(equal, 0.0, np.degrees(np.arctan2(np.sqrt(3.0) * (g - b), 2.0 * r - g - b)))
     hue = np.where(hue < 0.0, hue + 360.0, hue)
@@ -90,17 +90,17 @@ def aces(x: np.ndarray) -> np.ndarray:
     hw = np.clip(1.0 - np.abs(2.0 * centred / _RRT_RED_WIDTH), 0.0, 1.0)
     hw = hw * hw * (3.0 - 2.0 * hw)
     hw = hw * hw
-    a[:, 0] = r + hw * sat * (_RRT_RED_PIVOT - r) * (1.0 - _RRT_RED_SCALE)
+    r = r + hw * sat * (_RRT_RED_PIVOT - r) * (1.0 - _RRT_RED_SCALE)
     # --- ACES -> ACEScg, global desaturation, fitted tone curve
-    cg = np.maximum(_mat(_AP0_TO_AP1, a), 0.0)
+    cg = np.maximum(_mat(_AP0_TO_AP1, np.stack([r, g, b], axis=1)), 0.0)
     lum = (cg @ _AP1_RGB2Y)[:, None]
     cg = lum + (cg - lum) * _RRT_SAT_FACTOR
     post = (cg * (2.785085 * cg + 0.107772)) / (cg * (2.936045 * cg + 0.887122) + 0.806889)
     # --- Dark -> dim surround (gamma on Y in xyY)
-    xyz = _mat(_AP1_TO_XYZ, post)
-    div = np.maximum(xyz.sum(axis=1), 1e-4)
-    cx, cy = xyz[:, 0] / div, xyz[:, 1] / div
-    big_y = np.clip(xyz[:, 1], 0.0, 65504.0) ** _DIM_SURROUND_GAMMA
+    x_, y_, z_ = (np.ascontiguousarray(c) for c in _mat(_AP1_TO_XYZ, post).T)
+    div = np.maximum(x_ + y_ + z_, 1e-4)
+    cx, cy = x_ / div, y_ / div
+    big_y = np.clip(y_, 0.0, 65504.0) ** _DIM_SURROUND_GAMMA
     m = big_y / np.maximum(cy, 1e-4)
     xyz = np.stack([cx * m, big_y, (1.0 - cx - cy) * m], axis=1)
     lin = _mat(_XYZ_TO_AP1, xyz)
