@@ -28,6 +28,8 @@ def release_garbage() -> None:
     """Release the GL objects of everything Python has collected (see ``gl_context``)."""
     import gc
 
+    if gl_context.cache_info().currsize == 0:
+        return  # no context yet, so no GL object (and no full collection on a new watch's path)
     gc.collect()
     queued = gl_context().objects
     while queued:  # Context.gc() would stop at an object released by hand before Python let go of it
