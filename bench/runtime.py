@@ -166,12 +166,17 @@ def side_by_side(before_src: str, repeat: int, graph: str, scene_path: str, tmp:
             ("a new `watch`'s first frame (empty caches)", "first_empty", 1.0, "s"),
             ("`watch` save to PNG (a running watch, each save a new constant)", "save", 1000.0, "ms"),
             ("the same save in-process (compile + render + PNG, no poll)", "warm", 1000.0, "ms")]
-    print(f"| 512² sphere, median ({repeat} rounds, interleaved) | before | after | after / before |")
+    print(f"| 512² sphere, median ({repeat} rounds, interleaved; min-max) | before | after | after / before |")
     print("|---|---|---|---|")
     for label, key, scale, unit in rows:
-        b, a = med(got["before"][key]), med(got["after"][key])
-        fmt = "{:.2f} " if unit == "s" else "{:.0f} "
-        print(f"| {label} | {fmt.format(b * scale)}{unit} | {fmt.format(a * scale)}{unit} | {a / b:.2f} |")
+        b, a = got["before"][key], got["after"][key]
+        fmt = "{:.2f}" if unit == "s" else "{:.0f}"
+
+        def cell(xs: list[float], fmt: str = fmt, scale: float = scale, unit: str = unit) -> str:
+            lo, mid, hi = (fmt.format(x * scale) for x in (min(xs), med(xs), max(xs)))
+            return f"{mid} {unit} ({lo}-{hi})"
+
+        print(f"| {label} | {cell(b)} | {cell(a)} | {med(a) / med(b):.2f} |")
 
 
 def main() -> None:
