@@ -35,11 +35,13 @@ from customlit.render.context import bind_model_textures, fullscreen_triangle, g
 from customlit.render.half_upload import stored_value
 from customlit.render.hlsl_exec import check_language, forget_pass_programs, pass_program
 from customlit.render.libgl import libgl
+from customlit.render.lifted_constants import LiftedPrograms
 from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
 from customlit.render.scene import SSAO, Scene, load_scene
+from customlit.render.shadow_reuse import ShadowReuse
 from customlit.render.ssao import ssao_from_depth
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
@@ -157,6 +159,12 @@ class Renderer:
 
     #: "half": the passes run with half emulated (``preview --precision half``, targets/glsl.py).
     precision: str = "float"
+    #: Keep the main light's shadow map while its casters are unchanged (``watch``;
+    #: render/shadow_reuse.py). Off by default: a subclass recording draws sees every pass.
+    reuse_shadow_map: bool = False
+    #: Draw the graph's float literals as uniforms, so that a save changing only numbers reuses
+    #: the linked program (``watch``; render/lifted_constants.py). Float precision only.
+    lift_constants: bool = False
 
     def __init__(self, scene: Scene, size: tuple[int, int] = (512, 512), language: str = "glsl"):
         check_language(language)
@@ -172,8 +180,10 @@ class Renderer:
         self._programs: dict[tuple, object] = {}
         self._program_graphs: dict[tuple, CompiledGraph] = {}
         self._linked = LinkedPrograms()  # by text: a save relinks only the passes it changed
+        self._lifted = LiftedPrograms()  # the literal values each program key draws with
         self._drawn: dict[tuple, tuple[CompiledGraph, str, frozenset[str]]] = {}
         self._culled: dict[tuple[int, str], tuple[Mesh, Mesh]] = {}
+        self.shadow_reuse = ShadowReuse()  # used under reuse_shadow_map
         env = scene.environment_model()
         self.env_faces = env_cache.prefiltered_mips(env, CUBE_SIZE, CUBE_LEVELS)  # kept across processes
         self.cube = self._cubemap(self.env_faces)
@@ -206,16 +216,20 @@ class Renderer:
         ctx = self.ctx
         size = mips[0].shape[1]
         cube = ctx.texture_cube((size, size), 3, None, dtype="f4")
-        cube.build_mipmaps(0, len(mips) - 1)
         for face in range(6):
             cube.write(face, np.ascontiguousarray(mips[0][face], dtype="f4").tobytes())
-        # moderngl writes only mip 0 of a cube; the prefiltered levels go through GL directly.
+        # moderngl writes only mip 0 of a cube; the prefiltered levels go through GL directly,
+        # each allocated with its data (generating mipmaps first only to overwrite them made
+        # llvmpipe compile a blit shader: a few tenths of a second of a first frame).
         cube.use(0)
+        gl = libgl()
+        gl.glTexParameteri(_GL_TEXTURE_CUBE_MAP, _GL_TEXTURE_BASE_LEVEL, 0)
+        gl.glTexParameteri(_GL_TEXTURE_CUBE_MAP, _GL_TEXTURE_MAX_LEVEL, len(mips) - 1)
         for level, faces in enumerate(mips[1:], start=1):
             for face in range(6):
                 data = np.ascontiguousarray(faces[face], dtype="f4")
-                libgl().glTexSubImage2D(_GL_CUBE_POSITIVE_X + face, level, 0, 0, data.shape[1], data.shape[0],
-                                      _GL_RGB, _GL_FLOAT, data.ctypes.data)
+                gl.glTexImage2D(_GL_CUBE_POSITIVE_X + face, level, _GL_RGB32F, data.shape[1], data.shape[0], 0,
+                                _GL_RGB, _GL_FLOAT, data.ctypes.data)
         cube.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
         return cube
 
@@ -348,16 +362,20 @@ class Renderer:
         key = (id(cg), pass_name, keywords, self.precision)
         self._drawn.setdefault(key, (cg, pass_name, keywords))
         if key in self._programs and self._program_graphs.get(key) is cg:
-            return self._programs[key]
+            return self._lifted.apply(key, self._programs[key])
         if len(self._program_graphs) > MAX_PROGRAMS:  # a long watch: let old graphs go
             self._program_graphs.clear()
+            self._lifted.forget()
         if self.language == "hlsl":
             self._programs[key] = pass_program(self.ctx, cg, pass_name, keywords)
         else:
             progs = glsl_programs(cg, {pass_name: set(keywords)}, only=pass_name, precision=self.precision)
-            self._programs[key] = self._linked.program(self.ctx, progs[pass_name])
+            if self.lift_constants and self.precision == "float":  # watch: numbers as uniforms
+                self._programs[key] = self._lifted.program(self._linked, self.ctx, key, progs[pass_name])
+            else:
+                self._programs[key] = self._linked.program(self.ctx, progs[pass_name])
         self._program_graphs[key] = cg  # an id() is reused once its graph is freed: check it is this one
-        return self._programs[key]
+        return self._lifted.apply(key, self._programs[key])
 
     def release_programs(self) -> None:
         """Release every program this renderer has linked. A run that draws many variants
@@ -377,6 +395,7 @@ class Renderer:
         self._programs.clear()
         self._program_graphs.clear()
         self._linked = LinkedPrograms()
+        self._lifted = LiftedPrograms()
         forget_pass_programs(self.ctx)
 
     # ---- uniforms --------------------------------------------------------------------------
@@ -770,7 +789,8 @@ class Renderer:
         ctx = self.ctx
         self._drawn = {}
         t0 = time.perf_counter()
-        main_sm = self.main_shadow(cg, keywords, overrides)
+        main_sm = self.shadow_reuse.main_shadow(self, cg, keywords, overrides) if self.reuse_shadow_map else \
+            self.main_shadow(cg, keywords, overrides)
         atlas = self.additional_shadows(cg, keywords, overrides)
         t1 = time.perf_counter()
         w, h = self.size
@@ -1044,6 +1064,10 @@ class Renderer:
 
 
 _GL_CUBE_POSITIVE_X = 0x8515
+_GL_TEXTURE_CUBE_MAP = 0x8513
+_GL_TEXTURE_BASE_LEVEL = 0x813C
+_GL_TEXTURE_MAX_LEVEL = 0x813D
+_GL_RGB32F = 0x8815
 _GL_RGB = 0x1907
 _GL_FLOAT = 0x1406
 

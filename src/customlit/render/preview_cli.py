@@ -13,10 +13,12 @@ from customlit.graph.loader import load_graph
 from customlit.ir.subgraph import subgraph_files
 from customlit.nodes.hlsl_file import hlsl_files
 from customlit.render import gl_state
+from customlit.render.changed_pixels import ChangedPixelToneMap
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.mesh_override import with_mesh
 from customlit.render.preview import Renderer, _render_material
 from customlit.render.scene import load_scene
+from customlit.render.tonemap import save_rgb8
 from customlit.render.variant_args import check_variant_names, parse_variant_args
 
 
@@ -96,8 +98,6 @@ def watch_command(args) -> int:
     prints its error and waits for the next save instead of exiting."""
     import time
 
-    from customlit.render.tonemap import to_png
-
     # The sub-graph files the graph uses are watched too: those of the last good build, plus the
     # files a failed build's error and notes name (so fixing a broken sub-graph re-renders).
     watched: list[str] = []
@@ -109,6 +109,7 @@ def watch_command(args) -> int:
     parse_variant_args(args.variant)
     check_output_image(args.out)
     renderer, scene_stamp, last, renders = None, None, None, 0
+    tone_map = ChangedPixelToneMap()  # a save's unchanged pixels keep their bytes
     try:
         while args.renders is None or renders < args.renders:
             now = stamp()
@@ -120,12 +121,15 @@ def watch_command(args) -> int:
                         renderer = Renderer(with_mesh(load_scene(args.scene), getattr(args, "mesh", None)),
                                             tuple(args.size))
                         renderer.precision = getattr(args, "precision", "float")
+                        renderer.reuse_shadow_map = True  # a save that leaves the casters alone
+                        renderer.lift_constants = True  # a save that changes only numbers: no relink
                         _set_time(renderer, args)
                         scene_stamp = now[1]
                     cg = compile_graph(load_graph(args.graph), PREVIEW_PROFILE)
                     watched[:] = subgraph_files(cg.builder) + hlsl_files(cg.builder.functions)
                     frame = _render_material(renderer, cg, _run_settings(args, cg))
-                    to_png(frame.hdr, args.out, tonemap=renderer.scene.tonemap, exposure=renderer.scene.exposure)
+                    save_rgb8(tone_map.rgb8(frame.hdr, renderer.scene.tonemap, renderer.scene.exposure), args.out,
+                              fast=True)  # zlib level 1: the same pixels, sooner
                     print(f"rendered {args.out} in {(time.perf_counter() - t0) * 1000:.0f} ms", flush=True)
                 except CustomLitError as exc:
                     print(exc.format(), flush=True)
