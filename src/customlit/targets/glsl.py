@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from customlit.emit.glsl import GLSL, sampled_uniform
 from customlit.emit.glsl_half import GLSLHalf
 from customlit.emit.glsles import GLSLES, PRECISION_HEADER
+from customlit.emit.graft_depth import bounded
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
 from customlit.nodes.runtime_globals import glsl_declarations as runtime_glsl_declarations
@@ -52,7 +53,9 @@ def print_stage(cg: CompiledGraph, pass_name: str, stage: str, defines: list[str
 def _library_text(cg: CompiledGraph, pass_name: str, body: str, precision: str = "float",
                   language: str = "glsl") -> str:
     ps = cg.passes[pass_name]
-    surface_mod = A.Module("<graph>", [*ps.custom_functions, ps.function, *vertex_functions(cg, pass_name)])
+    # The graph's own functions with their long chains of temporaries cut (emit/graft_depth.py).
+    functions = [*ps.custom_functions, ps.function, *vertex_functions(cg, pass_name)]
+    surface_mod = A.Module("<graph>", [bounded(f) for f in functions])
     dialect_class = GLSLES if language == "glsles" else GLSLHalf if precision == "half" else GLSL
     dialect = dialect_class(frozenset(cg.builder.inline_samplers))
     library = print_library(graph_target_modules(cg, "glsl") + [surface_mod], set(_IDENT.findall(body)), dialect)
