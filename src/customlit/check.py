@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import signal
 import subprocess
 import tempfile
 from collections.abc import Callable
@@ -123,6 +124,21 @@ def _first_error(output: str) -> str:
     return output.strip().splitlines()[-1] if output.strip() else "compile failed"
 
 
+def _compiler_error(r: subprocess.CompletedProcess) -> str | None:
+    """None when the compiler accepted the file; else its first error, or, where it died on a
+    signal (a crash on what it was given), a line saying so: a crash fails this variant, never
+    the check run."""
+    if r.returncode == 0:
+        return None
+    if r.returncode < 0:
+        try:
+            name = signal.Signals(-r.returncode).name
+        except ValueError:
+            name = f"signal {-r.returncode}"
+        return f"{os.path.basename(str(r.args[0]))} crashed ({name}) compiling this variant"
+    return _first_error(r.stdout + r.stderr)
+
+
 def compile_glsl_stage(text: str, stage: str, workdir: str) -> str | None:
     """None when glslang accepts ``text`` as a ``stage`` ('vert'/'frag') shader, else the error."""
     digest = hashlib.sha1(text.encode()).hexdigest()[:16]
@@ -130,7 +146,7 @@ def compile_glsl_stage(text: str, stage: str, workdir: str) -> str | None:
     with open(path, "w", encoding="utf-8") as f:
         f.write(text)
     r = subprocess.run([glslang(), path], capture_output=True, text=True, env=_glslang_env())
-    return None if r.returncode == 0 else _first_error(r.stdout + r.stderr)
+    return _compiler_error(r)
 
 
 def compile_hlsl_stage(path: str, stage: str, entry: str, defines: list[str], includes: list[str],
@@ -139,7 +155,7 @@ def compile_hlsl_stage(path: str, stage: str, entry: str, defines: list[str], in
     cmd = [glslang(), "-D", "-V", "-S", stage, "-e", entry, *[f"-I{i}" for i in includes],
            *[f"-D{d}" for d in defines], path, "-o", out]
     r = subprocess.run(cmd, capture_output=True, text=True, env=_glslang_env())
-    return None if r.returncode == 0 else _first_error(r.stdout + r.stderr)
+    return _compiler_error(r)
 
 
 def stub_root() -> str:
