@@ -43,7 +43,7 @@ def bounded(func: A.FuncDef, limit: int = MAX_GRAFT_DEPTH) -> A.FuncDef:
     if func.body is None:
         return func
     uses = _read_counts(func)
-    taken = {n for s in walk(func) if isinstance(s, A.Decl) for n in s.names}
+    taken = {n for s in walk(func) if isinstance(s, A.Decl) for n in s.names} | set(uses)
     state = _Cutter(uses, taken, limit)
     stmts = state.stmts(list(func.body.stmts))
     if not state.cuts:
