@@ -59,12 +59,14 @@ def test_quick_results_have_the_documented_form(quick_results):
     assert doc["probe"]["lit"]["samples_per_second"] > 0
     g, v = doc["scale"]["graph_size"], doc["scale"]["variant_count"]
     assert len(g["nodes"]) == len(g["codegen_s"]) == len(g["check_s"]) >= 2
+    assert all(c is not None for c in g["check_s"]) and isinstance(g["check_slope"], float)  # checked at every size
     assert v["variants"][0] < v["variants"][-1]  # a keyword read on the chain doubles its passes' variants
     assert isinstance(g["codegen_slope"], float)
     report = (out / "report.md").read_text(encoding="utf-8")
     assert "## Speed against accuracy" in report and "| lit | **default** |" in report
     if importlib.util.find_spec("matplotlib") is not None:
         assert doc["charts"] and all((out / c).read_bytes()[:4] == b"\x89PNG" for c in doc["charts"])
+        assert "tradeoff_lit.png" in doc["charts"]  # one chart per model, for its page
 
 
 def test_unknown_model_is_refused_before_anything_is_written(tmp_path, capsys):

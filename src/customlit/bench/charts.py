@@ -1,10 +1,13 @@
 """The bench's PNG charts (matplotlib, the ``[bench]`` extra, imported only here and only when
-drawing): speed against accuracy per model with its Pareto front and default, the cost split,
-codegen against MaterialX, and scale with the fitted slopes. Small figures: the README embeds them."""
+drawing): speed against accuracy per model with its Pareto front and default (all models in one
+chart, and one chart per model, ``tradeoff_<model>.png``, which the model's page embeds), the cost
+split, codegen against MaterialX, and scale with the fitted slopes. Small figures: the README and
+docs embed them, and ``tools/bench_docs.py`` is the one way the project's copies are made."""
 
 from __future__ import annotations
 
 import os
+import textwrap
 
 from customlit.measure.figures import save_figure
 
@@ -28,37 +31,66 @@ def available() -> bool:
     return True
 
 
+def _accuracy_points(doc: dict, axis: str) -> list[dict]:
+    return [p for p in doc["tradeoff"]["points"] if p["accuracy"] is not None
+            and (axis == "spirv" or p["time_ratio"] is not None)]
+
+
+def _tradeoff_panel(ax, doc: dict, model: str, axis: str, whole_note: bool = False) -> None:
+    """One model's error against one cost axis: its option sets, the Pareto front dotted, the
+    default ringed, and (time axis) why the default is off the front when it is."""
+    mine = [p for p in _accuracy_points(doc, axis) if p["model"] == model]
+    xs = [p["time_ratio"] if axis == "time" else p["spirv"]["total"] for p in mine]
+    ys = [p["accuracy"]["value"] for p in mine]
+    for p, x, y in zip(mine, xs, ys, strict=True):
+        if axis == "time" and p["time_spread"]:
+            ax.plot(p["time_spread"], [y, y], color="0.6", lw=1)
+        ax.scatter([x], [y], s=40 if p["default"] else 18, zorder=3,
+                   facecolors="none" if p["default"] else "C0", edgecolors="C3" if p["default"] else "C0")
+        ax.annotate(p["label"], (x, y), fontsize=5, xytext=(3, 2), textcoords="offset points")
+    front = sorted((x, y) for p, x, y in zip(mine, xs, ys, strict=True) if p[f"pareto_{axis}"])
+    if front:
+        ax.plot([f[0] for f in front], [f[1] for f in front], ls=":", color="0.3", lw=1)
+    note = doc["tradeoff"]["default_notes"].get(model) if axis == "time" else None
+    if note:
+        note = textwrap.fill(note, 58) if whole_note else note[:60] + "…"
+    ax.set_title(model + ("\n" + note if note else ""), fontsize=7)
+    ax.set_xlabel("time per light / lit" if axis == "time" else "SPIR-V instructions (spirv-opt -O)", fontsize=7)
+    ax.set_ylabel(mine[0]["accuracy"]["metric"], fontsize=6)
+    if min(ys) > 0:
+        ax.set_yscale("log")
+    ax.tick_params(labelsize=6)
+    ax.grid(alpha=0.3)
+
+
 def tradeoff_chart(doc: dict, path: str, axis: str) -> None:
     """Error against cost, one panel per model with an accuracy evaluator; ``axis`` "time" (per
     light / lit, the repeats' spread as a bar) or "spirv" (instructions). The Pareto front is the
     dotted line, the default a ringed point; a default off the front says why in the panel."""
     plt = _pyplot()
-    points = [p for p in doc["tradeoff"]["points"] if p["accuracy"] is not None
-              and (axis == "spirv" or p["time_ratio"] is not None)]
-    models = sorted({p["model"] for p in points})
+    models = chart_models(doc, axis)
     fig, axes = plt.subplots(1, max(len(models), 1), figsize=(3.2 * max(len(models), 1), 3.0), squeeze=False)
     for ax, model in zip(axes[0], models, strict=False):
-        mine = [p for p in points if p["model"] == model]
-        xs = [p["time_ratio"] if axis == "time" else p["spirv"]["total"] for p in mine]
-        ys = [p["accuracy"]["value"] for p in mine]
-        for p, x, y in zip(mine, xs, ys, strict=True):
-            if axis == "time" and p["time_spread"]:
-                ax.plot(p["time_spread"], [y, y], color="0.6", lw=1)
-            ax.scatter([x], [y], s=40 if p["default"] else 18, zorder=3,
-                       facecolors="none" if p["default"] else "C0", edgecolors="C3" if p["default"] else "C0")
-            ax.annotate(p["label"], (x, y), fontsize=5, xytext=(3, 2), textcoords="offset points")
-        front = sorted((x, y) for p, x, y in zip(mine, xs, ys, strict=True) if p[f"pareto_{axis}"])
-        if front:
-            ax.plot([f[0] for f in front], [f[1] for f in front], ls=":", color="0.3", lw=1)
-        note = doc["tradeoff"]["default_notes"].get(model) if axis == "time" else None
-        ax.set_title(model + ("\n" + note[:60] + "…" if note else ""), fontsize=7)
-        ax.set_xlabel("time per light / lit" if axis == "time" else "SPIR-V instructions (spirv-opt -O)", fontsize=7)
-        ax.set_ylabel(mine[0]["accuracy"]["metric"], fontsize=6)
-        if min(ys) > 0:
-            ax.set_yscale("log")
-        ax.tick_params(labelsize=6)
-        ax.grid(alpha=0.3)
+        _tradeoff_panel(ax, doc, model, axis)
     fig.suptitle("error against cost per option set (ringed: default; dotted: Pareto front)", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=DPI)
+
+
+def chart_models(doc: dict, axis: str = "spirv") -> list[str]:
+    """The models with option sets measured against a ground truth (each gets its own chart)."""
+    return sorted({p["model"] for p in _accuracy_points(doc, axis)})
+
+
+def model_chart(doc: dict, model: str, path: str) -> None:
+    """One model's page chart (docs/<model>.md embeds it): error against time per light and
+    against SPIR-V instructions side by side, each with its Pareto front and the default."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.6), squeeze=False)
+    timed = model in chart_models(doc, "time")
+    _tradeoff_panel(axes[0][0], doc, model, "time" if timed else "spirv", whole_note=True)
+    _tradeoff_panel(axes[0][1], doc, model, "spirv")
+    fig.suptitle(f"{model}: error against cost per option set (ringed: default; dotted: Pareto front)", fontsize=8)
     fig.tight_layout()
     save_figure(fig, path, dpi=DPI)
 
@@ -128,7 +160,8 @@ def write_charts(doc: dict, out: str) -> list[str]:
                        ("tradeoff_spirv.png", lambda p: tradeoff_chart(doc, p, "spirv")),
                        ("cost_split.png", lambda p: cost_split_chart(doc, p)),
                        ("codegen.png", lambda p: codegen_chart(doc, p)),
-                       ("scale.png", lambda p: scale_chart(doc, p))):
+                       ("scale.png", lambda p: scale_chart(doc, p)),
+                       *((f"tradeoff_{m}.png", lambda p, m=m: model_chart(doc, m, p)) for m in chart_models(doc))):
         draw(os.path.join(out, name))
         made.append(name)
     return made

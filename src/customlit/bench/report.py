@@ -73,8 +73,6 @@ def markdown(doc: dict) -> str:
     g = sc["graph_size"]
     lines += [f"| {n} | {a:.3f} | {'—' if b is None else f'{b:.3f}'} |"
               for n, a, b in zip(g["nodes"], g["codegen_s"], g["check_s"], strict=True)]
-    if any(b is None for b in g["check_s"]):
-        lines += ["", f"check is timed up to {g['check_max_nodes']} nodes (customlit.bench.scale.CHECK_MAX_NODES)."]
     lines += ["", f"Fitted slope (log-log): codegen {_slope(g['codegen_slope'])}, check {_slope(g['check_slope'])}.",
               "", "| variants | check s |", "|---|---|"]
     v = sc["variant_count"]

@@ -14,6 +14,7 @@ import numpy as np
 
 from customlit.api import check
 from customlit.bench.progress import steps
+from customlit.bench.throughput import without_disk_cache
 from customlit.graph.loader import load_graph_text
 from customlit.measure.variants import PROFILE
 from customlit.targets.compile import compile_graph
@@ -21,9 +22,6 @@ from customlit.targets.urp import urp_output
 
 SIZES, QUICK_SIZES = (10, 100, 1000, 10000), (10, 30)
 KEYWORDS, QUICK_KEYWORDS = (0, 1, 2, 3, 4), (0, 1)
-#: The largest chain ``check`` is timed on: the 10,000-node chain (one expression 10,000 deep once
-#: inlined) crashed the process (a segmentation fault) in check on llvmpipe; codegen is timed to 10,000.
-CHECK_MAX_NODES = 1000
 
 
 def chain_graph(n: int, keywords: int = 0) -> str:
@@ -65,13 +63,14 @@ def codegen_seconds(text: str, repeat: int = 2) -> float:
 
 
 def check_seconds(text: str, variants: str, folder: str) -> tuple[float, int]:
-    """Wall seconds of ``check`` (GLSL) of the graph and how many variants it compiled."""
+    """Wall seconds of an uncached ``check`` (GLSL) of the graph and how many variants it compiled."""
     path = os.path.join(folder, "scale.yaml")
     with open(path, "w", encoding="utf-8") as f:
         f.write(text)
-    t = time.perf_counter()
-    result = check(path, variants=variants, language="glsl")
-    return time.perf_counter() - t, len(result.results)
+    with without_disk_cache():
+        t = time.perf_counter()
+        result = check(path, variants=variants, language="glsl")
+        return time.perf_counter() - t, len(result.results)
 
 
 def graph_size(quick: bool, quiet: bool = False) -> dict:
@@ -84,11 +83,9 @@ def graph_size(quick: bool, quiet: bool = False) -> dict:
             text = chain_graph(n)
             codegen_s.append(codegen_seconds(text))
             # One variant per pass: this measures size, not variants.
-            check_s.append(check_seconds(text, "default", tmp)[0] if n <= CHECK_MAX_NODES else None)
-    checked = [(n, c) for n, c in zip(sizes, check_s, strict=True) if c is not None]
-    return {"nodes": list(sizes), "codegen_s": codegen_s, "check_s": check_s, "check_max_nodes": CHECK_MAX_NODES,
-            "codegen_slope": slope(list(sizes), codegen_s),
-            "check_slope": slope([n for n, _ in checked], [c for _, c in checked])}
+            check_s.append(check_seconds(text, "default", tmp)[0])
+    return {"nodes": list(sizes), "codegen_s": codegen_s, "check_s": check_s,
+            "codegen_slope": slope(list(sizes), codegen_s), "check_slope": slope(list(sizes), check_s)}
 
 
 def variant_count(quick: bool, quiet: bool = False) -> dict:

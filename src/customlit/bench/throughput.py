@@ -5,11 +5,12 @@ machine); CPU time is kept beside wall time for the codegen comparison."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import statistics
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 from customlit.api import check
 from customlit.graph.loader import load_graph_text
@@ -113,10 +114,27 @@ def codegen(models: list[str], repeat: int) -> dict:
     return out
 
 
+@contextlib.contextmanager
+def without_disk_cache() -> Iterator[None]:
+    """The compiler's disk cache (and with it check's result cache) off for the block: a timed
+    check compiles everything it is given, as a new material's first check does, instead of
+    finding the verdicts an earlier bench run, test or check of the same text left behind. The
+    process's own library caches stay warm, alike for every measurement."""
+    old = os.environ.get("CUSTOMLIT_CACHE_DIR")
+    os.environ["CUSTOMLIT_CACHE_DIR"] = ""
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["CUSTOMLIT_CACHE_DIR"]
+        else:
+            os.environ["CUSTOMLIT_CACHE_DIR"] = old
+
+
 def check_throughput(models: list[str], variants: str = "pairwise", language: str = "glsl") -> dict:
-    """``check`` of each model's default graph (``variants``, GLSL): seconds per variant."""
+    """``check`` of each model's default graph (``variants``, GLSL), uncached: seconds per variant."""
     out = {}
-    with tempfile.TemporaryDirectory(prefix="customlit-bench-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="customlit-bench-") as tmp, without_disk_cache():
         for m in models:
             path = os.path.join(tmp, f"{m}.yaml")
             with open(path, "w", encoding="utf-8") as f:
