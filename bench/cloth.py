@@ -11,7 +11,9 @@ option set.
   (``customlit.measure.model_cost``), and llvmpipe time per light (``customlit.measure.kernel``: direct
   light only, so ``env`` does not change it), both also as ratios to ``lit`` measured in the same run.
 
-Writes docs/cloth_accuracy.png, docs/cloth_albedo.png and the table in docs/cloth.md.
+Writes docs/cloth_albedo.png and the table in docs/cloth.md. The accuracy-against-cost chart the
+page embeds is ``customlit bench``'s (``bench/results/tradeoff_cloth.png``, made by
+``python tools/bench_docs.py``), not drawn here.
 """
 
 from __future__ import annotations
@@ -40,7 +42,6 @@ from customlit.measure.cloth import (
 )
 from customlit.measure.hair import lit_graph
 from customlit.measure.model_cost import spirv_counts
-from customlit.measure.pareto import pareto_front
 from customlit.reference import cloth as rc
 from customlit.render.probe import probe
 from customlit.targets.compile import CompiledGraph
@@ -123,47 +124,6 @@ def markdown(r: Report) -> str:
     return "\n".join(lines)
 
 
-_STYLE = {"ashikhmin": ("s", "tab:orange"), "charlie": ("o", "tab:blue"), "zeltner": ("D", "tab:green")}
-
-
-def _sheen_key(options: dict) -> str:
-    return "zeltner" if is_zeltner(options) else options["visibility"]
-
-
-def write_chart(r: Report, path: str) -> None:
-    """Error against the row's own target over the two costs, with each panel's Pareto front."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
-    costs = (("SPIR-V instructions, setup + light + indirect (x lit)", lambda row: row.spirv / r.lit_spirv),
-             ("llvmpipe time per light (x lit)", lambda row: row.ns_per_light / r.lit_ns))
-    for ax, (xlabel, cost) in zip(axes, costs, strict=True):
-        pts = [(cost(row), max(row.direct_error, 1e-8)) for row in r.rows]
-        for row, (x, y) in zip(r.rows, pts, strict=True):
-            marker, color = _STYLE[_sheen_key(row.options)]
-            fill = color if row.options["diffuse"] == "wrapped" else "none"
-            ax.scatter(x, y, marker=marker, edgecolors=color, facecolors=fill, s=60, zorder=3)
-            if row.options.get("env") != "fit":  # env: fit sits on its table twin (same direct term)
-                ax.annotate(row.label.removesuffix(", table"), (x, y), fontsize=6, xytext=(4, 2 if fill == "none"
-                            else -8), textcoords="offset points")
-        front = pareto_front(pts)
-        ax.step([pts[i][0] for i in front], [pts[i][1] for i in front], where="post", color="0.4", lw=1,
-                ls="--", zorder=2, label="Pareto front")
-        ax.scatter([pts[i][0] for i in front], [pts[i][1] for i in front], s=160, facecolors="none",
-                   edgecolors="0.4", zorder=2)
-        ax.set_yscale("log")
-        ax.set_xlabel(xlabel)
-        ax.legend(fontsize=7, loc="upper right")
-    axes[0].set_ylabel("direct sheen error against its target (rel. L2)")
-    fig.suptitle("square: ashikhmin, circle: charlie (target Charlie + Estevez-Kulla); diamond: zeltner (target "
-                 "its own model); hollow: lambert; env: table and fit share a point", fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=110)
-
-
 def write_albedo_chart(r: Report, path: str) -> None:
     """E(theta_v) of the three sheens at several smoothness values, the region above 1 shaded."""
     import matplotlib
@@ -207,7 +167,6 @@ def main(argv: list[str] | None = None) -> None:
     r = run(args.quick)
     print(markdown(r))
     if not args.quick:
-        write_chart(r, doc_path("cloth_accuracy.png"))
         write_albedo_chart(r, doc_path("cloth_albedo.png"))
         doc = doc_path("cloth.md")
         if os.path.isfile(doc):

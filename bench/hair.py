@@ -8,8 +8,9 @@ h-averaged Chiang model, the lobes' peak, width and energy, and the cost as rati
 measured in the same run (SPIR-V instructions after ``spirv-opt -O``, llvmpipe time per light,
 the probe's time per sample); the instruments are ``customlit.measure``'s.
 
-Writes ``docs/hair_accuracy.png`` (error against cost), ``docs/hair_lobes.png`` (lobe profiles)
-and the tables between the markers in ``docs/hair.md``.
+Writes ``docs/hair_lobes.png`` (lobe profiles) and the tables between the markers in
+``docs/hair.md``. The error-against-cost chart the page embeds is ``customlit bench``'s
+(``bench/results/tradeoff_hair.png``, made by ``python tools/bench_docs.py``), not drawn here.
 """
 
 from __future__ import annotations
@@ -47,7 +48,6 @@ from customlit.measure.hair import (
 )
 from customlit.measure.kernel import kernel_seconds_per_light, probe_seconds_per_sample, timing_samples
 from customlit.measure.model_cost import spirv_counts
-from customlit.measure.pareto import pareto_front
 from customlit.measure.spirv import SpirvCounts
 from customlit.render.context import renderer_name
 from customlit.render.probe import probe
@@ -212,46 +212,6 @@ def markdown(r: Report) -> str:
     return "\n".join(out)
 
 
-_MARKERS = {"fast": "o", "reference": "s", "normal": "^"}
-
-
-def write_chart(r: Report, path: str) -> None:
-    """Error against cost (llvmpipe time and SPIR-V size relative to lit), one numbered point per
-    option set (o fast angles, s reference, ^ normal; blue Lambert, red Kajiya-Kay, green tabulated),
-    the Pareto front of each axis drawn through its points."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
-    for ax, key, xlabel in ((axes[0], "kernel", "llvmpipe time per light / lit"),
-                            (axes[1], "spirv", "SPIR-V instructions (setup + 1 light) / lit")):
-        points = []
-        for i, v in enumerate(r.variants):
-            x = v.kernel_s / r.lit_kernel_s if key == "kernel" else v.spirv.total / r.lit_spirv.total
-            points.append((x, v.mean_error))
-            marker = _MARKERS[v.options["angles"]]
-            tabulated = v.options.get("fit") == "tabulated"
-            color = "C2" if tabulated else ("C0" if v.options["diffuse"] == "lambert" else "C3")
-            ax.scatter([x], [v.mean_error], marker=marker, color=color, s=40, zorder=3,
-                       label=f"{i + 1}: {v.label}" if key == "kernel" else None)
-            ax.annotate(str(i + 1), (x, v.mean_error), fontsize=8, xytext=(4, 4 if i % 2 else -10),
-                        textcoords="offset points")
-        front = pareto_front(points)
-        ax.plot([points[i][0] for i in front], [points[i][1] for i in front], color="0.4", lw=1, ls=":",
-                zorder=2, label="Pareto front" if key == "kernel" else None)
-        ax.axhline(0.15, color="C2", lw=0.8, alpha=0.5)
-        ax.set_xlabel(xlabel)
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("relative L2 error vs Chiang\n(mean over smoothness " + ", ".join(map(str, r.betas)) + ")")
-    fig.legend(loc="center right", fontsize=8, frameon=False)
-    fig.suptitle("hair: error against the h-averaged Chiang model vs cost, per option set (o fast, s reference, "
-                 "^ normal angles; blue lambert, red kajiya, green tabulated; line: 0.15)", fontsize=9)
-    fig.tight_layout(rect=(0.0, 0.0, 0.78, 1.0))
-    save_figure(fig, path, dpi=110)
-
-
 def write_lobe_chart(r: Report, path: str) -> None:
     """Longitudinal profiles of R, TT and TRT at each lobe's azimuth, Karis against Chiang."""
     import matplotlib
@@ -288,13 +248,12 @@ def update_doc(r: Report, path: str) -> None:
 def main(argv: list[str] | None = None) -> None:
     import argparse
 
-    ap = argparse.ArgumentParser(description="hair accuracy vs cost (docs/hair.md, docs/hair_accuracy.png)")
+    ap = argparse.ArgumentParser(description="hair accuracy vs cost (docs/hair.md, docs/hair_lobes.png)")
     ap.add_argument("--quick", action="store_true", help="coarse grid, two smoothness values, no files written")
     args = ap.parse_args(argv)
     r = run(quick=args.quick)
     print(markdown(r))
     if not args.quick:
-        write_chart(r, doc_path("hair_accuracy.png"))
         write_lobe_chart(r, doc_path("hair_lobes.png"))
         update_doc(r, doc_path("hair.md"))
         drift = {s: (b, FITTED_BETA_M.get(s)) for s, b in r.betas.items()
