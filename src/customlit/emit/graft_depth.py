@@ -30,8 +30,8 @@ from customlit.lang.types import vec
 
 #: The deepest expression tree (operators and reads, counted the way the driver nests them) a
 #: chain of single-use temporaries may reach before it is cut. Far above what a hand-made
-#: material's chains reach (the sample graphs' deepest is under 40), far below what overflows
-#: Mesa's recursion (the 10,000-node chain crashed at about 30,000 levels).
+#: material's chains reach (the sample graphs' deepest is 18), far below what overflows Mesa's
+#: recursion (the 10,000-node chain, about 20,000 levels, crashed 20,000 driver frames deep).
 MAX_GRAFT_DEPTH = 192
 
 _COMPONENTS = "xyz"
