@@ -91,3 +91,23 @@ def open_fragment(path) -> str:
     cg = compile_graph(load_graph(str(path)), "urp17")
     return glsl_programs(cg, only="ForwardLit")["ForwardLit"].fragment
 
+
+
+def test_a_cut_chain_of_4_vectors_computes_what_the_recurrence_does(tmp_path):
+    n = 500
+    nodes = ['  n0: {type: Expression, expr: "float4(uv0, uv0.y, uv0.x)"}']
+    nodes += [f'  n{i}: {{type: Expression, expr: "n{i - 1} * 0.5 + float4(uv0.y, uv0.x, uv0.x, uv0.y)"}}'
+              for i in range(1, n)]
+    path = tmp_path / "chain4.yaml"
+    path.write_text("customlit: 1\nshader: CustomLit/Chain4\nlighting: {model: unlit}\nnodes:\n"
+                    + "\n".join(nodes) + f'\ninputs:\n  BaseColor: "n{n - 1}.yzw"\n')
+    fragment = open_fragment(path)
+    assert "_unnest" in fragment and longest_single_use_chain(fragment) <= MAX_GRAFT_DEPTH
+    rng = np.random.default_rng(5)
+    uv = rng.uniform(-1.0, 1.0, (512, 2)).astype(np.float32)
+    got = surface_probe(str(path), {"uv0": uv})
+    u, v = uv[:, 0].astype(np.float64), uv[:, 1].astype(np.float64)
+    want = np.stack([u, v, v, u], 1)
+    for _ in range(1, n):
+        want = want * 0.5 + np.stack([v, u, u, v], 1)
+    np.testing.assert_allclose(got, want[:, 1:], rtol=1e-5, atol=1e-6)

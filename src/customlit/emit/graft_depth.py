@@ -17,10 +17,14 @@ components of a vector one wider and read back::
     float n256 = n256_unnest.x;
 
 which costs nothing at run time (the wider vector's last component is never read) and bounds the
-driver's trees at about :data:`MAX_GRAFT_DEPTH` levels. A function without a chain that deep is
-returned as it is, so ordinary graphs print byte for byte as before. Only scalars, 2- and
-3-vectors can be cut this way; a chain of 4-vectors, matrices or structs is cut at its next
-narrower link."""
+driver's trees at about :data:`MAX_GRAFT_DEPTH` levels. A 4-vector has no wider vector; it is
+kept in a copy read twice (a variable read twice is not pasted either)::
+
+    vec4 n256_unnest = n255 * 0.5 + uv0.yxyx;
+    vec4 n256 = vec4(n256_unnest.xy, n256_unnest.zw);
+
+A function without a chain that deep is returned as it is, so ordinary graphs print byte for
+byte as before. A chain of matrices or structs is cut at its next scalar or vector link."""
 
 from __future__ import annotations
 
@@ -107,24 +111,30 @@ class _Cutter:
 
 def _cuttable(s: A.Decl) -> bool:
     ty = s.type_
-    return not s.const and ty.is_numeric and not ty.is_matrix and not ty.array and ty.dim < 4
+    return not s.const and ty.is_numeric and not ty.is_matrix and not ty.array
 
 
-def _cut(s: A.Decl, wide_name: str) -> list[A.Stmt]:
-    """``T name = init;`` as ``T' wide; wide.xy = init; T name = wide.xy;`` (T' one wider)."""
-    ty, pos = s.type_, s.pos
+def _swizzle(pos, name: str, ty, comps: str):
+    """``name.comps`` of the local ``name`` of type ``ty``, typed for the printer."""
+    base = A.Var(pos, name)
+    base.kind, base.ty = A.NameKind.LOCAL, ty
+    m = A.Member(pos, base, comps)
+    m.swizzle, m.ty = True, vec(ty.base, len(comps))
+    return m
+
+
+def _cut(s: A.Decl, held: str) -> list[A.Stmt]:
+    """``T name = init;`` as ``T' held; held.xy = init; T name = held.xy;`` (T' one wider), or
+    for a 4-vector ``T held = init; T name = T(held.xy, held.zw);``."""
+    ty, pos, name, init = s.type_, s.pos, s.names[0], s.inits[0]
+    if ty.dim == 4:
+        halves = A.Construct(pos, ty, [_swizzle(pos, held, ty, "xy"), _swizzle(pos, held, ty, "zw")])
+        halves.ty = ty
+        return [A.Decl(pos, ty, [held], [init]), A.Decl(pos, ty, [name], [halves])]
     wide = vec(ty.base, ty.dim + 1)
     comps = _COMPONENTS[:ty.dim]
-
-    def masked() -> A.Member:
-        base = A.Var(pos, wide_name)
-        base.kind, base.ty = A.NameKind.LOCAL, wide
-        m = A.Member(pos, base, comps)
-        m.swizzle, m.ty = True, ty
-        return m
-
-    return [A.Decl(pos, wide, [wide_name], [None]), A.Assign(pos, masked(), "=", s.inits[0]),
-            A.Decl(pos, ty, [s.names[0]], [masked()])]
+    return [A.Decl(pos, wide, [held], [None]), A.Assign(pos, _swizzle(pos, held, wide, comps), "=", init),
+            A.Decl(pos, ty, [name], [_swizzle(pos, held, wide, comps)])]
 
 
 def _read_counts(func: A.FuncDef) -> dict[str, int]:
