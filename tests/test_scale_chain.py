@@ -43,7 +43,8 @@ def longest_single_use_chain(source: str) -> int:
     return best
 
 
-def test_a_10000_node_chain_builds_and_checks_with_bounded_nesting(tmp_path):
+def test_a_10000_node_chain_builds_and_checks_with_bounded_nesting(tmp_path, monkeypatch):
+    monkeypatch.setenv("CUSTOMLIT_CACHE_DIR", str(tmp_path / "cache"))  # a saved verdict would skip the link
     path = tmp_path / "chain.yaml"
     path.write_text(chain_graph(10_000))
     cg = compile_graph(load_graph(str(path)), "urp17")
