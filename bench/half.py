@@ -102,7 +102,7 @@ def scene_errors(size: int = 128) -> list[tuple]:
     against float: NaN/Inf pixels and the relative error over pixels brighter than 1e-3."""
     from customlit.render.material import material_settings
     from customlit.render.preview import Renderer, _render_material
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     rows = []
     for model, scene_name in SCENES.items():

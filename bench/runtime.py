@@ -53,7 +53,7 @@ def main() -> None:
     from customlit.graph.loader import load_graph
     from customlit.render.context import renderer_name
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.render.tonemap import to_png
 
     scene = load_scene(scene_path)

@@ -21,7 +21,7 @@ from customlit.graph.loader import load_graph_text
 from customlit.measure.skin import FILTERS, kernel_seconds_per_light, skin_variant, spirv_counts
 from customlit.reference import skin as ref
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 
 SKIN_GRAPH = os.path.join(ROOT, "graphs", "skin.yaml")
 SKIN_SCENE = os.path.join(ROOT, "scenes", "skin.yaml")

@@ -22,7 +22,8 @@ from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.reference import skin as ref
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import Scene, load_scene
+from customlit.render.scene import Scene
+from customlit.render.scene_yaml import load_scene
 
 #: The spot behind the ear (world units; scenes/skin.yaml's ear shell is centred on x = 0.25).
 SPOT_POSITION = (0.33, 0.05, -0.6)

@@ -51,7 +51,7 @@ def program_spirv(cg: CompiledGraph, pass_name: str, stage: str) -> int:
 def render_seconds(graphs: list[CompiledGraph], scene_path: Path, repeats: int = 3,
                    size: tuple[int, int] = (480, 360)) -> list[dict[str, float]]:
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(scene_path)
     renderer = Renderer(scene, size)

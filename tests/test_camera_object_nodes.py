@@ -32,7 +32,7 @@ def _compiled(write):
 
 def test_camera_and_object_outputs_equal_numpy_in_the_preview(write):
     from customlit.render.preview import ORTHOGRAPHIC_SIZE, Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     cg = _compiled(write)
     renderer = Renderer(load_scene(ROOT / "scenes" / "sphere.yaml"), SIZE)
@@ -58,7 +58,7 @@ def test_camera_and_object_outputs_equal_numpy_in_the_preview(write):
 def test_the_shipped_hlsl_reads_the_same_values(write):
     from customlit.render.hlsl_exec import compare_frames, spirv_cross
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     if spirv_cross() is None:
         pytest.skip("spirv-cross is not installed")

@@ -382,7 +382,7 @@ def test_cloth_preview_sheen_and_subsurface_regions():
     import dataclasses
 
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(str(ROOT / "scenes" / "cloth.yaml"))
     text = (ROOT / "graphs" / "cloth.yaml").read_text()

@@ -371,7 +371,7 @@ def test_zeltner_preview_sheen_grows_toward_grazing() -> None:
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph_text
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(str(ROOT / "scenes" / "cloth.yaml"))
     path = str(ROOT / "graphs" / "cloth.yaml")

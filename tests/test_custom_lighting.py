@@ -350,7 +350,7 @@ def test_the_light_loop_hands_shadows_and_additional_lights_to_the_custom_functi
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(str(write("shadow.yaml", SHADOW_SCENE)))
     cg = compile_graph(load_graph(str(write("terms.yaml", PROBE_LIGHTS))))
@@ -398,7 +398,7 @@ def test_preview_sets_texel_size_of_graph_textures_as_unity_does():
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from tools.toon_ramp import HEIGHT, WIDTH
 
     scene = load_scene(str(ROOT / "scenes" / "sphere.yaml"))

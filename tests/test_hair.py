@@ -446,7 +446,7 @@ def test_hair_preview_highlight_band_runs_across_the_strands():
     extent perpendicular to T, in the card plane, exceeds its extent along T."""
     from customlit.compile.pipeline import compile_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     root = ROOT
     scene = load_scene(str(root / "scenes" / "hair.yaml"))

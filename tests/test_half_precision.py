@@ -189,7 +189,7 @@ def test_preview_in_half_is_finite_close_to_float_and_not_float():
     """``preview --precision half`` runs the passes with half emulated: every pixel finite, the
     image within half's error of the float render, and not the float render itself."""
     from customlit.render.preview import Renderer, render_graph
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = str(ROOT / "scenes" / "sphere.yaml")
     lit = str(ROOT / "graphs" / "lit.yaml")

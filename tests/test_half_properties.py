@@ -54,7 +54,7 @@ def test_unknown_precision_is_a_positioned_error(write, run_cli):
 
 def _render(graph, precision: str):
     from customlit.render.preview import Renderer, render_graph
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     renderer = Renderer(load_scene(SPHERE), (16, 16))
     renderer.precision = precision

@@ -179,7 +179,7 @@ SHADOW_KEYWORDS = {"_MAIN_LIGHT_SHADOWS", "_MAIN_LIGHT_SHADOWS_CASCADE", "_MAIN_
 def renderers():
     """(GLSL, HLSL) renderers per scene, shared by the graphs drawn under it."""
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     cache = {}
 

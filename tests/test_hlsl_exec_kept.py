@@ -59,7 +59,7 @@ def test_pairwise_cover_holds_every_pair():
 def _renderers():
     """(scene, GLSL renderer, HLSL renderer) per scene, shared by the variants drawn under it."""
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     cache = {}
 

@@ -37,7 +37,7 @@ def test_the_fragment_reads_what_the_vertex_stage_computed_in_glsl(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     cg = compile_graph(load_graph(str(write("interp.yaml", LINEAR))))
     renderer = Renderer(load_scene(ROOT / "scenes" / "sphere.yaml"), SIZE)
@@ -54,7 +54,7 @@ def test_the_shipped_hlsl_passes_the_same_values(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.render.hlsl_exec import compare_frames, spirv_cross
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     if spirv_cross() is None:
         pytest.skip("spirv-cross is not installed")

@@ -204,7 +204,7 @@ def test_material_default_and_overrides_pick_the_variant(cg):
 
 def test_preview_pixels_follow_the_keyword_values(cg):
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(str(ROOT / "scenes" / "sphere.yaml"))
     r = Renderer(scene, (64, 64))

@@ -35,7 +35,7 @@ def test_the_preview_vertex_program_follows_the_keyword(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.render.vertices import vertex_outputs
 
     cg = compile_graph(load_graph(str(write("sway.yaml", GRAPH))))

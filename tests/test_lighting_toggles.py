@@ -15,7 +15,7 @@ from customlit.compile.pipeline import PASSES, compile_graph
 from customlit.graph.loader import load_graph
 from customlit.graph.toggles import removed_keywords
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.urp import urp_output
 from customlit.targets.variants import count, pass_keyword_lines
 

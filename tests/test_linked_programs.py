@@ -9,7 +9,7 @@ import os
 from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 UNLIT = os.path.join(ROOT, "graphs", "unlit.yaml")

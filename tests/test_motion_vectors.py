@@ -83,7 +83,7 @@ def test_the_previous_frame_position_and_motion_vector_equal_numpy(t, tp):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
     cg = compile_graph(load_graph(str(FOLIAGE)))
@@ -111,7 +111,7 @@ def test_a_still_graph_has_no_motion(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
     cg = compile_graph(load_graph(str(_static_foliage(write))))

@@ -127,7 +127,7 @@ def test_only_graph_and_scene_readers_import_the_yaml_tree():
                    if "yamlpos" in p.read_text(encoding="utf-8") and p.parent.name != "graph")
     # The scene reader, the player: section of a scene (targets/player.py), and the API's one
     # look at a file's top level to tell a sub-graph from a material graph.
-    assert users == ["api.py", "render/scene.py", "targets/player.py"]
+    assert users == ["api.py", "render/scene_yaml.py", "targets/player.py"]
 
 
 def test_parameters_arrive_typed():

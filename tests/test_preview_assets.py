@@ -105,7 +105,7 @@ def test_an_hdr_environment_renders(tmp_path):
 
 
 def test_a_bad_environment_file_is_a_positioned_error(tmp_path):
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     (tmp_path / "bad.exr").write_bytes(b"not an exr")
     scene = _scene(tmp_path, "bad.exr")
@@ -265,7 +265,7 @@ def test_a_bad_obj_line_is_positioned(tmp_path):
 
 
 def test_a_scene_mesh_file_that_is_missing_is_a_positioned_error(tmp_path):
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     np.save(tmp_path / "sky.npy", _sky())
     scene = _scene(tmp_path, "sky.npy", "{type: file, path: nothing.glb}")

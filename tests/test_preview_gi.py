@@ -20,7 +20,7 @@ from customlit.render.preview import (
     scene_keywords,
     subtractive_shadow_color,
 )
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.render.tonemap import srgb_to_linear
 
 LIT = compile_graph(load_graph(str(ROOT / "graphs" / "lit.yaml")))

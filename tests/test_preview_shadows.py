@@ -13,7 +13,7 @@ from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.reference import shadows as ref
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 
 LIT = compile_graph(load_graph(str(ROOT / "graphs" / "lit.yaml")))
 SIZE = (96, 96)

@@ -8,7 +8,7 @@ import numpy as np
 from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.urp import urp_output
 
 BACKGROUND = np.array([0.1, 0.3, 0.6], dtype=np.float32)

@@ -12,7 +12,7 @@ from conftest import GRAPHS, ROOT, SCENES
 from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph, load_graph_text
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.urp import urp_output
 
 # Unity's expansion of the built-in shortcut lines (the documented keyword sets).

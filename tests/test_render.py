@@ -12,7 +12,7 @@ from customlit.graph.loader import load_graph
 from customlit.reference.attenuation import additional_light, light_params, spot_direction_from_forward
 from customlit.reference.sh import sample_sh
 from customlit.render.preview import Renderer, procedural_lightmap, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 
 LIT = compile_graph(load_graph(str(ROOT / "graphs" / "lit.yaml")))
 UNLIT = compile_graph(load_graph(str(ROOT / "graphs" / "unlit.yaml")))

@@ -151,7 +151,7 @@ def _render(write, surface: str, scene: str = CARDS, name: str = "g.yaml", keywo
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     sc = load_scene(write("scene.yaml", scene))
     cg = compile_graph(load_graph(str(write(name, HEAD + ("surface:\n" + surface if surface else "") + INPUTS))))
@@ -351,7 +351,7 @@ def test_the_debug_shadow_channel_follows_receive_shadows(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     sc = load_scene(write("scene.yaml", SHADOW_SCENE))
     renderer = Renderer(sc, SIZE)

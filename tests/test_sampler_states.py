@@ -13,7 +13,7 @@ from conftest import ROOT
 from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph
 from customlit.render.preview import Renderer
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 

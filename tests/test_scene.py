@@ -16,10 +16,9 @@ from customlit.render import tonemap as T
 from customlit.render.scene import (
     Light,
     ShadowSettings,
-    bundled_scenes,
     default_inner_spot_angle,
-    load_scene,
 )
+from customlit.render.scene_yaml import bundled_scenes, load_scene
 
 # Small but representative resolutions keep the whole file well under a few seconds.
 SMALL = {

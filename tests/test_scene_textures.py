@@ -14,7 +14,7 @@ from conftest import ROOT
 from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph
 from customlit.render.preview import Renderer
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.urp import urp_output
 
 SIZE = (80, 60)

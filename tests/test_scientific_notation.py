@@ -9,7 +9,7 @@ import pytest
 from customlit.errors import CustomLitError
 from customlit.graph import yamlpos
 from customlit.graph.loader import load_graph, load_graph_text
-from customlit.render.scene import scene_from_yaml
+from customlit.render.scene_yaml import scene_from_yaml
 
 GRAPH = "customlit: 1\nshader: T/Sci\nlighting: {model: lit}\n"
 SCENE = "customlit_scene: 1\nmesh: {type: sphere}\n"

@@ -329,7 +329,7 @@ def test_page_options_are_checked_against_the_model():
 
 # ---- what the plan carries for the scene's own features -------------------------------------------
 def _plan_builder(scene_text: str, tmp_path):
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.serve.plan import PlanBuilder
 
     path = tmp_path / "scene.yaml"

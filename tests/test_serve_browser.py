@@ -36,7 +36,7 @@ from PIL import Image  # noqa: E402
 from serve_helpers import ROOT, running_server  # noqa: E402
 
 from customlit.render.preview import render_graph  # noqa: E402
-from customlit.render.scene import load_scene  # noqa: E402
+from customlit.render.scene_yaml import load_scene  # noqa: E402
 from customlit.render.tonemap import apply_tonemap  # noqa: E402
 
 SIZE = 128

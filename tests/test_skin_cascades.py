@@ -36,7 +36,7 @@ def cascaded_frame(cascades: int, filter: str = DEFAULT_FILTER, receiver_bias: b
     ``splits``: the cascade splits (default: SEAMS, a seam across the ear)."""
     from customlit.render.material import material_settings
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(SCENE)
     main = scene.main_light

@@ -129,7 +129,7 @@ def point_skin():
 def scene_frame(depth_bits: int = 24, size=(160, 160), shadow_distance: float | None = None,
                 filter: str = "bilinear"):
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(SCENE)
     main = scene.main_light

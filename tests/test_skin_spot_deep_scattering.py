@@ -260,7 +260,7 @@ def test_preview_spot_behind_the_ear_transmits(filter):
     from test_skin_deep_scattering import SCENE, skin
 
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(SCENE)
     spot = next(lt for lt in scene.lights if lt.type == "spot")

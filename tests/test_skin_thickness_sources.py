@@ -182,7 +182,7 @@ def test_preview_combined_keeps_the_effect_beyond_the_shadow_distance(distance):
     from test_skin_deep_scattering import SCENE
 
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(SCENE)
     main = scene.main_light

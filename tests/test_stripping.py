@@ -108,7 +108,7 @@ def test_variants_scene_counts_what_the_variant_list_keeps(run_cli, tmp_path):
 @needs_mono
 def test_the_compiled_script_keeps_exactly_the_scenes_set(run_cli, tmp_path):
     from customlit.defs.urp import URP17
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.targets.player import scene_keywords
 
     out = _build(run_cli, tmp_path / "s", LIT, HAIR, "--scene", SPHERE)

@@ -80,7 +80,7 @@ background: [0.05, 0.05, 0.06]
 
 
 def water_setup(write):
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(str(write("water.yaml", WATER_SCENE)))
     water = graph_with_blend("alpha")
@@ -130,7 +130,7 @@ def test_screen_space_render_matches_the_shadow_map_render(write):
     import numpy as np
 
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene, water = water_setup(write)
     plain = load_scene(str(write("plain.yaml", WATER_SCENE.replace(", screen_space: true", ""))))

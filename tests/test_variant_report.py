@@ -19,7 +19,7 @@ from customlit.compile.pipeline import compile_graph, emitted_passes
 from customlit.defs.urp import get_profile
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.variants import pass_variant
 
 SCHEMA = json.loads((ROOT / "docs" / "schemas" / "variants.schema.json").read_text(encoding="utf-8"))

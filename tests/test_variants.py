@@ -8,7 +8,7 @@ from conftest import GRAPHS, ROOT
 from customlit.compile.pipeline import compile_graph
 from customlit.defs.urp import variant_count
 from customlit.graph.loader import load_graph
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.variants import _choices, each_value, pairwise, pass_keyword_lines
 
 LIT = compile_graph(load_graph(str(next(g for g in GRAPHS if g.name == "lit.yaml"))))

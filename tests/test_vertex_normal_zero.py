@@ -24,7 +24,7 @@ def _normals(write, text: str, pass_name: str = "ForwardLit") -> tuple[np.ndarra
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.render.vertices import vertex_outputs
 
     cg = compile_graph(load_graph(str(write("g.yaml", text))))

@@ -58,7 +58,7 @@ def test_glsl_vertex_offset_and_normal_equal_numpy_at_every_vertex(pass_name):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.render.vertices import vertex_outputs
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
@@ -79,7 +79,7 @@ def test_object_space_builtins_are_the_attributes_in_the_vertex_stage(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.render.vertices import vertex_outputs
 
     graph = write("os.yaml", "customlit: 1\nshader: CustomLit/OS\nlighting: {model: unlit}\ninputs:\n"
@@ -107,7 +107,7 @@ def test_a_graph_without_vertex_ports_leaves_vertices_where_the_mesh_has_them(wr
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.render.vertices import vertex_outputs
 
     renderer = Renderer(load_scene(ROOT / "scenes" / "foliage.yaml"), (16, 16))
@@ -152,7 +152,7 @@ def test_the_shadow_of_a_swaying_card_moves_with_it_and_a_still_one_does_not(wri
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     renderer = Renderer(load_scene(write("card.yaml", CARD_SCENE)), (384, 384))
     t0, t1 = 1.5 * math.pi / FREQUENCY, 0.5 * math.pi / FREQUENCY  # sway -1, then +1
@@ -175,7 +175,7 @@ def test_the_preview_image_changes_with_time_only_for_a_graph_with_a_vertex_offs
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(write("card.yaml", CARD_SCENE))
     renderer = Renderer(scene, (96, 96))
@@ -381,7 +381,7 @@ def test_a_value_both_stages_use_is_computed_in_each(write):
 
 
 def test_scene_time_and_the_time_option(run_cli, write, tmp_path):
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     assert load_scene(ROOT / "scenes" / "foliage.yaml").time == 0.0
     bad = write("bad_time.yaml", CARD_SCENE + "time: -1\n")
@@ -404,7 +404,7 @@ def test_screen_position_is_the_pixel_position_in_the_fragment_stage(write):
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     graph = write("screen.yaml", "customlit: 1\nshader: CustomLit/Screen\nlighting: {model: unlit}\n"
                                  "inputs:\n  BaseColor: \"float3(screenPosition, 0.0)\"\n")

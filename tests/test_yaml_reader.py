@@ -8,8 +8,8 @@ import pytest
 from customlit.errors import CustomLitError
 from customlit.graph import loader, params, yamlpos
 from customlit.graph.loader import load_graph_text
-from customlit.render import scene
-from customlit.render.scene import scene_from_yaml
+from customlit.render import scene_yaml
+from customlit.render.scene_yaml import scene_from_yaml
 
 GRAPH = "customlit: 1\nlighting: {model: lit}\n"
 SCENE = "customlit_scene: 1\nmesh: {type: sphere}\n"
@@ -30,10 +30,10 @@ def _scene_error(text: str) -> CustomLitError:
 def test_graph_and_scene_modules_use_the_same_readers():
     for name in ("read_number", "read_boolean", "read_choice", "read_vector", "read_string"):
         shared = getattr(yamlpos, name)
-        assert getattr(scene, name) is shared
+        assert getattr(scene_yaml, name) is shared
         assert getattr(loader, name, shared) is shared
     assert params.read_vector is yamlpos.read_vector
-    assert issubclass(scene._Reader, yamlpos.MapReader)
+    assert issubclass(scene_yaml._Reader, yamlpos.MapReader)
 
 
 @pytest.mark.parametrize("graph, scene_text, words", [

@@ -278,7 +278,7 @@ def _compile_all(paths: list[str], profile: URPProfile, werror: bool, errors: _E
 
 def _load_scene(scene: str, errors: _Errors):
     """The scene, or None with its error added to the run's."""
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     try:
         if not os.path.isfile(scene):
@@ -357,7 +357,7 @@ def _max_variants(limit: int | None) -> int | None:
 
 def _loaded_scenes(scenes: list[str], profile: URPProfile) -> list[tuple[Scene, frozenset[str]]]:
     """Each scene (already loaded once without error) with the URP keywords it keeps."""
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
     from customlit.targets.player import scene_keywords
 
     out = []

@@ -17,7 +17,7 @@ from customlit.graph.loader import load_graph_text
 from customlit.measure.kernel import probe_seconds_per_sample, timing_samples
 from customlit.measure.variants import PROFILE, model_graph, model_graph_text
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.render.tonemap import to_png
 from customlit.targets.urp import urp_output
 

@@ -13,7 +13,7 @@ from customlit.errors import CustomLitError, SourcePos
 from customlit.render.hlsl_exec import LANGUAGES, REL, Execution, compare_frames, require_spirv_cross
 from customlit.render.material import material_settings
 from customlit.render.preview import Renderer
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.check_plan import plan
 from customlit.targets.player import scene_keywords
 from customlit.targets.variants import material_lines

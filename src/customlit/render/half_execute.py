@@ -20,7 +20,7 @@ from customlit.errors import CustomLitError
 from customlit.render.execute import checked_forward_variants, render_forward_variant, require_scene
 from customlit.render.hlsl_exec import FLOOR
 from customlit.render.preview import Renderer
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,8 @@ from customlit.render.linked import MAX_PROGRAMS, LinkedPrograms
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.meshes import Mesh
 from customlit.render.samplers import bind_inline_samplers
-from customlit.render.scene import SSAO, Scene, load_scene
+from customlit.render.scene import SSAO, Scene
+from customlit.render.scene_yaml import load_scene
 from customlit.render.ssao import ssao_from_depth
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective

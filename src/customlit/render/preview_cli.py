@@ -16,7 +16,7 @@ from customlit.render import gl_state
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.mesh_override import with_mesh
 from customlit.render.preview import Renderer, _render_material
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.render.variant_args import check_variant_names, parse_variant_args
 
 

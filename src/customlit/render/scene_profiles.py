@@ -8,7 +8,7 @@ import os
 
 from customlit.defs.urp import URPProfile
 from customlit.errors import CustomLitError, SourcePos
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.targets.player import scene_keywords
 from customlit.targets.stripping import SceneProfile
 

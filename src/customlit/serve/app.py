@@ -33,7 +33,7 @@ from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph
 from customlit.ir.subgraph import subgraph_files
 from customlit.render.material import material_settings
-from customlit.render.scene import bundled_scenes, load_scene
+from customlit.render.scene_yaml import bundled_scenes, load_scene
 from customlit.render.tonemap import aces_constants
 from customlit.serve.options import OptionValue, compile_with_options, model_spec, option_panel, page_options
 from customlit.serve.plan import PlanBuilder, ViewState, camera_json, panel
