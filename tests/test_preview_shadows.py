@@ -14,6 +14,7 @@ from customlit.graph.loader import load_graph
 from customlit.reference import shadows as ref
 from customlit.render.preview import Renderer, scene_keywords
 from customlit.render.scene_yaml import load_scene
+from customlit.render.urp_lights import soft_quality
 
 LIT = compile_graph(load_graph(str(ROOT / "graphs" / "lit.yaml")))
 SIZE = (96, 96)
@@ -50,7 +51,7 @@ def main_shadow_and_reference(scene, keywords=None):
     p = pos[drawn][:, :3].astype(np.float64)
     coord = (np.c_[p, np.ones(len(p))] @ np.asarray(sm.world_to_shadow).T)[:, :3]
     light = scene.main_light
-    quality = light.shadow.urp_soft_quality if light.shadows == "soft" else 0.0
+    quality = soft_quality(light.shadow) if light.shadows == "soft" else 0.0
     realtime = ref.filtered_shadow(depth_of(sm.raw), coord, quality, light.shadow.strength)
     fade = ref.shadow_fade(np.linalg.norm(p - np.asarray(scene.camera.position), axis=1),
                            light.shadow.distance, light.shadow.fade_border)
@@ -103,7 +104,7 @@ def test_quality_keywords_fix_the_filter_whatever_the_light_says(write, keyword,
 def test_quality_is_encoded_as_urp_does():
     from customlit.render.scene import ShadowSettings
 
-    assert [ShadowSettings(soft_quality=q).urp_soft_quality for q in ("low", "medium", "high")] == [1.0, 2.0, 3.0]
+    assert [soft_quality(ShadowSettings(soft_quality=q)) for q in ("low", "medium", "high")] == [1.0, 2.0, 3.0]
     assert ShadowSettings().soft_quality == "medium"  # the URP asset's default
 
 
@@ -165,7 +166,7 @@ def test_soft_additional_light_shadows_filter_as_urp(write, quality):
     coord = clip[:, :3] / clip[:, 3:4]
     inside = (coord[:, 0] > 0.02) & (coord[:, 0] < 0.98) & (coord[:, 1] > 0.02) & (coord[:, 1] < 0.98)
     light = scene.additional_lights[1]
-    realtime = ref.filtered_shadow(depth, coord, light.shadow.urp_soft_quality)
+    realtime = ref.filtered_shadow(depth, coord, soft_quality(light.shadow))
     fade = ref.shadow_fade(np.linalg.norm(p - np.asarray(scene.camera.position), axis=1),
                            light.shadow.distance, 0.2)
     want = realtime + (1.0 - realtime) * fade
@@ -219,7 +220,7 @@ def cascaded_shadow_and_reference(scene, size=SIZE):
     mats = np.array(sm.cascades + [np.zeros((4, 4))] * (5 - len(sm.cascades)))
     coord = np.einsum("nij,nj->ni", mats[want_index], np.c_[p, np.ones(len(p))])[:, :3]
     light = scene.main_light
-    quality = light.shadow.urp_soft_quality if light.shadows == "soft" else 0.0
+    quality = soft_quality(light.shadow) if light.shadows == "soft" else 0.0
     realtime = ref.filtered_shadow(depth_of(sm.raw), coord, quality)
     fade = ref.shadow_fade(np.linalg.norm(p - np.asarray(scene.camera.position), axis=1),
                            light.shadow.distance, light.shadow.fade_border)

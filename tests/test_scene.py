@@ -13,12 +13,9 @@ from customlit.errors import CustomLitError
 from customlit.render import environment as E
 from customlit.render import meshes as M
 from customlit.render import tonemap as T
-from customlit.render.scene import (
-    Light,
-    ShadowSettings,
-    default_inner_spot_angle,
-)
+from customlit.render.scene import Light, ShadowSettings
 from customlit.render.scene_yaml import bundled_scenes, load_scene
+from customlit.render.urp_lights import attenuation, default_inner_spot_angle, shadow_bias
 
 # Small but representative resolutions keep the whole file well under a few seconds.
 SMALL = {
@@ -483,13 +480,13 @@ def test_urp_light_attenuation_values() -> None:
     assert default_inner_spot_angle(30.0) == pytest.approx(21.80, abs=0.01)
     spot = Light("spot", direction=(0.0, -1.0, 0.0), position=(0.0, 0.0, 0.0), range=5.0, spot_angle=60.0,
                  inner_spot_angle=40.0)
-    x, _, z, w = spot.urp_attenuation()
+    x, _, z, w = attenuation(spot)
     # URP DistanceAttenuation: (1 - (d^2 x)^2)^2 / d^2 reaches 0 at the range.
     assert (1.0 - (25.0 * x) ** 2) ** 2 == pytest.approx(0.0)
     # URP AngleAttenuation: saturate(cos * z + w)^2 is 1 inside the inner cone, 0 at the outer edge.
     assert min(1.0, math.cos(math.radians(20.0)) * z + w) ** 2 == pytest.approx(1.0)
     assert max(0.0, math.cos(math.radians(30.0)) * z + w) ** 2 == pytest.approx(0.0, abs=1e-12)
-    depth, normal = ShadowSettings(resolution=1024, bias=(1.0, 2.0)).urp_shadow_bias(10.24, soft=True)
+    depth, normal = shadow_bias(ShadowSettings(resolution=1024, bias=(1.0, 2.0)), 10.24, soft=True)
     assert (depth, normal) == pytest.approx((-0.025, -0.05))
 
 

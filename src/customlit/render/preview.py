@@ -44,6 +44,7 @@ from customlit.render.scene_yaml import load_scene
 from customlit.render.ssao import ssao_from_depth
 from customlit.render.texture_kinds import kind_texture
 from customlit.render.transforms import look_at, ortho, perspective
+from customlit.render.urp_lights import attenuation, shadow_bias
 from customlit.render.urp_uniforms import (
     COOKIE_FORMATS,
     COOKIE_SLOT,
@@ -506,7 +507,7 @@ class Renderer:
             # a: 1 marks a Mixed light baked in Subtractive mode, which Forward+ skips
             # (FORWARD_PLUS_SUBTRACTIVE_LIGHT_CHECK); the preview's lights are realtime.
             col.append((*[float(x) for x in lt.radiance], 0.0))
-            att.append(lt.urp_attenuation())
+            att.append(attenuation(lt))
             d = lt.direction if lt.direction is not None else (0.0, -1.0, 0.0)
             spot.append((-float(d[0]), -float(d[1]), -float(d[2]), 0.0))
             occ.append((0.0, 0.0, 0.0, 0.0))
@@ -611,7 +612,7 @@ class Renderer:
         eye = center + to_light * radius * 2.0
         view = look_at(eye, center, np.array([0.0, 1.0, 0.0]))
         proj = ortho(radius, radius, radius * 0.5, radius * 3.5)
-        bias = s.urp_shadow_bias(2.0 * radius, main.shadows == "soft")
+        bias = shadow_bias(s, 2.0 * radius, main.shadows == "soft")
         sm = self._render_depth(cg, view, proj, (s.resolution, s.resolution), s.depth_bits, bias, to_light, None,
                                 keywords, overrides)
         sm.world_to_shadow = TEXTURE_FROM_CLIP @ proj @ view
@@ -644,7 +645,7 @@ class Renderer:
             eye = center + to_light * (toward + 0.1)
             view = look_at(eye, center, np.array([0.0, 1.0, 0.0]))
             proj = ortho(radius, radius, 0.05, toward + 0.1 + away)
-            bias = tile_settings.urp_shadow_bias(2.0 * radius, main.shadows == "soft")
+            bias = shadow_bias(tile_settings, 2.0 * radius, main.shadows == "soft")
             self.ctx.viewport = (ox, oy, tile, tile)
             self._draw_casters(cg, view, proj, bias, to_light, None, keywords, overrides)
             place = np.array([[tile / atlas_size[0], 0, 0, ox / atlas_size[0]],
@@ -698,7 +699,7 @@ class Renderer:
             lt = lights[i]
             frustum = math.tan(math.radians(lt.spot_angle if lt.type == "spot" else 90.0) / 2) * lt.range
             # URP's GetShadowBias takes the slice's own resolution (the tile), not the light's setting.
-            bias = replace(lt.shadow, resolution=res).urp_shadow_bias(frustum, lt.shadows == "soft", lt.type)
+            bias = shadow_bias(replace(lt.shadow, resolution=res), frustum, lt.shadows == "soft", lt.type)
             self._draw_casters(cg, view, proj, bias, None, np.asarray(lt.position, dtype=np.float64), keywords,
                                overrides)
             tile = np.array([[cols and 1.0 / cols, 0, 0, cx / cols], [0, 1.0 / rows, 0, cy / rows], [0, 0, 1, 0],

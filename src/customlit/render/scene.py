@@ -49,7 +49,6 @@ match). Every other light, including further directional lights, is an additiona
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -136,7 +135,8 @@ class ShadowSettings:
     """Per-light shadow settings, as on a Unity Light / URP asset.
 
     ``bias`` is the light's (Depth Bias, Normal Bias) pair in URP's units -- multiples of the
-    shadow-map texel size in world space; :meth:`urp_shadow_bias` turns it into ``_ShadowBias``.
+    shadow-map texel size in world space; :func:`customlit.render.urp_lights.shadow_bias` turns it into
+    ``_ShadowBias``.
     ``distance`` is the shadow distance (metres from the camera), ``cascades`` applies to the
     main light only, ``near_plane`` to point and spot lights only.
     """
@@ -163,30 +163,6 @@ class ShadowSettings:
     def splits(self) -> tuple[float, ...]:
         """The cascade split ratios in use (the scene's or URP's defaults)."""
         return CASCADE_SPLITS[self.cascades] if self.cascade_splits is None else self.cascade_splits
-
-    @property
-    def urp_soft_quality(self) -> float:
-        """``shadowParams.y`` of a soft shadow: URP's ``SoftShadowQuality`` (low 1, medium 2,
-        high 3) -- the quality's index + 1, so that 0 stays "hard"."""
-        return float(SOFT_QUALITIES.index(self.soft_quality) + 1)
-
-    def urp_shadow_bias(self, frustum_size: float, soft: bool,
-                        light_type: str = "directional") -> tuple[float, float]:
-        """URP's ``ShadowUtils.GetShadowBias``: ``(depth, normal)`` world-space caster offsets.
-
-        ``frustum_size`` is the shadow frustum width: ``2 / proj.m00`` for a directional light,
-        ``tan(spot_angle / 2) * range`` for a spot light. Both biases are ``-bias * texel`` with
-        ``texel = frustum_size / resolution``, scaled by the soft-shadow kernel radius (1.5 / 2.5 /
-        3.5 for low / medium / high) for soft shadows; point lights get no normal bias.
-        """
-        texel = frustum_size / self.resolution
-        depth = -self.bias[0] * texel
-        normal = 0.0 if light_type == "point" else -self.bias[1] * texel
-        if soft:
-            kernel = {"low": 1.5, "medium": 2.5, "high": 3.5}[self.soft_quality]
-            depth *= kernel
-            normal *= kernel
-        return depth, normal
 
 
 @dataclass(frozen=True)
@@ -237,31 +213,6 @@ class Light:
     @property
     def casts_shadows(self) -> bool:
         return self.shadows != "off"
-
-    def urp_attenuation(self) -> tuple[float, float, float, float]:
-        """URP's ``_AdditionalLightsAttenuation`` vector for this light.
-
-        ``x = 1 / range^2`` and ``y = -range^2 / (0.64 range^2 - range^2)`` drive the smooth distance
-        fade (``LightUtils.GetPunctualLightDistanceAttenuation``); ``z = 1 / max(cos(inner/2) -
-        cos(outer/2), 0.001)`` and ``w = -cos(outer/2) * z`` the spot cone
-        (``GetSpotAngleAttenuation``). A directional light gets ``(0, 1, 0, 1)`` (no falloff).
-        """
-        if self.type == "directional":
-            return (0.0, 1.0, 0.0, 1.0)
-        r2 = self.range * self.range
-        fade = 0.8 * 0.8 * r2 - r2
-        x, y = 1.0 / max(1e-4, r2), -r2 / fade
-        if self.type == "point":
-            return (x, y, 0.0, 1.0)
-        cos_outer = math.cos(math.radians(self.spot_angle) * 0.5)
-        cos_inner = math.cos(math.radians(self.inner_spot_angle) * 0.5)
-        inv = 1.0 / max(0.001, cos_inner - cos_outer)
-        return (x, y, inv, -cos_outer * inv)
-
-
-def default_inner_spot_angle(spot_angle: float) -> float:
-    """Unity's inner angle when none is set: ``2 atan(tan(outer / 2) * 46 / 64)`` (degrees)."""
-    return math.degrees(2.0 * math.atan(math.tan(math.radians(spot_angle) * 0.5) * (64.0 - 18.0) / 64.0))
 
 
 @dataclass(frozen=True)

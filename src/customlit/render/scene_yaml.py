@@ -60,8 +60,8 @@ from customlit.render.scene import (
     Scene,
     SceneObject,
     ShadowSettings,
-    default_inner_spot_angle,
 )
+from customlit.render.urp_lights import default_inner_spot_angle
 from customlit.targets.player import Player, read_player
 
 # --------------------------------------------------------------------------------------------------

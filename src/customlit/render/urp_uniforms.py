@@ -13,6 +13,7 @@ import numpy as np
 
 from customlit.render.scene import Fog, Scene, ShadowSettings
 from customlit.render.transforms import look_at, perspective
+from customlit.render.urp_lights import soft_quality
 
 FORWARD_PLUS_ZBINS = 8
 
@@ -65,7 +66,7 @@ def cascade_atlas(resolution: int, count: int) -> tuple[int, tuple[int, int], li
 def soft_shadow_param(light) -> float:
     """``shadowParams.y`` of a shadowed light: its quality + 1 when soft, 0 when hard
     (URP's ``ShadowUtils.SoftShadowQualityToShaderProperty``)."""
-    return light.shadow.urp_soft_quality if light.shadows == "soft" else 0.0
+    return soft_quality(light.shadow) if light.shadows == "soft" else 0.0
 
 
 def low_quality_offsets(width: int, height: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
