@@ -105,7 +105,7 @@ def warm_saves(text: str, scene_path: str, tmp: str, repeat: int,
     from customlit.compile.pipeline import compile_graph
     from customlit.graph.loader import load_graph
     from customlit.render.preview import Renderer, scene_keywords
-    from customlit.render.scene import load_scene
+    from customlit.render.scene_yaml import load_scene
 
     scene = load_scene(scene_path)
     r = Renderer(scene, (512, 512))

@@ -11,7 +11,7 @@ from conftest import ROOT
 from customlit.compile.pipeline import compile_graph
 from customlit.graph.loader import load_graph_text
 from customlit.render.preview import Renderer, scene_keywords
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 
 LIT = (ROOT / "graphs" / "lit.yaml").read_text()
 SPHERE = ROOT / "scenes" / "sphere.yaml"

@@ -17,7 +17,7 @@ from customlit.render.changed_pixels import ChangedPixelToneMap
 from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.mesh_override import with_mesh
 from customlit.render.preview import Renderer, _render_material
-from customlit.render.scene import load_scene
+from customlit.render.scene_yaml import load_scene
 from customlit.render.tonemap import save_rgb8
 from customlit.render.variant_args import check_variant_names, parse_variant_args
 
