@@ -29,9 +29,11 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import customlit.check_cache as check_cache
+import customlit.check_worker as check_worker
 from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
-from customlit.check_batches import run_batches
+from customlit.check_batches import default_jobs, run_batches
 from customlit.check_cache import accepted, record
+from customlit.check_glslang import Stage, normalized, text_digest
 from customlit.defs.urp import get_profile
 from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
@@ -39,7 +41,7 @@ from customlit.targets.urp import urp_output
 from customlit.tools import locate, tool_env
 
 #: Changes whenever what a key covers changes (a new key scheme leaves old entries unread).
-KEY_FORMAT = "customlit-check-key/1"
+KEY_FORMAT = "customlit-check-key/2"
 #: The first line of each preprocessed file names its unit in the concatenated ``-E`` output.
 _MARK = "#pragma customlit_unit_"
 _MARK_LINE = re.compile(r"^#pragma customlit_unit_(\d+)\s*$")
@@ -58,12 +60,15 @@ class ProgramCounts:
     distinct: int = 0
     compiled: int = 0
     cached: int = 0
+    #: The glslang library could not be loaded: glslangValidator compiled (much slower).
+    without_library: bool = False
 
     def add(self, other: ProgramCounts) -> None:
         self.variants += other.variants
         self.distinct += other.distinct
         self.compiled += other.compiled
         self.cached += other.cached
+        self.without_library |= other.without_library
 
 
 @dataclass(frozen=True)
@@ -129,19 +134,6 @@ def gl_identity() -> str:
 
     info = gl_context().info
     return _digest("gl", *(str(info.get(k, "")) for k in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION")))
-
-
-def normalized(preprocessed: str) -> str:
-    """The preprocessed text without what only moves line numbers (blank lines, ``#line``):
-    two variants equal here compile to the same verdict, though their messages may cite
-    different lines (which is why failures are recompiled per variant)."""
-    keep = []
-    for line in preprocessed.splitlines():
-        s = line.rstrip()
-        if not s.strip() or s.lstrip().startswith("#line"):
-            continue
-        keep.append(s)
-    return "\n".join(keep) + "\n"
 
 
 def _split_marked(output: str) -> dict[int, str]:
@@ -284,14 +276,24 @@ def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None
     variants = [_Variant(u) for u in units]
     files = _hlsl_files(cg) if any(u.language == "hlsl" for u in units) else ()
     slots = _slots(cg, variants, files, identity)
-    rep = _stage_keys(slots, files, identity, jobs)
-    link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
-    link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
-                 for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
-    every_key = sorted(set(rep) | set(link_keys.values()))
-    known = accepted(every_key)
-    todo = sorted(k for k in rep if k not in known)
-    ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
+    lib = _Library(jobs)
+    with tempfile.TemporaryDirectory(prefix="customlit-distinct-") as work:
+        for name, text in files:
+            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
+                f.write(text)
+        rep = _stage_keys(slots, files, identity, jobs, work, lib)
+        link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
+        link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
+                     for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
+        every_key = sorted(set(rep) | set(link_keys.values()))
+        known = accepted(every_key)
+        todo = sorted(k for k in rep if k not in known)
+        if scheduler is None and lib.workers() is not None:
+            ok_now = lib.compile(todo, rep, files, work)
+        else:
+            ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
+        lib.drop()
+    counts.without_library = lib.unavailable
     ok = known | ok_now
     linked = _link_distinct(variants, link_keys, ok)
     ok |= linked
@@ -341,9 +343,11 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
 
 
 def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity: str,
-                jobs: int | None) -> dict[str, StageJob]:
+                jobs: int | None, work: str, lib: _Library) -> dict[str, StageJob]:
     """Set each variant's stage keys: from the cache for an input seen before, else by
-    preprocessing. Returns one job per distinct stage key (the first variant that has it)."""
+    preprocessing (in the glslang workers, which keep each shader for its parse, or by
+    glslangValidator without them). Returns one job per distinct stage key (the first variant
+    that has it)."""
     known = check_cache.read(sorted({s[3] for s in slots}))
     rep: dict[str, StageJob] = {}
     missing = []
@@ -358,23 +362,126 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
     if not missing:
         return rep
     learned: dict[str, bytes] = {}
-    with tempfile.TemporaryDirectory(prefix="customlit-pp-") as work:
+    if lib.workers() is not None:
+        found = lib.preprocess([job for _v, _i, job, _k in missing], files, work)
+        tasks = [(None, missing)]
+        results = [[None if f is None else f[1] for f in found]]
+        handles = [None if f is None else f[0] for f in found]
+    else:
+        pp_work = os.path.join(work, "pp")
+        os.makedirs(pp_work)
         for name, text in files:
-            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
+            with open(os.path.join(pp_work, name), "w", encoding="utf-8") as f:
                 f.write(text)
-        tasks = _preprocess_tasks(missing, work)
+        tasks = _preprocess_tasks(missing, pp_work)
         with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
             results = list(pool.map(lambda t: t[0](), tasks))
-    for (_run, group), texts in zip(tasks, results, strict=True):
-        for (v, i, job, input_key), text in zip(group, texts, strict=True):
+        results = [[None if t is None else text_digest(t, already_normalized=True) for t in texts] for texts in results]
+        handles = [None] * len(missing)
+    n = 0
+    for (_run, group), digests in zip(tasks, results, strict=True):
+        for (v, i, job, input_key), text in zip(group, digests, strict=True):
+            handle, n = handles[n], n + 1
             if text is None:
                 continue
             key = _digest(KEY_FORMAT, identity, job.language, job.stage, _STAGE_ENTRY[job.stage], text)
             v.stage_keys[i] = key
             rep.setdefault(key, job)
+            if handle is not None:
+                lib.handles.setdefault(key, handle)
             learned[input_key] = key.encode("ascii")
     check_cache.write(learned)
     return rep
+
+
+class _Library:
+    """The glslang workers (check_worker.py) for one graph's check: started only when something
+    must be preprocessed or compiled (a warm run needs neither), and the shaders they keep
+    between a stage's preprocess and its parse, by stage key."""
+
+    def __init__(self, jobs: int | None) -> None:
+        self.size = jobs or default_jobs()
+        self.pool: check_worker.Pool | None = None
+        self.asked = False
+        self.unavailable = False
+        #: key -> (worker, its generation, request): where a stage's preprocessed shader is kept
+        self.handles: dict[str, tuple[int, int, tuple[int, str | None, str]]] = {}
+
+    def workers(self) -> check_worker.Pool | None:
+        if not self.asked:
+            self.asked = True
+            self.pool = check_worker.pool(self.size)
+            self.unavailable = self.pool is None
+        return self.pool
+
+    def preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...],
+                   work: str) -> list[tuple[tuple[int, int, tuple[int, str | None, str]], str] | None]:
+        """Each job's (where its preprocessed shader is kept, the preprocessed text's digest),
+        or None where preprocessing failed or its worker died. An HLSL pass with one define set
+        is preprocessed once for both stages: glslang's HLSL front end defines no macro that
+        depends on the stage, so the text is the same (tests/test_check_glslang.py), and the
+        other stage is parsed from it."""
+        assert self.pool is not None
+        first: dict[tuple[str, tuple[str, ...]], int] = {}
+        asked: list[int] = []
+        for n, job in enumerate(jobs):
+            if job.language == "glsl" or first.setdefault((job.pass_name, job.defines), n) == n:
+                asked.append(n)
+        answers = self.pool.map("preprocess", [_library_stage(jobs[n], files, work) for n in asked])
+        by_job = dict(zip(asked, answers, strict=True))
+        out: list[tuple[tuple[int, int, tuple[int, str | None, str]], str] | None] = []
+        for n, job in enumerate(jobs):
+            source = n if job.language == "glsl" else first[(job.pass_name, job.defines)]
+            r = by_job[source]
+            if r is None or r[2][0] is None:
+                out.append(None)
+                continue
+            w, gen, (handle, digest) = r
+            other = None if source == n else job.stage  # parse the kept text as this stage instead
+            out.append(((w, gen, (handle, other, _STAGE_ENTRY[job.stage])), digest))
+        return out
+
+    def compile(self, todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str, str], ...],
+                work: str) -> set[str]:
+        """The keys of ``todo`` that compiled: each parsed where its preprocessed shader is kept,
+        or compiled whole (no shader kept, or its worker restarted since). A stage whose
+        worker died compiling it is tried once more on its own; if that worker dies too, the
+        stage counts as not compiled (its variants are then compiled by glslangValidator)."""
+        assert self.pool is not None
+        kept = [k for k in todo if k in self.handles]
+        answers = self.pool.map("parse", [self.handles[k][2] for k in kept], on=lambda i: self.handles[kept[i]][0])
+        ok: set[str] = set()
+        whole: list[str] = []
+        for key, a in zip(kept, answers, strict=True):
+            if a is None or a[1] != self.handles[key][1] or a[2] is None:
+                whole.append(key)  # died here, or the worker was replaced: the shader is gone
+            elif a[2].ok:
+                ok.add(key)
+        whole += [k for k in todo if k not in self.handles]
+        for chunk in (4, 1):  # then once more, one stage a request, for what a crash took down
+            stages = [_library_stage(rep[k], files, work) for k in whole]
+            answers = self.pool.map("compile", stages, chunk=chunk)
+            ok.update(k for k, a in zip(whole, answers, strict=True) if a is not None and a[2].ok)
+            whole = [k for k, a in zip(whole, answers, strict=True) if a is None]
+            if not whole:
+                break
+        return ok
+
+    def drop(self) -> None:
+        if self.pool is not None:
+            self.pool.drop()
+        self.handles.clear()
+
+
+def _library_stage(job: StageJob, files: tuple[tuple[str, str], ...], work: str) -> Stage:
+    """A stage job as the command line would be given it (check.py): GLSL text, or the pass
+    file in ``work`` with its defines, entry point and include folders."""
+    if job.language == "glsl":
+        return Stage("glsl", job.stage, job.text)
+    from customlit.check import stub_root
+
+    return Stage("hlsl", job.stage, dict(files)[f"{job.pass_name}.hlsl"], entry=_STAGE_ENTRY[job.stage],
+                 defines=job.defines, include_dirs=(stub_root(), work), folder=work)
 
 
 def _preprocess_tasks(slots: list[_Slot], work: str):
