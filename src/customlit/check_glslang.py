@@ -10,11 +10,12 @@ expression can crash glslang, and a crash must cost one stage's verdict, not the
 What the command line does and how it is done here (glslang 13.1.1, StandAlone.cpp and
 CInterface/glslang_c_interface.cpp):
 
-* GLSL, ``glslangValidator FILE.vert``: no client or target (no ``-V``), default version 100, no
-  profile, message flags 0, the default resource limits; the stage is parsed and a program of that
-  one stage linked. The C interface's ``glslang_shader_create`` always calls ``setEnvInput``,
-  ``setEnvClient`` and ``setEnvTarget``, which with a client and target of NONE set nothing the
-  front end reads.
+* GLSL, ``glslangValidator FILE.vert``: without ``-l`` or ``-V`` the command line takes its
+  "independent files" path (ShCompile): no client or target, default version 100, no profile,
+  message flags 0, the default resource limits, every ``#include`` refused, and no link: the
+  verdict is the parse's. The C interface's ``glslang_shader_create`` always calls
+  ``setEnvInput``, ``setEnvClient`` and ``setEnvTarget``, which with a client and target of NONE
+  set nothing the front end reads.
 * HLSL, ``glslangValidator -D -V -S STAGE -e ENTRY -I... -DNAME=VALUE... FILE``: source HLSL,
   client Vulkan 1.0, target SPIR-V 1.0, input semantics version 100 (the C interface passes
   ``default_version`` for it, 100 as well), message flags SPV_RULES | VULKAN_RULES | READ_HLSL
@@ -134,14 +135,16 @@ class _Includer:
         self.stack: list[str] = []
         self.external = 0
         self.top = "."
+        self.allowed = True
         self.live: dict[int, tuple[_IncludeResult, ctypes.Array, ctypes.Array]] = {}
         self.files: dict[tuple[str, int, int], bytes] = {}
         self.callbacks = _Callbacks(_INCLUDE_FUNC(self._system), _INCLUDE_FUNC(self._local), _FREE_FUNC(self._free))
 
-    def reset(self, include_dirs: Sequence[str], top: str) -> None:
+    def reset(self, include_dirs: Sequence[str], top: str, allowed: bool) -> None:
         self.stack = list(reversed(include_dirs))  # most recently pushed is searched first
         self.external = len(self.stack)
         self.top = top
+        self.allowed = allowed
 
     def _read(self, path: str) -> bytes | None:
         try:
@@ -158,6 +161,8 @@ class _Includer:
         return self.files[key]
 
     def _local(self, _ctx, header: bytes, _includer: bytes, depth: int) -> int | None:
+        if not self.allowed:
+            return None
         name = header.decode("utf-8", "replace")
         del self.stack[depth + self.external:]
         self.stack += [""] * (depth + self.external - len(self.stack))
@@ -247,13 +252,18 @@ class Glslang:
     def kept_preprocess(self, stage: Stage) -> Kept | None:
         """The stage preprocessed, its shader kept for :meth:`parse_kept` (the parse reads the
         preprocessed text, so it does not preprocess again); None where preprocessing fails."""
+        return self._preprocessed(stage)[0]
+
+    def _preprocessed(self, stage: Stage) -> tuple[Kept | None, str]:
+        """(the preprocessed shader or None, glslang's log when it failed)."""
         kept = self._shader(stage)
-        self.includer.reset(stage.include_dirs, stage.folder)
+        self.includer.reset(stage.include_dirs, stage.folder, allowed=stage.language == "hlsl")
         if not self.lib.glslang_shader_preprocess(kept.shader, ctypes.byref(kept.input)):
+            log = (self.lib.glslang_shader_get_info_log(kept.shader) or b"").decode("utf-8", "replace")
             self.release(kept)
-            return None
+            return None, log
         kept.text = (self.lib.glslang_shader_get_preprocessed_code(kept.shader) or b"").decode("utf-8", "replace")
-        return kept
+        return kept, ""
 
     def preprocess(self, stage: Stage) -> str | None:
         """The stage's preprocessed text, or None where preprocessing fails."""
@@ -264,14 +274,15 @@ class Glslang:
         return kept.text
 
     def parse_kept(self, kept: Kept) -> Verdict:
-        """Parse and link a preprocessed stage (then released): what the command line decides."""
+        """Parse (and for HLSL link) a preprocessed stage, then release it: what the command
+        line decides."""
         lib = self.lib
         program = None
         try:
             ok = bool(lib.glslang_shader_parse(kept.shader, ctypes.byref(kept.input)))
             log = (lib.glslang_shader_get_info_log(kept.shader) or b"").decode("utf-8", "replace")
-            if not ok:
-                return Verdict(False, log)
+            if not ok or kept.language == "glsl":  # the GLSL command line does not link
+                return Verdict(ok, log)
             program = lib.glslang_program_create()
             lib.glslang_program_add_shader(program, kept.shader)
             ok = bool(lib.glslang_program_link(program, kept.input.messages))
@@ -286,10 +297,8 @@ class Glslang:
 
     def compile(self, stage: Stage) -> Verdict:
         """Whether the command line would accept the stage, and glslang's logs."""
-        kept = self.kept_preprocess(stage)
-        if kept is None:
-            return Verdict(False, "preprocessing failed")
-        return self.parse_kept(kept)
+        kept, log = self._preprocessed(stage)
+        return Verdict(False, log) if kept is None else self.parse_kept(kept)
 
     def release(self, kept: Kept) -> None:
         if kept.shader:

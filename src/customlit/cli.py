@@ -184,6 +184,9 @@ def cmd_check(args: argparse.Namespace) -> int:
             p = result.programs
             print(f"{p.distinct} distinct programs for {p.variants} variants: {p.compiled} compiled, "
                   f"{p.cached} from the cache")
+            if p.without_library and level >= VERBOSE:
+                print("note: glslang's shared library could not be loaded; every program was compiled by "
+                      "glslangValidator, one process per compile")
         print(f"{len(result.results)} variants compiled, {len(result.failures)} failed")
     if args.execute:
         try:
