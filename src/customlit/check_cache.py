@@ -49,9 +49,10 @@ def max_age_s() -> float:
     return days * 86400.0
 
 
-def read(keys: list[str]) -> dict[str, bytes]:
-    """The entries an earlier check stored under ``keys`` (each read marks it used)."""
-    folder = result_dir()
+def read(keys: list[str], folder: str | None = None) -> dict[str, bytes]:
+    """The entries an earlier check stored under ``keys`` (each read marks it used), in
+    ``folder`` or this process's :func:`result_dir`."""
+    folder = result_dir() if folder is None else folder
     if folder is None:
         return {}
     found = {}
@@ -72,9 +73,10 @@ def read(keys: list[str]) -> dict[str, bytes]:
     return found
 
 
-def accepted(keys: list[str]) -> set[str]:
-    """Which of ``keys`` an earlier check recorded as accepted."""
-    return {k for k, v in read(keys).items() if v == _ENTRY}
+def accepted(keys: list[str], folder: str | None = None) -> set[str]:
+    """Which of ``keys`` an earlier check recorded as accepted (a glslang worker names the
+    folder its check uses, check_worker.py)."""
+    return {k for k, v in read(keys, folder).items() if v == _ENTRY}
 
 
 def record(keys: list[str]) -> None:

@@ -33,7 +33,7 @@ import customlit.check_worker as check_worker
 from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
 from customlit.check_batches import default_jobs, run_batches
 from customlit.check_cache import accepted, record
-from customlit.check_glslang import Stage, normalized, text_digest
+from customlit.check_glslang import Stage, digest, normalized, text_digest
 from customlit.defs.urp import get_profile
 from customlit.targets.compile import CompiledGraph
 from customlit.targets.glsl import glsl_programs
@@ -49,6 +49,9 @@ _MARK_LINE = re.compile(r"^#pragma customlit_unit_(\d+)\s*$")
 GLSL_FILES_PER_PROCESS = 24
 #: HLSL stage compiles per batch: each is its own process (``-V`` links every file it is given).
 HLSL_COMPILES_PER_BATCH = 3
+#: Stages (or HLSL define sets) per request to a glslang worker: few enough to spread evenly
+#: over the workers, enough that a loaded machine's wake-up latency is paid rarely.
+CHECK_ITEMS_PER_REQUEST = 8
 _STAGE_ENTRY = {"vert": "vert", "frag": "frag"}
 
 
@@ -102,12 +105,7 @@ class _Variant:
         return _digest("program", self.unit.language, *self.stage_keys)
 
 
-def _digest(*parts: str) -> str:
-    h = hashlib.sha256()
-    for p in parts:
-        h.update(p.encode())
-        h.update(b"\0")
-    return h.hexdigest()[:40]
+_digest = digest  # check_glslang's, which the workers use for the keys they compute
 
 
 def glslang_identity() -> str:
@@ -363,10 +361,8 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
         return rep
     learned: dict[str, bytes] = {}
     if lib.workers() is not None:
-        found = lib.preprocess([job for _v, _i, job, _k in missing], files, work)
         tasks = [(None, missing)]
-        results = [[None if f is None else f[1] for f in found]]
-        handles = [None if f is None else f[0] for f in found]
+        results = [lib.preprocess([job for _v, _i, job, _k in missing], files, work, identity)]
     else:
         pp_work = os.path.join(work, "pp")
         os.makedirs(pp_work)
@@ -377,35 +373,28 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
         with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
             results = list(pool.map(lambda t: t[0](), tasks))
         results = [[None if t is None else text_digest(t, already_normalized=True) for t in texts] for texts in results]
-        handles = [None] * len(missing)
-    n = 0
     for (_run, group), digests in zip(tasks, results, strict=True):
         for (v, i, job, input_key), text in zip(group, digests, strict=True):
-            handle, n = handles[n], n + 1
             if text is None:
                 continue
             key = _digest(KEY_FORMAT, identity, job.language, job.stage, _STAGE_ENTRY[job.stage], text)
             v.stage_keys[i] = key
             rep.setdefault(key, job)
-            if handle is not None:
-                lib.handles.setdefault(key, handle)
             learned[input_key] = key.encode("ascii")
     check_cache.write(learned)
     return rep
 
 
 class _Library:
-    """The glslang workers (check_worker.py) for one graph's check: started only when something
-    must be preprocessed or compiled (a warm run needs neither), and the shaders they keep
-    between a stage's preprocess and its parse, by stage key."""
+    """The glslang workers (check_worker.py) for one graph's check, started only when something
+    must be preprocessed or compiled (a warm run needs neither), and the verdicts they gave."""
 
     def __init__(self, jobs: int | None) -> None:
         self.size = jobs or default_jobs()
         self.pool: check_worker.Pool | None = None
         self.asked = False
         self.unavailable = False
-        #: key -> (worker, its generation, request): where a stage's preprocessed shader is kept
-        self.handles: dict[str, tuple[int, int, tuple[int, str | None, str]]] = {}
+        self.verdicts: dict[str, bool] = {}  # stage key -> compiled, for the keys parsed so far
 
     def workers(self) -> check_worker.Pool | None:
         if not self.asked:
@@ -414,63 +403,74 @@ class _Library:
             self.unavailable = self.pool is None
         return self.pool
 
-    def preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...],
-                   work: str) -> list[tuple[tuple[int, int, tuple[int, str | None, str]], str] | None]:
-        """Each job's (where its preprocessed shader is kept, the preprocessed text's digest),
-        or None where preprocessing failed or its worker died. An HLSL pass with one define set
-        is preprocessed once for both stages: glslang's HLSL front end defines no macro that
-        depends on the stage, so the text is the same (tests/test_check_glslang.py), and the
-        other stage is parsed from it."""
+    def preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...], work: str,
+                   identity: str) -> list[str | None]:
+        """Each job's preprocessed-text digest (None where preprocessing failed or its worker
+        died). A worker that has just preprocessed a stage computes its key and, when the key is
+        new (no verdict in the result cache, and no other worker claimed it: a claim is a file
+        created in ``work``), parses it at once, from the shader it kept: nothing is preprocessed
+        twice, and a request carries many stages, so a worker never waits on this process
+        between them. An HLSL pass with one define set is preprocessed once for both stages:
+        glslang's HLSL front end defines no macro that depends on the stage, so the text is the
+        same (tests/test_check_glslang.py), and the other stage is parsed from that text."""
         assert self.pool is not None
-        first: dict[tuple[str, tuple[str, ...]], int] = {}
-        asked: list[int] = []
+        groups: list[list[int]] = []
+        by_defines: dict[tuple[str, tuple[str, ...]], int] = {}
         for n, job in enumerate(jobs):
-            if job.language == "glsl" or first.setdefault((job.pass_name, job.defines), n) == n:
-                asked.append(n)
-        answers = self.pool.map("preprocess", [_library_stage(jobs[n], files, work) for n in asked])
-        by_job = dict(zip(asked, answers, strict=True))
-        out: list[tuple[tuple[int, int, tuple[int, str | None, str]], str] | None] = []
-        for n, job in enumerate(jobs):
-            source = n if job.language == "glsl" else first[(job.pass_name, job.defines)]
-            r = by_job[source]
-            if r is None or r[2][0] is None:
-                out.append(None)
+            if job.language == "hlsl" and (job.pass_name, job.defines) in by_defines:
+                groups[by_defines[(job.pass_name, job.defines)]].append(n)
                 continue
-            w, gen, (handle, digest) = r
-            other = None if source == n else job.stage  # parse the kept text as this stage instead
-            out.append(((w, gen, (handle, other, _STAGE_ENTRY[job.stage])), digest))
+            if job.language == "hlsl":
+                by_defines[(job.pass_name, job.defines)] = len(groups)
+            groups.append([n])
+        claims = os.path.join(work, "claims")
+        os.makedirs(claims, exist_ok=True)
+        folder = check_cache.result_dir()
+        items = []
+        for g in groups:
+            targets = [((KEY_FORMAT, identity, jobs[n].language, jobs[n].stage, _STAGE_ENTRY[jobs[n].stage]),
+                        None if n == g[0] else jobs[n].stage, _STAGE_ENTRY[jobs[n].stage]) for n in g]
+            items.append((_library_stage(jobs[g[0]], files, work), targets, claims, folder))
+        out: list[str | None] = [None] * len(jobs)
+        answers = self.pool.map("check", items, chunk=CHECK_ITEMS_PER_REQUEST)
+        lost = [i for i, a in enumerate(answers) if a is None]
+        if lost:  # a worker died: its other stages once more, one a request (claims keep the dead one's)
+            for i, a in zip(lost, self.pool.map("check", [items[i] for i in lost], chunk=1), strict=True):
+                answers[i] = a
+        for g, answer in zip(groups, answers, strict=True):
+            if answer is None or answer[2][0] is None:
+                continue
+            text, verdicts = answer[2]
+            for n in g:
+                out[n] = text
+            for key, ok in verdicts:
+                if ok is not None:
+                    self.verdicts[key] = ok
         return out
 
     def compile(self, todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str, str], ...],
                 work: str) -> set[str]:
-        """The keys of ``todo`` that compiled: each parsed where its preprocessed shader is kept,
-        or compiled whole (no shader kept, or its worker restarted since). A stage whose
-        worker died compiling it is tried once more on its own; if that worker dies too, the
-        stage counts as not compiled (its variants are then compiled by glslangValidator)."""
+        """The keys of ``todo`` that compiled: parsed already while preprocessing, else compiled
+        whole now (a key known from the cache's input map but without a verdict, or one whose
+        worker died parsing it). A stage whose worker died is tried once more on its own; if
+        that worker dies too, the stage counts as not compiled (its variants are then compiled
+        by glslangValidator, check.py, and reported as it reports them)."""
         assert self.pool is not None
-        kept = [k for k in todo if k in self.handles]
-        answers = self.pool.map("parse", [self.handles[k][2] for k in kept], on=lambda i: self.handles[kept[i]][0])
-        ok: set[str] = set()
-        whole: list[str] = []
-        for key, a in zip(kept, answers, strict=True):
-            if a is None or a[1] != self.handles[key][1] or a[2] is None:
-                whole.append(key)  # died here, or the worker was replaced: the shader is gone
-            elif a[2].ok:
-                ok.add(key)
-        whole += [k for k in todo if k not in self.handles]
-        for chunk in (4, 1):  # then once more, one stage a request, for what a crash took down
+        ok = {k for k in todo if self.verdicts.get(k)}
+        whole = [k for k in todo if k not in self.verdicts]
+        for chunk in (4, 1):
+            if not whole:
+                break
             stages = [_library_stage(rep[k], files, work) for k in whole]
             answers = self.pool.map("compile", stages, chunk=chunk)
             ok.update(k for k, a in zip(whole, answers, strict=True) if a is not None and a[2].ok)
             whole = [k for k, a in zip(whole, answers, strict=True) if a is None]
-            if not whole:
-                break
         return ok
 
     def drop(self) -> None:
         if self.pool is not None:
             self.pool.drop()
-        self.handles.clear()
+        self.verdicts.clear()
 
 
 def _library_stage(job: StageJob, files: tuple[tuple[str, str], ...], work: str) -> Stage:

@@ -108,6 +108,15 @@ def normalized(preprocessed: str) -> str:
     return "\n".join(s for s in lines if s and not s.lstrip().startswith("#line")) + "\n"
 
 
+def digest(*parts: str) -> str:
+    """The check's keys: a hash of ``parts``, each ended by a NUL (check_distinct.py)."""
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(p.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:40]
+
+
 def text_digest(preprocessed: str, already_normalized: bool = False) -> str:
     """What a stage's key records of its preprocessed text (check_distinct.py)."""
     text = preprocessed if already_normalized else normalized(preprocessed)

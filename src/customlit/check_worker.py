@@ -24,7 +24,8 @@ import threading
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-from customlit.check_glslang import Stage, Verdict, text_digest
+import customlit.check_cache as check_cache
+from customlit.check_glslang import Stage, Verdict, digest, text_digest
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -79,6 +80,8 @@ class _Server:
             return out
         if op == "parse":  # [(handle, None or another stage, its entry)] -> [Verdict or None (not kept here)]
             return [self._parse(*item) for item in arg]
+        if op == "check":  # [(Stage, targets, claims folder, cache folder)] -> [(digest, [(key, ok or None)])]
+            return [self._check(*item) for item in arg]
         if op == "compile":  # [Stage] -> [Verdict]
             return [g.compile(s) for s in arg]
         if op == "drop":
@@ -91,6 +94,34 @@ class _Server:
             os.abort()
         raise ValueError(f"unknown request {op!r}")
 
+    def _check(self, stage: Stage, targets: list[tuple[tuple[str, ...], str | None, str]], claims: str,
+               cache: str | None) -> tuple[str | None, list[tuple[str, bool | None]]]:
+        """Preprocess ``stage``; then each target (key parts, None or the other stage to parse
+        the text as, its entry point) whose key is new is parsed: (the text's digest, per target
+        its key and verdict, None where it was not parsed here)."""
+        g = self.glslang
+        assert g is not None
+        kept = g.kept_preprocess(stage)
+        if kept is None:
+            return None, []
+        preprocessed, text = kept.text, text_digest(kept.text)
+        out: list[tuple[str, bool | None]] = []
+        try:
+            for parts, other, entry in targets:
+                key = digest(*parts, text)
+                if (cache is not None and check_cache.accepted([key], cache)) or not _claim(claims, key):
+                    out.append((key, None))  # an earlier run's verdict, or another worker's to give
+                elif other is None:
+                    verdict, kept = g.parse_kept(kept), None
+                    out.append((key, verdict.ok))
+                else:
+                    again = Stage(stage.language, other, preprocessed, entry=entry, folder=stage.folder)
+                    out.append((key, g.compile(again).ok))
+        finally:
+            if kept is not None:
+                g.release(kept)
+        return text, out
+
     def _parse(self, handle: int, other: str | None, entry: str) -> Verdict | None:
         """The kept shader parsed, or its preprocessed text parsed as stage ``other``."""
         g = self.glslang
@@ -102,6 +133,18 @@ class _Server:
             return None
         stage, text = self.texts[handle]
         return g.compile(Stage(stage.language, other, text, entry=entry, folder=stage.folder))
+
+
+def _claim(folder: str, key: str) -> bool:
+    """Whether this worker is the first to claim ``key`` (a file created exclusively in
+    ``folder``, which every worker of the check shares): each distinct stage is parsed once."""
+    try:
+        os.close(os.open(os.path.join(folder, key), os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600))
+        return True
+    except FileExistsError:
+        return False
+    except OSError:  # no claims folder (a check that is over): parse rather than lose a verdict
+        return True
 
 
 def serve() -> None:
