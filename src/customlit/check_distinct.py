@@ -279,7 +279,7 @@ def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None
         for name, text in files:
             with open(os.path.join(work, name), "w", encoding="utf-8") as f:
                 f.write(text)
-        rep = _stage_keys(slots, files, identity, jobs, work, lib)
+        rep = _stage_keys(slots, files, identity, jobs, work, lib, parse=scheduler is None)
         link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
         link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
                      for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
@@ -341,11 +341,12 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
 
 
 def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity: str,
-                jobs: int | None, work: str, lib: _Library) -> dict[str, StageJob]:
+                jobs: int | None, work: str, lib: _Library, parse: bool = True) -> dict[str, StageJob]:
     """Set each variant's stage keys: from the cache for an input seen before, else by
     preprocessing (in the glslang workers, which keep each shader for its parse, or by
     glslangValidator without them). Returns one job per distinct stage key (the first variant
-    that has it)."""
+    that has it). ``parse``: the workers also parse each new key (not when a Dask cluster
+    compiles)."""
     known = check_cache.read(sorted({s[3] for s in slots}))
     rep: dict[str, StageJob] = {}
     missing = []
@@ -362,7 +363,7 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
     learned: dict[str, bytes] = {}
     if lib.workers() is not None:
         tasks = [(None, missing)]
-        results = [lib.preprocess([job for _v, _i, job, _k in missing], files, work, identity)]
+        results = [lib.preprocess([job for _v, _i, job, _k in missing], files, work, identity, parse)]
     else:
         pp_work = os.path.join(work, "pp")
         os.makedirs(pp_work)
@@ -404,7 +405,7 @@ class _Library:
         return self.pool
 
     def preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...], work: str,
-                   identity: str) -> list[str | None]:
+                   identity: str, parse: bool = True) -> list[str | None]:
         """Each job's preprocessed-text digest (None where preprocessing failed or its worker
         died). A worker that has just preprocessed a stage computes its key and, when the key is
         new (no verdict in the result cache, and no other worker claimed it: a claim is a file
@@ -423,8 +424,9 @@ class _Library:
             if job.language == "hlsl":
                 by_defines[(job.pass_name, job.defines)] = len(groups)
             groups.append([n])
-        claims = os.path.join(work, "claims")
-        os.makedirs(claims, exist_ok=True)
+        claims: str | None = os.path.join(work, "claims") if parse else None
+        if claims is not None:
+            os.makedirs(claims, exist_ok=True)
         folder = check_cache.result_dir()
         items = []
         for g in groups:

@@ -94,11 +94,12 @@ class _Server:
             os.abort()
         raise ValueError(f"unknown request {op!r}")
 
-    def _check(self, stage: Stage, targets: list[tuple[tuple[str, ...], str | None, str]], claims: str,
+    def _check(self, stage: Stage, targets: list[tuple[tuple[str, ...], str | None, str]], claims: str | None,
                cache: str | None) -> tuple[str | None, list[tuple[str, bool | None]]]:
         """Preprocess ``stage``; then each target (key parts, None or the other stage to parse
-        the text as, its entry point) whose key is new is parsed: (the text's digest, per target
-        its key and verdict, None where it was not parsed here)."""
+        the text as, its entry point) whose key is new is parsed (none without a ``claims``
+        folder: the check compiles elsewhere): (the text's digest, per target its key and
+        verdict, None where it was not parsed here)."""
         g = self.glslang
         assert g is not None
         kept = g.kept_preprocess(stage)
@@ -109,7 +110,8 @@ class _Server:
         try:
             for parts, other, entry in targets:
                 key = digest(*parts, text)
-                if (cache is not None and check_cache.accepted([key], cache)) or not _claim(claims, key):
+                if claims is None or (cache is not None and check_cache.accepted([key], cache)) \
+                        or not _claim(claims, key):
                     out.append((key, None))  # an earlier run's verdict, or another worker's to give
                 elif other is None:
                     verdict, kept = g.parse_kept(kept), None
