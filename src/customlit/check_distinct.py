@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import customlit.check_cache as check_cache
 import customlit.check_worker as check_worker
-from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
+from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl, stub_root
 from customlit.check_batches import default_jobs, run_batches
 from customlit.check_cache import accepted, record
 from customlit.check_glslang import Stage, digest, normalized, text_digest
@@ -286,7 +286,9 @@ def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None
         every_key = sorted(set(rep) | set(link_keys.values()))
         known = accepted(every_key)
         todo = sorted(k for k in rep if k not in known)
-        if scheduler is None and lib.workers() is not None:
+        if not todo:
+            ok_now: set[str] = set()
+        elif scheduler is None and lib.workers() is not None:
             ok_now = lib.compile(todo, rep, files, work)
         else:
             ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
@@ -480,8 +482,6 @@ def _library_stage(job: StageJob, files: tuple[tuple[str, str], ...], work: str)
     file in ``work`` with its defines, entry point and include folders."""
     if job.language == "glsl":
         return Stage("glsl", job.stage, job.text)
-    from customlit.check import stub_root
-
     return Stage("hlsl", job.stage, dict(files)[f"{job.pass_name}.hlsl"], entry=_STAGE_ENTRY[job.stage],
                  defines=job.defines, include_dirs=(stub_root(), work), folder=work)
 

@@ -25,7 +25,7 @@ from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 import customlit.check_cache as check_cache
-from customlit.check_glslang import Stage, Verdict, digest, text_digest
+from customlit.check_glslang import Stage, Verdict, digest, load, text_digest
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -56,8 +56,6 @@ class _Server:
     """The worker's side: the library, and the shaders kept between a preprocess and its parse."""
 
     def __init__(self) -> None:
-        from customlit.check_glslang import load
-
         self.glslang = load()
         self.kept: dict[int, Any] = {}
         self.texts: dict[int, tuple[Stage, str]] = {}  # each handle's stage and preprocessed text
