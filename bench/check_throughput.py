@@ -90,7 +90,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as cache:
         if args.before_src:
             wall, out = run_check(graphs, os.path.join(cache, "before"), args.before_src)
-            rows.append(("before (one compiler per variant and stage)", wall, variants_of(out)))
+            rows.append(("before (the --before-src checkout)", wall, variants_of(out)))
         wall, cold = run_check(graphs, os.path.join(cache, "now"))
         rows.append(("cold (empty result cache)", wall, variants_of(cold)))
         wall, warm = run_check(graphs, os.path.join(cache, "now"))
