@@ -85,3 +85,18 @@ def test_without_the_library_glslangValidator_gives_the_same_results(cache, tmp_
     assert without.programs.without_library
     assert _results(without) == _results(with_library)
     assert with_library.programs.variants == without.programs.variants
+
+
+def test_without_the_library_the_verbose_summary_says_so_once(run_cli, cache, monkeypatch):
+    monkeypatch.setattr(check_worker, "pool", lambda size: None)
+    code, out, _err = run_cli("check", UNLIT, "--variants", "default", "--language", "glsl", "-v")
+    assert code == 0 and out.count("glslang's shared library could not be loaded") == 1, out
+    code, out, _err = run_cli("check", UNLIT, "--variants", "default", "--language", "glsl", "--jobs", "1")
+    assert code == 0 and "could not be loaded" not in out  # only -v says it
+
+
+def test_one_job_is_one_worker(cache, tmp_path):
+    result = customlit.check(UNLIT, variants="default", language="hlsl", jobs=1)
+    assert result.ok and result.programs.compiled == result.programs.distinct > 0
+    one = check_worker._pools.get(1)
+    assert one is not None and len(one.workers) == 1
