@@ -2,8 +2,10 @@
 
 Each worker (``python -m customlit.check_worker``) loads glslang's library once
 (check_glslang.py) and then serves requests over its stdin and stdout, one pickled frame each
-way: preprocess a stage (keeping the shader, so the parse that may follow does not preprocess
-again), parse a kept stage, compile a stage whole, drop what is kept. The check never loads the
+way. The check sends ``check`` requests (preprocess each stage, key it, parse it where the key is
+new: check_distinct.py) and ``compile`` ones (a stage whole); ``preprocess`` then ``parse`` do
+the same two steps apart and return glslang's logs, which tests/test_check_glslang.py compares
+with the command line's. The check never loads the
 library itself: a shader that crashes glslang (a deep enough expression does) kills one worker,
 which costs that request its answer (None: the variant is then compiled on its own by
 ``glslangValidator``, check.py, and reported as it reports it) and is replaced by a new worker
