@@ -29,16 +29,18 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import customlit.check_cache as check_cache
-from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl
-from customlit.check_batches import run_batches
+import customlit.check_worker as check_worker
+from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_sources, link_glsl, stub_root
+from customlit.check_batches import default_jobs, run_batches
 from customlit.check_cache import accepted, record
+from customlit.check_glslang import Stage, digest, normalized, text_digest
 from customlit.compile.pipeline import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
 from customlit.tools import locate, tool_env
 
 #: Changes whenever what a key covers changes (a new key scheme leaves old entries unread).
-KEY_FORMAT = "customlit-check-key/1"
+KEY_FORMAT = "customlit-check-key/2"
 #: The first line of each preprocessed file names its unit in the concatenated ``-E`` output.
 _MARK = "#pragma customlit_unit_"
 _MARK_LINE = re.compile(r"^#pragma customlit_unit_(\d+)\s*$")
@@ -46,6 +48,9 @@ _MARK_LINE = re.compile(r"^#pragma customlit_unit_(\d+)\s*$")
 GLSL_FILES_PER_PROCESS = 24
 #: HLSL stage compiles per batch: each is its own process (``-V`` links every file it is given).
 HLSL_COMPILES_PER_BATCH = 3
+#: Stages (or HLSL define sets) per request to a glslang worker: few enough to spread evenly
+#: over the workers, enough that a loaded machine's wake-up latency is paid rarely.
+CHECK_ITEMS_PER_REQUEST = 8
 _STAGE_ENTRY = {"vert": "vert", "frag": "frag"}
 
 
@@ -57,12 +62,15 @@ class ProgramCounts:
     distinct: int = 0
     compiled: int = 0
     cached: int = 0
+    #: The glslang library could not be loaded: glslangValidator compiled (much slower).
+    without_library: bool = False
 
     def add(self, other: ProgramCounts) -> None:
         self.variants += other.variants
         self.distinct += other.distinct
         self.compiled += other.compiled
         self.cached += other.cached
+        self.without_library |= other.without_library
 
 
 @dataclass(frozen=True)
@@ -96,12 +104,7 @@ class _Variant:
         return _digest("program", self.unit.language, *self.stage_keys)
 
 
-def _digest(*parts: str) -> str:
-    h = hashlib.sha256()
-    for p in parts:
-        h.update(p.encode())
-        h.update(b"\0")
-    return h.hexdigest()[:40]
+_digest = digest  # check_glslang's, which the workers use for the keys they compute
 
 
 def glslang_identity() -> str:
@@ -128,19 +131,6 @@ def gl_identity() -> str:
 
     info = gl_context().info
     return _digest("gl", *(str(info.get(k, "")) for k in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION")))
-
-
-def normalized(preprocessed: str) -> str:
-    """The preprocessed text without what only moves line numbers (blank lines, ``#line``):
-    two variants equal here compile to the same verdict, though their messages may cite
-    different lines (which is why failures are recompiled per variant)."""
-    keep = []
-    for line in preprocessed.splitlines():
-        s = line.rstrip()
-        if not s.strip() or s.lstrip().startswith("#line"):
-            continue
-        keep.append(s)
-    return "\n".join(keep) + "\n"
 
 
 def _split_marked(output: str) -> dict[int, str]:
@@ -283,14 +273,26 @@ def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None
     variants = [_Variant(u) for u in units]
     files = _hlsl_files(cg) if any(u.language == "hlsl" for u in units) else ()
     slots = _slots(cg, variants, files, identity)
-    rep = _stage_keys(slots, files, identity, jobs)
-    link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
-    link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
-                 for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
-    every_key = sorted(set(rep) | set(link_keys.values()))
-    known = accepted(every_key)
-    todo = sorted(k for k in rep if k not in known)
-    ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
+    lib = _Library(jobs)
+    with tempfile.TemporaryDirectory(prefix="customlit-distinct-") as work:
+        for name, text in files:
+            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
+                f.write(text)
+        rep = _stage_keys(slots, files, identity, jobs, work, lib, parse=scheduler is None)
+        link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
+        link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
+                     for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
+        every_key = sorted(set(rep) | set(link_keys.values()))
+        known = accepted(every_key)
+        todo = sorted(k for k in rep if k not in known)
+        if not todo:
+            ok_now: set[str] = set()
+        elif scheduler is None and lib.workers() is not None:
+            ok_now = lib.compile(todo, rep, files, work)
+        else:
+            ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
+        lib.drop()
+    counts.without_library = lib.unavailable
     ok = known | ok_now
     linked = _link_distinct(variants, link_keys, ok)
     ok |= linked
@@ -340,9 +342,12 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
 
 
 def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity: str,
-                jobs: int | None) -> dict[str, StageJob]:
+                jobs: int | None, work: str, lib: _Library, parse: bool = True) -> dict[str, StageJob]:
     """Set each variant's stage keys: from the cache for an input seen before, else by
-    preprocessing. Returns one job per distinct stage key (the first variant that has it)."""
+    preprocessing (in the glslang workers, which keep each shader for its parse, or by
+    glslangValidator without them). Returns one job per distinct stage key (the first variant
+    that has it). ``parse``: the workers also parse each new key (not when a Dask cluster
+    compiles)."""
     known = check_cache.read(sorted({s[3] for s in slots}))
     rep: dict[str, StageJob] = {}
     missing = []
@@ -357,15 +362,21 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
     if not missing:
         return rep
     learned: dict[str, bytes] = {}
-    with tempfile.TemporaryDirectory(prefix="customlit-pp-") as work:
+    if lib.workers() is not None:
+        tasks = [(None, missing)]
+        results = [lib.preprocess([job for _v, _i, job, _k in missing], files, work, identity, parse)]
+    else:
+        pp_work = os.path.join(work, "pp")
+        os.makedirs(pp_work)
         for name, text in files:
-            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
+            with open(os.path.join(pp_work, name), "w", encoding="utf-8") as f:
                 f.write(text)
-        tasks = _preprocess_tasks(missing, work)
+        tasks = _preprocess_tasks(missing, pp_work)
         with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
             results = list(pool.map(lambda t: t[0](), tasks))
-    for (_run, group), texts in zip(tasks, results, strict=True):
-        for (v, i, job, input_key), text in zip(group, texts, strict=True):
+        results = [[None if t is None else text_digest(t, already_normalized=True) for t in texts] for texts in results]
+    for (_run, group), digests in zip(tasks, results, strict=True):
+        for (v, i, job, input_key), text in zip(group, digests, strict=True):
             if text is None:
                 continue
             key = _digest(KEY_FORMAT, identity, job.language, job.stage, _STAGE_ENTRY[job.stage], text)
@@ -374,6 +385,104 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
             learned[input_key] = key.encode("ascii")
     check_cache.write(learned)
     return rep
+
+
+class _Library:
+    """The glslang workers (check_worker.py) for one graph's check, started only when something
+    must be preprocessed or compiled (a warm run needs neither), and the verdicts they gave."""
+
+    def __init__(self, jobs: int | None) -> None:
+        self.size = jobs or default_jobs()
+        self.pool: check_worker.Pool | None = None
+        self.asked = False
+        self.unavailable = False
+        self.verdicts: dict[str, bool] = {}  # stage key -> compiled, for the keys parsed so far
+
+    def workers(self) -> check_worker.Pool | None:
+        if not self.asked:
+            self.asked = True
+            self.pool = check_worker.pool(self.size)
+            self.unavailable = self.pool is None
+        return self.pool
+
+    def preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...], work: str,
+                   identity: str, parse: bool = True) -> list[str | None]:
+        """Each job's preprocessed-text digest (None where preprocessing failed or its worker
+        died). A worker that has just preprocessed a stage computes its key and, when the key is
+        new (no verdict in the result cache, and no other worker claimed it: a claim is a file
+        created in ``work``), parses it at once, from the shader it kept: nothing is preprocessed
+        twice, and a request carries many stages, so a worker never waits on this process
+        between them. An HLSL pass with one define set is preprocessed once for both stages:
+        glslang's HLSL front end defines no macro that depends on the stage, so the text is the
+        same (tests/test_check_glslang.py), and the other stage is parsed from that text."""
+        assert self.pool is not None
+        groups: list[list[int]] = []
+        by_defines: dict[tuple[str, tuple[str, ...]], int] = {}
+        for n, job in enumerate(jobs):
+            if job.language == "hlsl" and (job.pass_name, job.defines) in by_defines:
+                groups[by_defines[(job.pass_name, job.defines)]].append(n)
+                continue
+            if job.language == "hlsl":
+                by_defines[(job.pass_name, job.defines)] = len(groups)
+            groups.append([n])
+        claims: str | None = os.path.join(work, "claims") if parse else None
+        if claims is not None:
+            os.makedirs(claims, exist_ok=True)
+        folder = check_cache.result_dir()
+        items = []
+        for g in groups:
+            targets = [((KEY_FORMAT, identity, jobs[n].language, jobs[n].stage, _STAGE_ENTRY[jobs[n].stage]),
+                        None if n == g[0] else jobs[n].stage, _STAGE_ENTRY[jobs[n].stage]) for n in g]
+            items.append((_library_stage(jobs[g[0]], files, work), targets, claims, folder))
+        out: list[str | None] = [None] * len(jobs)
+        answers = self.pool.map("check", items, chunk=CHECK_ITEMS_PER_REQUEST)
+        lost = [i for i, a in enumerate(answers) if a is None]
+        if lost:  # a worker died: its other stages once more, one a request (claims keep the dead one's)
+            for i, a in zip(lost, self.pool.map("check", [items[i] for i in lost], chunk=1), strict=True):
+                answers[i] = a
+        for g, answer in zip(groups, answers, strict=True):
+            if answer is None or answer[2][0] is None:
+                continue
+            text, verdicts = answer[2]
+            for n in g:
+                out[n] = text
+            for key, ok in verdicts:
+                if ok is not None:
+                    self.verdicts[key] = ok
+        return out
+
+    def compile(self, todo: list[str], rep: dict[str, StageJob], files: tuple[tuple[str, str], ...],
+                work: str) -> set[str]:
+        """The keys of ``todo`` that compiled: parsed already while preprocessing, else compiled
+        whole now (a key known from the cache's input map but without a verdict, or one whose
+        worker died parsing it). A stage whose worker died is tried once more on its own; if
+        that worker dies too, the stage counts as not compiled (its variants are then compiled
+        by glslangValidator, check.py, and reported as it reports them)."""
+        assert self.pool is not None
+        ok = {k for k in todo if self.verdicts.get(k)}
+        whole = [k for k in todo if k not in self.verdicts]
+        for chunk in (4, 1):
+            if not whole:
+                break
+            stages = [_library_stage(rep[k], files, work) for k in whole]
+            answers = self.pool.map("compile", stages, chunk=chunk)
+            ok.update(k for k, a in zip(whole, answers, strict=True) if a is not None and a[2].ok)
+            whole = [k for k, a in zip(whole, answers, strict=True) if a is None]
+        return ok
+
+    def drop(self) -> None:
+        if self.pool is not None:
+            self.pool.drop()
+        self.verdicts.clear()
+
+
+def _library_stage(job: StageJob, files: tuple[tuple[str, str], ...], work: str) -> Stage:
+    """A stage job as the command line would be given it (check.py): GLSL text, or the pass
+    file in ``work`` with its defines, entry point and include folders."""
+    if job.language == "glsl":
+        return Stage("glsl", job.stage, job.text)
+    return Stage("hlsl", job.stage, dict(files)[f"{job.pass_name}.hlsl"], entry=_STAGE_ENTRY[job.stage],
+                 defines=job.defines, include_dirs=(stub_root(), work), folder=work)
 
 
 def _preprocess_tasks(slots: list[_Slot], work: str):
