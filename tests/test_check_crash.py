@@ -17,6 +17,7 @@ REAL, LIB = locate("glslangValidator")
 # By module path: the package exports a function named check, which hides the module.
 check_module = importlib.import_module("customlit.check")
 distinct_module = importlib.import_module("customlit.check_distinct")
+worker_module = importlib.import_module("customlit.check_worker")
 
 
 @pytest.fixture
@@ -34,6 +35,10 @@ exec "{REAL}" "$@"
     fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
     monkeypatch.setattr(check_module, "glslang", lambda: str(fake))
     monkeypatch.setattr(distinct_module, "locate", lambda name: (str(fake), LIB))
+    # The command-line path (no in-process glslang workers, which test_check_worker.py crashes),
+    # with a result cache of its own (another run's verdicts would skip the marked programs).
+    monkeypatch.setattr(worker_module, "pool", lambda size: None)
+    monkeypatch.setenv("CUSTOMLIT_CACHE_DIR", str(tmp_path / "cache"))
     return fake
 
 
