@@ -116,6 +116,24 @@ def test_no_thickness_jump_across_a_cascade_seam(cascades):
     assert 0.001 < np.median(thickness[ear & (thickness > 0)]) < 0.008  # the shell's 2..12 mm, as with one map
 
 
+#: tent2's seam over the same pairs' jump inside one cascade: the issue's 1x at 2 cascades
+#: (measured 0.72x, 0.77x); at 4 it reads 0.84x and 1.02x (bilinear 0.84x, 0.99x), so its bar is
+#: 1.05x there (docs/skin.md, Cascades; Thickness filters says why tent2 is not the default).
+TENT2_SEAM_BAR = {2: 1.0, 4: 1.05}
+
+
+@pytest.mark.parametrize("cascades", [2, 4])
+def test_tent2_seam_against_the_same_pairs(cascades):
+    """The opt-in tent2 read, as the default's seam test: its 3x3 area-weighted taps are one texel
+    of each cascade, as bilinear's 2x2, so its seam stays about the default's."""
+    seam_frame = cascaded_frame(cascades, "tent2")
+    for splits in OFF_THE_EAR[cascades]:
+        reference = cascaded_frame(cascades, "tent2", splits=splits)
+        seam, same = seam_against_the_same_pairs(seam_frame, reference)
+        assert len(seam) >= 20
+        assert seam.mean() <= TENT2_SEAM_BAR[cascades] * same.mean(), (splits, seam.mean(), same.mean())
+
+
 @pytest.mark.parametrize("cascades", [2, 4])
 def test_the_point_read_without_receiver_bias_has_no_seam(cascades):
     """The one-texel read without receiver biases (in its own cascade's texels they made the

@@ -299,7 +299,7 @@ def reference_filtered(raw: np.ndarray, mats, P, L, filter: str, tiles, clamp: b
     caster and renormalised; ``clamp``: taps held in the tile (off: what an unclamped read would
     average, for the border test); ``lookup``: where the map is read, if not at P (the biases)."""
     h, w = raw.shape
-    taps = {"point": range(0, 1), "bilinear": range(0, 2)}.get(filter, range(-2, 4))
+    taps = {"point": range(0, 1), "bilinear": range(0, 2), "tent2": range(-1, 2)}.get(filter, range(-2, 4))
     lookup = P if lookup is None else lookup
     out = np.zeros((len(P), 2))
     for k in range(len(P)):
@@ -308,7 +308,7 @@ def reference_filtered(raw: np.ndarray, mats, P, L, filter: str, tiles, clamp: b
         at = m @ np.append(lookup[k], 1.0)
         zl, wl = m[2, :3] @ L[k], m[3, :3] @ L[k]
         t = at[:2] / at[3] * [w, h] - (0.0 if filter == "point" else 0.5)
-        base = np.floor(t)
+        base = np.floor(t + 0.5) if filter == "tent2" else np.floor(t)  # tent2: around the nearest texel
         f = t - base
         x0, y0, x1, y1 = tiles[k] if clamp else (0, 0, w - 1, h - 1)
         num = den = tot = 0.0
@@ -319,7 +319,8 @@ def reference_filtered(raw: np.ndarray, mats, P, L, filter: str, tiles, clamp: b
                 elif filter == "bilinear":
                     wgt = (f[0] if i else 1 - f[0]) * (f[1] if j else 1 - f[1])
                 else:
-                    wgt = float(_tent_weight(i, f[0]) * _tent_weight(j, f[1]))
+                    half_width = 1.0 if filter == "tent2" else 2.5
+                    wgt = float(_tent_weight(i, f[0], half_width) * _tent_weight(j, f[1], half_width))
                 x = int(np.clip(base[0] + i, x0, x1))
                 y = int(np.clip(base[1] + j, y0, y1))
                 d = float(raw[y, x])
@@ -365,7 +366,7 @@ def _term_reference(want, L, Ng, att):
     return valid, full * np.minimum(4.0 * want[valid, 1:2], 1.0)
 
 
-@pytest.mark.parametrize("filter", ["bilinear", "tent"])
+@pytest.mark.parametrize("filter", ["bilinear", "tent2", "tent"])
 def test_filtered_spot_matches_the_linearised_reference(filter):
     """The filtered spot read against numpy's: every tap linearised with the light's near/far (the
     slice's rows), averaged over the taps with a caster, the term faded with the coverage; the
@@ -482,7 +483,7 @@ def sf_graph(filter: str):
 
 def test_each_filter_reads_the_atlas_with_its_own_taps():
     """The additional term's SPIR-V holds the filter's reads (besides the LUT's): one for point,
-    four for bilinear, the tent's rolled loop one, eight Poisson taps: the spot path takes the
+    four for bilinear, the tents' rolled loops one each, eight Poisson taps: the spot path takes the
     graph's filter, not the point read."""
     from customlit.measure.variants import model_graph
 
@@ -490,7 +491,7 @@ def test_each_filter_reads_the_atlas_with_its_own_taps():
     for f in sa.FILTERS:
         cg = model_graph("skin", {"lut": "65x32", "filter": f, "deep_lights": "additional"}, sa._EXTRA)
         costs[f] = sa.spirv_counts(cg, deep=False, spot=True).texture - sa.spirv_counts(cg, deep=False).texture
-    assert costs == {"point": 1, "bilinear": 4, "tent": 1, "poisson": 8}
+    assert costs == {"point": 1, "bilinear": 4, "tent2": 1, "tent": 1, "poisson": 8}
 
 
 # ---- The receiver's and the caster's biases, in world units (issue 20, items 3 and 7) -------------

@@ -33,13 +33,15 @@ def _tent_weight(i: np.ndarray, f: np.ndarray, w: float) -> np.ndarray:
 
 
 def reference_filtered(dm: np.ndarray, c: np.ndarray, filter: str, far: float = 1.0):
-    """(thickness, coverage) of the bilinear and tent filters, in float64: the thickness of each
-    texel with a caster, weighted and renormalised over those texels (identity light matrix)."""
+    """(thickness, coverage) of the bilinear, tent2 and tent filters, in float64: the thickness of
+    each texel with a caster, weighted and renormalised over those texels (identity light matrix).
+    tent2: a tent of half-width 1 over the 3x3 texels around the nearest one, area-weighted."""
     h, w = dm.shape
     t = c[:, :2] * [w, h] - 0.5
-    base = np.floor(t)
+    base = np.floor(t + 0.5) if filter == "tent2" else np.floor(t)
     f = t - base
-    taps = range(0, 2) if filter == "bilinear" else range(-2, 4)
+    taps = {"bilinear": range(0, 2), "tent2": range(-1, 2)}.get(filter, range(-2, 4))
+    half_width = 1.0 if filter == "tent2" else 2.5
     out = np.zeros((len(c), 2))
     for k in range(len(c)):
         num = den = tot = 0.0
@@ -48,7 +50,7 @@ def reference_filtered(dm: np.ndarray, c: np.ndarray, filter: str, far: float = 
                 if filter == "bilinear":
                     wgt = (f[k, 0] if i else 1 - f[k, 0]) * (f[k, 1] if j else 1 - f[k, 1])
                 else:
-                    wgt = _tent_weight(i, f[k, 0], 2.5) * _tent_weight(j, f[k, 1], 2.5)
+                    wgt = _tent_weight(i, f[k, 0], half_width) * _tent_weight(j, f[k, 1], half_width)
                 x = int(np.clip(base[k, 0] + i, 0, w - 1))
                 y = int(np.clip(base[k, 1] + j, 0, h - 1))
                 d = float(dm[y, x])
@@ -73,7 +75,7 @@ def _lookups(n: int, seed: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return P, np.tile([0.0, 0.0, 1.0], (n, 1)), np.tile([0.0, 0.0, -1.0], (n, 1))
 
 
-@pytest.mark.parametrize("filter", ["bilinear", "tent"])
+@pytest.mark.parametrize("filter", ["bilinear", "tent2", "tent"])
 def test_filtered_thickness_matches_the_reference(filter):
     dm = _stepped_map()
     P, Ng, L = _lookups(512)
@@ -236,15 +238,17 @@ def _bar_flicker(filter: str, sequence: str, resolution: int):
 
 @pytest.mark.parametrize("resolution, bar", [(1024, 3.0), (2048, 4.0)])
 @pytest.mark.parametrize("sequence", ["jitter", "sweep"])
-def test_tent_meets_the_issues_flicker_bars(sequence, resolution, bar):
-    """The ear's relative flicker, the point read's over the tent's: at least 3x at 1024² and 4x at
-    2048², on both sequences, with no false transmission on the thick head (its mean term and its
-    flicker only go down). Measured (docs/skin.md): 4.26x and 5.65x at 1024², 6.71x and 8.89x at
-    2048²; bilinear reads 4.18x and 2.59x at 1024² (under the bar on the sweep), 6.92x and 8.21x at 2048²."""
-    point, tent = _bar_flicker("point", sequence, resolution), _bar_flicker("tent", sequence, resolution)
-    assert point["ear"].mean > 0.05 and tent["ear"].mean > 0.05  # the ear still transmits
-    assert point["ear"].relative / tent["ear"].relative >= bar, (point["ear"], tent["ear"])
-    assert tent["head"].mean <= point["head"].mean and tent["head"].flicker <= point["head"].flicker
+@pytest.mark.parametrize("filter", ["tent2", "tent"])
+def test_tent_filters_meet_the_issues_flicker_bars(filter, sequence, resolution, bar):
+    """The ear's relative flicker, the point read's over the filter's: at least 3x at 1024² and 4x
+    at 2048², on both sequences, with no false transmission on the thick head (its mean term and
+    its flicker only go down). Measured (docs/skin.md): tent2 4.83x and 3.65x at 1024², 8.07x and
+    8.72x at 2048²; tent 4.26x and 5.65x, 6.71x and 8.89x; bilinear reads 4.18x and 2.59x at 1024²
+    (under the bar on the sweep), 6.92x and 8.21x at 2048²."""
+    point, got = _bar_flicker("point", sequence, resolution), _bar_flicker(filter, sequence, resolution)
+    assert point["ear"].mean > 0.05 and got["ear"].mean > 0.05  # the ear still transmits
+    assert point["ear"].relative / got["ear"].relative >= bar, (point["ear"], got["ear"])
+    assert got["head"].mean <= point["head"].mean and got["head"].flicker <= point["head"].flicker
 
 
 def test_an_unknown_filter_is_a_positioned_error():
@@ -256,7 +260,7 @@ def test_an_unknown_filter_is_a_positioned_error():
     with pytest.raises(CustomLitError) as e:
         compile_graph(load_graph_text(text, "g.yaml"), "urp17")
     msg = str(e.value)
-    assert "g.yaml:3:" in msg and "point, bilinear, tent, poisson" in msg and "gauss" in msg
+    assert "g.yaml:3:" in msg and "point, bilinear, tent2, tent, poisson" in msg and "gauss" in msg
 
 
 def test_a_filter_without_the_deep_scattering_keyword_is_warned_about():
@@ -310,3 +314,18 @@ def test_default_read_and_biases_transmit_the_ears_analytic_energy():
     for res in (1024, 2048):
         assert abs(got[default, res] - analytic) < 0.10 * analytic, (res, got, analytic)
     assert got["point", 1024] > 2.5 * analytic, got  # what the receiver biases did to the chord
+
+
+def test_tent2_transmits_the_ears_analytic_energy():
+    """tent2 under the default biases, as the default read above: within 10 % of the exact chords'
+    energy at 1024² and 2048² and of each other, over the ear's pixels of the 448² view. Measured:
+    0.0733 and 0.0755 against 0.0798 (-8.1 %, -5.4 %; bilinear -6.5 %, -4.5 %; tent -18 %, -10.5 %)."""
+    analytic, ear = sf.ear_energy_analytic(sf.EAR_ENERGY_SIZE)
+    got = []
+    for res in (1024, 2048):
+        terms, _t, _c = sf.transmitted_frames(res, 16, None, None, 1, sf.EAR_ENERGY_SIZE, caster_bias=None,
+                                              offsets=np.zeros((1, 2)), filter="tent2")
+        got.append(float(terms[0][ear].mean()))
+    assert max(got) < 1.10 * min(got), got
+    for value in got:
+        assert abs(value - analytic) < 0.10 * analytic, (got, analytic)

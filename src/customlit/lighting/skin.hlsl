@@ -353,6 +353,40 @@ float CL_SkinTentWeight(float i, float f, float w)
     return CL_SkinTentCdf(i + 0.5 - f, w) - CL_SkinTentCdf(i - 0.5 - f, w);
 }
 
+#if defined(CL_SKIN_FILTER_TENT2)
+// The tent2 filter's sums: a tent of half-width one texel (the bilinear fetch's hat) centred on
+// the lookup uv, each of the 3x3 texels around the nearest one weighted by the tent's *area* on
+// it. A bilinear fetch weights its 4 texels by the hat's value at their centres, so a rim texel
+// whose caster appears or vanishes as the light moves can hold most of the weight; the area
+// weights spread it over 9 texels and change smoothly as the lookup crosses a texel (at 1024² the
+// ear's relative flicker under the half-texel sweep 0.029 against bilinear's 0.041). Its
+// footprint stays the hat's, so it averages a thin part's rim toward its thicker inside far less
+// than the 5-texel tent (the ear transmits 8 % under the ray cast at 1024², the tent 18 %). The
+// half-width is one texel of the pixel's own cascade: one of the first cascade's in every
+// cascade (a fixed world width) shrank it below a texel in the farther ones, where the read
+// then jumped across the seam as a one-texel read does. size, tile: CL_SkinShadowFilterSums's.
+static const float CL_SKIN_TENT2_HALF_WIDTH = 1.0;
+
+float3 CL_SkinShadowTent2Sums(float2 uv, float4 lin, int map, float4 size, float4 tile)
+{
+    float2 t = uv * size.zw - 0.5;
+    float2 nearest = floor(t + 0.5);
+    float2 f = t - nearest;
+    float3 sums = float3(0.0, 0.0, 0.0);
+    for (int j = -1; j < 2; j++)
+    {
+        float wv = CL_SkinTentWeight(float(j), f.y, CL_SKIN_TENT2_HALF_WIDTH);
+        for (int i = -1; i < 2; i++)
+        {
+            float2 at = (nearest + float2(float(i), float(j)) + 0.5) * size.xy;
+            float wu = CL_SkinTentWeight(float(i), f.x, CL_SKIN_TENT2_HALF_WIDTH);
+            sums = CL_SkinShadowTap(sums, lin, map, tile, at, wu * wv);
+        }
+    }
+    return sums;
+}
+#endif
+
 // The sums over the filter's taps around the lookup uv, in map (size: (1/w, 1/h, w, h) of the
 // whole texture; tile: CL_SkinShadowTap's clamp). One loop for both maps: the main light's and
 // every spot's and point light's read average the same taps with the same weights.
@@ -370,6 +404,8 @@ float3 CL_SkinShadowFilterSums(float2 uv, float4 lin, float3 positionWS, int map
     sums = CL_SkinShadowTap(sums, lin, map, tile, uv0 + float2(inv.x, 0.0), f.x * (1.0 - f.y));
     sums = CL_SkinShadowTap(sums, lin, map, tile, uv0 + float2(0.0, inv.y), (1.0 - f.x) * f.y);
     sums = CL_SkinShadowTap(sums, lin, map, tile, uv0 + inv, f.x * f.y);
+    #elif defined(CL_SKIN_FILTER_TENT2)
+    sums = CL_SkinShadowTent2Sums(uv, lin, map, size, tile);
     #elif defined(CL_SKIN_FILTER_TENT)
     // URP's 5-texel soft-shadow tent (its medium quality) over the 6x6 texels it covers, each
     // texel weighted by the tent's area on it.

@@ -595,8 +595,8 @@ def slab_case(n: int = 400, seed: int = 2) -> ShapeCase:
 
 
 #: How far (texels) each filter's taps reach from the lookup, for the error bound.
-FILTER_REACH = {"point": 0.5 * np.sqrt(2.0), "bilinear": np.sqrt(2.0), "tent": 2.5 * np.sqrt(2.0),
-                "poisson": 1.5}
+FILTER_REACH = {"point": 0.5 * np.sqrt(2.0), "bilinear": np.sqrt(2.0), "tent2": 1.5 * np.sqrt(2.0),
+                "tent": 2.5 * np.sqrt(2.0), "poisson": 1.5}
 
 
 def shape_thickness(case: ShapeCase, filter: str, bias: float, normal_bias: float) -> np.ndarray:
