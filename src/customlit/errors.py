@@ -125,7 +125,7 @@ class CustomLitWarning:
 
 def closest(name: str, candidates: list[str] | tuple[str, ...] | set[str]) -> str | None:
     """The candidate a typo most likely meant, for 'did you mean' hints."""
-    import difflib
+    import difflib  # lazy: did-you-mean hints only on an error; --help skips difflib
 
     found = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.6)
     if not found:

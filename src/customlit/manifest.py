@@ -26,7 +26,7 @@ import json
 import os
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 from customlit.errors import CustomLitError, SourcePos
 
@@ -96,8 +96,6 @@ def load_manifest(out: str, note: NoteSink = _stderr_note) -> Manifest:
 
 def texture_record(settings, pos: SourcePos) -> dict:
     """What a texture's entry keeps: its importer settings and where the graph names it."""
-    from dataclasses import asdict
-
     return {"at": str(pos), "settings": asdict(settings)}
 
 

@@ -7,6 +7,7 @@ target prints it as GLSL programs. Neither re-derives anything from the graph.
 from __future__ import annotations
 
 import dataclasses
+import os
 from dataclasses import dataclass, field
 
 from customlit.compile.interpolators import (
@@ -23,13 +24,14 @@ from customlit.defs.features import FEATURES, material_toggles
 from customlit.defs.models import ModelTexture, TextureData
 from customlit.defs.nodes import BUILTINS
 from customlit.defs.urp import DEFAULT_PROFILE, URPProfile, get_profile
-from customlit.errors import CustomLitError
+from customlit.errors import CustomLitError, CustomLitWarning
 from customlit.graph.keywords import check_graph_keywords, material_enums
 from customlit.graph.schema import Graph
-from customlit.ir.build import Builder, build_ir
-from customlit.ir.custom_model import graph_functions
+from customlit.ir.build import Builder, build_ir, property_type
+from customlit.ir.custom_model import custom_names, graph_functions
+from customlit.ir.lint import pp_symbols
 from customlit.ir.optimizer import optimize
-from customlit.ir.passes import surface_function
+from customlit.ir.passes import const_value, surface_function
 from customlit.ir.stages import VertexStage, compile_vertex_stage
 from customlit.ir.values import SurfaceIR
 from customlit.lang import ast as A
@@ -37,6 +39,7 @@ from customlit.lang.checker import Checker
 from customlit.lang.tree import freeze, var_refs
 from customlit.limits import deep_recursion
 from customlit.models.resolve import ResolvedModel
+from customlit.models.textures import texture_data
 from customlit.nodes import builders  # noqa: F401  (registers every node implementation for the IR builder)
 
 
@@ -133,8 +136,6 @@ class CompiledGraph:
 
     def uniforms(self) -> list[tuple[str, str]]:
         """(type, name) of every scalar/vector material property, in the cbuffer's order."""
-        from customlit.ir.build import property_type
-
         out: list[tuple[str, str]] = []
         used = self.referenced_names()
         for p in sorted(self.graph.properties.values(), key=lambda p: p.name):
@@ -162,8 +163,6 @@ class CompiledGraph:
         cached = self.__dict__.get("_referenced_names")
         key = (len(self.passes), self.vertex is not None)
         if cached is None or cached[0] != key:
-            from customlit.ir.custom_model import custom_names
-
             functions = [f for ps in self.passes.values() for f in (ps.function, *ps.custom_functions)]
             if self.vertex is not None:
                 functions += [self.vertex.function, *self.vertex.custom_functions]
@@ -177,16 +176,12 @@ class CompiledGraph:
 
     def model_textures(self) -> list[tuple[ModelTexture, TextureData]]:
         """The lighting model's own data textures for this graph's options, with their data."""
-        from customlit.models.textures import texture_data
-
         return [(t, texture_data(t, self.model.options)) for t in self.model.textures()]
 
     def shipped_textures(self) -> list[tuple[str, str]]:
         """(shader property, file under the build folder) for every texture ``build`` writes
         beside the .shader: files graph properties name, then the model's data textures. What
         a shader's default-texture references (Unity's ``defaultTextures:``) are built from."""
-        import os
-
         out = [(p.name, "Textures/" + os.path.basename(p.file))
                for p in sorted(self.graph.properties.values(), key=lambda p: p.name) if p.file]
         out += [(t.name, "Textures/" + data.file) for t, data in self.model_textures()]
@@ -194,8 +189,6 @@ class CompiledGraph:
 
     def shipped_texture_files(self) -> dict[str, bytes]:
         """File under the build folder -> contents, for the entries of :meth:`shipped_textures`."""
-        import os
-
         files: dict[str, bytes] = {}
         for p in sorted(self.graph.properties.values(), key=lambda p: p.name):
             if p.file:
@@ -269,8 +262,6 @@ def _pack_interpolators(cg: CompiledGraph) -> None:
 def _check_pass_overrides(graph: Graph, profile: URPProfile, builder: Builder) -> None:
     """A ``surface.passes`` entry for a pass the profile does not emit (MotionVectors under
     urp14) builds, but sets nothing: say so."""
-    from customlit.errors import CustomLitWarning
-
     have = {spec.name for spec in profile_passes(profile)}
     for name in graph.surface.passes:
         if name not in have:
@@ -306,8 +297,6 @@ def _check_fragment_keywords(graph: Graph, cg: CompiledGraph) -> None:
 
 def tested_keywords(functions: list[A.FuncDef]) -> frozenset[str]:
     """Every name an ``#if`` in these functions tests."""
-    from customlit.ir.lint import pp_symbols
-
     return frozenset().union(*(pp_symbols(f.body) for f in functions if f.body is not None))
 
 
@@ -331,8 +320,6 @@ def flips_back_faces(cg: CompiledGraph, spec: PassSpec) -> bool:
 
 
 def _is_default_normal(e: A.Expr | None) -> bool:
-    from customlit.ir.passes import const_value
-
     if e is None:
         return True
     v = const_value(e)

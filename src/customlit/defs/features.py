@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from customlit.errors import CustomLitError
+
 
 @dataclass(frozen=True)
 class FeatureProperty:
@@ -91,8 +93,6 @@ def material_toggles(graph) -> list[Toggle]:
     script's to set) that no graph toggle property already switches. The default is the
     keyword's, so a new material starts as the preview shows it. Enum keywords get a
     ``[KeywordEnum]`` instead (graph/keywords.py)."""
-    from customlit.errors import CustomLitError
-
     switched = {p.keyword for p in graph.properties.values() if p.type == "toggle" and p.keyword}
     out = []
     for kw in sorted(graph.keywords.values(), key=lambda k: k.name):

@@ -8,6 +8,7 @@ becomes a runtime branch or a shader variant.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 from customlit.lang.types import FLOAT, Ty
@@ -331,7 +332,5 @@ def model_names() -> list[str]:
 def option_ports(spec: ModelSpec, options: dict[str, object]) -> ModelSpec:
     """The model as these options see it: without the ports whose ``when`` the options do not
     meet (every port is kept when none has a ``when``, and the spec is then the same object)."""
-    import dataclasses
-
     ports = tuple(p for p in spec.ports if p.when is None or options.get(p.when[0]) in p.when[1])
     return spec if len(ports) == len(spec.ports) else dataclasses.replace(spec, ports=ports)

@@ -28,6 +28,7 @@ import numpy as np
 from customlit.emit.glsl import GLSL
 from customlit.emit.printer import POSTFIX_PREC, Printer, format_float
 from customlit.lang import ast as A
+from customlit.lang.parser import load_library_module
 
 ROUND = "cl_h"
 
@@ -88,8 +89,6 @@ def half_value(value: float) -> float:
 def runtime_half_uniforms() -> frozenset[str]:
     """The uniforms the preview runtime declares half (as URP does): their values are set as
     float32, so a half run rounds each read."""
-    from customlit.lang.parser import load_library_module
-
     module = load_library_module("customlit.runtime", "preview.hlsl")
     return frozenset(item.name for item in _uniform_decls(module.items) if item.type_.base == "half")
 

@@ -11,10 +11,14 @@ from __future__ import annotations
 
 from customlit.defs.custom_model import INPUTS, CustomBody, CustomLighting, FunctionKind, shared_ports
 from customlit.defs.models import MODELS, PortSpec
+from customlit.defs.nodes import BUILTINS
 from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.schema import Lighting
 from customlit.graph.yamlpos import YNode, check_keys
+from customlit.lang.builtins import INTRINSICS
+from customlit.lang.checker import Checker
 from customlit.lang.names import IDENT, reserved_word
+from customlit.lang.parser import parse_expression, string_origin
 from customlit.lang.types import Ty, parse_type_name
 
 _PORT_BASES = ("float", "half")
@@ -30,9 +34,6 @@ def _value_type(y: YNode, what: str) -> Ty:
 
 def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> None:
     """Refuse a port or output name that another meaning already has in the functions' scope."""
-    from customlit.defs.nodes import BUILTINS
-    from customlit.lang.builtins import INTRINSICS
-
     if not IDENT.match(name):
         raise CustomLitError(f"{what} '{name}' is not an identifier", pos,
                              "use letters, digits and underscores, not starting with a digit")
@@ -63,9 +64,6 @@ def _reserved(name: str, pos: SourcePos, what: str, taken: dict[str, str]) -> No
 
 def _default_text(y: YNode, ty: Ty, name: str) -> str:
     """A port default as subset text, checked to be a constant of the port's type."""
-    from customlit.lang.checker import Checker
-    from customlit.lang.parser import parse_expression, string_origin
-
     v = y.value
     if isinstance(v, bool):
         raise CustomLitError(f"the default of port '{name}' must be a number or an expression, not {v!r}", y.pos)

@@ -20,8 +20,10 @@ from typing import Any
 
 from customlit.defs.models import MODELS, ModelSpec, OptionSpec
 from customlit.defs.nodes import BUILTINS, NODES, NodeSpec, Param
+from customlit.graph import render_state as rs
 from customlit.graph.gradient import GRADIENT_MODES, MAX_KEYS
 from customlit.graph.interpolators import INTERPOLATOR_TYPES
+from customlit.graph.loader import TOP_KEYS
 from customlit.graph.samplers import SAMPLER_ANISO, SAMPLER_KEYS
 from customlit.graph.schema import (
     BLEND_MODES,
@@ -341,16 +343,12 @@ def _keyword() -> Schema:
 
 
 def _stencil_face() -> Schema:
-    from customlit.graph import render_state as rs
-
     ops = _choice(tuple(rs.STENCIL_OPS))
     return {"comp": _choice(tuple(rs.STENCIL_COMPARES)), "pass": ops, "fail": ops, "zfail": ops}
 
 
 def _pass_state() -> Schema:
     """The per-pass render state (graph/render_state.py), as surface: and surface.passes take it."""
-    from customlit.graph import render_state as rs
-
     mask = {"type": "integer", "minimum": 0, "maximum": 255}
     face = {"type": "object", "additionalProperties": False, "properties": _stencil_face()}
     stencil = {"type": "object", "additionalProperties": False,
@@ -365,8 +363,6 @@ def _pass_state() -> Schema:
 
 
 def _surface() -> Schema:
-    from customlit.graph import render_state as rs
-
     props: Schema = {k: {} for k in SURFACE_KEYS}
     state = _pass_state()
     props.update({"alpha_clip": {"type": "boolean"}, "cull": _choice(CULL_MODES),
@@ -384,8 +380,6 @@ def _surface() -> Schema:
 
 
 def _graph() -> Schema:
-    from customlit.graph.loader import TOP_KEYS
-
     props: Schema = {k: {} for k in TOP_KEYS}
     props.update({
         "customlit": {"const": FORMAT_VERSION, "description": "the format version"},

@@ -13,12 +13,15 @@ import re
 from typing import Any
 
 from customlit.defs.nodes import NODES
-from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.files import WINDOWS_RESERVED, verify_image
+from customlit.graph import render_state as rs
 from customlit.graph.gradient import read_gradient
 from customlit.graph.instancing import INSTANCEABLE_TYPES
 from customlit.graph.interpolators import read_interpolators
+from customlit.graph.keywords import enum_entries
 from customlit.graph.params import edge_from, read_node
+from customlit.graph.render_state import STENCIL_OPS, queue_number
 from customlit.graph.schema import (
     BLEND_MODES,
     CULL_MODES,
@@ -47,6 +50,7 @@ from customlit.graph.schema import (
 from customlit.graph.texture_kinds import CUBE_FACES, FLIPBOOK_KINDS, TEXTURE_KINDS
 from customlit.graph.toggles import read_toggles
 from customlit.graph.yamlpos import (
+    MapReader,
     YNode,
     check_keys,
     expect_map,
@@ -227,8 +231,6 @@ def _keyword(name: str, node: YNode, kpos: SourcePos) -> Keyword:
     scope = read_choice(m["scope"], "scope", KEYWORD_SCOPES) if "scope" in m else "local"
     stage = read_choice(m["stage"], "stage", KEYWORD_STAGES) if "stage" in m else "fragment"
     if "entries" in m:
-        from customlit.graph.keywords import enum_entries
-
         entries, entry_pos, default_entry = enum_entries(name, m["entries"], m.get("default"))
         return Keyword(name, kind, scope, stage, False, kpos, entries, default_entry, entry_pos)
     default = read_boolean(m["default"], "default") if "default" in m else False
@@ -270,9 +272,6 @@ def _surface(node: YNode) -> Surface:
 def _render_state(node: YNode, s: Surface) -> None:
     """The render-state keys of ``surface:`` (graph/render_state.py), and the combinations
     Unity would accept but that cannot do what they say."""
-    from customlit.graph import render_state as rs
-    from customlit.graph.yamlpos import MapReader
-
     r = MapReader(node, "surface")
     s.state = rs.pass_state(r, ("ztest", "color_mask", "offset", "stencil"))
     if r.has("passes"):
@@ -301,9 +300,6 @@ def _render_state(node: YNode, s: Surface) -> None:
 
 def _render_state_warnings(r, s: Surface) -> None:
     """Render state Unity accepts but that cannot draw what it says (``--werror`` refuses it)."""
-    from customlit.errors import CustomLitWarning
-    from customlit.graph.render_state import STENCIL_OPS, queue_number
-
     if s.transparent and r.has("zwrite") and s.zwrite:
         s.warnings.append(CustomLitWarning(
             f"zwrite: true with blend: {s.blend}: the blended surface hides whatever transparent surface URP draws "
@@ -417,7 +413,7 @@ def graph_from_tree(root: YNode, path: str) -> Graph:
         for k, v in pm.items():
             properties[k] = _property(k, v, m["properties"].key_pos[k])
     if lighting.model == "custom":
-        from customlit.graph.custom_lighting import read_custom_lighting
+        from customlit.graph.custom_lighting import read_custom_lighting  # lazy: only a custom-lighting graph reads it
 
         lighting.custom = read_custom_lighting(custom_sections, lighting, m["lighting"].pos, set(properties))
     keywords = {}

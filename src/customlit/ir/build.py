@@ -17,8 +17,10 @@ from customlit.defs.urp import DEFAULT_PROFILE, URPProfile
 from customlit.errors import CustomLitError, CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.params import node_edges
 from customlit.graph.schema import Edge, Graph, Node
-from customlit.ir.custom_model import add_custom_modules
+from customlit.ir.custom_model import add_custom_modules, graph_functions
 from customlit.ir.library import checked_library
+from customlit.ir.lint import lint
+from customlit.ir.stages import interpolator_exprs, interpolator_ports, vertex_port_exprs
 from customlit.ir.values import SurfaceIR, Value, dynamic_type, map_children, value_refs, walk
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program, Symbol
@@ -352,15 +354,12 @@ class Builder:
                 ports[p.name] = self.edge(g.inputs[p.name], p.type, f"input '{p.name}'")
             else:
                 ports[p.name] = self.port_default(p, ports, port_types)
-        from customlit.ir.stages import interpolator_exprs, interpolator_ports, vertex_port_exprs
 
         self.vertex_ports = vertex_port_exprs(self, g)  # compiled by ir/stages.py
         self.interpolators = interpolator_exprs(self, g)
         builtins = [b for b in BUILTINS if b in self.builtins_used]
         ir = SurfaceIR(self.values, ports, port_types, builtins, [f for f, _sig in self.functions.values()],
                        self.samplers)
-        from customlit.ir.custom_model import graph_functions
-        from customlit.ir.lint import lint
 
         linted = SurfaceIR(ir.values, {**ports, **self.vertex_ports, **interpolator_ports(self.interpolators)},
                            port_types, builtins, ir.functions, ir.samplers)

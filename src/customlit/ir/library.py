@@ -12,6 +12,7 @@ import dataclasses
 import functools
 import pickle
 import re
+from importlib import resources
 
 from customlit.defs.features import feature_properties
 from customlit.defs.models import MODELS, ModelSpec, option_ports
@@ -19,7 +20,8 @@ from customlit.defs.urp import URPProfile
 from customlit.ir.specialize import specialize_module
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program
-from customlit.lang.parser import load_library_module
+from customlit.lang.diskcache import cached
+from customlit.lang.parser import library_source, load_library_module, parse_cached, parse_module
 from customlit.lang.tree import clone, freeze
 from customlit.lang.types import FLOAT
 from customlit.models import PACKAGE as MODELS_PACKAGE
@@ -40,9 +42,6 @@ def surface_module(spec: ModelSpec) -> A.Module:
 @functools.lru_cache(maxsize=32)
 def _text_module(text: str, name: str) -> A.Module:
     """A generated module's frozen parse, kept like the shipped ones (in the process and on disk)."""
-    from customlit.lang.diskcache import cached
-    from customlit.lang.parser import parse_module
-
     return cached("module", name + "\0" + text, lambda: freeze(parse_module(text, name)))
 
 
@@ -99,7 +98,6 @@ def _model_module(model: ResolvedModel, name: str) -> A.Module:
     shown = shown_path(package, name)
     if model.options.get("precision") != "half" or name in _SHARED_MODULES:
         return load_library_module(package, name, shown)
-    from customlit.lang.parser import library_source, parse_cached
 
     path, text = library_source(package, name, shown)
     return clone(parse_cached(_FLOAT_TYPE.sub("half", text), path))
@@ -125,7 +123,6 @@ def _checked_library(model_name: str, options_key: tuple, profile: URPProfile,
         return pickle.loads(pickle.dumps((program, {name: m for name, m in zip(mods, program.modules, strict=True)}),
                                          protocol=pickle.HIGHEST_PROTOCOL))
 
-    from customlit.lang.diskcache import cached
 
     # Checking the library was a third of a cold build; the checked, frozen program is a pure
     # function of what _library_key names, so the disk cache keeps it like the parses.
@@ -146,10 +143,6 @@ def _library_key(spec: ModelSpec, options_key: tuple, profile: URPProfile) -> st
     """Everything a checked library depends on, as text: the spec (ports, modules, options,
     textures), the options and profile, the library modules' sources and the checker's code.
     None for a model whose modules are not all shipped files (a test's model): not cached."""
-    from importlib import resources
-
-    from customlit.lang.parser import library_source
-
     try:
         parts = [repr(spec), repr(options_key), profile.name, library_source("customlit.runtime", "preview.hlsl")[1]]
         parts += [library_source(module_package(spec, name), name)[1] for name in spec.modules]

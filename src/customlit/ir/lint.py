@@ -7,8 +7,10 @@ progress. Each one names the place and the likely fix, like an error does.
 from __future__ import annotations
 
 from customlit.defs.models import ModelSpec
-from customlit.errors import CustomLitWarning, SourcePos
+from customlit.defs.urp import pipeline_keywords
+from customlit.errors import CustomLitWarning, SourcePos, did_you_mean
 from customlit.graph.schema import Graph
+from customlit.ir.custom_model import FUNCTION_NAMES
 from customlit.ir.normal_maps import unpacked_textures
 from customlit.ir.passes import called_functions, const_value, fold, live_values
 from customlit.ir.values import SurfaceIR, walk
@@ -134,9 +136,6 @@ def _custom_function_keywords(graph: Graph, functions: list[A.FuncDef]) -> list[
     """``#if defined(X)`` in a CustomFunction body where X is never defined by the material: an
     enum keyword's own name (Unity defines only its ``NAME_ENTRY`` keywords), or a near miss of a
     graph keyword that nothing else declares (a typo compiles, and the branch is dead)."""
-    from customlit.defs.urp import pipeline_keywords
-    from customlit.errors import did_you_mean
-
     own = {k for kw in graph.keywords.values() for k in kw.unity_keywords}
     enums = {kw.name: kw for kw in graph.keywords.values() if kw.is_enum}
     out: list[CustomLitWarning] = []
@@ -162,8 +161,6 @@ def _custom_function_keywords(graph: Graph, functions: list[A.FuncDef]) -> list[
 
 
 def _model_function_name(f: A.FuncDef) -> str:
-    from customlit.ir.custom_model import FUNCTION_NAMES
-
     kinds = {name: kind for kind, name in FUNCTION_NAMES.items()}
     return f"the {kinds.get(f.name, f.name)} function"
 

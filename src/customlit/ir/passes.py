@@ -12,11 +12,13 @@ import math
 import struct
 
 from customlit.defs.nodes import BUILTINS
+from customlit.ir.branches import value_statements
 from customlit.ir.values import SurfaceIR, Value, map_children, value_refs
 from customlit.lang import ast as A
 from customlit.lang.builtins import FOLDABLE
+from customlit.lang.parser import parse_expression
 from customlit.lang.tree import clone, find_all, freeze
-from customlit.lang.types import Ty
+from customlit.lang.types import Ty, parse_type_name
 
 # ---- Constant folding --------------------------------------------------------------------
 
@@ -227,9 +229,6 @@ def live_values(values: dict[str, Value], ports: dict[str, A.Expr]) -> set[str]:
 @functools.lru_cache(maxsize=64)
 def _builtin_expr(text: str) -> A.Expr:
     """A builtin's defining expression, parsed once per process (the checker types a clone)."""
-    from customlit.lang.parser import parse_expression
-    from customlit.lang.tree import freeze
-
     return freeze(parse_expression(text, lambda line, col: None))
 
 
@@ -251,9 +250,6 @@ def called_functions(functions: list[A.FuncDef], values: list[Value], ports: lis
 def surface_function(ir: SurfaceIR, all_ports: list[str], defaults: dict[str, A.Expr]) -> A.FuncDef:
     """``CustomLitSurface CL_Surface(CustomLitFragment IN)``: builtins, values, then each port.
     Ports the pass does not read get the model's default (a constant the compiler drops)."""
-    from customlit.ir.branches import value_statements
-    from customlit.lang.types import parse_type_name
-
     stmts: list[A.Stmt] = []
     for b in ir.builtins:
         ty_name, text, _doc = BUILTINS[b]

@@ -23,13 +23,15 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from customlit.defs.nodes import BUILTINS
-from customlit.errors import CustomLitError, SourcePos
+from customlit.errors import CustomLitError, CustomLitWarning, SourcePos
+from customlit.ir.branches import value_statements
 from customlit.ir.optimizer import optimize
+from customlit.ir.passes import const_value
 from customlit.ir.values import SurfaceIR, Value, value_refs
 from customlit.lang import ast as A
 from customlit.lang.checker import Checker, Program
-from customlit.lang.parser import parse_body
-from customlit.lang.tree import freeze, walk
+from customlit.lang.parser import parse_body, parse_expression
+from customlit.lang.tree import freeze, stmt_exprs, walk
 from customlit.lang.types import Ty, parse_type_name
 from customlit.nodes.functions import is_shipped
 from customlit.nodes.interpolator import INTERPOLATOR_PREFIX
@@ -259,8 +261,6 @@ def _function_fragment_only(name: str, functions: dict[str, A.FuncDef], program:
 
 
 def _body_exprs(s: A.Stmt) -> Iterator[A.Expr]:
-    from customlit.lang.tree import stmt_exprs
-
     yield from stmt_exprs(s)
 
 
@@ -309,9 +309,6 @@ def compile_vertex_stage(builder, ir: SurfaceIR, ports: dict[str, A.Expr],
 def _warn_constant_zero_normal(builder, e: A.Expr) -> None:
     """A VertexNormal that folds to zero has no direction: the vertex stage keeps the mesh normal
     (:func:`_safe_vertex_normal`), which is surely not what the graph meant."""
-    from customlit.errors import CustomLitWarning
-    from customlit.ir.passes import const_value
-
     v = const_value(e)
     if v is None or any(float(x) for x in v):
         return
@@ -323,8 +320,6 @@ def _warn_constant_zero_normal(builder, e: A.Expr) -> None:
 
 
 def _is_default(port: str, e: A.Expr) -> bool:
-    from customlit.ir.passes import const_value
-
     if port == "VertexNormal":
         return isinstance(e, A.Var) and e.kind == A.NameKind.BUILTIN and e.name == "normalOS"
     v = const_value(e)
@@ -353,8 +348,6 @@ def _safe_vertex_normal(port: A.Expr, normal: A.Var) -> list[A.Stmt]:
     port has no direction (zero, or NaN: the comparison fails). Unity's own normalisation of a zero
     normal gives NaN shading while GL drivers differ, so the shipped pass and the preview print
     this one tree and agree on every vertex."""
-    from customlit.lang.parser import parse_expression
-
     no_pos = lambda line, col: None  # noqa: E731 - generated text has no YAML position
     length2 = parse_expression("dot(clVertexNormal, clVertexNormal)", no_pos)
     keep = parse_expression(f"clVertexNormalLength2 > {VERTEX_NORMAL_MIN_LENGTH2!r}", no_pos)
@@ -378,13 +371,11 @@ def _vertex_function(ir: SurfaceIR, order: list[str], fields: list[str], program
         form = _FIELD_FORMS[fld.name] if fld.name in given else _zero(fld.type_)
         text.append(f"IN.{fld.name} = {form};")
     stmts: list[A.Stmt] = parse_body("\n".join(text), no_pos)
-    from customlit.lang.parser import parse_expression
 
     for b in ir.builtins:
         ty_name, btext, _doc = BUILTINS[b]
         init = parse_expression((forms or {}).get(b, VERTEX_FORMS.get(b, btext)), no_pos)
         stmts.append(A.Decl(None, parse_type_name(ty_name), [b], [init]))
-    from customlit.ir.branches import value_statements
 
     # As in the fragment surface: Keyword values become #if blocks (the passes declare them).
     stmts.extend(value_statements(ir.values, ir.ports))

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.lang import ast as A
 from customlit.lang.builtins import INTRINSICS
-from customlit.lang.tree import always_returns, clone, find_all
+from customlit.lang.tree import always_returns, clone, find_all, freeze
 from customlit.lang.types import (
     BOOL,
     FLOAT,
@@ -58,10 +59,6 @@ class Program:
     def freeze(self) -> Program:
         """Freeze a checked program to share it: its trees become immutable, its tables read-only
         (an overload list becomes a tuple, so appending to the shared one raises)."""
-        from types import MappingProxyType
-
-        from customlit.lang.tree import freeze
-
         self.modules = [freeze(m) for m in self.modules]
         self.structs = MappingProxyType(dict(self.structs))  # type: ignore[assignment]
         self.functions = MappingProxyType({k: tuple(v) for k, v in self.functions.items()})  # type: ignore[assignment]
@@ -71,8 +68,6 @@ class Program:
     def __reduce__(self):
         """Pickling (the disk cache keeps checked libraries): read-only tables travel as dicts and
         are made read-only again when loaded; the trees are frozen already."""
-        from types import MappingProxyType
-
         frozen = isinstance(self.structs, MappingProxyType)
         return (_program, (dict(self.structs), dict(self.functions), dict(self.globals), list(self.modules),
                            self.base, frozen))
@@ -87,8 +82,6 @@ class Program:
 
 
 def _program(structs, functions, globals_, modules, base, frozen: bool) -> Program:
-    from types import MappingProxyType
-
     program = Program(structs, functions, globals_, modules, base)
     if frozen:
         program.structs = MappingProxyType(structs)  # type: ignore[assignment]

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import importlib.util
 import os
 import pickle
 import sys
@@ -32,6 +33,8 @@ import time
 from collections.abc import Callable
 from importlib import resources
 from typing import TypeVar
+
+from customlit.files import remove_stale_stages, write_file_atomically
 
 T = TypeVar("T")
 
@@ -68,7 +71,6 @@ def cache_dir() -> str | None:
 def _code_version() -> str:
     # lark's version from its package file, not by importing it: a build served from the cache
     # never imports lark at all.
-    import importlib.util
 
     spec = importlib.util.find_spec("lark")
     h = hashlib.sha256(f"{sys.version_info[:3]} lark".encode())
@@ -79,7 +81,7 @@ def _code_version() -> str:
         try:
             h.update(resources.files(package).joinpath(name).read_bytes())
         except OSError:  # pragma: no cover - a source-less install: fall back to the package version
-            from importlib.metadata import version
+            from importlib.metadata import version  # lazy: pulls in email and socket
 
             h.update(version("customlit").encode())
     return h.hexdigest()
@@ -107,8 +109,6 @@ def cached(kind: str, text: str, build: Callable[[], T], dump: Callable[[T], byt
         pass
     value = build()
     try:
-        from customlit.files import write_file_atomically
-
         data = dump(value)
         os.makedirs(folder, exist_ok=True)
         write_file_atomically(path, data)
@@ -217,8 +217,6 @@ def prune(folder: str, cap: int) -> int:
 
 def clear(folder: str) -> tuple[int, int]:
     """Delete every entry (and staging file a killed write left); returns (entries, bytes)."""
-    from customlit.files import remove_stale_stages
-
     remove_stale_stages(folder)
     n = size = 0
     for _mtime, entry_size, path in entries(folder):

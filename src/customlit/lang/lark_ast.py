@@ -17,6 +17,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from customlit.errors import CustomLitError, Origin, SourcePos
 from customlit.lang import ast as A
+from customlit.lang.diskcache import cached
 from customlit.lang.types import Ty, parse_type_name
 from customlit.limits import float32_range_error
 
@@ -67,8 +68,6 @@ def outside_subset(text: str, body: bool = False) -> tuple[str, str, int] | None
 def _lark() -> Lark:
     """The LALR parser, its tables loaded from the disk cache when a previous process built them
     (building them is most of a cold start; see ``lang/diskcache.py``)."""
-    from customlit.lang.diskcache import cached
-
     grammar = resources.files("customlit.lang").joinpath("grammar.lark").read_text(encoding="utf-8")
 
     def build() -> Lark:

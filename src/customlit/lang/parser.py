@@ -13,6 +13,8 @@ from importlib import resources
 
 from customlit.errors import CustomLitError, Origin, SourcePos
 from customlit.lang import ast as A
+from customlit.lang.diskcache import cached
+from customlit.lang.tree import clone, freeze
 from customlit.limits import check_expression_depth
 
 
@@ -42,13 +44,10 @@ def _relative_ast(text: str, start: str):
     """The frozen AST of a short text with positions relative to the text itself, by content: a
     build parses the same port defaults, node templates and edges (``uv0``, ``_BaseColor.rgb``)
     for every graph and pass; :func:`_parse` copies it to where each occurrence is."""
-    from customlit.lang.diskcache import cached
-    from customlit.lang.tree import freeze
-
     # On disk too: a cold build's own edges and node templates were a fifth of its time in lark.
     # A text that does not parse raises out of build(), so no entry is ever made for it.
     def build():
-        from customlit.lang.lark_ast import to_ast
+        from customlit.lang.lark_ast import to_ast  # lazy: lark_ast imports lark; a cached parse never needs it
 
         return freeze(to_ast(text, start, _RELATIVE))
 
@@ -60,10 +59,8 @@ def _parse(text: str, start: str, origin: Origin, what: str):
         # Library modules are parsed once and cached whole (parse_cached); short modules (the
         # signatures and stubs code generates per graph) are cached by content like expressions.
         if start != "module" or len(text) < _SHORT_MODULE:
-            from customlit.lang.tree import clone
-
             return clone(_relative_ast(text, start), origin)
-        from customlit.lang.lark_ast import to_ast
+        from customlit.lang.lark_ast import to_ast  # lazy: lark_ast imports lark; a cached parse never needs it
 
         return to_ast(text, start, origin)
     except CustomLitError as exc:  # a literal float32 cannot hold, found where the parse was relative
@@ -71,7 +68,7 @@ def _parse(text: str, start: str, origin: Origin, what: str):
             raise
         raise CustomLitError(exc.message, origin(exc.pos.line, exc.pos.col), exc.hint) from None
     except Exception as exc:
-        from customlit.lang.lark_ast import UnexpectedInput, syntax_error
+        from customlit.lang.lark_ast import UnexpectedInput, syntax_error  # lazy: imports lark
 
         if isinstance(exc, UnexpectedInput):
             raise syntax_error(exc, origin, what, text) from None
@@ -110,16 +107,11 @@ def library_source(package: str, name: str, shown: str | None = None) -> tuple[s
 def parse_cached(text: str, file: str) -> A.Module:
     """A shipped module's frozen parse: once per process, and once per machine through the disk
     cache (lark's parse of the whole lighting library took a cold build most of a second)."""
-    from customlit.lang.diskcache import cached
-    from customlit.lang.tree import freeze
-
     return cached("module", file + "\0" + text, lambda: freeze(parse_module(text, file)))
 
 
 def load_library_module(package: str, name: str, shown: str | None = None) -> A.Module:
     """Parse a shipped library module once per process (the parse is frozen and shared), and
     hand out a fresh copy, which the checker annotates in place (``shown`` as library_source)."""
-    from customlit.lang.tree import clone
-
     path, text = library_source(package, name, shown)
     return clone(parse_cached(text, path))

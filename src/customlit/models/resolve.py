@@ -11,6 +11,7 @@ folder; the URP profile's own symbols (``CL_URP17`` ...) come from the profile r
 from __future__ import annotations
 
 import dataclasses
+import re
 from dataclasses import dataclass, field
 
 from customlit.defs.custom_model import CustomLighting, shared_ports
@@ -18,6 +19,7 @@ from customlit.defs.models import MODELS, ModelSpec, OptionSpec, option_ports
 from customlit.defs.urp import URPProfile, profile_symbols
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.schema import Graph
+from customlit.models.textures import used_textures
 
 
 def custom_of(graph: Graph) -> CustomLighting:
@@ -60,8 +62,6 @@ class ResolvedModel:
 
     def textures(self) -> list:
         """The model's data textures these options use (``ModelSpec.textures`` whose ``when`` holds)."""
-        from customlit.models.textures import used_textures
-
         return used_textures(self.spec, self.options, self.symbols())
 
     @property
@@ -89,8 +89,6 @@ def _option_value(opt: OptionSpec, raw, pos: SourcePos):
     if isinstance(raw, int) and not isinstance(raw, bool):
         raw = str(raw)  # YAML reads `lut: 64` as a number
     if raw not in opt.values and opt.pattern and isinstance(raw, str):
-        import re
-
         if re.fullmatch(opt.pattern, raw):
             return raw
         raise CustomLitError(f"option '{opt.name}' must be one of {', '.join(opt.values)} or match "

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from customlit.defs.models import ModelTexture, TextureData
+from customlit.files import write_file_atomically
 
 if TYPE_CHECKING:  # numpy is imported where texels are decoded, not on every build's path
     import numpy as np
@@ -56,7 +57,7 @@ def texture_data(tex: ModelTexture, options: dict[str, object]) -> TextureData:
 
 @functools.lru_cache(maxsize=32)
 def _decoded(png: bytes) -> np.ndarray:
-    from customlit.models.png16 import decode_png16
+    from customlit.models.png16 import decode_png16  # lazy: PNG decoding loads only when a shipped table is read
 
     pixels, _text = decode_png16(png)
     return pixels
@@ -90,7 +91,5 @@ def shipped_or_generated(path: str, generate: Callable[[], bytes]) -> bytes:
 
 def write_table(out: str, data: bytes) -> None:
     """A generator's ``--out`` (default: the shipped file), replaced whole; prints the path."""
-    from customlit.files import write_file_atomically
-
     write_file_atomically(out, data)
     print(out)

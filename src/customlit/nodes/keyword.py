@@ -10,6 +10,7 @@ that never reads the node neither tests nor declares the keyword.
 from __future__ import annotations
 
 from customlit.defs.nodes import NodeSpec
+from customlit.defs.urp import pipeline_keywords
 from customlit.errors import CustomLitError, did_you_mean
 from customlit.graph.params import FunctionPort
 from customlit.graph.schema import Keyword, Node
@@ -35,7 +36,6 @@ def _keyword(ctx: BuildContext, node: Node) -> Keyword:
     keywords = ctx.graph.keywords
     if name in keywords:
         return keywords[name]
-    from customlit.defs.urp import pipeline_keywords
 
     owner = next((kw for kw in keywords.values() if name in kw.unity_keywords), None)
     if owner is not None:

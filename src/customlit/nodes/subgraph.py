@@ -12,6 +12,6 @@ def build_subgraph(ctx: BuildContext, node: Node, spec: NodeSpec) -> None:
     # The expansion builds with a second builder sharing this one's IR, so it needs the IR
     # builder itself, not only the BuildContext protocol; imported here, as ir/build.py imports
     # the node registry.
-    from customlit.ir.subgraph import expand_subgraph
+    from customlit.ir.subgraph import expand_subgraph  # lazy: loads the expander only for a graph with a subgraph node
 
     expand_subgraph(ctx, node)  # type: ignore[arg-type]

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import functools
+import gc
 
 import moderngl
+
+from customlit.models.textures import texels
 
 
 @functools.lru_cache(maxsize=1)
@@ -26,8 +29,6 @@ def gl_context() -> moderngl.Context:
 
 def release_garbage() -> None:
     """Release the GL objects of everything Python has collected (see ``gl_context``)."""
-    import gc
-
     if gl_context.cache_info().currsize == 0:
         return  # no context yet, so no GL object (and no full collection on a new watch's path)
     gc.collect()
@@ -70,8 +71,6 @@ _DATA_TEXTURES: dict[tuple[int, bytes], object] = {}
 def model_data_texture(ctx, data):
     """A GL texture for a model's :class:`TextureData`, sampled as Unity imports it (linear
     data, bilinear, clamp, no mipmaps), from the PNG's own texels; cached per context."""
-    from customlit.models.textures import texels
-
     key = (id(ctx), data.png)
     if key not in _DATA_TEXTURES:
         img = texels(data)

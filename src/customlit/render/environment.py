@@ -166,7 +166,7 @@ def load_equirect(path: str | Path, intensity: float = 1.0, rotation: float = 0.
     elif ext in (".png", ".jpg", ".jpeg"):
         from PIL import Image
 
-        from customlit.render.tonemap import srgb_to_linear
+        from customlit.render.tonemap import srgb_to_linear  # lazy: only an sRGB sky image needs the tone map
 
         with Image.open(p) as im:
             if im.mode in ("I;16", "I;16B", "I"):

@@ -7,6 +7,8 @@ the renderer can draw either language without importing this module.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from customlit.errors import CustomLitError, SourcePos
@@ -75,8 +77,6 @@ def require_scene(scene: str | None) -> None:
 def execute_report(compiled, args) -> int:
     """``check --execute --scene S``: one line per forward variant with its largest HLSL-vs-GLSL
     difference; the number of variants that differ beyond rounding."""
-    import time
-
     require_scene(getattr(args, "scene", None))
     failed = 0
     for cg in compiled:

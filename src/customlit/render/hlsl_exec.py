@@ -28,11 +28,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from customlit.compile.pipeline import PASSES
 from customlit.compile.scene_textures import SCENE_CALLS
 from customlit.compile.scene_textures import hlsl_declarations as scene_hlsl_declarations
 from customlit.emit.glsl import sampled_uniform
+from customlit.emit.hlsl import HLSL
 from customlit.errors import CustomLitError
+from customlit.lang.tree import module_functions
+from customlit.lang.types import parse_type_name
 from customlit.nodes.runtime_globals import hlsl_declarations as runtime_hlsl_declarations
+from customlit.targets.library import print_library, target_modules
+from customlit.targets.surface import surface_defines
+from customlit.targets.templates import template_text
+from customlit.targets.urp import include_name, lighting_include, pass_body
 from customlit.tools import tool
 
 LANGUAGES = ("glsl", "hlsl")
@@ -61,8 +69,6 @@ def check_language(language: str) -> None:
 
 
 def prelude() -> str:
-    from customlit.targets.templates import template_text
-
     return template_text("hlsl/exec_prelude.hlsl")
 
 
@@ -228,9 +234,6 @@ def hlsl_program(ctx, vertex_glsl: str, fragment_hlsl: str) -> MappedProgram:
 def material_hlsl(cg) -> list[str]:
     """The material's declarations as the .shader's block has them (``urp/_material.j2``), as
     loose globals: the uniforms, the graph's textures with their samplers, the inline samplers."""
-    from customlit.emit.hlsl import HLSL
-    from customlit.lang.types import parse_type_name
-
     hlsl = HLSL()
     out = [f"{hlsl.type_name(parse_type_name(t))} {name};" for t, name in cg.uniforms()]
     for t in cg.textures():
@@ -243,10 +246,6 @@ def hlsl_source(cg, roots, keywords, body: str) -> str:
     """A whole HLSL fragment program: the keywords, what URP derives from them, the macro
     prelude, the material, the library (the preview runtime included) printed by the HLSL
     dialect for ``roots``, and ``body`` (the entry point)."""
-    from customlit.emit.hlsl import HLSL
-    from customlit.targets.library import print_library, target_modules
-    from customlit.targets.templates import template_text
-
     library = print_library(target_modules(cg.library, "glsl"), roots, HLSL())
     defines = [f"#define {k}" for k in sorted(keywords)]
     return "\n".join([*defines, template_text("glsl/urp_defines.glsl"), prelude(), *material_hlsl(cg),
@@ -269,11 +268,6 @@ _LOD_CROSS_FADE = "void LODFadeCrossFade(float4 positionCS)\n{\n}\n"
 def runtime_core(cg) -> str:
     """The stand-in for URP's Core.hlsl + Lighting.hlsl: URP's derived defines, the macro
     preludes and the preview runtime (the module the GLSL programs print) printed as HLSL."""
-    from customlit.emit.hlsl import HLSL
-    from customlit.lang.tree import module_functions
-    from customlit.targets.library import print_library
-    from customlit.targets.templates import template_text
-
     runtime = cg.library["runtime"]
     library = print_library([runtime], {f.name for f in module_functions(runtime.items)}, HLSL())
     return "\n".join(["#ifndef CUSTOMLIT_EXEC_CORE", "#define CUSTOMLIT_EXEC_CORE",
@@ -285,10 +279,6 @@ def runtime_core(cg) -> str:
 def pass_source(cg, pass_name: str, keywords: frozenset[str]) -> tuple[str, dict[str, str]]:
     """The HLSL of pass ``pass_name`` exactly as the .shader ships it (``urp.pass_body``), with
     the variant's keywords defined as the pragmas would, and the files it includes."""
-    from customlit.compile.pipeline import PASSES
-    from customlit.targets.surface import surface_defines
-    from customlit.targets.urp import include_name, lighting_include, pass_body
-
     spec = next(s for s in PASSES if s.name == pass_name)
     defines = [f"#define {k} 1" for k in sorted(keywords)]
     defines += [f"#define {d} 1" for d in surface_defines(cg, pass_name)]

@@ -24,7 +24,10 @@ import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from customlit.errors import CustomLitError, SourcePos
+from customlit.defs.features import FEATURES, material_toggles
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.files import verify_image
+from customlit.graph.keywords import material_enums
 from customlit.render.variant_args import check_variant_names, parse_variant_args
 
 _CLI = SourcePos("<command line>", 1, 1)
@@ -58,9 +61,6 @@ class _Settable:
 
 def settable_properties(cg) -> dict[str, _Settable]:
     """Every property of the ``.shader``'s Properties block a material can set, by name."""
-    from customlit.defs.features import FEATURES, material_toggles
-    from customlit.graph.keywords import material_enums
-
     out: dict[str, _Settable] = {}
     for p in cg.graph.properties.values():
         out[p.name] = _Settable(p.name, p.type, p.range, p.keyword if p.type == "toggle" else None)
@@ -131,8 +131,6 @@ def _variant_dict(variant) -> dict[str, bool]:
 
 
 def _unknown(name: str, settable: set[str]) -> None:
-    from customlit.errors import did_you_mean
-
     hint = did_you_mean(name, sorted(settable))
     raise CustomLitError(f"--set {name}: the material has no property '{name}'" + (f" ({hint})" if hint else ""),
                          _CLI, "possible: " + (" ".join(sorted(settable)) or "none (the graph declares no property)"))
@@ -218,8 +216,6 @@ def _entry(prop: _Settable, raw) -> str:
 
 
 def _image(prop: _Settable, raw) -> str:
-    from customlit.files import verify_image
-
     path = os.path.abspath(os.fspath(raw))
     if not os.path.isfile(path):
         raise CustomLitError(f"--set {prop.name}={raw}: no such image file", _CLI,

@@ -20,6 +20,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -30,8 +31,16 @@ from customlit.defs.features import feature_properties
 from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.errors import CustomLitError
 from customlit.graph.loader import load_graph, load_graph_text
+from customlit.graph.render_state import queue_number
+from customlit.reference.sh import pack_unity_sh, project_sh9
 from customlit.render import env_cache, gl_state
-from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context, release_garbage
+from customlit.render.context import (
+    bind_model_textures,
+    forget_triangle,
+    fullscreen_triangle,
+    gl_context,
+    release_garbage,
+)
 from customlit.render.half_upload import stored_value
 from customlit.render.hlsl_exec import check_language, forget_pass_programs, pass_program
 from customlit.render.libgl import libgl
@@ -45,6 +54,7 @@ from customlit.render.scene_yaml import load_scene
 from customlit.render.shadow_reuse import ShadowReuse
 from customlit.render.ssao import ssao_from_depth
 from customlit.render.texture_kinds import kind_texture
+from customlit.render.tonemap import srgb_to_linear
 from customlit.render.transforms import look_at, ortho, perspective
 from customlit.render.urp_lights import attenuation, shadow_bias
 from customlit.render.urp_uniforms import (
@@ -66,7 +76,9 @@ from customlit.render.urp_uniforms import (
     subtractive_shadow_color,
 )
 from customlit.render.variant_args import SUPPORTED
-from customlit.targets.glsl import glsl_programs
+from customlit.targets.glsl import glsl_programs, print_stage, receive_shadows_off, vertex_context
+from customlit.targets.surface import surface_defines
+from customlit.targets.templates import environment
 from customlit.targets.variants import pass_variant
 
 ATTRIBUTES = (("positionOS", "3f"), ("normalOS", "3f"), ("tangentOS", "4f"), ("texcoord0", "2f"),
@@ -236,8 +248,6 @@ class Renderer:
         return cube
 
     def _sh(self) -> dict[str, tuple]:
-        from customlit.reference.sh import pack_unity_sh, project_sh9
-
         radiance = self.scene.ambient_radiance()
         coeffs = np.asarray(self.scene.ambient.coefficients) if radiance is None else project_sh9(radiance)
         return {k: tuple(float(x) for x in v) for k, v in pack_unity_sh(coeffs).items()}
@@ -252,7 +262,6 @@ class Renderer:
         if lm.type == "image" and lm.path is not None:
             from PIL import Image
 
-            from customlit.render.tonemap import srgb_to_linear
 
             with Image.open(lm.path) as im:
                 light = srgb_to_linear(np.asarray(im.convert("RGB"), dtype=np.float64) / 255.0)
@@ -385,8 +394,6 @@ class Renderer:
         variant and pass, and llvmpipe keeps each one's machine code: about 15 MB for a forward
         pass, so 800 variants in two languages would take tens of gigabytes. Releasing between
         variants keeps such a run's memory flat; the next draw links what it needs again."""
-        from customlit.render.context import forget_triangle
-
         released: set[int] = set()
         for prog in [*self._programs.values(), *self._linked.programs()]:
             gl = getattr(prog, "program", prog)
@@ -786,8 +793,6 @@ class Renderer:
     def render(self, cg: CompiledGraph, keywords: frozenset[str], overrides: dict[str, bool] | None = None) -> Frame:
         """``keywords``: the pipeline keywords on (:func:`scene_keywords`); ``overrides``: the
         ``--variant`` values, of which each graph takes its own keywords'."""
-        import time
-
         ctx = self.ctx
         self._drawn = {}
         t0 = time.perf_counter()
@@ -886,10 +891,6 @@ class Renderer:
     def _debug_program(self, cg: CompiledGraph, keywords: frozenset[str], channel: str, index: int = 0):
         """The forward vertex stage with ``debug.frag.j2``'s ``channel`` for ``keywords`` (and the
         graph's surface-type define, as its ForwardLit pass)."""
-        from customlit.targets.glsl import print_stage, receive_shadows_off, vertex_context
-        from customlit.targets.surface import surface_defines
-        from customlit.targets.templates import environment
-
         key = (id(cg), "debug", channel, index, keywords)
         if key not in self._programs:
             env = environment()
@@ -1102,8 +1103,6 @@ def draw_order(items: list, camera_position: np.ndarray) -> list:
 def _queue_order(items: list, distance) -> list:
     """Unity's order under an explicit ``queue:``: by queue number, and within the queues after
     2500 (Unity's transparent range) back to front."""
-    from customlit.graph.render_state import queue_number
-
     def number(item) -> int:
         s = item[0].graph.surface
         if s.queue is not None:
@@ -1241,8 +1240,6 @@ def load_texture(ctx, path: str, prop) -> object:
         img = np.asarray(im.convert("RGBA"), dtype=np.float32) / 255.0
     img = img[::-1]  # GL's row 0 is the bottom: v = 0 at the bottom as in Unity
     if prop.default not in ("bump", "linearGrey") and "Linear" not in prop.attributes:
-        from customlit.render.tonemap import srgb_to_linear
-
         img[..., :3] = srgb_to_linear(img[..., :3])
     h, w = img.shape[:2]
     return ctx.texture((w, h), 4, np.ascontiguousarray(img).tobytes(), dtype="f4")

@@ -4,7 +4,9 @@
 
 from __future__ import annotations
 
+import glob
 import os
+import time
 
 from customlit.compile.pipeline import CompiledGraph, compile_graph
 from customlit.defs.urp import PREVIEW_PROFILE
@@ -18,14 +20,12 @@ from customlit.render.material import MaterialSettings, material_settings
 from customlit.render.mesh_override import with_mesh
 from customlit.render.preview import Renderer, _render_material
 from customlit.render.scene_yaml import load_scene
-from customlit.render.tonemap import save_rgb8
+from customlit.render.tonemap import contact_sheet, image_format, save_rgb8, to_png
 from customlit.render.variant_args import check_variant_names, parse_variant_args
 
 
 def check_output_image(path: str) -> None:
     """Refuse an ``--out`` extension no image format matches before anything renders."""
-    from customlit.render.tonemap import image_format
-
     try:
         image_format(path)
     except ValueError as exc:
@@ -44,11 +44,6 @@ def _set_time(renderer: Renderer, args) -> None:
 
 
 def preview_command(args) -> int:
-    import glob
-    import time
-
-    from customlit.render.tonemap import contact_sheet, to_png
-
     t0 = time.perf_counter()
     parse_variant_args(args.variant)
     check_output_image(args.out)
@@ -96,8 +91,6 @@ def watch_command(args) -> int:
     """``customlit watch GRAPH --scene SCENE --out FILE.png``: re-render whenever the graph or the
     scene changes. Scene resources stay on the GPU between edits (the warm loop), and a bad edit
     prints its error and waits for the next save instead of exiting."""
-    import time
-
     # The sub-graph files the graph uses are watched too: those of the last good build, plus the
     # files a failed build's error and notes name (so fixing a broken sub-graph re-renders).
     watched: list[str] = []

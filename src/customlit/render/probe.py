@@ -27,22 +27,40 @@ one call handles millions of samples.
 from __future__ import annotations
 
 import functools
+import io
+import os
+import zipfile
 from dataclasses import dataclass
 
 import numpy as np
 
 from customlit.compile.pipeline import CompiledGraph, compile_graph
+from customlit.defs.features import feature_properties
 from customlit.defs.urp import PREVIEW_PROFILE
 from customlit.emit.glsl import GLSL
 from customlit.emit.glsl_half import ROUND, GLSLHalf, round_helper
+from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
-from customlit.errors import CustomLitError
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
+from customlit.files import write_file_atomically
+from customlit.graph.loader import load_graph
 from customlit.graph.schema import Graph
+from customlit.ir.passes import const_value
+from customlit.ir.values import map_children, walk
+from customlit.lang import ast as A
+from customlit.lang.checker import Symbol
+from customlit.lang.parser import parse_expression
 from customlit.lang.types import Ty
+from customlit.reference.sh import pack_unity_sh
+from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
 from customlit.render.half_upload import stored_value
+from customlit.render.hlsl_exec import check_language, hlsl_program, hlsl_source
+from customlit.render.material import material_settings
+from customlit.render.preview import UNITY_TEXTURE_DEFAULTS, load_texture, texel_size
 from customlit.render.texture_kinds import kind_texture
 from customlit.targets.library import glsl_uniforms, print_library, target_modules
 from customlit.targets.templates import environment, template_text
+from customlit.targets.variants import material_keywords_on, pass_variant
 
 GEOMETRY = ("N", "V", "L", "T")
 PRECISIONS = ("float", "half")
@@ -82,11 +100,6 @@ def _dialect(precision: str) -> GLSL:
 def _derived_default(cg: CompiledGraph, name: str, precision: str = "float", language: str = "glsl") -> str | None:
     """GLSL for a port default that names earlier ports (cloth's SheenColor = sqrt(BaseColor)),
     reading them from the probe's surface ``s``; None when the default is self-contained."""
-    from customlit.ir.values import map_children, walk
-    from customlit.lang import ast as A
-    from customlit.lang.checker import Symbol
-    from customlit.lang.parser import parse_expression
-
     spec = cg.spec
     i = next(k for k, p in enumerate(spec.ports) if p.name == name)
     earlier = {p.name: Symbol(p.type, A.NameKind.PORT, writable=False) for p in spec.ports[:i]}
@@ -102,7 +115,6 @@ def _derived_default(cg: CompiledGraph, name: str, precision: str = "float", lan
             return m
         return map_children(x, sub)
 
-    from customlit.emit.hlsl import HLSL
 
     return Printer(HLSL() if language == "hlsl" else _dialect(precision)).expr(sub(e))
 
@@ -111,8 +123,6 @@ def _derived_ports(cg: CompiledGraph) -> set[str]:
     """Ports whose default names other ports, where the probe falls back to the default (the graph
     leaves them unconnected, or connects them to something other than a constant, which the probe
     does not evaluate for any port): it computes them from the sampled ports, as the default would."""
-    from customlit.ir.passes import const_value
-
     out = set()
     for p in cg.spec.ports:
         e = cg.passes["ForwardLit"].ir.ports.get(p.name)
@@ -149,8 +159,6 @@ def _program_source(graph_key: str, indirect: bool, keywords: frozenset[str],
         roots = {"CL_ModelSetup", "CL_ModelIndirect" if indirect else "CL_DirectLight", "SampleSH"}
     template_vars = {"textures": textures, "ports": ports, "indirect": indirect, "unlit": unlit}
     if language == "hlsl":
-        from customlit.render.hlsl_exec import hlsl_source
-
         body = environment().get_template("hlsl/probe.frag.j2").render(**template_vars)
         return hlsl_source(cg, roots, keywords, body), tuple(textures), layout
     body = environment().get_template("glsl/probe.frag.j2").render(**template_vars, h=h)
@@ -182,8 +190,6 @@ def _compiled(graph: str | Graph | CompiledGraph) -> tuple[str, CompiledGraph]:
     elif isinstance(graph, Graph):
         cg = compile_graph(graph, PREVIEW_PROFILE)
     else:
-        from customlit.graph.loader import load_graph
-
         key = f"path:{graph}"
         if key not in _GRAPHS:
             _GRAPHS[key] = compile_graph(load_graph(str(graph)), PREVIEW_PROFILE)
@@ -236,9 +242,6 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
     URP's half inputs included, so the result is what a mobile GPU computes. ``language="hlsl"``
     runs the HLSL emitter's code instead of the GLSL emitter's (see :mod:`customlit.render.hlsl_exec`);
     the half emulation is a GLSL dialect, so it runs with ``language="glsl"`` only."""
-    from customlit.render.context import bind_model_textures, fullscreen_triangle, gl_context
-    from customlit.render.hlsl_exec import check_language
-
     if precision not in PRECISIONS:
         raise CustomLitError(f"probe: unknown precision '{precision}' (expected one of {', '.join(PRECISIONS)})")
     check_language(language)
@@ -259,8 +262,6 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
     known = set(GEOMETRY) | {"light_color", "attenuation"} | {p for p, _ in _port_types(cg)}
     for k in samples:
         if k not in known:
-            from customlit.errors import did_you_mean
-
             hint = did_you_mean(k, known)
             raise CustomLitError(f"probe: unknown sample key '{k}'" + (f" ({hint})" if hint else ""))
     N = _column(samples, "N", n, 3)
@@ -270,7 +271,6 @@ def probe(graph, samples: dict[str, np.ndarray], *, indirect: bool = False, sh=N
     geom.append(_column(samples, "T", n, 3) if "T" in samples else _default_tangent(N))
     color = _column(samples, "light_color", n, 3, default=None if lit else (0.0, 0.0, 0.0))
     atten = _column(samples, "attenuation", n, 1, default=1.0)
-    from customlit.render.material import material_settings
 
     settings = material_settings(cg, variant, material, tool="probe", emulated=frozenset())
     defines = set(keywords) | material_keywords(cg, settings)
@@ -328,8 +328,6 @@ def material_keywords(cg: CompiledGraph, settings) -> set[str]:
     """The material keywords the ForwardLit variant of this material defines (its defaults and
     ``settings``' overrides, where the pass declares them), as the preview compiles them; no
     pipeline keyword: the probe draws no scene."""
-    from customlit.targets.variants import material_keywords_on, pass_variant
-
     own = material_keywords_on(cg, settings.keywords)
     return set(pass_variant(cg, "ForwardLit", frozenset(), settings.keywords) & own)
 
@@ -350,8 +348,6 @@ def _material_values(cg: CompiledGraph, settings, precision: str = "float") -> d
 
 
 def _port_defaults(cg: CompiledGraph) -> dict[str, list[float]]:
-    from customlit.ir.passes import const_value
-
     out = {}
     for p in cg.spec.ports:
         e = cg.passes["ForwardLit"].ir.ports.get(p.name)
@@ -362,8 +358,6 @@ def _port_defaults(cg: CompiledGraph) -> dict[str, list[float]]:
             out[p.name] = [0.0] * p.type.dim  # computed in the shader (see _derived_default)
             continue
         if v is None:
-            from customlit.lang.parser import parse_expression
-
             v = const_value(cg.builder.resolve(parse_expression(p.default, lambda line, col: None)))
         out[p.name] = list(np.broadcast_to(v, (p.type.dim,))) if v is not None else [0.0] * p.type.dim
     return out
@@ -379,10 +373,6 @@ def _bind_graph_textures(ctx, prog, cg: CompiledGraph, first_unit: int, files: d
     colour, with the graph's filter and wrap but no mipmaps: neighbouring probe texels are
     unrelated samples, so the derivatives that would pick a mip level mean nothing. Returns the
     next unit."""
-    import os
-
-    from customlit.render.preview import UNITY_TEXTURE_DEFAULTS, load_texture, texel_size
-
     unit = first_unit
     ctx.clear_samplers()  # a preview's inline sampler states (render/samplers.py) must not apply here
     for name in cg.textures():
@@ -418,8 +408,6 @@ def _bind_graph_textures(ctx, prog, cg: CompiledGraph, first_unit: int, files: d
 
 def _program(ctx, src: str, language: str = "glsl"):
     if language == "hlsl":
-        from customlit.render.hlsl_exec import hlsl_program
-
         return hlsl_program(ctx, _VS, src)
     key = (id(ctx), src)
     if key not in _PROGRAMS:
@@ -428,9 +416,6 @@ def _program(ctx, src: str, language: str = "glsl"):
 
 
 def _set_uniforms(ctx, prog, cg, indirect, sh, env_color, extra, first_unit: int) -> None:
-    from customlit.defs.features import feature_properties
-    from customlit.reference.sh import pack_unity_sh
-
     values: dict[str, object] = {"unity_SpecCube0_HDR": (1.0, 1.0, 1.0, 1.0), "_ScreenParams": (1.0, 1.0, 2.0, 2.0)}
     values.update({fp.name: float(fp.default) for fp in feature_properties()})
     if indirect:
@@ -449,8 +434,6 @@ def _set_uniforms(ctx, prog, cg, indirect, sh, env_color, extra, first_unit: int
 
 @functools.lru_cache(maxsize=8)
 def _cube_cache(ctx_id: int, color: tuple[float, float, float]):
-    from customlit.render.context import gl_context
-
     ctx = gl_context()
     data = np.tile(np.array([*color, 1.0], dtype=np.float32), (6, 1))
     cube = ctx.texture_cube((1, 1), 4, data.tobytes(), dtype="f4")
@@ -463,13 +446,8 @@ def _uniform_cube(ctx, color):
 
 def probe_command(args) -> int:
     """``customlit probe GRAPH --inputs in.npz --out out.npy``."""
-    import os
-
-    from customlit.errors import SourcePos
-
     if not os.path.isfile(args.inputs):
         raise CustomLitError("no such input file", SourcePos(args.inputs, 1, 1), "write one with numpy.savez")
-    import zipfile
 
     where = SourcePos(args.inputs, 1, 1)
     try:
@@ -495,9 +473,7 @@ def probe_command(args) -> int:
         if exc.pos is not None:
             raise
         raise CustomLitError(exc.message, where, exc.hint) from None
-    import io
 
-    from customlit.files import write_file_atomically
 
     buf = io.BytesIO()
     np.save(buf, out)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import ctypes
 
+from customlit.emit.glsl import sampled_uniform
 from customlit.graph.samplers import SamplerState
 from customlit.render.libgl import libgl
 
@@ -52,8 +53,6 @@ def bind_inline_samplers(ctx, prog, cg, texture_for, first_unit: int) -> int:
     ``texture_for(name)`` on a unit of its own, with the state's sampler object. Returns the next
     unit. The caller unbinds sampler objects (``ctx.clear_samplers``) before its next draw's
     textures, so a state never leaks onto a unit another texture uses later."""
-    from customlit.emit.glsl import sampled_uniform
-
     unit = first_unit
     states = cg.builder.sampler_states
     for tex_name, samp in ((t, s) for t in cg.textures() for s in sorted(states)):

@@ -26,6 +26,7 @@ from customlit.emit.hlsl import HLSL
 from customlit.errors import CustomLitError
 from customlit.lang import ast as A
 from customlit.nodes.interpolator import interpolator_global
+from customlit.render.context import fullscreen_triangle, gl_context
 from customlit.render.hlsl_exec import check_language, material_hlsl, prelude
 from customlit.render.material import material_settings
 from customlit.render.probe import WIDTH, _bind_graph_textures, _compiled, _material_values, _program, material_keywords
@@ -158,8 +159,6 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
                   material: dict | None = None, variant=None, language: str = "glsl") -> np.ndarray:
     """The value of master port ``port`` that the graph's surface function computes for each
     sample row: (n, the port's components) float32. See the module docstring for the keys."""
-    from customlit.render.context import gl_context  # moderngl: imported only to draw
-
     check_language(language)
     _key, cg = _compiled(graph)
     interps = _interpolators(cg)
@@ -204,8 +203,6 @@ def surface_probe(graph, samples: dict[str, np.ndarray], *, port: str = "BaseCol
 
 
 def _draw(ctx, prog, size: tuple[int, int], n: int) -> np.ndarray:
-    from customlit.render.context import fullscreen_triangle  # moderngl: imported only to draw
-
     fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
     try:
         fbo.use()

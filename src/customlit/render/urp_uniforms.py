@@ -11,7 +11,8 @@ import math
 
 import numpy as np
 
-from customlit.render.scene import Fog, Scene, ShadowSettings
+from customlit.render.scene import UNITY_REALTIME_SHADOW_COLOR, Fog, Scene, ShadowSettings
+from customlit.render.tonemap import srgb_to_linear
 from customlit.render.transforms import look_at, perspective
 from customlit.render.urp_lights import soft_quality
 
@@ -224,9 +225,6 @@ def subtractive_shadow_color(scene: Scene) -> tuple[float, float, float, float]:
     """URP's ``_SubtractiveShadowColor``: the scene's realtime shadow colour (sRGB, Unity's
     default without a lightmap section) converted to linear, as
     ``CoreUtils.ConvertSRGBToActiveColorSpace`` does in a linear-space project."""
-    from customlit.render.scene import UNITY_REALTIME_SHADOW_COLOR
-    from customlit.render.tonemap import srgb_to_linear
-
     srgb = scene.lightmap.realtime_shadow_color if scene.lightmap is not None else UNITY_REALTIME_SHADOW_COLOR
     linear = srgb_to_linear(np.asarray(srgb, dtype=np.float64))
     return (float(linear[0]), float(linear[1]), float(linear[2]), 1.0)

@@ -14,6 +14,7 @@ import sys
 import webbrowser
 
 from customlit.errors import CustomLitError, SourcePos
+from customlit.serve.app import Session, create_app, watch
 
 #: What the server prints once it listens (tests and scripts read the URL from it).
 READY = "customlit serve: http://{host}:{port}/"
@@ -44,7 +45,6 @@ def serve(graphs: list[str], scene: str, host: str = "127.0.0.1", port: int = 87
     """Serve until interrupted. Graph errors do not stop it: the page shows them."""
     import uvicorn  # the [serve] extra: imported here so customlit imports without it
 
-    from customlit.serve.app import Session, create_app, watch
 
     _check_paths(graphs, scene)
     session = Session.open(graphs, scene)

@@ -14,9 +14,11 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from customlit.emit.printer import Dialect, Printer
-from customlit.ir.specialize import prune_items, reachable_functions
+from customlit.graph.toggles import removed_keywords
+from customlit.ir.specialize import prune_items, reachable_functions, specialize_module
 from customlit.lang import ast as A
 from customlit.lang.tree import is_frozen, module_functions
+from customlit.lang.types import parse_type_name
 
 # Library modules each target does not print. URP: what URP itself provides in Unity (the
 # runtime) or the .shader's material block declares (feature properties, model data textures).
@@ -93,9 +95,6 @@ def graph_target_modules(cg, target: str) -> list[A.Module]:
     """``target_modules`` for one graph: the code its lighting toggles switch off removed
     (``graph/toggles.py``: each removed keyword fixed undefined, as the specialisation pass
     fixes a profile's symbols), so the include holds no code no variant can run."""
-    from customlit.graph.toggles import removed_keywords
-    from customlit.ir.specialize import specialize_module
-
     mods = target_modules(cg.library, target)
     removed = removed_keywords(cg.graph.lighting.toggles)
     if not removed:
@@ -106,8 +105,7 @@ def graph_target_modules(cg, target: str) -> list[A.Module]:
 
 def glsl_uniforms(uniforms: Iterable[tuple[str, str]]) -> list[str]:
     """``uniform`` declarations for (type, name) material properties (``CompiledGraph.uniforms``)."""
-    from customlit.emit.glsl import GLSL
-    from customlit.lang.types import parse_type_name
+    from customlit.emit.glsl import GLSL  # lazy: the GLSL emitter loads only for a GLSL target
 
     glsl = GLSL()
     return [f"uniform {glsl.type_name(parse_type_name(t))} {name};" for t, name in uniforms]

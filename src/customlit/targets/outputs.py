@@ -11,6 +11,9 @@ from typing import TYPE_CHECKING
 from customlit.compile.pipeline import CompiledGraph
 from customlit.errors import CustomLitError, SourcePos
 from customlit.files import check_output_names
+from customlit.targets.stripping import stripping_files
+from customlit.targets.unity_meta import meta_files, shipped_textures
+from customlit.targets.urp import urp_output
 
 if TYPE_CHECKING:
     from customlit.targets.stripping import SceneProfile
@@ -48,9 +51,6 @@ def build_files(compiled: list[CompiledGraph], target: str, scene_features: set[
     for cg in compiled:
         where = SourcePos(cg.graph.path, 1, 1)
         if target == "urp":
-            from customlit.targets.unity_meta import meta_files, shipped_textures
-            from customlit.targets.urp import urp_output
-
             out = urp_output(cg, scene_features)
             outputs: list[tuple[str, str | bytes]] = [(out.shader_name, out.shader), (out.include_name, out.include)]
             # Textures the graph ships and the model's data textures travel with the shader.
@@ -67,7 +67,7 @@ def build_files(compiled: list[CompiledGraph], target: str, scene_features: set[
                 origins[name] = where
                 owners.setdefault(name, set()).add(cg.graph.path)
         else:
-            from customlit.targets.glsl import glsl_programs
+            from customlit.targets.glsl import glsl_programs  # lazy: the GLSL emitters load only for a GLSL target
 
             for pname, prog in glsl_programs(cg, language=target).items():  # glsl or glsles
                 for stage, text in (("vert", prog.vertex), ("frag", prog.fragment)):
@@ -75,8 +75,6 @@ def build_files(compiled: list[CompiledGraph], target: str, scene_features: set[
                     origins[f"{cg.graph.name}.{pname}.{stage}"] = where
                     owners.setdefault(f"{cg.graph.name}.{pname}.{stage}", set()).add(cg.graph.path)
     if scenes and target == "urp":
-        from customlit.targets.stripping import stripping_files
-
         for name, text in stripping_files(compiled, scenes, guid_namespace).items():
             files[name] = text
             origins[name] = scenes[0].pos

@@ -21,8 +21,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from customlit.defs.urp import URPProfile
-from customlit.errors import CustomLitError, SourcePos
+from customlit.defs.urp import URPProfile, pipeline_keywords
+from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.yamlpos import MapReader, YNode, describe, read_choice
 
 #: Unity's BuildTarget names (UnityEditor.BuildTarget) a player section may name.
@@ -59,7 +59,6 @@ class Player:
 def read_player(node: YNode, at: SourcePos) -> Player:
     r = MapReader(node, "player", at)
     r.check_keys(_KEYS)
-    from customlit.defs.urp import pipeline_keywords
 
     return Player(_names(r, "platforms", BUILD_TARGETS), r.boolean("instancing", True), r.boolean("dots", False),
                   r.boolean("forward_plus", False), _names(r, "fog", tuple(FOG_KEYWORDS)),
@@ -87,8 +86,6 @@ def _names(r: MapReader, key: str, choices: tuple[str, ...]) -> tuple[str, ...]:
 
 def _keyword(item: YNode, what: str, known: tuple[str, ...]) -> str:
     """A URP keyword by name (the list is too long to print as the choices)."""
-    from customlit.errors import did_you_mean
-
     if not isinstance(item.value, str) or item.value not in known:
         text = item.value if isinstance(item.value, str) else None
         raise CustomLitError(f"{what} is not a keyword URP declares in any profile, got {describe(item)}", item.pos,

@@ -32,6 +32,8 @@ from itertools import product
 from customlit.compile.pipeline import emitted_passes
 from customlit.defs.urp import KeywordLine, variant_count
 from customlit.errors import SourcePos
+from customlit.targets.templates import environment
+from customlit.targets.unity_meta import folder_meta, script_meta, text_meta
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
 SCRIPT = "Editor/CustomLitStripping.cs"
@@ -132,8 +134,6 @@ def script_rules(compiled, scenes: list[SceneProfile]) -> list[tuple[str, str, s
 
 
 def stripping_script(compiled, scenes: list[SceneProfile], namespace: str) -> str:
-    from customlit.targets.templates import environment
-
     rows = [", ".join(_cs(cell) for cell in row) for row in script_rules(compiled, scenes)]
     return environment().get_template("unity/CustomLitStripping.cs.j2").render(
         class_name=class_name(namespace), rows=rows, scenes=", ".join(s.file for s in scenes),
@@ -142,8 +142,6 @@ def stripping_script(compiled, scenes: list[SceneProfile], namespace: str) -> st
 
 def stripping_files(compiled, scenes: list[SceneProfile], namespace: str) -> dict[str, str]:
     """The variant lists, the stripping script and their ``.meta`` files."""
-    from customlit.targets.unity_meta import folder_meta, script_meta, text_meta
-
     files: dict[str, str] = {}
     for cg in compiled:
         name = f"{cg.graph.name}.variants.json"

@@ -12,6 +12,8 @@ from importlib import resources
 
 import jinja2
 
+from customlit.lang.diskcache import cache_dir
+
 
 class _BytecodeCache(jinja2.FileSystemBytecodeCache):
     """jinja's compiled templates on disk (compiling them was a tenth of a cold build). Entries
@@ -32,8 +34,6 @@ class _BytecodeCache(jinja2.FileSystemBytecodeCache):
 
 
 def _bytecode_cache() -> jinja2.BytecodeCache | None:
-    from customlit.lang.diskcache import cache_dir
-
     folder = cache_dir()
     if folder is None:
         return None

@@ -24,6 +24,7 @@ from customlit.defs.urp import render_line
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.graph.keywords import material_enums
+from customlit.graph.render_state import ZTESTS
 from customlit.graph.schema import Property
 from customlit.lang import ast as A
 from customlit.limits import deep_recursion
@@ -163,8 +164,6 @@ def _with_render_state(lines: list[str], s, pass_name: str) -> list[str]:
     """``lines`` with the graph's ZWrite/ZTest/ColorMask replacing the pass's own (in place, or
     appended), then Offset, AlphaToMask (the colour pass) and the Stencil block. Nothing set:
     ``lines`` unchanged."""
-    from customlit.graph.render_state import ZTESTS
-
     st = s.pass_state(pass_name)
     out = list(lines)
 

@@ -19,6 +19,8 @@ from itertools import product
 from customlit.compile.pipeline import emitted_passes
 from customlit.defs.urp import PROFILES, KeywordLine, variant_count
 from customlit.errors import CustomLitError, SourcePos
+from customlit.targets.stripping import _urp_lines
+from customlit.targets.unity_meta import file_guid, shader_guid
 from customlit.targets.variants import material_lines, pass_keyword_lines
 
 #: Kept variants listed per pass up to this many (the count is always given).
@@ -105,8 +107,6 @@ def _narrowed(line: KeywordLine, keywords: frozenset[str]) -> tuple[str, ...]:
 
 
 def pass_report(cg, spec, keywords: frozenset[str] | None) -> PassReport:
-    from customlit.targets.stripping import _urp_lines
-
     urp = [ln for ln in _urp_lines(cg, spec.name, None) if ln.declares_keywords]
     mat = [ln for ln in material_lines(cg, spec.name) if ln.declares_keywords]
     reports = [line_report(ln, "urp", None if keywords is None else _narrowed(ln, keywords)) for ln in urp]
@@ -259,8 +259,6 @@ def shader_variant_collection(name: str, shaders: list[tuple[str, list[tuple[int
 
 
 def collection_meta(rel_path: str, namespace: str) -> str:
-    from customlit.targets.unity_meta import file_guid
-
     return "\n".join(["fileFormatVersion: 2", f"guid: {file_guid(rel_path, namespace)}", "NativeFormatImporter:",
                       "  externalObjects: {}", f"  mainObjectFileID: {SVC_FILE_ID}", "  userData: ",
                       "  assetBundleName: ", "  assetBundleVariant: "]) + "\n"
@@ -270,8 +268,6 @@ def collection_files(compiled, scenes, namespace: str) -> dict[str, str]:
     """One ``<Scene>.shadervariants`` per ``--scene`` (with its ``.meta``): the kept variants of
     every shader this build wrote, for ``ShaderVariantCollection.WarmUp`` and a studio's own
     stripping step."""
-    from customlit.targets.unity_meta import shader_guid
-
     files: dict[str, str] = {}
     named: dict[str, object] = {}
     for s in scenes:

@@ -13,9 +13,10 @@ light layers) at a few dozen compiles.
 
 from __future__ import annotations
 
-from itertools import combinations
+from itertools import combinations, product
 
 from customlit.defs.urp import LIGHTING_KEYWORDS, PROFILES, KeywordLine, URPProfile, variant_count
+from customlit.errors import CustomLitError, SourcePos
 from customlit.graph.toggles import removed_keywords
 
 
@@ -129,12 +130,8 @@ def pairwise(lines: list[KeywordLine]) -> list[frozenset[str]]:
 
 
 def full_product(lines: list[KeywordLine], limit: int = 4096) -> list[frozenset[str]]:
-    from itertools import product
-
     total = count(lines)
     if total > limit:
-        from customlit.errors import CustomLitError, SourcePos
-
         raise CustomLitError(f"--variants all: the full product has {total:,} variants (limit {limit:,})",
                              SourcePos("<command line>", 1, 1),
                              "use --variants pairwise, which covers every pair of values, or each")
@@ -146,8 +143,6 @@ def graph_keyword_product(cg, pass_name: str) -> list[frozenset[str]]:
     lines in the pass (URP's lines off: the default variant), so each Keyword node branch and
     each combination of branches compiles, at a cost of the graph lines' product alone. Pairwise
     covers every pair too, but not three keywords' triples."""
-    from itertools import product
-
     return [_variant(list(c)) for c in product(*_choices(material_lines(cg, pass_name)))]
 
 

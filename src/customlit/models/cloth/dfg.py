@@ -38,6 +38,7 @@ import numpy as np
 
 from customlit.defs.models import TextureData
 from customlit.models import textures
+from customlit.models.png16 import encode_png16
 from customlit.reference import cloth as rc
 
 #: Texels (x = NoV, y = roughness), chosen by error (docs/cloth.md): the smallest measured size whose
@@ -98,8 +99,6 @@ SOFTWARE_TAG = "python -m customlit.lighting.cloth_dfg"
 
 
 def table_png(width: int = DFG_WIDTH, height: int = DFG_HEIGHT) -> bytes:
-    from customlit.models.png16 import encode_png16
-
     t = exact_table(width, height)
     q = np.clip(np.rint(t * 65535.0), 0, 65535).astype(np.uint16)
     pixels = np.concatenate([q, np.zeros(q.shape[:2] + (1,), np.uint16)], axis=-1)[::-1]  # top row = y = 1

@@ -44,6 +44,7 @@ import numpy as np
 
 from customlit.defs.models import TextureData
 from customlit.models import textures
+from customlit.models.png16 import encode_png16
 from customlit.reference import hair_chiang as hc
 
 #: Table size (texels along phi and along |sin(theta_o)|), chosen by the error it leaves (docs/hair.md).
@@ -134,8 +135,6 @@ SOFTWARE_TAG = "python -m customlit.lighting.hair_table"
 
 
 def table_png(n_phi: int = TABLE_PHI, n_sin: int = TABLE_SIN) -> bytes:
-    from customlit.models.png16 import encode_png16
-
     values = table_values(n_phi, n_sin)
     if values[..., :3].max() > 1.0:
         raise ValueError("hair table value above 1: raise PATH_SCALE or scale the energies")
