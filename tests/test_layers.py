@@ -4,7 +4,8 @@ Every import, at the top of a module, inside a function or under ``TYPE_CHECKING
 down the order errors -> source -> lang -> defs -> graph -> reference -> models -> ir -> emit ->
 compile -> targets -> render -> check -> cli; no package imports another's ``_private`` names;
 no two modules import each other, even lazily; and a function imports only the listed heavy
-third-party packages, each with its reason. The checks read the source with ``ast`` and never
+third-party packages, or sits in a module of ``LAZY_MODULES``, or marks its import
+``# lazy: <reason>`` -- each with its reason. The checks read the source with ``ast`` and never
 import the package, so a violation is reported by file and line.
 """
 
@@ -31,16 +32,6 @@ def _load_tool():
 
 
 G = _load_tool()
-
-# Imports of the package's own modules (and of the standard library) inside functions: the count
-# may only fall. Most are in cli.py and api.py, which keep `customlit --help` from importing the
-# compiler; hoisting them is left for a merge window (other branches edit those files). The
-# merge of issues 21-24 added 12 (cli's serve/half commands, api's check fan-out, the probes' GL
-# context), each keeping a command from loading what only another needs. Dissolving the last
-# cycles and upward arrows (render's GL helpers, check's plan, the hair reference's table) let 19
-# be hoisted, the later moves 8 more (models/, compile/, the profile record); the rest of the
-# fall from 325 had already happened in merges.
-MAX_UNLISTED_FUNCTION_IMPORTS = 234
 
 
 @pytest.fixture(scope="module")
@@ -78,9 +69,17 @@ def test_functions_import_only_listed_lazy_packages():
     third = {i.target.split(".")[0] for i in fn} - {G.PACKAGE} - set(sys.stdlib_module_names)
     assert third <= set(G.LAZY_THIRD_PARTY), f"unlisted lazy imports: {sorted(third - set(G.LAZY_THIRD_PARTY))}"
     unlisted = G.unlisted_function_imports(PACKAGE_ROOT)
-    assert len(unlisted) <= MAX_UNLISTED_FUNCTION_IMPORTS, \
-        "new imports inside functions (import at the top of the module):\n" + "\n".join(
-            f"{i.importer} (line {i.line}) imports {i.target}" for i in unlisted[-10:])
+    assert unlisted == [], \
+        "imports inside functions (import at the top of the module, or say why not with `# lazy: <reason>`):\n" \
+        + "\n".join(f"{i.importer} (line {i.line}) imports {i.target}" for i in unlisted)
+
+
+def test_every_lazy_module_exists_and_says_why():
+    """A stale entry would silently allow lazy imports in whatever module takes its name next."""
+    mods = set(G.modules(PACKAGE_ROOT))
+    for module, reason in G.LAZY_MODULES.items():
+        assert module in mods, f"LAZY_MODULES names {module}, which is gone"
+        assert reason.strip(), f"LAZY_MODULES gives {module} no reason"
 
 
 # ---- The checker itself, on a synthetic package ---------------------------------------------
@@ -123,6 +122,21 @@ def test_the_checker_finds_private_names_cycles_and_lazy_imports(tmp_path):
         [("customlit.ir.build", ("_helper", "__version__"))]
     assert G.cycles(es) == [["customlit.lang.a", "customlit.lang.b"]]
     assert sorted(i.target for i in G.unlisted_function_imports(root)) == ["customlit.lang.a", "os"]
+
+
+def test_the_checker_allows_a_lazy_import_only_with_its_reason(tmp_path):
+    root = _tree(tmp_path, {
+        "lang/a.py": "x = 1\n",
+        "lang/b.py": ("def g():\n"
+                      "    from customlit.lang.a import x  # lazy: keeps lang.b light\n"
+                      "    import json  # lazy:\n"
+                      "    import os\n"),
+        "cli.py": "def main():\n    from customlit.lang import b\n",  # cli is in LAZY_MODULES
+    })
+    found = G.unlisted_function_imports(root)
+    assert [(i.importer, i.target) for i in found] == [("customlit.lang.b", "json"), ("customlit.lang.b", "os")]
+    assert G.lazy_module_reason("customlit.lang.b") == ""
+    assert G.lazy_module_reason("customlit.models.skin.lut")  # a package's entry covers its modules
 
 
 def _literal(path: Path, name: str):

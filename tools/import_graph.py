@@ -3,7 +3,9 @@
 The compiler keeps one rule about its packages: every import points *down* the order in
 ``LAYERS`` (a module may import its own layer and the layers before it, never one after it),
 no package reaches into another package's ``_private`` names, and the only imports inside
-functions are deliberately lazy ones of heavy third-party packages. ``tests/test_layers.py``
+functions are deliberately lazy ones: of heavy third-party packages (``LAZY_THIRD_PARTY``), in
+the modules whose commands import only what they run (``LAZY_MODULES``), or marked on their line
+with ``# lazy: <reason>``. ``tests/test_layers.py``
 enforces the rule with the functions here; run this file to print the numbers (cycles, upward
 arrows, function-local imports, lines per package)::
 
@@ -70,6 +72,28 @@ LAZY_THIRD_PARTY: dict[str, str] = {
 }
 
 
+# Modules whose functions may import the package's own modules (and the standard library)
+# lazily, each with why. Anywhere else a function-local import of the package or the standard
+# library must be hoisted to the top of its module, or carry a ``# lazy: <reason>`` comment on
+# its line saying why hoisting it would cost a lighter command something.
+LAZY_MODULES: dict[str, str] = {
+    "customlit": "`import customlit` stays under a millisecond: the API's names load on first use (PEP 562)",
+    "customlit.cli": "each command imports only what it runs, so `customlit --help` and `customlit build` "
+                     "load neither the renderer, numpy, moderngl, dask, the serve stack nor the bench",
+    "customlit.api": "each API call imports only what it runs, so `import customlit.api` for a build "
+                     "does not load the renderer, the checker's schedulers or the serve stack",
+    # Temporarily allowed: other branches are editing these right now; hoist after their merge.
+    "customlit.check": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
+    "customlit.check_distinct": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
+    "customlit.check_batches": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
+    "customlit.check_cache": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
+    "customlit.models.skin": "temporarily allowed: being edited on another branch (issue 18); hoist after its merge",
+}
+
+#: The comment that marks one function-local import as deliberately lazy; a reason must follow.
+LAZY_COMMENT = "# lazy:"
+
+
 @dataclass(frozen=True)
 class Import:
     """One imported name (or module) as the importing module sees it."""
@@ -80,6 +104,7 @@ class Import:
     line: int
     in_function: bool
     type_checking: bool
+    lazy_reason: str = ""  # the reason of a ``# lazy: <reason>`` comment on the import's lines
 
 
 def module_name(root: Path, path: Path) -> str:
@@ -112,18 +137,29 @@ def _resolve(importer: str, is_package: bool, node: ast.ImportFrom) -> str:
 
 def imports_of(name: str, path: Path) -> Iterator[Import]:
     """Every import statement of one module, with where it sits."""
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    text = path.read_text(encoding="utf-8")
+    tree = ast.parse(text, filename=str(path))
     is_package = path.name == "__init__.py"
+    source_lines = text.splitlines()
+
+    def lazy_reason(stmt: ast.stmt) -> str:
+        for line in source_lines[stmt.lineno - 1: stmt.end_lineno or stmt.lineno]:
+            _, mark, reason = line.partition(LAZY_COMMENT)
+            if mark:
+                return reason.strip()
+        return ""
 
     def walk(node: ast.AST, in_function: bool, type_checking: bool) -> Iterator[Import]:
         for child in ast.iter_child_nodes(node):
             if isinstance(child, ast.Import):
                 for alias in child.names:
-                    yield Import(name, alias.name, ("",), child.lineno, in_function, type_checking)
+                    yield Import(name, alias.name, ("",), child.lineno, in_function, type_checking,
+                                 lazy_reason(child))
             elif isinstance(child, ast.ImportFrom):
                 target = _resolve(name, is_package, child)
                 names = tuple(a.name for a in child.names)
-                yield Import(name, target, names, child.lineno, in_function, type_checking)
+                yield Import(name, target, names, child.lineno, in_function, type_checking,
+                             lazy_reason(child))
             elif isinstance(child, ast.If) and _is_type_checking(child.test):
                 for stmt in child.body:
                     yield from walk(ast.Module(body=[stmt], type_ignores=[]), in_function, True)
@@ -216,10 +252,23 @@ def function_imports(root: Path) -> list[Import]:
             if imp.in_function and not imp.type_checking]
 
 
+def lazy_module_reason(module: str) -> str:
+    """Why ``module``'s functions may import lazily ('' where they may not): its own entry in
+    ``LAZY_MODULES`` or its package's."""
+    parts = module.split(".")
+    for n in range(len(parts), 0, -1):
+        reason = LAZY_MODULES.get(".".join(parts[:n]))
+        if reason is not None and (n > 1 or n == len(parts)):  # "customlit" covers __init__ only
+            return reason
+    return ""
+
+
 def unlisted_function_imports(root: Path) -> list[Import]:
-    """Imports inside functions that are not a listed lazy third-party import: the package's own
-    modules, the standard library, or an unlisted third-party package."""
-    return [imp for imp in function_imports(root) if imp.target.split(".")[0] not in LAZY_THIRD_PARTY]
+    """Imports inside functions that nothing allows: not of a listed lazy third-party package,
+    not in a module of ``LAZY_MODULES``, and with no ``# lazy: <reason>`` comment."""
+    return [imp for imp in function_imports(root)
+            if imp.target.split(".")[0] not in LAZY_THIRD_PARTY
+            and not lazy_module_reason(imp.importer) and not imp.lazy_reason]
 
 
 def cycles(es: Iterable[Edge]) -> list[list[str]]:
@@ -294,6 +343,9 @@ def report(root: Path) -> str:
     for e in priv:
         lines.append(f"  {e.importer}:{e.line} -> {e.target} {','.join(e.names)}")
     lines.append(f"function-local imports: {len(fn)} ({len(internal_fn)} of package modules)")
+    kept = [i for i in fn if i.target.split(".")[0] not in LAZY_THIRD_PARTY
+            and (lazy_module_reason(i.importer) or i.lazy_reason)]
+    lines.append(f"function-local imports kept lazy by module or comment: {len(kept)}")
     lines.append(f"unlisted function-local imports: {len(unlisted_function_imports(root))}")
     lines.append("lines per package:")
     for pkg, n in lines_per_package(root).items():
