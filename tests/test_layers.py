@@ -124,7 +124,7 @@ def test_the_checker_finds_private_names_cycles_and_lazy_imports(tmp_path):
     assert sorted(i.target for i in G.unlisted_function_imports(root)) == ["customlit.lang.a", "os"]
 
 
-def test_the_checker_allows_a_lazy_import_only_with_its_reason(tmp_path):
+def test_the_checker_allows_a_lazy_import_only_with_its_reason(tmp_path, monkeypatch):
     root = _tree(tmp_path, {
         "lang/a.py": "x = 1\n",
         "lang/b.py": ("def g():\n"
@@ -136,7 +136,11 @@ def test_the_checker_allows_a_lazy_import_only_with_its_reason(tmp_path):
     found = G.unlisted_function_imports(root)
     assert [(i.importer, i.target) for i in found] == [("customlit.lang.b", "json"), ("customlit.lang.b", "os")]
     assert G.lazy_module_reason("customlit.lang.b") == ""
-    assert G.lazy_module_reason("customlit.models.skin.lut")  # a package's entry covers its modules
+    assert G.lazy_module_reason("customlit.api")
+    # A package's entry covers its modules; the bare package's, only its __init__.
+    monkeypatch.setitem(G.LAZY_MODULES, "customlit.models.skin", "a reason")
+    assert G.lazy_module_reason("customlit.models.skin.lut") == "a reason"
+    assert G.lazy_module_reason("customlit") and G.lazy_module_reason("customlit.models.cloth.dfg") == ""
 
 
 def _literal(path: Path, name: str):

@@ -83,12 +83,6 @@ LAZY_MODULES: dict[str, str] = {
                      "load neither the renderer, numpy, moderngl, dask, the serve stack nor the bench",
     "customlit.api": "each API call imports only what it runs, so `import customlit.api` for a build "
                      "does not load the renderer, the checker's schedulers or the serve stack",
-    # Temporarily allowed: other branches are editing these right now; hoist after their merge.
-    "customlit.check": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
-    "customlit.check_distinct": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
-    "customlit.check_batches": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
-    "customlit.check_cache": "temporarily allowed: being edited on another branch (issue 22); hoist after its merge",
-    "customlit.models.skin": "temporarily allowed: being edited on another branch (issue 18); hoist after its merge",
 }
 
 #: The comment that marks one function-local import as deliberately lazy; a reason must follow.

@@ -27,6 +27,7 @@ from customlit.emit.glsl import GLSL
 from customlit.emit.hlsl import HLSL
 from customlit.emit.printer import Printer
 from customlit.errors import SourcePos
+from customlit.ir.custom_model import graph_functions as custom_lighting
 from customlit.lang import ast as A
 from customlit.targets.check_plan import Unit, plan
 from customlit.targets.glsl import glsl_programs
@@ -208,8 +209,6 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
         to_link: dict[Unit, tuple[str, str]] = {}
 
         def graph_functions(pass_name: str) -> list[A.FuncDef]:
-            from customlit.ir.custom_model import graph_functions as custom_lighting
-
             ps = cg.passes[pass_name]
             return [*ps.custom_functions, ps.function, *custom_lighting(cg.library)]
 
@@ -254,7 +253,7 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
 
 def link_glsl(vertex: str, fragment: str) -> str | None:
     """None when the GL driver links the two stages, else its first error line."""
-    from customlit.render.context import gl_context
+    from customlit.render.context import gl_context  # lazy: moderngl, for the GL driver's link (GLSL only)
 
     try:
         prog = gl_context().program(vertex_shader=vertex, fragment_shader=fragment)

@@ -127,7 +127,7 @@ def glslang_identity() -> str:
 
 def gl_identity() -> str:
     """Which GL driver links the GLSL programs (vendor, renderer, version)."""
-    from customlit.render.context import gl_context
+    from customlit.render.context import gl_context  # lazy: moderngl, for the GL driver's identity (GLSL only)
 
     info = gl_context().info
     return _digest("gl", *(str(info.get(k, "")) for k in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION")))
@@ -172,8 +172,6 @@ def _preprocess_glsl(texts: list[tuple[str, str]], work: str) -> list[str | None
 
 def _preprocess_hlsl(pass_name: str, stage: str, defines: list[tuple[str, ...]], work: str) -> list[str | None]:
     """Each define set's ``pass_name`` source preprocessed as ``stage`` by glslang, in one process."""
-    from customlit.check import stub_root
-
     paths = []
     for i, ds in enumerate(defines):
         lines = [f"{_MARK}{i}", *(f"#define {d.partition('=')[0]} {d.partition('=')[2]}" for d in ds),
@@ -201,8 +199,6 @@ def compile_batch(batch: Batch) -> tuple[str, tuple[bool, ...]]:
             chunk = glsl[start:start + GLSL_FILES_PER_PROCESS]
             for i, ok in zip(chunk, _compile_glsl_files([batch.jobs[i] for i in chunk], work), strict=True):
                 oks[i] = ok
-        from customlit.check import stub_root
-
         for i, job in enumerate(batch.jobs):
             if job.language == "hlsl":
                 err = compile_hlsl_stage(os.path.join(work, f"{job.pass_name}.hlsl"), job.stage,
@@ -246,8 +242,6 @@ def _hlsl_files(cg: CompiledGraph) -> tuple[tuple[str, str], ...]:
 @functools.lru_cache(maxsize=1)
 def stub_tree_digest() -> str:
     """The URP stub headers' contents (HLSL variants include them)."""
-    from customlit.check import stub_root
-
     h = hashlib.sha256()
     for folder, dirs, names in sorted(os.walk(stub_root())):
         dirs.sort()

@@ -40,7 +40,10 @@ import time
 import numpy as np
 
 from customlit.defs.models import TextureData
+from customlit.errors import CustomLitError, SourcePos
+from customlit.models.png16 import encode_png16
 from customlit.models.skin.lut_args import DEFAULT_SIZE, add_arguments  # noqa: F401 (the command's home)
+from customlit.reference.skin import yeung_fit
 
 #: d'Eon & Luebke's profile: variances in mm², and the R, G, B weight of each Gaussian.
 PROFILE_VARIANCES = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
@@ -162,8 +165,6 @@ def lut_file_name(width: int, height: int) -> str:
 @functools.lru_cache(maxsize=8)
 def lut_png(width: int, height: int) -> bytes:
     """The PNG bytes (linear 16-bit RGB, top row v = 1): deterministic."""
-    from customlit.models.png16 import encode_png16
-
     table = quantize(lut_values(width, height))[::-1]
     return encode_png16(table, png_text(width, height))
 
@@ -182,17 +183,12 @@ def make_texture(options: dict) -> TextureData:
 
 def lut_command(args) -> int:
     """``customlit lut skin [--size W H] [--fit] --out FILE.png``."""
-    from customlit.errors import CustomLitError, SourcePos
-    from customlit.models.png16 import encode_png16
-
     w, h = args.size
     if not (2 <= w <= 4096 and 2 <= h <= 4096):
         raise CustomLitError(f"--size {w} {h} is out of range", SourcePos("<command line>", 1, 1),
                              "use two sizes between 2 and 4096")
     t0 = time.perf_counter()
     if args.fit:
-        from customlit.reference.skin import yeung_fit
-
         u, v = np.meshgrid(column_u(w), row_v(h))
         table = yeung_fit(2.0 * u - 1.0, v).reshape(h, w, 3)
         text = png_text(w, h) | {"Software": "customlit lut skin --fit",
