@@ -19,12 +19,15 @@ import pytest
 
 from bench import skin_flicker as sf
 from conftest import ROOT
+from customlit.defs.models import MODELS
 from customlit.defs.urp import PROFILES
 from customlit.measure import skin as sa
 from customlit.reference import skin as ref
 
 SCENE = str(ROOT / "scenes" / "skin.yaml")
 SKIN = str(ROOT / "graphs" / "skin.yaml")
+#: The skin model's default thickness filter, which graphs/skin.yaml (no ``filter`` option) reads.
+DEFAULT_FILTER = next(o for o in MODELS["skin"].options if o.name == "filter").default
 
 
 @functools.cache
@@ -120,14 +123,8 @@ def test_finite_for_degenerate_inputs():
 
 
 @functools.cache
-def point_skin():
-    """graphs/skin.yaml with ``filter: point``: the one-texel read, whose biases are in the map's texels."""
-    return sf.flicker_graph(None, None, "point")
-
-
-@functools.cache
 def scene_frame(depth_bits: int = 24, size=(160, 160), shadow_distance: float | None = None,
-                filter: str = "bilinear"):
+                filter: str = DEFAULT_FILTER):
     from customlit.render.preview import Renderer, scene_keywords
     from customlit.render.scene_yaml import load_scene
 
@@ -138,7 +135,7 @@ def scene_frame(depth_bits: int = 24, size=(160, 160), shadow_distance: float | 
     scene.lights[scene.lights.index(main)] = dataclasses.replace(main, shadow=shadow)
     r = Renderer(scene, size)
     kws = frozenset(scene_keywords(scene) | {"_DEEP_SCATTERING"})
-    cg = skin() if filter == "bilinear" else point_skin()  # bilinear: the default
+    cg = skin() if filter == DEFAULT_FILTER else sf.flicker_graph(None, None, filter)
     val, pos = r.render_debug(cg, kws, "deep_scattering")
     normal, _ = r.render_debug(cg, kws, "normal")
     return val.astype(np.float64), pos.astype(np.float64), normal.astype(np.float64), scene
@@ -159,11 +156,11 @@ def test_thin_shell_transmits_more_than_the_thick_blob():
     assert t_ear[0] > t_ear[1] > t_ear[2]  # red travels furthest
 
 
-@pytest.mark.parametrize("filter", ["point", "bilinear"])
+@pytest.mark.parametrize("filter", ["point", "bilinear", "tent2"])
 def test_rendered_term_matches_the_reference_per_pixel(filter):
-    """The debug channel's thickness is the one the term read (the point read's, or the default
-    bilinear one's); every covered pixel's bilinear taps find enough caster that the coverage fade
-    is 1 here."""
+    """The debug channel's thickness is the one the term read (the point read's, bilinear's or the
+    default tent2's); every covered pixel's taps find enough caster that the coverage fade is 1
+    here."""
     val, pos, normal, scene = scene_frame(filter=filter)
     covered = (pos[..., 3] > 0) & (val[..., 3] >= 0)
     main = scene.main_light

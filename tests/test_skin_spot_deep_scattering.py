@@ -18,7 +18,7 @@ import tempfile
 
 import numpy as np
 import pytest
-from test_skin_deep_scattering import SKIN, _raw_shadow_reads, _unit
+from test_skin_deep_scattering import DEFAULT_FILTER, SKIN, _raw_shadow_reads, _unit
 
 from customlit.measure import skin as sa
 from customlit.reference import skin as ref
@@ -250,7 +250,7 @@ def test_spirv_reads_the_atlas_only_with_the_option_keyword_and_shadows(filter):
         assert _atlas_raw_reads(forward_spirv(skin(), lights + on)) == 0  # deep_lights: main
 
 
-@pytest.mark.parametrize("filter", ["point", "bilinear"])
+@pytest.mark.parametrize("filter", ["point", DEFAULT_FILTER])
 def test_preview_spot_behind_the_ear_transmits(filter):
     """scenes/skin.yaml with its key spot moved behind the ear and casting shadows: the ear's
     transmitted red is larger with deep_lights: additional than with the main light alone, under
@@ -272,7 +272,7 @@ def test_preview_spot_behind_the_ear_transmits(filter):
     kws = frozenset(scene_keywords(scene) | {"_DEEP_SCATTERING"})
     assert "_ADDITIONAL_LIGHT_SHADOWS" in kws
     frames = {}
-    main_only = skin() if filter == "bilinear" else sf_graph(filter)
+    main_only = skin() if filter == DEFAULT_FILTER else sf_graph(filter)
     for name, cg in (("main", main_only), ("spots", skin_spots(filter))):
         img = Renderer(scene, (96, 96)).render(cg, kws).hdr
         frames[name] = img

@@ -235,14 +235,20 @@ def _bar_flicker(filter: str, sequence: str, resolution: int):
     return sf.per_object_flicker(resolution, 16, filter, sequence, frames=sf.FRAMES, size=sf.FLICKER_SIZE)
 
 
+#: The skin model's default thickness filter: the issue's rule makes it the cheapest one that
+#: meets the flicker bars below.
+DEFAULT_FILTER = next(o for o in MODELS["skin"].options if o.name == "filter").default
+
+
 @pytest.mark.parametrize("resolution, bar", [(1024, 3.0), (2048, 4.0)])
 @pytest.mark.parametrize("sequence", ["jitter", "sweep"])
-@pytest.mark.parametrize("filter", ["tent2", "tent"])
-def test_tent_filters_meet_the_issues_flicker_bars(filter, sequence, resolution, bar):
+@pytest.mark.parametrize("filter", sorted({DEFAULT_FILTER, "tent2", "tent"}))
+def test_default_and_tent_filters_meet_the_issues_flicker_bars(filter, sequence, resolution, bar):
     """The ear's relative flicker, the point read's over the filter's: at least 3x at 1024² and 4x
     at 2048², on both sequences, with no false transmission on the thick head (its mean term and
-    its flicker only go down). Measured (docs/skin.md): tent2 4.83x and 3.65x at 1024², 8.07x and
-    8.72x at 2048²; tent 4.26x and 5.65x, 6.71x and 8.89x; bilinear reads 4.18x and 2.59x at 1024²
+    its flicker only go down), for the default filter (tent2) and tent. Measured (docs/skin.md):
+    tent2 4.83x and 3.65x at 1024², 8.07x and 8.72x at 2048²; tent 4.26x and 5.65x, 6.71x and
+    8.89x; bilinear, the cheaper read and the default before, reads 4.18x and 2.59x at 1024²
     (under the bar on the sweep), 6.92x and 8.21x at 2048²."""
     point, got = _bar_flicker("point", sequence, resolution), _bar_flicker(filter, sequence, resolution)
     assert point["ear"].mean > 0.05 and got["ear"].mean > 0.05  # the ear still transmits
@@ -296,10 +302,11 @@ def test_default_read_and_biases_transmit_the_ears_analytic_energy():
     caster bias 0.5 + 0.5, repeated in the material) the ear transmits, at 1024² and 2048², within
     10 % of the exact chords' energy and of each other, over the ear's pixels of a 448² view
     (``sf.EAR_ENERGY_SIZE``: at 112²-160² a handful of pixels on the rounded rim, whose chord
-    nears 0, carried 28-59 % of the analytic mean). Measured: 0.0746 and 0.0762 against 0.0798
-    (-6 %, -5 %); before the caster's inset was added back with the front's own slope and the
-    receiver's normal bias scaled by 1 - |Ng.L|, 0.0873 and 0.0829 (+9 %, +4 %) here and +18 %, +9 %
-    at 112². The point read's texel biases still shorten the chord (2.5x and more at 1024²)."""
+    nears 0, carried 28-59 % of the analytic mean). Measured for the default tent2: 0.0733 and
+    0.0755 against 0.0798 (-8.1 %, -5.4 %). For bilinear before the caster's inset was added back
+    with the front's own slope and the receiver's normal bias scaled by 1 - |Ng.L|, 0.0873 and
+    0.0829 (+9 %, +4 %) here and +18 %, +9 % at 112². The point read's texel biases still shorten
+    the chord (2.5x and more at 1024²)."""
     analytic, ear = sf.ear_energy_analytic(sf.EAR_ENERGY_SIZE)
     assert ear.sum() > 1000 and analytic > 0.02
     default = next(o for o in MODELS["skin"].options if o.name == "filter").default
@@ -315,15 +322,16 @@ def test_default_read_and_biases_transmit_the_ears_analytic_energy():
     assert got["point", 1024] > 2.5 * analytic, got  # what the receiver biases did to the chord
 
 
-def test_tent2_transmits_the_ears_analytic_energy():
-    """tent2 under the default biases, as the default read above: within 10 % of the exact chords'
-    energy at 1024² and 2048² and of each other, over the ear's pixels of the 448² view. Measured:
-    0.0733 and 0.0755 against 0.0798 (-8.1 %, -5.4 %; bilinear -6.5 %, -4.5 %; tent -18 %, -10.5 %)."""
+def test_bilinear_transmits_the_ears_analytic_energy():
+    """bilinear (the default before tent2) under the default biases, as the default read above:
+    within 10 % of the exact chords' energy at 1024² and 2048² and of each other, over the ear's
+    pixels of the 448² view. Measured: 0.0746 and 0.0762 against 0.0798 (-6.5 %, -4.5 %; tent2
+    -8.1 %, -5.4 %; tent -18 %, -10.5 %)."""
     analytic, ear = sf.ear_energy_analytic(sf.EAR_ENERGY_SIZE)
     got = []
     for res in (1024, 2048):
         terms, _t, _c = sf.transmitted_frames(res, 16, None, None, 1, sf.EAR_ENERGY_SIZE, caster_bias=None,
-                                              offsets=np.zeros((1, 2)), filter="tent2")
+                                              offsets=np.zeros((1, 2)), filter="bilinear")
         got.append(float(terms[0][ear].mean()))
     assert max(got) < 1.10 * min(got), got
     for value in got:

@@ -209,5 +209,5 @@ def test_preview_combined_keeps_the_effect_beyond_the_shadow_distance(distance):
     else:  # the fade is 0 here: the map's term where valid, the baked one elsewhere
         assert valid.sum() > 1000  # (a rim pixel or so may have no caster: the probe tests cover that case)
         assert np.abs(got[valid] - shadow[..., :3][covered][valid]).max() < 1e-5 * scale
-        if (~valid).any():  # the default bilinear read finds a caster for every pixel here
+        if (~valid).any():  # the default read finds a caster for every pixel here
             assert np.abs(got[~valid] - baked[~valid]).max() < 1e-4 * scale

@@ -246,7 +246,7 @@ MODELS: dict[str, ModelSpec] = {
                        "additional spot or point light that casts shadows, through its slice (a point light's "
                        "cube face) of URP's additional-light shadow atlas", quiet_default=True),
             PRECISION,
-            OptionSpec("filter", ("point", "bilinear", "tent2", "tent", "poisson"), "bilinear",
+            OptionSpec("filter", ("point", "bilinear", "tent2", "tent", "poisson"), "tent2",
                        "deep scattering's shadow-map thickness read: point (one raw texel), bilinear (the 4 texels "
                        "of a bilinear fetch), tent2 (the bilinear hat weighted by its area, over 3x3 texels), "
                        "tent (URP's 5-texel soft-shadow tent, over 36 texels) or poisson "
