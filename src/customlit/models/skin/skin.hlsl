@@ -589,13 +589,19 @@ float3 CL_SkinShadowComparedPoint(float4x4 worldToShadow, float3 positionWS, flo
 // depth, so neither the receiver's biases nor the caster's take length off the chord.
 float2 CL_SkinShadowThicknessFiltered(float3 positionWS, float3 Ng, float3 L)
 {
+    // The cascade is the one that holds the lookup (the normal-biased point the map is read
+    // around), not the pixel: the bias is a fixed world distance (CL_SkinReferenceTexel), so the
+    // lookup is known before the cascade, and a read then takes its texels from the cascade its
+    // own footprint sits in. Selected with the pixel, tent2's 4-cascade seam read 1.02x the same
+    // pixel pairs' jump inside the farther cascade; with the lookup 0.95x (docs/skin.md, Cascades).
+    float3 lookupWS = positionWS + CL_SkinShadowThicknessBias(_MainLightWorldToShadow[0], Ng, L);
     #if defined(_MAIN_LIGHT_SHADOWS_CASCADE)
-    int cascadeIndex = (int)ComputeCascadeIndex(positionWS);
+    int cascadeIndex = (int)ComputeCascadeIndex(lookupWS);
     #else
     int cascadeIndex = 0;
     #endif
     float4x4 worldToShadow = _MainLightWorldToShadow[cascadeIndex];
-    float3 lookup = mul(worldToShadow, float4(positionWS + CL_SkinShadowThicknessBias(worldToShadow, Ng, L), 1.0)).xyz;
+    float3 lookup = mul(worldToShadow, float4(lookupWS, 1.0)).xyz;
     float3 zRow = float3(worldToShadow[2][0], worldToShadow[2][1], worldToShadow[2][2]);
     float zScale = length(zRow);
     float4 quad = CL_SkinShadowQuad(lookup.xy);
