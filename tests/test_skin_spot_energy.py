@@ -18,11 +18,13 @@ NO_BIAS = {"bias": 0.0, "normal_bias": 0.0}
 
 
 def test_spot_ear_energy_holds_at_both_tiles_and_matches_the_ray_cast():
-    """The default read (bilinear) and biases, the spot's URP Depth Bias 0.5 repeated in the
+    """The bilinear read and the default biases, the spot's URP Depth Bias 0.5 repeated in the
     material (its Normal Bias 0: see the docs for what URP's normal bias does to a spot's thin
     parts): the ear transmits the same at tiles of 512 and 1024 texels, within 10 % of each other
     and of the ray cast. Measured: ray cast 0.103; 0.097 (-6 %) and 0.104 (+2 %). With the biases in
-    the tile's texels and URP's bias not added back (before): 14x and 6x the ray cast."""
+    the tile's texels and URP's bias not added back (before): 14x and 6x the ray cast. The default
+    read (tent2) gives 0.093 (-9 %) and 0.102 (-0.4 %), 10.0 % apart: inside the bar at the edge,
+    so this test holds the bilinear read, whose margin a driver's rounding cannot take away."""
     case = ss.ear_case(SIZE)
     assert len(case.chord) > 150 and case.analytic > 0.05
     got = {res: ss.ear_energy(res, "bilinear", SIZE, caster_bias=(0.5, 0.0)) for res in ss.RESOLUTIONS}
