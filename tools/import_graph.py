@@ -29,7 +29,7 @@ PACKAGE = "customlit"
 # starts with (a prefix is a dotted module path below ``customlit``; "" matches the package's
 # ``__init__``).
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("errors", ("errors", "limits", "files", "tools")),
+    ("errors", ("errors", "limits", "files", "tools", "release")),
     ("source", ("source",)),
     ("lang", ("lang",)),
     ("defs", ("defs",)),

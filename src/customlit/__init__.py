@@ -12,9 +12,7 @@ import sys
 import types
 from typing import TYPE_CHECKING, Any
 
-#: The package version (also pyproject.toml's, which reads it from here).
-__version__ = "0.1.0"
-
+from customlit.release import __version__  # noqa: F401 (the package's version, defined below its readers)
 
 #: The API's names and the module each lives in, imported on first use (PEP 562), so
 #: ``import customlit`` costs what it did before there was an API (well under a millisecond).

@@ -151,7 +151,7 @@ class CheckResult:
 
 def version() -> str:
     """customlit's version (the package's, as installed)."""
-    from customlit import __version__
+    from customlit.release import __version__
 
     return __version__
 
@@ -447,7 +447,7 @@ def _manifest_records(compiled: list[CompiledGraph], owners: dict[str, set[str]]
                       ) -> dict[str, GraphRecord]:
     """Each graph's entry in the folder's build manifest: the files it wrote and, URP, its
     textures' importer settings with where the graph names them (customlit/manifest.py)."""
-    from customlit import manifest as M
+    import customlit.manifest as M
 
     records = {}
     for cg in compiled:
@@ -469,7 +469,7 @@ def _write_with_manifest(files: dict[str, bytes], records: dict[str, GraphRecord
     """Write the build and the folder's manifest, then remove what the same graphs' previous build
     wrote and this one does not; a texture another build imported here with other settings is
     refused first. What is removed or left goes into ``notes``."""
-    from customlit import manifest as M
+    import customlit.manifest as M
 
     def note(path: str, message: str) -> None:
         notes.append(Note(message, file=path))

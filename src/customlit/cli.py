@@ -80,7 +80,7 @@ def _print_json(doc: dict) -> None:
 
 def _failed_json(kind: str, args: argparse.Namespace, exc: CustomLitError) -> dict:
     """The document ``--json`` prints when the run refused its input (exit 2)."""
-    from customlit import __version__
+    from customlit.release import __version__
 
     return {"schema": f"customlit-{kind}/1", "version": __version__, "ok": False,
             "errors": [_diagnostic_json(e) for e in exc.errors], "errors_truncated": exc.truncated,
@@ -123,7 +123,7 @@ def cmd_build(args: argparse.Namespace) -> int:
 
 def build_json(result: BuildResult) -> dict:
     """``build --json``: the manifest (docs/schemas/build.schema.json)."""
-    from customlit import __version__
+    from customlit.release import __version__
 
     return {"schema": "customlit-build/1", "version": __version__, "ok": True, "out": result.out,
             "profile": result.profile, "target": result.target, "scenes": list(result.scenes),
@@ -219,7 +219,7 @@ def _execute(args: argparse.Namespace) -> int:
 
 def check_json(result: CheckResult) -> dict:
     """``check --json``: every variant and its result (docs/schemas/check.schema.json)."""
-    from customlit import __version__
+    from customlit.release import __version__
 
     return {"schema": "customlit-check/1", "version": __version__, "ok": result.ok, "profile": result.profile,
             "variants_mode": result.mode, "scene": result.scene, "languages": list(result.languages),
@@ -292,7 +292,7 @@ def _pass_text(v: PassVariants, scene_given: bool, list_lines: bool) -> list[str
 def variants_json(counts: Sequence[PassVariants], profile: str, scene: str | None) -> dict:
     """``variants --json``: per graph and pass, every keyword line, the full product, the kept
     count and the kept variants (docs/schemas/variants.schema.json)."""
-    from customlit import __version__
+    from customlit.release import __version__
 
     graphs = []
     for graph, passes in _by_graph(counts):
@@ -506,9 +506,9 @@ def _output_options() -> argparse.ArgumentParser:
 
 def parser() -> argparse.ArgumentParser:
     # The URP versions are the profile records' names, read when the parser is made.
-    from customlit import __version__
     from customlit.api import LANGUAGES, TARGETS, VARIANT_MODES
     from customlit.defs.urp import DEFAULT_PROFILE, PROFILES
+    from customlit.release import __version__
 
     profiles = list(PROFILES)
     ap = _Parser(prog="customlit", description=__doc__.splitlines()[0])

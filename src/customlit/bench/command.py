@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import os
 
-from customlit import __version__
 from customlit.api import graph_files
 from customlit.bench import charts, report, scale, throughput, tradeoff
 from customlit.bench.arguments import DEFAULT_OUT, add_arguments  # noqa: F401 (the command's home)
@@ -17,6 +16,7 @@ from customlit.defs.models import MODELS
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.loader import load_graph
 from customlit.measure.variants import PROFILE
+from customlit.release import __version__
 from customlit.render.context import renderer_name
 
 
