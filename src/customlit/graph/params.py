@@ -15,53 +15,14 @@ is one more function there.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Any, Generic, TypeVar
+from typing import Any
 
 from customlit.defs.nodes import NodeSpec, Param
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
 from customlit.graph.samplers import SamplerState, sampler_state
-from customlit.graph.schema import Edge
+from customlit.graph.schema import Code, Edge, FunctionPort, ParamValue, Setting  # noqa: F401 (readers' values)
 from customlit.graph.yamlpos import YNode, read_vector
 from customlit.lang.types import Ty, parse_type_name
-
-T = TypeVar("T")
-
-
-@dataclass(frozen=True)
-class Setting(Generic[T]):
-    """A parameter that is a plain value (a property name, a space, a mask, a channel), with the
-    position of the YAML that gave it (the node's position for a default)."""
-
-    value: T
-    pos: SourcePos
-
-
-@dataclass(frozen=True)
-class FunctionPort:
-    """One input or output of a CustomFunction: ``pos`` is its name's key. Inputs carry their
-    ``value`` edge and the ``type`` declared with ``{type, value}`` (None: the value's own type);
-    outputs carry their type."""
-
-    name: str
-    pos: SourcePos
-    type: Ty | None = None
-    value: Edge | None = None
-
-
-@dataclass(frozen=True)
-class Code:
-    """Source text of the shading subset (a CustomFunction body); ``block``: a ``|`` block, whose
-    text starts on the line after ``pos``'s indicator (see ``string_origin``)."""
-
-    text: str
-    pos: SourcePos
-    block: bool = False
-
-
-#: What ``Node.params`` holds, by the parameter's kind.
-ParamValue = Edge | Setting | SamplerState | tuple[FunctionPort, ...] | Code
-
 
 # ---- Values shared with the loader ---------------------------------------------------------
 

@@ -21,9 +21,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from customlit.errors import CustomLitError, SourcePos, did_you_mean
-from customlit.graph.schema import SAMPLER_FILTERS, SAMPLER_WRAPS
 from customlit.graph.yamlpos import YNode
 
+#: The graph format's sampler filters and wraps (graph/schema.py re-exports them with the format).
+SAMPLER_FILTERS = ("point", "linear", "trilinear")
+SAMPLER_WRAPS = ("repeat", "clamp", "mirror", "mirror_once")
 SAMPLER_ANISO = (2, 4, 8, 16)
 #: The keys of a ``sampler:`` mapping and of a ``SamplerState`` node.
 SAMPLER_KEYS = ("filter", "wrap", "wrap_u", "wrap_v", "aniso")

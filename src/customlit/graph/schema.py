@@ -7,15 +7,16 @@ later stages (node typing, expression checking, cycles) can still point at the u
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
 from customlit.errors import SourcePos
 from customlit.graph.render_state import RENDER_STATE_KEYS, PassState
+from customlit.graph.samplers import SAMPLER_FILTERS, SAMPLER_WRAPS, SamplerState  # noqa: F401 (the format's words)
 from customlit.graph.texture_kinds import TEXTURE_KINDS, TextureKind
+from customlit.lang.types import Ty
 
 if TYPE_CHECKING:
     from customlit.defs.custom_model import CustomLighting
-    from customlit.graph.params import ParamValue
 
 FORMAT_VERSION = 1
 
@@ -43,8 +44,6 @@ LIGHTING_TOGGLE_KEYS = ("additional_lights", "light_cookies", "fog", "lightmaps"
 LIGHTING_KEYS = ("model", "options", *CUSTOM_LIGHTING_KEYS, *LIGHTING_TOGGLE_KEYS)
 SURFACE_KEYS = ("alpha_clip", "cull", "blend", "zwrite", *RENDER_STATE_KEYS)
 CULL_MODES = ("back", "front", "off")
-SAMPLER_FILTERS = ("point", "linear", "trilinear")
-SAMPLER_WRAPS = ("repeat", "clamp", "mirror", "mirror_once")
 
 
 @dataclass
@@ -127,6 +126,46 @@ class Edge:
     pos: SourcePos
     block: bool = False
     constant: Any = None  # a number or list of numbers, when the YAML gave one
+
+
+# The typed parameter values a node holds (graph/params.py reads them; defined here, beside
+# Edge, which FunctionPort carries, so the graph model needs no import of its readers).
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class Setting(Generic[T]):
+    """A parameter that is a plain value (a property name, a space, a mask, a channel), with the
+    position of the YAML that gave it (the node's position for a default)."""
+
+    value: T
+    pos: SourcePos
+
+
+@dataclass(frozen=True)
+class FunctionPort:
+    """One input or output of a CustomFunction: ``pos`` is its name's key. Inputs carry their
+    ``value`` edge and the ``type`` declared with ``{type, value}`` (None: the value's own type);
+    outputs carry their type."""
+
+    name: str
+    pos: SourcePos
+    type: Ty | None = None
+    value: Edge | None = None
+
+
+@dataclass(frozen=True)
+class Code:
+    """Source text of the shading subset (a CustomFunction body); ``block``: a ``|`` block, whose
+    text starts on the line after ``pos``'s indicator (see ``string_origin``)."""
+
+    text: str
+    pos: SourcePos
+    block: bool = False
+
+
+#: What ``Node.params`` holds, by the parameter's kind.
+ParamValue = Edge | Setting | SamplerState | tuple[FunctionPort, ...] | Code
 
 
 @dataclass
