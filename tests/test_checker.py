@@ -204,7 +204,7 @@ ERRORS = {
                              "t.hlsl:2:12: error: mul needs a matrix operand (got float3 and float3) "
                              "(use '*' for scalars and vectors)"),
     "intrinsic_arity": ("float f(float x) {\n    return saturate(x, x);\n}",
-                        "t.hlsl:2:12: error: saturate takes 1 arguments, got 2"),
+                        "t.hlsl:2:12: error: saturate takes 1 argument, got 2"),
     "intrinsic_of_a_matrix": ("float2x2 f(float2x2 m) {\n    return saturate(m);\n}",
                               "t.hlsl:2:12: error: 'saturate' takes scalars or vectors, not float2x2"),
     "intrinsic_needs_a_number": ("struct S { float a; };\nbool f(S s) {\n    return any(s);\n}",

@@ -650,7 +650,8 @@ class Checker:
         errors = []
         for ret, params in INTRINSICS[e.name]:
             if len(params) != len(args):
-                errors.append(f"{e.name} takes {len(params)} arguments, got {len(args)}")
+                plural = "" if len(params) == 1 else "s"
+                errors.append(f"{e.name} takes {len(params)} argument{plural}, got {len(args)}")
                 continue
             try:
                 return self._bind(e, args, ret, params)
