@@ -34,6 +34,7 @@ from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_so
 from customlit.check_batches import default_jobs, run_batches
 from customlit.check_cache import accepted, record
 from customlit.check_glslang import Stage, digest, normalized, text_digest
+from customlit.check_stub import cut_tree
 from customlit.compile.pipeline import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
@@ -52,6 +53,8 @@ HLSL_COMPILES_PER_BATCH = 3
 #: over the workers, enough that a loaded machine's wake-up latency is paid rarely.
 CHECK_ITEMS_PER_REQUEST = 8
 _STAGE_ENTRY = {"vert": "vert", "frag": "frag"}
+#: The folder, beside a graph's HLSL files, of the stub tree cut to what they reach (check_stub.py).
+STUB = "urp_stub"
 
 
 @dataclass
@@ -180,7 +183,8 @@ def _preprocess_hlsl(pass_name: str, stage: str, defines: list[tuple[str, ...]],
         with open(path, "w", encoding="utf-8") as f:
             f.write("\n".join(lines))
         paths.append(path)
-    r = _glslang(["-D", "-E", "-S", stage, "-e", _STAGE_ENTRY[stage], f"-I{stub_root()}", f"-I{work}", *paths])
+    r = _glslang(["-D", "-E", "-S", stage, "-e", _STAGE_ENTRY[stage], f"-I{os.path.join(work, STUB)}", f"-I{work}",
+                  *paths])
     found = _split_marked(r.stdout)
     return [normalized(found[i]) if i in found else None for i in range(len(defines))]
 
@@ -190,9 +194,7 @@ def compile_batch(batch: Batch) -> tuple[str, tuple[bool, ...]]:
     each job compiled). A pure function of the batch, so a Dask worker may run it, and run it
     again after a lost worker, with the same answer."""
     with tempfile.TemporaryDirectory(prefix="customlit-batch-") as work:
-        for name, text in batch.files:
-            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
-                f.write(text)
+        write_files(work, batch.files)
         oks: list[bool] = [False] * len(batch.jobs)
         glsl = [i for i, j in enumerate(batch.jobs) if j.language == "glsl"]
         for start in range(0, len(glsl), GLSL_FILES_PER_PROCESS):
@@ -202,7 +204,8 @@ def compile_batch(batch: Batch) -> tuple[str, tuple[bool, ...]]:
         for i, job in enumerate(batch.jobs):
             if job.language == "hlsl":
                 err = compile_hlsl_stage(os.path.join(work, f"{job.pass_name}.hlsl"), job.stage,
-                                         _STAGE_ENTRY[job.stage], list(job.defines), [stub_root(), work], work)
+                                         _STAGE_ENTRY[job.stage], list(job.defines), [os.path.join(work, STUB), work],
+                                         work)
                 oks[i] = err is None
     return glslang_identity(), tuple(oks)
 
@@ -233,10 +236,24 @@ def _compile_glsl_files(jobs: list[StageJob], work: str) -> list[bool]:
 
 
 def _hlsl_files(cg: CompiledGraph) -> tuple[tuple[str, str], ...]:
+    """What an HLSL variant of ``cg`` reads besides its defines: the lighting include, each
+    pass's source, and the stub tree cut to what they can reach (check_stub.py), under
+    :data:`STUB`."""
     out = urp_output(cg)
     files = [(out.include_name, out.include)]
     files += [(f"{name}.hlsl", src) for name, src in hlsl_pass_sources(out.shader).items()]
+    cut = cut_tree(stub_root(), [text for _name, text in files])
+    files += [(f"{STUB}/{path}", text) for path, text in sorted(cut.items())]
     return tuple(files)
+
+
+def write_files(folder: str, files: tuple[tuple[str, str], ...]) -> None:
+    """``files`` (relative '/'-separated path, text) written under ``folder``."""
+    for name, text in files:
+        path = os.path.join(folder, *name.split("/"))
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
 
 
 @functools.lru_cache(maxsize=1)
@@ -269,9 +286,7 @@ def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None
     slots = _slots(cg, variants, files, identity)
     lib = _Library(jobs)
     with tempfile.TemporaryDirectory(prefix="customlit-distinct-") as work:
-        for name, text in files:
-            with open(os.path.join(work, name), "w", encoding="utf-8") as f:
-                f.write(text)
+        write_files(work, files)
         rep = _stage_keys(slots, files, identity, jobs, work, lib, parse=scheduler is None)
         link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
         link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
@@ -362,9 +377,7 @@ def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity
     else:
         pp_work = os.path.join(work, "pp")
         os.makedirs(pp_work)
-        for name, text in files:
-            with open(os.path.join(pp_work, name), "w", encoding="utf-8") as f:
-                f.write(text)
+        write_files(pp_work, files)
         tasks = _preprocess_tasks(missing, pp_work)
         with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
             results = list(pool.map(lambda t: t[0](), tasks))
@@ -476,7 +489,7 @@ def _library_stage(job: StageJob, files: tuple[tuple[str, str], ...], work: str)
     if job.language == "glsl":
         return Stage("glsl", job.stage, job.text)
     return Stage("hlsl", job.stage, dict(files)[f"{job.pass_name}.hlsl"], entry=_STAGE_ENTRY[job.stage],
-                 defines=job.defines, include_dirs=(stub_root(), work), folder=work)
+                 defines=job.defines, include_dirs=(os.path.join(work, STUB), work), folder=work)
 
 
 def _preprocess_tasks(slots: list[_Slot], work: str):
