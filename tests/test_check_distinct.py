@@ -52,8 +52,12 @@ def test_variants_that_preprocess_alike_are_one_program_and_results_match_one_by
     assert 0 < p.distinct < p.variants  # many pairwise variants differ only in lines preprocessed away
 
     # Every variant compiled on its own (the dedupe turned off) gives the same verdicts.
-    monkeypatch.setattr(check_distinct, "accepted_units",
-                        lambda cg, units, *a, **k: (frozenset(), check_distinct.ProgramCounts()))
+    class Off(check_distinct.GraphCheck):
+        def finish(self):
+            self.close()
+            return frozenset(), check_distinct.ProgramCounts()
+
+    monkeypatch.setattr(check_distinct, "GraphCheck", Off)
     alone = customlit.check(UNLIT, variants="pairwise", language="glsl")
     assert _results(alone) == _results(result)
 

@@ -42,6 +42,18 @@ def test_a_crashing_shader_costs_its_answer_and_the_worker_is_replaced(pool):
     assert pool.workers[0].proc.pid != first
 
 
+def test_jobs_queued_together_are_each_answered_in_item_order(pool):
+    first = pool.submit("compile", [GOOD, GOOD], chunk=1)
+    second = pool.submit("compile", [Stage("glsl", "frag", "not glsl"), GOOD], chunk=1)
+    assert [a[2].ok for a in second.result()] == [False, True]
+    assert [a[2].ok for a in first.result()] == [True, True]
+
+
+def test_a_request_that_cannot_be_sent_costs_its_answer_not_the_job(pool):
+    out = pool.map("compile", [GOOD, lambda: None, GOOD], chunk=1)  # a lambda does not pickle
+    assert out[1] is None and out[0][2].ok and out[2][2].ok
+
+
 def test_an_aborted_worker_is_replaced_for_the_next_request(pool):
     assert pool.map("abort", [None]) == [None] and pool.lost == 1
     (_w, _gen, verdict), = pool.map("compile", [GOOD])

@@ -616,26 +616,40 @@ def check(graphs: Iterable[PathLike] | PathLike, *, variants: str = "pairwise", 
 def _check_compiled(compiled: list[CompiledGraph], mode: str, languages: tuple[str, ...], jobs: int | None,
                     client: object, progress: Progress | None,
                     keywords: frozenset[str] | None) -> tuple[list[VariantResult], ProgramCounts]:
-    """Every graph's variants compiled (distinct programs once: check_distinct.py), in plan order."""
-    from customlit.check import check_units
-    from customlit.check_distinct import ProgramCounts, accepted_units
+    """Every graph's variants compiled (distinct programs once: check_distinct.py), in plan
+    order. Each graph's distinct-program check is begun before the last one is finished, so
+    the glslang workers answer one graph while this process generates the next and links the
+    last (check_distinct.GraphCheck)."""
+    from customlit.check import check_units, planned_units
+    from customlit.check_distinct import GraphCheck, ProgramCounts
 
     results: list[VariantResult] = []
     counts = ProgramCounts()
-    for cg in compiled:
+
+    def finish(cg: CompiledGraph, distinct: GraphCheck) -> None:
         path = cg.graph.path
         report = None if progress is None else (lambda i, n, path=path: progress(path, i, n))
-
-        def distinct(units, cg=cg):
-            done, found = accepted_units(cg, units, jobs, client)
-            counts.add(found)
-            return done
-
+        done, found = distinct.finish()
+        counts.add(found)
         units, failures = check_units(cg, mode, languages, jobs=jobs, progress=report, scene_keywords=keywords,
-                                      accepted=distinct)
+                                      accepted=lambda _units: done)
         failed = {f.unit: f for f in failures}
         for unit in units:
             f = failed.get(unit)
             results.append(VariantResult(path, unit.pass_name, unit.language, tuple(sorted(unit.keywords)), f is None,
                                          f and f.stage, f and f.message, f and f.pos))
+
+    last: tuple[CompiledGraph, GraphCheck] | None = None
+    try:
+        for cg in compiled:
+            begun = GraphCheck(cg, planned_units(cg, mode, languages, keywords), jobs, client).begin()
+            if last is not None:
+                finish(*last)
+            last = (cg, begun)
+        if last is not None:
+            finish(*last)
+            last = None
+    finally:
+        if last is not None:
+            last[1].close()
     return results, counts

@@ -181,6 +181,12 @@ def hlsl_defines(unit: Unit, version: int | str) -> list[str]:
     return [f"{k}=1" for k in sorted(unit.keywords)] + [f"CUSTOMLIT_URP_VERSION={version}"]
 
 
+def planned_units(cg: CompiledGraph, mode: str, languages: tuple[str, ...],
+                  scene_keywords: frozenset[str] | None = None) -> list[Unit]:
+    """The plan's units in ``languages``, in plan order: what :func:`check_units` compiles."""
+    return [u for u in plan(cg, mode, scene_keywords) if u.language in languages]
+
+
 def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str, ...] = ("glsl", "hlsl"),
                 jobs: int | None = None, progress=None,
                 scene_keywords: frozenset[str] | None = None,
@@ -189,7 +195,7 @@ def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str,
     unit), so a caller can report each variant, passed or not (``customlit check --json``).
     ``accepted(units)``: the units already known to compile (check_distinct.py), which are
     not compiled again one by one."""
-    units = [u for u in plan(cg, mode, scene_keywords) if u.language in languages]
+    units = planned_units(cg, mode, languages, scene_keywords)
     known = accepted(units) if accepted is not None else frozenset()
     failures: list[Failure] = []
     with tempfile.TemporaryDirectory(prefix="customlit-check-") as work:

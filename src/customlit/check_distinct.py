@@ -22,6 +22,7 @@ import functools
 import hashlib
 import os
 import re
+import shutil
 import subprocess
 import tempfile
 from collections.abc import Callable
@@ -273,22 +274,57 @@ def stub_tree_digest() -> str:
 _Slot = tuple[_Variant, int, StageJob, str]  # a variant, its stage's index, the job, the input's key
 
 
-def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: object = None,
-                   progress: Callable[[int, int], None] | None = None) -> tuple[frozenset[Unit], ProgramCounts]:
-    """The units whose every stage (and GLSL link) a compiler accepted, now or in an earlier
-    run; the others are for check.py to compile one by one. Also the program counts."""
-    counts = ProgramCounts(variants=len(units))
-    if not units:
-        return frozenset(), counts
-    identity = glslang_identity()
-    variants = [_Variant(u) for u in units]
-    files = _hlsl_files(cg) if any(u.language == "hlsl" for u in units) else ()
-    slots = _slots(cg, variants, files, identity)
-    lib = _Library(jobs)
-    with tempfile.TemporaryDirectory(prefix="customlit-distinct-") as work:
-        write_files(work, files)
-        rep = _stage_keys(slots, files, identity, jobs, work, lib, parse=scheduler is None)
-        link_identity = gl_identity() if any(u.language == "glsl" for u in units) else ""
+class GraphCheck:
+    """One graph's check of distinct programs, in two halves: :meth:`begin` generates every
+    variant's stages and hands the new ones to the glslang workers, and returns at once;
+    :meth:`finish` waits for their answers, compiles what is left, links the GLSL programs
+    (on this thread, the GL context's) and records the verdicts. ``customlit check`` begins
+    the next graph before it finishes this one (api.py), so the workers preprocess and parse
+    while this process generates code and links."""
+
+    def __init__(self, cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: object = None,
+                 progress: Callable[[int, int], None] | None = None) -> None:
+        self.cg, self.units, self.jobs, self.scheduler, self.progress = cg, units, jobs, scheduler, progress
+        self.counts = ProgramCounts(variants=len(units))
+        self.work: str | None = None
+        self.lib = _Library(jobs)
+        self.variants: list[_Variant] = []
+        self.files: tuple[tuple[str, str], ...] = ()
+        self.identity = ""
+        self.keys: _Keys | None = None
+
+    def begin(self) -> GraphCheck:
+        if not self.units:
+            return self
+        self.identity = glslang_identity()
+        self.variants = [_Variant(u) for u in self.units]
+        self.files = _hlsl_files(self.cg) if any(u.language == "hlsl" for u in self.units) else ()
+        slots = _slots(self.cg, self.variants, self.files, self.identity)
+        self.work = tempfile.mkdtemp(prefix="customlit-distinct-")
+        try:
+            write_files(self.work, self.files)
+            self.keys = _Keys(slots, self.files, self.identity, self.jobs, self.work, self.lib,
+                              parse=self.scheduler is None)
+        except BaseException:
+            self.close()
+            raise
+        return self
+
+    def finish(self) -> tuple[frozenset[Unit], ProgramCounts]:
+        """The units whose every stage (and GLSL link) a compiler accepted, now or in an
+        earlier run; the others are for check.py to compile one by one. Also the program counts."""
+        if not self.units:
+            return frozenset(), self.counts
+        try:
+            return self._finish()
+        finally:
+            self.close()
+
+    def _finish(self) -> tuple[frozenset[Unit], ProgramCounts]:
+        assert self.keys is not None and self.work is not None
+        counts, variants, lib = self.counts, self.variants, self.lib
+        rep = self.keys.result()
+        link_identity = gl_identity() if any(u.language == "glsl" for u in self.units) else ""
         link_keys = {id(v): _digest("link", link_identity, *v.stage_keys)
                      for v in variants if v.unit.language == "glsl" and None not in v.stage_keys}
         every_key = sorted(set(rep) | set(link_keys.values()))
@@ -296,33 +332,48 @@ def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None
         todo = sorted(k for k in rep if k not in known)
         if not todo:
             ok_now: set[str] = set()
-        elif scheduler is None and lib.workers() is not None:
-            ok_now = lib.compile(todo, rep, files, work)
+        elif self.scheduler is None and lib.workers() is not None:
+            ok_now = lib.compile(todo, rep, self.files, self.work)
         else:
-            ok_now = _compile_distinct(todo, rep, files, identity, jobs, scheduler, progress)
-        lib.drop()
-    counts.without_library = lib.unavailable
-    ok = known | ok_now
-    linked = _link_distinct(variants, link_keys, ok)
-    ok |= linked
-    record(sorted(ok_now | linked))
-    done = set()
-    programs: dict[str, bool] = {}
-    for v in variants:
-        keys = list(v.stage_keys) + ([link_keys.get(id(v))] if v.unit.language == "glsl" else [])
-        if None in keys:
-            counts.distinct += 1
-            counts.compiled += 1
-            continue
-        pk = v.program_key()
-        if pk not in programs:
-            programs[pk] = all(k in known for k in keys)
-        if all(k in ok for k in keys):
-            done.add(v.unit)
-    counts.distinct += len(programs)
-    counts.cached += sum(programs.values())
-    counts.compiled += len(programs) - sum(programs.values())
-    return frozenset(done), counts
+            ok_now = _compile_distinct(todo, rep, self.files, self.identity, self.jobs, self.scheduler, self.progress)
+        counts.without_library = lib.unavailable
+        ok = known | ok_now
+        linked = _link_distinct(variants, link_keys, ok)
+        ok |= linked
+        record(sorted(ok_now | linked))
+        done = set()
+        programs: dict[str, bool] = {}
+        for v in variants:
+            keys = list(v.stage_keys) + ([link_keys.get(id(v))] if v.unit.language == "glsl" else [])
+            if None in keys:
+                counts.distinct += 1
+                counts.compiled += 1
+                continue
+            pk = v.program_key()
+            if pk not in programs:
+                programs[pk] = all(k in known for k in keys)
+            if all(k in ok for k in keys):
+                done.add(v.unit)
+        counts.distinct += len(programs)
+        counts.cached += sum(programs.values())
+        counts.compiled += len(programs) - sum(programs.values())
+        return frozenset(done), counts
+
+    def close(self) -> None:
+        """Forget the graph's files (a check that stops between the halves calls this too)."""
+        if self.keys is not None:
+            self.keys.result()  # the workers may still read the files
+            self.keys = None
+        self.lib.verdicts.clear()
+        if self.work is not None:
+            shutil.rmtree(self.work, ignore_errors=True)
+            self.work = None
+
+
+def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: object = None,
+                   progress: Callable[[int, int], None] | None = None) -> tuple[frozenset[Unit], ProgramCounts]:
+    """:class:`GraphCheck`'s two halves one after the other."""
+    return GraphCheck(cg, units, jobs, scheduler, progress).begin().finish()
 
 
 def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, str], ...],
@@ -350,48 +401,65 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
     return out
 
 
-def _stage_keys(slots: list[_Slot], files: tuple[tuple[str, str], ...], identity: str,
-                jobs: int | None, work: str, lib: _Library, parse: bool = True) -> dict[str, StageJob]:
+class _Keys:
     """Set each variant's stage keys: from the cache for an input seen before, else by
     preprocessing (in the glslang workers, which keep each shader for its parse, or by
-    glslangValidator without them). Returns one job per distinct stage key (the first variant
-    that has it). ``parse``: the workers also parse each new key (not when a Dask cluster
-    compiles)."""
-    known = check_cache.read(sorted({s[3] for s in slots}))
-    rep: dict[str, StageJob] = {}
-    missing = []
-    for slot in slots:
-        v, i, job, input_key = slot
-        key = known.get(input_key, b"").decode("ascii", "replace").strip()
-        if len(key) == 40:
-            v.stage_keys[i] = key
-            rep.setdefault(key, job)
-        else:
-            missing.append(slot)
-    if not missing:
-        return rep
-    learned: dict[str, bytes] = {}
-    if lib.workers() is not None:
-        tasks = [(None, missing)]
-        results = [lib.preprocess([job for _v, _i, job, _k in missing], files, work, identity, parse)]
-    else:
+    glslangValidator without them). The workers' part is only queued here; :meth:`result`
+    waits for it and returns one job per distinct stage key (the first variant that has it).
+    ``parse``: the workers also parse each new key (not when a Dask cluster compiles)."""
+
+    def __init__(self, slots: list[_Slot], files: tuple[tuple[str, str], ...], identity: str,
+                 jobs: int | None, work: str, lib: _Library, parse: bool = True) -> None:
+        self.identity = identity
+        self.rep: dict[str, StageJob] = {}
+        self.tasks: list[tuple[object, list[_Slot]]] = []
+        self.results: list[list[str | None]] | None = None
+        self.pending: _Pending | None = None
+        self.done = False
+        known = check_cache.read(sorted({s[3] for s in slots}))
+        missing = []
+        for slot in slots:
+            v, i, job, input_key = slot
+            key = known.get(input_key, b"").decode("ascii", "replace").strip()
+            if len(key) == 40:
+                v.stage_keys[i] = key
+                self.rep.setdefault(key, job)
+            else:
+                missing.append(slot)
+        if not missing:
+            return
+        if lib.workers() is not None:
+            self.tasks = [(None, missing)]
+            self.pending = lib.submit_preprocess([job for _v, _i, job, _k in missing], files, work, identity, parse)
+            return
         pp_work = os.path.join(work, "pp")
         os.makedirs(pp_work)
         write_files(pp_work, files)
-        tasks = _preprocess_tasks(missing, pp_work)
+        self.tasks = _preprocess_tasks(missing, pp_work)
         with ThreadPoolExecutor(max_workers=jobs or min(4, os.cpu_count() or 2)) as pool:
-            results = list(pool.map(lambda t: t[0](), tasks))
-        results = [[None if t is None else text_digest(t, already_normalized=True) for t in texts] for texts in results]
-    for (_run, group), digests in zip(tasks, results, strict=True):
-        for (v, i, job, input_key), text in zip(group, digests, strict=True):
-            if text is None:
-                continue
-            key = _digest(KEY_FORMAT, identity, job.language, job.stage, _STAGE_ENTRY[job.stage], text)
-            v.stage_keys[i] = key
-            rep.setdefault(key, job)
-            learned[input_key] = key.encode("ascii")
-    check_cache.write(learned)
-    return rep
+            results = list(pool.map(lambda t: t[0](), self.tasks))
+        self.results = [[None if t is None else text_digest(t, already_normalized=True) for t in texts]
+                        for texts in results]
+
+    def result(self) -> dict[str, StageJob]:
+        if self.done:
+            return self.rep
+        self.done = True
+        if self.pending is not None:
+            self.results = [self.pending.result()]
+        if self.results is None:
+            return self.rep
+        learned: dict[str, bytes] = {}
+        for (_run, group), digests in zip(self.tasks, self.results, strict=True):
+            for (v, i, job, input_key), text in zip(group, digests, strict=True):
+                if text is None:
+                    continue
+                key = _digest(KEY_FORMAT, self.identity, job.language, job.stage, _STAGE_ENTRY[job.stage], text)
+                v.stage_keys[i] = key
+                self.rep.setdefault(key, job)
+                learned[input_key] = key.encode("ascii")
+        check_cache.write(learned)
+        return self.rep
 
 
 class _Library:
@@ -412,16 +480,17 @@ class _Library:
             self.unavailable = self.pool is None
         return self.pool
 
-    def preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...], work: str,
-                   identity: str, parse: bool = True) -> list[str | None]:
-        """Each job's preprocessed-text digest (None where preprocessing failed or its worker
-        died). A worker that has just preprocessed a stage computes its key and, when the key is
-        new (no verdict in the result cache, and no other worker claimed it: a claim is a file
-        created in ``work``), parses it at once, from the shader it kept: nothing is preprocessed
-        twice, and a request carries many stages, so a worker never waits on this process
-        between them. An HLSL pass with one define set is preprocessed once for both stages:
-        glslang's HLSL front end defines no macro that depends on the stage, so the text is the
-        same (tests/test_check_glslang.py), and the other stage is parsed from that text."""
+    def submit_preprocess(self, jobs: list[StageJob], files: tuple[tuple[str, str], ...], work: str,
+                          identity: str, parse: bool = True) -> _Pending:
+        """Queue every job's preprocess; the answer (:meth:`_Pending.result`) is each job's
+        preprocessed-text digest (None where preprocessing failed or its worker died). A worker
+        that has just preprocessed a stage computes its key and, when the key is new (no verdict
+        in the result cache, and no other worker claimed it: a claim is a file created in
+        ``work``), parses it at once, from the shader it kept: nothing is preprocessed twice, and
+        a request carries many stages, so a worker never waits on this process between them.
+        An HLSL pass with one define set is preprocessed once for both stages: glslang's HLSL
+        front end defines no macro that depends on the stage, so the text is the same
+        (tests/test_check_glslang.py), and the other stage is parsed from that text."""
         assert self.pool is not None
         groups: list[list[int]] = []
         by_defines: dict[tuple[str, tuple[str, ...]], int] = {}
@@ -441,13 +510,19 @@ class _Library:
             targets = [((KEY_FORMAT, identity, jobs[n].language, jobs[n].stage, _STAGE_ENTRY[jobs[n].stage]),
                         None if n == g[0] else jobs[n].stage, _STAGE_ENTRY[jobs[n].stage]) for n in g]
             items.append((_library_stage(jobs[g[0]], files, work), targets, claims, folder))
-        out: list[str | None] = [None] * len(jobs)
-        answers = self.pool.map("check", items, chunk=CHECK_ITEMS_PER_REQUEST)
+        return _Pending(self, len(jobs), groups, items, self.pool.submit("check", items, chunk=CHECK_ITEMS_PER_REQUEST))
+
+    def collect(self, pending: _Pending) -> list[str | None]:
+        """:meth:`submit_preprocess`'s answers, the stages of a worker that died asked once
+        more, one a request (claims keep the dead one's); the verdicts of the keys parsed."""
+        assert self.pool is not None
+        out: list[str | None] = [None] * pending.size
+        answers = pending.job.result()
         lost = [i for i, a in enumerate(answers) if a is None]
-        if lost:  # a worker died: its other stages once more, one a request (claims keep the dead one's)
-            for i, a in zip(lost, self.pool.map("check", [items[i] for i in lost], chunk=1), strict=True):
+        if lost:
+            for i, a in zip(lost, self.pool.map("check", [pending.items[i] for i in lost], chunk=1), strict=True):
                 answers[i] = a
-        for g, answer in zip(groups, answers, strict=True):
+        for g, answer in zip(pending.groups, answers, strict=True):
             if answer is None or answer[2][0] is None:
                 continue
             text, verdicts = answer[2]
@@ -477,10 +552,23 @@ class _Library:
             whole = [k for k, a in zip(whole, answers, strict=True) if a is None]
         return ok
 
-    def drop(self) -> None:
-        if self.pool is not None:
-            self.pool.drop()
-        self.verdicts.clear()
+
+
+@dataclass
+class _Pending:
+    """A :meth:`_Library.submit_preprocess` in the workers' queue."""
+
+    lib: _Library
+    size: int  # jobs
+    groups: list[list[int]]  # the jobs of each item (an HLSL define set's two stages are one)
+    items: list[tuple]
+    job: check_worker.Job
+    answer: list[str | None] | None = None
+
+    def result(self) -> list[str | None]:
+        if self.answer is None:
+            self.answer = self.lib.collect(self)
+        return self.answer
 
 
 def _library_stage(job: StageJob, files: tuple[tuple[str, str], ...], work: str) -> Stage:

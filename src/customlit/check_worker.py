@@ -11,7 +11,8 @@ which costs that request its answer (None: the variant is then compiled on its o
 ``glslangValidator``, check.py, and reported as it reports it) and is replaced by a new worker
 for the next request; the run goes on.
 
-:class:`Pool` runs one worker per ``--jobs`` slot, each driven by a thread of this process.
+:class:`Pool` runs one worker per ``--jobs`` slot, each driven by a thread of this process
+that takes requests from the pool's queue.
 """
 
 from __future__ import annotations
@@ -23,14 +24,12 @@ import struct
 import subprocess
 import sys
 import threading
-from collections.abc import Callable, Sequence
-from typing import Any, TypeVar
+from collections import deque
+from collections.abc import Sequence
+from typing import Any
 
 import customlit.check_cache as check_cache
 from customlit.check_glslang import Stage, Verdict, digest, load, text_digest
-
-T = TypeVar("T")
-R = TypeVar("R")
 
 _HEADER = struct.Struct("<Q")
 #: What a worker answers first: the library loaded, or why not.
@@ -173,6 +172,7 @@ class Worker:
     def __init__(self) -> None:
         self.proc: subprocess.Popen | None = None
         self.generation = 0  # bumped per start: a handle is only good on the process that made it
+        self.lock = threading.Lock()  # one request at a time on the pipe (a driver's, or drop's)
 
     def _start(self) -> bool:
         env = dict(os.environ)
@@ -192,6 +192,10 @@ class Worker:
 
     def request(self, op: str, arg: Any) -> Any:
         """The worker's answer, or raise :class:`WorkerLost` (the process is then gone)."""
+        with self.lock:
+            return self._request(op, arg)
+
+    def _request(self, op: str, arg: Any) -> Any:
         if self.proc is None or self.proc.poll() is not None:
             self.close()
             if not self._start():
@@ -225,12 +229,34 @@ class WorkerLost(Exception):
     """A worker died (or never started) while answering."""
 
 
+class Job:
+    """One :meth:`Pool.submit`: its items' answers as they arrive, and whether all have."""
+
+    def __init__(self, items: Sequence[Any]) -> None:
+        self.items = items
+        self.answers: list[tuple[int, int, Any] | None] = [None] * len(items)
+        self.left = 0  # chunks not yet answered
+        self.done = threading.Event()
+
+    def result(self) -> list[tuple[int, int, Any] | None]:
+        """Each item's answer as (worker index, its generation, answer), in item order; None
+        for an item whose worker died."""
+        self.done.wait()
+        return self.answers
+
+
 class Pool:
-    """``size`` workers; :meth:`map` spreads requests over them, one thread each."""
+    """``size`` workers, each driven by a thread of this process that takes the next chunk of
+    requests from one queue: jobs are answered in the order they were submitted, and a caller
+    may submit the next graph's stages while the workers still answer the last one's (so the
+    workers never wait on this process between graphs)."""
 
     def __init__(self, size: int) -> None:
         self.workers = [Worker() for _ in range(max(1, size))]
         self.lost = 0  # requests whose worker died answering them
+        self._queue: deque[tuple[Job, str, list[int]] | None] = deque()
+        self._ready = threading.Condition()
+        self._drivers: list[threading.Thread] = []
 
     def available(self) -> bool:
         """Whether a worker can load the library (asked once, of the first worker)."""
@@ -240,43 +266,52 @@ class Pool:
         except WorkerLost:
             return False
 
-    def map(self, op: str, items: Sequence[T], chunk: int = 4,
-            on: Callable[[int], int] | None = None) -> list[tuple[int, int, Any] | None]:
-        """Each item's answer as (worker index, its generation, answer), in item order; None for
-        an item whose worker died. ``on(i)``: the worker item ``i`` must go to (its kept shader
-        lives there), else any free worker takes the next chunk."""
-        out: list[tuple[int, int, Any] | None] = [None] * len(items)
-        queues: list[list[int]] = [[] for _ in self.workers]
-        shared: list[int] = []
-        for i in range(len(items)):
-            (queues[on(i)] if on is not None else shared).append(i)
-        lock = threading.Lock()
+    def submit(self, op: str, items: Sequence[Any], chunk: int = 4) -> Job:
+        """Queue ``op`` for every item, ``chunk`` items a request; returns at once."""
+        job = Job(items)
+        chunks = [list(range(i, min(i + chunk, len(items)))) for i in range(0, len(items), max(1, chunk))]
+        if not chunks:
+            job.done.set()
+            return job
+        job.left = len(chunks)
+        with self._ready:
+            if not self._drivers:
+                self._drivers = [threading.Thread(target=self._drive, args=(w,), daemon=True)
+                                 for w in range(len(self.workers))]
+                for t in self._drivers:
+                    t.start()
+            self._queue.extend((job, op, c) for c in chunks)
+            self._ready.notify_all()
+        return job
 
-        def drive(w: int) -> None:
-            worker = self.workers[w]
-            while True:
-                with lock:
-                    own = queues[w]
-                    source = own if own else shared
-                    take, source[:] = source[:chunk], source[chunk:]
-                if not take:
-                    return
-                try:
-                    answers = worker.request(op, [items[i] for i in take])
-                except WorkerLost:
-                    with lock:
-                        self.lost += len(take)
-                    continue
+    def map(self, op: str, items: Sequence[Any], chunk: int = 4) -> list[tuple[int, int, Any] | None]:
+        """:meth:`submit`, then wait for its answers."""
+        return self.submit(op, items, chunk).result()
+
+    def _drive(self, w: int) -> None:
+        worker = self.workers[w]
+        while True:
+            with self._ready:
+                while not self._queue:
+                    self._ready.wait()
+                task = self._queue.popleft()
+            if task is None:  # close(): one sentinel per driver
+                return
+            job, op, take = task
+            try:
+                answers = worker.request(op, [job.items[i] for i in take])
                 gen = worker.generation
                 for i, a in zip(take, answers, strict=True):
-                    out[i] = (w, gen, a)
-
-        threads = [threading.Thread(target=drive, args=(w,), daemon=True) for w in range(len(self.workers))]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        return out
+                    job.answers[i] = (w, gen, a)
+            except Exception:  # WorkerLost, or anything else: the chunk is unanswered, never the job stuck
+                if worker.proc is not None and worker.proc.poll() is None:
+                    worker.close()  # a request that failed half-written leaves the pipe unusable
+                with self._ready:
+                    self.lost += len(take)
+            with self._ready:
+                job.left -= 1
+                if job.left == 0:
+                    job.done.set()
 
     def drop(self) -> None:
         """Release every kept shader (the workers stay up for the next graph)."""
@@ -288,6 +323,12 @@ class Pool:
                     pass
 
     def close(self) -> None:
+        with self._ready:
+            drivers, self._drivers = self._drivers, []
+            self._queue.extend([None] * len(drivers))
+            self._ready.notify_all()
+        for t in drivers:
+            t.join()
         for worker in self.workers:
             worker.close()
 
