@@ -632,7 +632,7 @@ def _check_compiled(compiled: list[CompiledGraph], mode: str, languages: tuple[s
         done, found = distinct.finish()
         counts.add(found)
         units, failures = check_units(cg, mode, languages, jobs=jobs, progress=report, scene_keywords=keywords,
-                                      accepted=lambda _units: done)
+                                      accepted=lambda _units: done, units=distinct.units)
         failed = {f.unit: f for f in failures}
         for unit in units:
             f = failed.get(unit)

@@ -190,18 +190,21 @@ def planned_units(cg: CompiledGraph, mode: str, languages: tuple[str, ...],
 def check_units(cg: CompiledGraph, mode: str = "pairwise", languages: tuple[str, ...] = ("glsl", "hlsl"),
                 jobs: int | None = None, progress=None,
                 scene_keywords: frozenset[str] | None = None,
-                accepted: Callable[[list[Unit]], frozenset[Unit]] | None = None) -> tuple[list[Unit], list[Failure]]:
+                accepted: Callable[[list[Unit]], frozenset[Unit]] | None = None,
+                units: list[Unit] | None = None) -> tuple[list[Unit], list[Failure]]:
     """Compile every unit of the plan; returns (the units, in plan order; one failure per failed
     unit), so a caller can report each variant, passed or not (``customlit check --json``).
     ``accepted(units)``: the units already known to compile (check_distinct.py), which are
-    not compiled again one by one."""
-    units = planned_units(cg, mode, languages, scene_keywords)
+    not compiled again one by one. ``units``: the plan's units when the caller has them
+    (:func:`planned_units`; a pairwise plan is not free to make twice)."""
+    if units is None:
+        units = planned_units(cg, mode, languages, scene_keywords)
     known = accepted(units) if accepted is not None else frozenset()
     failures: list[Failure] = []
     with tempfile.TemporaryDirectory(prefix="customlit-check-") as work:
         hlsl_files: dict[str, str] = {}
         hlsl_sources: dict[str, str] = {}
-        if "hlsl" in languages:
+        if any(u.language == "hlsl" and u not in known for u in units):  # none when every variant was accepted
             out = urp_output(cg)
             with open(os.path.join(work, out.include_name), "w", encoding="utf-8") as f:
                 f.write(out.include)

@@ -277,22 +277,36 @@ def stub_files(root: str) -> tuple[StubFile, ...]:
     return tuple(out)
 
 
-def reachable(files: tuple[StubFile, ...], sources: Iterable[str]) -> frozenset[str]:
-    """The names of the tree's blankable functions that ``sources`` (a pass's generated files)
-    can reach: through the names they use, the stub code that is always kept, the macros those
-    name (and the names they paste), and the bodies of the functions reached, every
-    definition of a name counted."""
-    functions: set[str] = {s.name for f in files for s in f.spans}
+@functools.lru_cache(maxsize=4)
+def _uses(files: tuple[StubFile, ...]) -> tuple[dict[str, frozenset[str]], frozenset[str], frozenset[str]]:
+    """The tree's name graph (each function and macro name -> the names its definitions use,
+    a pasting macro's pasted function names included), its blankable functions' names, and
+    the names its always-kept code uses: the same for every graph, so worked out once."""
+    functions = frozenset(s.name for f in files for s in f.spans)
     uses: dict[str, set[str]] = {}
     for f in files:
         for s in f.spans:
             uses.setdefault(s.name, set()).update(s.names)
         for mac in f.macros:
-            pasted = functions if mac.any_name else {
-                fn for fn in functions
-                if any(fn.startswith(p) for p in mac.prefixes) or any(fn.endswith(x) for x in mac.suffixes)}
+            if mac.any_name:
+                pasted: frozenset[str] = functions
+            elif mac.prefixes or mac.suffixes:
+                prefixes, suffixes = tuple(mac.prefixes), tuple(mac.suffixes)
+                pasted = frozenset(fn for fn in functions if fn.startswith(prefixes) or fn.endswith(suffixes))
+            else:
+                pasted = frozenset()
             uses.setdefault(mac.name, set()).update(mac.names | pasted)
-    named: set[str] = set().union(*(f.outside for f in files))
+    always = frozenset().union(*(f.outside for f in files))
+    return {k: frozenset(v) for k, v in uses.items()}, functions, always
+
+
+def reachable(files: tuple[StubFile, ...], sources: Iterable[str]) -> frozenset[str]:
+    """The names of the tree's blankable functions that ``sources`` (a pass's generated files)
+    can reach: through the names they use, the stub code that is always kept, the macros those
+    name (and the names they paste), and the bodies of the functions reached, every
+    definition of a name counted."""
+    uses, functions, always = _uses(files)
+    named = set(always)
     for text in sources:
         named.update(_IDENT.findall(text))
     todo = [n for n in named if n in uses]
