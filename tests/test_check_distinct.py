@@ -115,3 +115,24 @@ def test_the_result_cache_is_pruned_by_age_and_by_count(tmp_path, cache):
     assert sorted(os.listdir(folder)) == ["k4.ok", "k5.ok", "k6.ok", "k7.ok", "k8.ok", "k9.ok", "other.txt"]
     assert check_cache.prune_old(str(folder), age_s=60.0) == 6  # all far older than a minute
     assert os.listdir(folder) == ["other.txt"]
+
+
+def test_a_keyword_no_line_tests_is_left_out_of_a_glsl_stages_input():
+    text = "#version 330 core\n#define _TESTED\n#define _IGNORED\n#if defined(_TESTED)\nfloat a;\n#endif\n"
+    assert check_distinct.unnamed_defines_dropped(text) == \
+        "#version 330 core\n#define _TESTED\n#if defined(_TESTED)\nfloat a;\n#endif\n"
+    assert check_distinct.unnamed_defines_dropped(text.replace("float a;", "float _IGNORED;")) == \
+        text.replace("float a;", "float _IGNORED;")  # named in the code: kept
+
+
+def test_variants_with_the_same_input_are_preprocessed_once(cache, monkeypatch):
+    sent = []
+    submit = check_distinct._Library.submit_preprocess
+
+    def counted(self, jobs, *a, **k):
+        sent.extend(jobs)
+        return submit(self, jobs, *a, **k)
+
+    monkeypatch.setattr(check_distinct._Library, "submit_preprocess", counted)
+    result = customlit.check(UNLIT, variants="pairwise", language="glsl")
+    assert result.ok and 0 < len(sent) < 2 * len(result.results)  # two stages a variant, fewer sent

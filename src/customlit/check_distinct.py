@@ -382,6 +382,7 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
     defines, stub tree, compiler)."""
     version = cg.profile.stub_version
     files_key = _digest("files", *(f"{n}\0{t}" for n, t in files), stub_tree_digest()) if files else ""
+    named = {n for _name, text in files for n in _IDENT.findall(text)}  # every name the HLSL files use
     out: list[_Slot] = []
     for v in variants:
         if v.unit.language == "glsl":
@@ -390,15 +391,54 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
             v.texts = (prog.vertex, prog.fragment)
             for i, (stage, text) in enumerate((("vert", prog.vertex), ("frag", prog.fragment))):
                 job = StageJob("glsl", stage, text=text)
-                out.append((v, i, job, _digest("input", KEY_FORMAT, identity, stage, text)))
+                out.append((v, i, job, _digest("input", KEY_FORMAT, identity, stage, unnamed_defines_dropped(text))))
         else:
             defines = tuple(hlsl_defines(v.unit, version))
+            used = [d for d in defines if d.partition("=")[0] in named]
             for i, stage in enumerate(("vert", "frag")):
                 job = StageJob("hlsl", stage, pass_name=v.unit.pass_name, defines=defines)
                 out.append((v, i, job, _digest("input", KEY_FORMAT, identity, stage, v.unit.pass_name, files_key,
-                                               *defines)))
+                                               *used)))
         v.stage_keys = [None, None]
     return out
+
+
+_IDENT = re.compile(r"[A-Za-z_]\w*")
+_BARE_DEFINE = re.compile(r"#define[ \t]+([A-Za-z_]\w*)[ \t]*")
+
+
+@functools.lru_cache(maxsize=64)
+def _names(text: str) -> frozenset[str]:
+    return frozenset(_IDENT.findall(text))
+
+
+def unnamed_defines_dropped(text: str) -> str:
+    """A GLSL stage without the bare ``#define NAME`` lines of its head (the variant's
+    keywords, templates/glsl/program.j2) whose name appears nowhere after the head (a keyword
+    the stage never tests): what preprocesses to the same text as ``text``, so a variant that
+    differs from another only in such keywords shares its input key, and only one of them is
+    preprocessed. The rest of the text is the same for every variant of a pass and stage, so
+    its names are found once. (An HLSL variant's ``-D`` list is cut the same way, against
+    every name its files use.)"""
+    head: list[tuple[str, str | None]] = []  # each head line, and the name it defines bare
+    pos = 0
+    while True:
+        end = text.find("\n", pos)
+        if end < 0:
+            return text
+        line = text[pos:end]
+        m = _BARE_DEFINE.fullmatch(line)
+        if m is None and not (line.startswith(("#version", "//")) and not any(n for _l, n in head)):
+            break
+        head.append((line, m.group(1) if m else None))
+        pos = end + 1
+    defined = [n for _l, n in head if n]
+    rest = text[pos:]
+    named = _names(rest)
+    drop = {n for n in defined if n not in named and defined.count(n) == 1}
+    if not drop:
+        return text
+    return "".join(f"{line}\n" for line, n in head if n not in drop) + rest
 
 
 class _Keys:
@@ -415,6 +455,7 @@ class _Keys:
         self.tasks: list[tuple[object, list[_Slot]]] = []
         self.results: list[list[str | None]] | None = None
         self.pending: _Pending | None = None
+        self.copies: list[tuple[_Slot, _Slot]] = []  # (a slot, the slot with its input that is preprocessed)
         self.done = False
         known = check_cache.read(sorted({s[3] for s in slots}))
         missing = []
@@ -428,6 +469,15 @@ class _Keys:
                 missing.append(slot)
         if not missing:
             return
+        # One slot per input key is preprocessed; the others (the same input: a keyword that
+        # nothing tests) take its answer.
+        first: dict[str, _Slot] = {}
+        for slot in missing:
+            if slot[3] in first:
+                self.copies.append((slot, first[slot[3]]))
+            else:
+                first[slot[3]] = slot
+        missing = list(first.values())
         if lib.workers() is not None:
             self.tasks = [(None, missing)]
             self.pending = lib.submit_preprocess([job for _v, _i, job, _k in missing], files, work, identity, parse)
@@ -458,6 +508,8 @@ class _Keys:
                 v.stage_keys[i] = key
                 self.rep.setdefault(key, job)
                 learned[input_key] = key.encode("ascii")
+        for (v, i, _job, _k), (source, at, _j, _key) in self.copies:
+            v.stage_keys[i] = source.stage_keys[at]
         check_cache.write(learned)
         return self.rep
 
