@@ -1,21 +1,27 @@
 """Check throughput: compile each distinct preprocessed program once, and remember it.
 
-Most keyword variants of a pass differ only in lines that preprocess away, and a check used to
-start one compiler per variant and stage. Here every variant's stages are first run through
-glslang's preprocessor (``-E``: one process per pass and stage for HLSL, one per few hundred
-files for GLSL, so the defines and include tree are resolved by the compiler itself). The
-preprocessed text, with its line bookkeeping (blank lines, ``#line``) dropped, plus the
-language, stage, entry point, flags and the compiler's identity make a stage's key; a GLSL
-program's link key adds the GL driver's name and version. Each distinct key is compiled once,
-for one variant that has it, in batches (check_batches.py: local threads or a Dask cluster);
-GLSL stages go many to one glslang process, HLSL ones keep today's command line. Keys that
-passed are recorded in the result cache (check_cache.py).
+Most keyword variants of a pass differ only in lines that preprocess away. So every variant's
+stages are first preprocessed by glslang, in the worker processes that hold its library
+(check_worker.py; glslangValidator's ``-E`` where the library cannot be loaded), so the defines
+and include tree are resolved by the compiler itself. The preprocessed text, with its line
+bookkeeping (blank lines, ``#line``) dropped, plus the language, stage, entry point, flags and
+the compiler's identity make a stage's key; a GLSL program's link key adds the GL driver's name
+and version. A worker that preprocesses a stage whose key is new parses it at once; each
+distinct key is compiled once, for one variant that has it (on a Dask cluster in batches,
+check_batches.py, with ``--scheduler``). Keys that passed are recorded in the result cache
+(check_cache.py), and so is each variant's exact input (its text, or its pass files and
+defines) with the key it preprocessed to, so an unchanged variant is not even preprocessed
+again; variants whose inputs differ only in keywords nothing tests share one input key.
+HLSL variants read the URP stub tree cut to what their graph can reach (check_stub.py).
+
+A graph is checked in two halves (:class:`GraphCheck`), so the workers answer one graph while
+this process generates the next one's stages and links the last one's programs.
 
 A variant every one of whose keys was accepted is done. Every other variant (a key failed, or
-preprocessing failed) is compiled as before, on its own (check.py), so a failing variant reports
-its own keyword line, stage and message: the dedupe only ever skips variants that pass.
+preprocessing failed) is compiled as before, on its own (check.py, against the full stub
+tree), so a failing variant reports its own keyword line, stage and message: the dedupe only
+ever skips variants that pass.
 """
-
 from __future__ import annotations
 
 import functools
@@ -368,12 +374,6 @@ class GraphCheck:
         if self.work is not None:
             shutil.rmtree(self.work, ignore_errors=True)
             self.work = None
-
-
-def accepted_units(cg: CompiledGraph, units: list[Unit], jobs: int | None = None, scheduler: object = None,
-                   progress: Callable[[int, int], None] | None = None) -> tuple[frozenset[Unit], ProgramCounts]:
-    """:class:`GraphCheck`'s two halves one after the other."""
-    return GraphCheck(cg, units, jobs, scheduler, progress).begin().finish()
 
 
 def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, str], ...],
