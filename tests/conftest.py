@@ -38,6 +38,25 @@ def reverse_keys(obj):
     return obj
 
 
+def one_worker_pool():
+    """A glslang worker pool of one process (check_worker.py), closed after its tests, which
+    are skipped where glslang's shared library cannot be loaded."""
+    from customlit import check_worker
+
+    p = check_worker.Pool(1)
+    if not p.available():
+        p.close()
+        pytest.skip("glslang's shared library is not loadable here")
+    yield p
+    p.close()
+
+
+@pytest.fixture
+def pool():
+    """:func:`one_worker_pool`, per test (a test may crash its worker)."""
+    yield from one_worker_pool()
+
+
 @pytest.fixture
 def run_cli(capsys):
     """Run ``customlit ARGS`` in-process; returns (exit code, stdout, stderr)."""

@@ -12,7 +12,7 @@ import re
 
 import pytest
 
-from customlit import check_worker
+from conftest import one_worker_pool
 from customlit.check import compile_glsl_stage, compile_hlsl_stage, stub_root
 from customlit.check_glslang import Stage, Verdict
 
@@ -77,13 +77,7 @@ def first_error(log: str) -> tuple[str, str] | None:
     return None
 
 
-@pytest.fixture(scope="module")
-def pool():
-    p = check_worker.Pool(1)
-    if not p.available():
-        pytest.skip("glslang's shared library is not loadable here")
-    yield p
-    p.close()
+pool = pytest.fixture(scope="module", name="pool")(one_worker_pool)  # one worker for the module
 
 
 def _verdicts(pool, stages: list[Stage]) -> list:

@@ -10,7 +10,7 @@ import os
 import pytest
 
 import customlit
-from customlit import check_distinct, check_worker
+from customlit import check_distinct
 from customlit.check import hlsl_defines, stub_root
 from customlit.check_glslang import Stage
 from customlit.check_stub import cut_tree, function_spans, macro, reachable, stub_files
@@ -90,15 +90,6 @@ def test_a_call_the_rest_of_the_tree_never_makes_keeps_its_function():
     assert "GetShadowFade" not in reachable(files, ["half4 frag() : SV_Target { return 1; }"])
     kept = reachable(files, ["half4 frag() : SV_Target { return GetShadowFade(float3(0, 0, 0)); }"])
     assert {"GetShadowFade", "GetMainLightShadowFade"} <= kept  # and what it calls
-
-
-@pytest.fixture
-def pool():
-    p = check_worker.Pool(1)
-    if not p.available():
-        pytest.skip("glslang's shared library is not loadable here")
-    yield p
-    p.close()
 
 
 def test_every_lit_hlsl_variant_gets_the_full_trees_verdict(pool, tmp_path, monkeypatch):

@@ -25,15 +25,6 @@ def _results(result) -> list[tuple]:
     return [(r.pass_name, r.language, r.keywords, r.ok, r.stage, r.message) for r in result.results]
 
 
-@pytest.fixture
-def pool():
-    p = check_worker.Pool(1)
-    if not p.available():
-        pytest.skip("glslang's shared library is not loadable here")
-    yield p
-    p.close()
-
-
 def test_a_crashing_shader_costs_its_answer_and_the_worker_is_replaced(pool):
     first = pool.workers[0].proc.pid
     out = pool.map("compile", [GOOD, CRASH, GOOD], chunk=1)
