@@ -1,11 +1,12 @@
-"""The URP stub tree cut down to the functions one pass can reach, for the check's compiles.
+"""The URP stub tree cut down to the functions a graph can reach, for the check's compiles.
 
-Two thirds of what glslang reads for an HLSL variant is the stub tree (templates/urp_stub),
-and it parses every function it reads, called or not: ForwardLit's preprocessed text is about
-75,000 characters, 200 stub functions, of which the pass can call about 110. Preprocessing
-and parsing cost in proportion to the text, so the check (check_distinct.py) compiles each
-pass against its own copy of the tree in which the functions the pass cannot reach are blank
-lines (so every line keeps its number), which halves an HLSL stage's parse.
+Most of what glslang reads for an HLSL variant is the stub tree (templates/urp_stub), and it
+parses every function it reads, called or not: ForwardLit's preprocessed text was 52,000
+non-blank characters, with 204 stub functions (by name) of which lit's passes can reach 92.
+Preprocessing and parsing cost in proportion to the text, so the check (check_distinct.py)
+compiles each graph against its own copy of the tree in which the functions its passes cannot
+reach are blank lines (so every line keeps its number): 32,000 characters, and an HLSL stage
+compiles in about three quarters of the time.
 
 What may be blanked, and why the verdict cannot change:
 
@@ -14,17 +15,19 @@ What may be blanked, and why the verdict cannot change:
   preprocessor conditionals inside it balanced. Anything less regular (a header split by
   ``#if`` branches, a one-line ``a() {} b() {}``) is kept. Macros, structs, cbuffers, globals
   and declarations are always kept.
-* A function is kept when its name is reachable: named anywhere in the pass's generated files
-  (its source and the lighting include: comments, macro bodies and ``#if`` branches not taken
-  count too), anywhere in the tree outside the blankable functions (macro bodies, struct fields,
-  initializers), or in the body of a kept function. Every overload and every ``#if``
-  alternative of a reachable name is kept. So every call the pass can make, directly or through
-  a macro, still finds every candidate it found before, and a pass's own function that
-  collides with a stub function still collides; a blanked function is one nothing can name,
-  and glslang's verdict on a program does not depend on a function nothing names.
+* A function is kept when its name is reachable: named anywhere in the graph's generated files
+  (its passes' sources and the lighting include: comments, macro bodies and ``#if`` branches
+  not taken count too), in the code the tree always keeps (struct fields, initializers,
+  declarations, the functions too irregular to blank), in the body of a macro that is itself
+  reachable (a ``##`` paste reaches every function whose name it can form), or in the body of
+  a kept function. Every overload and every ``#if`` alternative of a reachable name is kept.
+  So every call a pass can make, directly or through a macro, still finds every candidate it
+  found before, and a pass's own function that collides with a stub function still collides;
+  a blanked function is one nothing can name, and glslang's verdict on a program does not
+  depend on a function nothing names.
 
 The one thing the full tree checks that a cut copy does not is the blanked functions
-themselves: tests/test_urp_stub.py compiles the whole tree. And a variant that fails here is
+themselves: tests/test_urp_stub.py compiles its programs against the whole tree. And a variant that fails here is
 compiled again against the full tree (check.py), so what a failure reports is unchanged.
 """
 
