@@ -21,7 +21,9 @@ from customlit.measure.variants import PROFILE
 from customlit.targets.urp import urp_output
 
 SIZES, QUICK_SIZES = (10, 100, 1000, 10000), (10, 30)
-KEYWORDS, QUICK_KEYWORDS = (0, 1, 2, 3, 4), (0, 1)
+KEYWORDS, QUICK_KEYWORDS = (0, 1, 2, 3, 4, 5, 6), (0, 1)
+#: Runs of each variant-count point, the best kept.
+VARIANT_REPEATS = 3
 
 
 def chain_graph(n: int, keywords: int = 0) -> str:
@@ -89,11 +91,15 @@ def graph_size(quick: bool, quiet: bool = False) -> dict:
 
 
 def variant_count(quick: bool, quiet: bool = False) -> dict:
-    """``check --variants keywords`` of a 10-node chain reading 0, 1, ... keywords."""
+    """``check --variants keywords`` of a 10-node chain reading 0, 1, ... keywords: the best of
+    :data:`VARIANT_REPEATS` runs each (a run of a few variants lasts a fraction of a second, so
+    one busy moment of a shared machine would otherwise set its point), after one check that
+    starts the glslang workers and the GL context."""
     counts, check_s = [], []
     with tempfile.TemporaryDirectory(prefix="customlit-bench-") as tmp:
+        check_seconds(chain_graph(10), "default", tmp)
         for k in steps(QUICK_KEYWORDS if quick else KEYWORDS, "scale: variants", quiet=quiet):
-            seconds, n = check_seconds(chain_graph(10, k), "keywords", tmp)
-            counts.append(n)
-            check_s.append(seconds)
+            runs = [check_seconds(chain_graph(10, k), "keywords", tmp) for _ in range(1 if quick else VARIANT_REPEATS)]
+            counts.append(runs[0][1])
+            check_s.append(min(seconds for seconds, _n in runs))
     return {"variants": counts, "check_s": check_s, "check_slope": slope(counts, check_s)}
