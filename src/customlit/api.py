@@ -639,17 +639,15 @@ def _check_compiled(compiled: list[CompiledGraph], mode: str, languages: tuple[s
             results.append(VariantResult(path, unit.pass_name, unit.language, tuple(sorted(unit.keywords)), f is None,
                                          f and f.stage, f and f.message, f and f.pos))
 
-    last: tuple[CompiledGraph, GraphCheck] | None = None
+    begun: list[tuple[CompiledGraph, GraphCheck]] = []  # at most two: the one finishing, the next
     try:
         for cg in compiled:
-            begun = GraphCheck(cg, planned_units(cg, mode, languages, keywords), jobs, client).begin()
-            if last is not None:
-                finish(*last)
-            last = (cg, begun)
-        if last is not None:
-            finish(*last)
-            last = None
+            begun.append((cg, GraphCheck(cg, planned_units(cg, mode, languages, keywords), jobs, client).begin()))
+            if len(begun) == 2:
+                finish(*begun.pop(0))
+        while begun:
+            finish(*begun.pop(0))
     finally:
-        if last is not None:
-            last[1].close()
+        for _cg, distinct in begun:  # a check that stopped on an error: forget their files
+            distinct.close()
     return results, counts
