@@ -41,7 +41,7 @@ from customlit.check import Unit, compile_hlsl_stage, hlsl_defines, hlsl_pass_so
 from customlit.check_batches import default_jobs, run_batches
 from customlit.check_cache import accepted, record
 from customlit.check_glslang import Stage, digest, normalized, text_digest
-from customlit.check_stub import cut_tree
+from customlit.check_stub import IDENT, cut_tree
 from customlit.compile.pipeline import CompiledGraph
 from customlit.targets.glsl import glsl_programs
 from customlit.targets.urp import urp_output
@@ -382,7 +382,7 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
     defines, stub tree, compiler)."""
     version = cg.profile.stub_version
     files_key = _digest("files", *(f"{n}\0{t}" for n, t in files), stub_tree_digest()) if files else ""
-    named = {n for _name, text in files for n in _IDENT.findall(text)}  # every name the HLSL files use
+    named = {n for _name, text in files for n in IDENT.findall(text)}  # every name the HLSL files use
     out: list[_Slot] = []
     for v in variants:
         if v.unit.language == "glsl":
@@ -403,13 +403,12 @@ def _slots(cg: CompiledGraph, variants: list[_Variant], files: tuple[tuple[str, 
     return out
 
 
-_IDENT = re.compile(r"[A-Za-z_]\w*")
 _BARE_DEFINE = re.compile(r"#define[ \t]+([A-Za-z_]\w*)[ \t]*")
 
 
 @functools.lru_cache(maxsize=64)
 def _names(text: str) -> frozenset[str]:
-    return frozenset(_IDENT.findall(text))
+    return frozenset(IDENT.findall(text))
 
 
 def unnamed_defines_dropped(text: str) -> str:

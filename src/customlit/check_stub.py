@@ -39,7 +39,8 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-_IDENT = re.compile(r"[A-Za-z_]\w*")
+#: An identifier (the name graph of the tree, and check_distinct.py's names of a stage).
+IDENT = re.compile(r"[A-Za-z_]\w*")
 #: A header's first line: qualifiers, a return type, the function's name and its '('.
 _HEAD = re.compile(r"^\s*(?:(?:static|inline|precise|const)\s+)*[A-Za-z_]\w*\s+([A-Za-z_]\w*)\s*\(")
 #: How a header ends: its ')' and an optional return semantic (``: SV_Target``). An '=' before
@@ -132,7 +133,7 @@ def function_spans(text: str) -> list[Span]:
     directive = _directive_lines(lines)
     spans: list[Span] = []
     depth = 0
-    pending: list[tuple[int, int, str]] = []  # (line, column, text) since the last terminator
+    pending: list[tuple[int, str]] = []  # (line, text) since the last terminator
     opened: tuple[int, str] | None = None  # (header's first line, name) of the function being read
     clean_start = True
     for n, line in enumerate(lines):
@@ -145,7 +146,7 @@ def function_spans(text: str) -> list[Span]:
             if ch not in "{};":
                 continue
             if depth == 0:
-                pending.append((n, col, line[col:i]))
+                pending.append((n, line[col:i]))
                 if ch == "{":
                     opened = _header(pending, clean_start)
                     depth = 1
@@ -161,28 +162,28 @@ def function_spans(text: str) -> list[Span]:
                         first, name = opened
                         if _balanced(lines, directive, first, n):
                             body = "\n".join(lines[first:n + 1])
-                            spans.append(Span(name, first, n, frozenset(_IDENT.findall(body))))
+                            spans.append(Span(name, first, n, frozenset(IDENT.findall(body))))
                     opened = None
                     clean_start = not line[i + 1:].strip()
             col = i + 1
         if depth == 0:
             rest = line[col:]
             if rest.strip():
-                pending.append((n, col, rest))
+                pending.append((n, rest))
             elif not pending:
                 clean_start = True
     return spans
 
 
-def _header(pending: list[tuple[int, int, str]], clean_start: bool) -> tuple[int, str] | None:
+def _header(pending: list[tuple[int, str]], clean_start: bool) -> tuple[int, str] | None:
     """(the header's first line, the function's name) when ``pending``, the text before a
     top-level '{', is a function header that begins its own line, else None."""
-    parts = [(n, col, t) for n, col, t in pending if t.strip()]
+    parts = [(n, t) for n, t in pending if t.strip()]
     if not parts or not clean_start:
         return None
-    first_line, _col, first_text = parts[0]
+    first_line, first_text = parts[0]
     m = _HEAD.match(first_text)
-    joined = " ".join(t.strip() for _n, _c, t in parts)
+    joined = " ".join(t.strip() for _n, t in parts)
     if m is None or "=" in joined.partition("(")[0] or not _HEAD_END.search(joined):
         return None
     return first_line, m.group(1)
@@ -221,7 +222,7 @@ def macro(name: str, rest: str) -> Macro:
             suffixes.add(right)
         else:
             any_name = True
-    return Macro(name, frozenset(_IDENT.findall(rest)) - params, frozenset(prefixes), frozenset(suffixes), any_name)
+    return Macro(name, frozenset(IDENT.findall(rest)) - params, frozenset(prefixes), frozenset(suffixes), any_name)
 
 
 @dataclass(frozen=True)
@@ -247,7 +248,7 @@ def _macros_and_code(lines: list[str], skip: set[int]) -> tuple[list[Macro], set
     while n < len(lines):
         if not directive[n]:
             if n not in skip:
-                code.update(_IDENT.findall(lines[n]))
+                code.update(IDENT.findall(lines[n]))
             n += 1
             continue
         end = n
@@ -311,7 +312,7 @@ def reachable(files: tuple[StubFile, ...], sources: Iterable[str]) -> frozenset[
     uses, functions, always = _uses(files)
     named = set(always)
     for text in sources:
-        named.update(_IDENT.findall(text))
+        named.update(IDENT.findall(text))
     todo = [n for n in named if n in uses]
     seen = set(todo)
     while todo:
